@@ -1,0 +1,13 @@
+# swarm_agent_core: the robot's algorithm as a pure library (no DDS, no Protobuf).
+add_library(swarm_agent_core STATIC
+  voronoi.cpp
+  coverage_replica.cpp
+  bc_controller.cpp
+  controller.cpp
+  agent_core.cpp
+)
+target_include_directories(swarm_agent_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarm_agent_core PUBLIC swarm_common Eigen3::Eigen PRIVATE CGAL::CGAL)
+target_compile_options(swarm_agent_core PRIVATE ${SWARM_WARNINGS})
+# CGAL is confined to voronoi.cpp; its headers trip -Wconversion/-Wshadow.
+set_source_files_properties(voronoi.cpp PROPERTIES COMPILE_OPTIONS "-Wno-conversion;-Wno-shadow")

@@ -1,0 +1,113 @@
+#include "agent/core/agent_core.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace swarm {
+
+std::vector<Vec2> MissionFrameLocalization::neighbour_offsets(const SensingFrame& sensing, const Pose2& own) const {
+  std::vector<Vec2> out;
+  out.reserve(sensing.neighbours.size());
+  for (const auto& n : sensing.neighbours) {
+    const double angle = own.heading + n.bearing;
+    out.emplace_back(n.range * std::cos(angle), n.range * std::sin(angle));
+  }
+  return out;
+}
+
+AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
+    : mission_(mission), self_(self), grid_(mission.field, mission.grid_length()),
+      exchange_period_(std::max(1, mission.lockstep.exchange_period)),
+      controller_(make_controller(mission.controller, grid_)),
+      localization_(std::make_unique<MissionFrameLocalization>()), rng_(make_stream(mission.seed, self)),
+      sweep_(grid_, mission.sensing_range), coverage_(mission.robots.count, grid_.cell_count()) {
+  if (self >= mission.robots.count) {
+    throw std::invalid_argument("agent: robot id " + std::to_string(self) + " out of range (robots: " +
+                                std::to_string(mission.robots.count) + ")");
+  }
+}
+
+void AgentCore::record_visits(const std::vector<CellIndex>& cells) {
+  for (CellIndex c : cells) {
+    const bool was_uncovered = !coverage_.covered(c);
+    coverage_.add_visit(self_, c);
+    if (was_uncovered && !own_cell_.empty() && own_cell_[c]) --own_uncovered_;
+  }
+}
+
+void AgentCore::observe(const SensingFrame& sensing) {
+  if (sensing.robot != self_) throw std::invalid_argument("agent: sensing for another robot");
+  if (last_ && sensing.step != last_->step + 1) {
+    throw std::invalid_argument("agent: sensing step " + std::to_string(sensing.step) + " after " +
+                                std::to_string(last_->step));
+  }
+  const Pose2 pose = localization_->own_pose(sensing);
+  if (!last_) {
+    record_visits(sweep_.place(pose.position));
+  } else {
+    record_visits(sweep_.move(pose_.position, pose.position));
+  }
+  pose_ = pose;
+  last_ = sensing;
+}
+
+PeerState AgentCore::state() const {
+  return PeerState{self_, last_ ? last_->step : 0, pose_, mode()};
+}
+
+void AgentCore::partition(const std::vector<PeerState>& initial_states) {
+  const auto n = static_cast<std::size_t>(mission_.robots.count);
+  std::vector<Vec2> sites(n);
+  std::vector<bool> seen(n, false);
+  for (const auto& s : initial_states) {
+    if (s.robot >= n) throw std::invalid_argument("agent: initial state of unknown robot " + std::to_string(s.robot));
+    sites[s.robot] = s.pose.position;
+    seen[s.robot] = true;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!seen[i]) throw std::invalid_argument("agent: no initial state of robot " + std::to_string(i));
+  }
+  cell_polygon_ = bounded_voronoi_cells(sites, mission_.field)[self_];
+  const auto owner = nearest_site_of_cells(grid_, sites);
+  own_cell_.assign(owner.size(), 0);
+  own_uncovered_ = 0;
+  for (std::size_t c = 0; c < owner.size(); ++c) {
+    if (owner[c] == self_) {
+      own_cell_[c] = 1;
+      if (!coverage_.covered(static_cast<CellIndex>(c))) ++own_uncovered_;
+    }
+  }
+}
+
+int AgentCore::merge(const CoverageDelta& delta) {
+  newly_covered_.clear();
+  const int raised = coverage_.merge(delta, &newly_covered_);
+  if (!own_cell_.empty()) {
+    for (CellIndex c : newly_covered_) {
+      if (own_cell_[c]) --own_uncovered_;
+    }
+  }
+  return raised;
+}
+
+CoverageDelta AgentCore::take_delta() { return coverage_.take_delta(self_, last_ ? last_->step : 0); }
+
+AgentMode AgentCore::mode() const {
+  if (coverage_.covered_cells() == coverage_.cell_count()) return AgentMode::kFinished;
+  return AgentMode::kSearching;
+}
+
+ControllerOutput AgentCore::decide() {
+  if (!last_ || own_cell_.empty()) throw std::logic_error("agent: decide() before observe() and partition()");
+  ControllerInput in;
+  in.step = last_->step;
+  in.pose = pose_;
+  in.neighbour_offsets = localization_->neighbour_offsets(*last_, pose_);
+  in.coverage = &coverage_;
+  in.area = SearchArea{&own_cell_, own_uncovered_};
+  in.max_speed = mission_.max_speed();
+  return controller_->step(in, rng_);
+}
+
+}  // namespace swarm

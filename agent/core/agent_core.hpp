@@ -1,0 +1,73 @@
+#pragma once
+/// One robot's algorithm, independent of middleware: the DDS node and the in-process
+/// driver both call it in the same order, so they compute the same run.
+///
+/// Per step k: observe(sensing k); if exchange_due(k): take_delta(k), publish it, merge
+/// every live peer's delta of step k; then decide() and send the command.
+/// Step 0 additionally exchanges initial states: start() before, partition() after.
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "agent/core/controller.hpp"
+#include "agent/core/coverage_replica.hpp"
+#include "agent/core/localization.hpp"
+#include "agent/core/voronoi.hpp"
+#include "common/disk_sweep.hpp"
+#include "common/grid.hpp"
+#include "common/messages.hpp"
+#include "common/mission.hpp"
+#include "common/rng.hpp"
+
+namespace swarm {
+
+class AgentCore {
+ public:
+  /// @throws std::invalid_argument for a bad robot id or an unknown controller.
+  AgentCore(const MissionConfig& mission, RobotId self);
+
+  RobotId id() const { return self_; }
+  /// Ingests the sensing of one step: own pose, own coverage along the odometry path.
+  /// @throws std::invalid_argument if the frame is for another robot or out of order.
+  void observe(const SensingFrame& sensing);
+  /// The state to announce for the last observed step.
+  PeerState state() const;
+  /// Builds the Voronoi partition from every robot's initial state (own included).
+  /// @throws std::invalid_argument if a robot's state is missing or outside the field.
+  void partition(const std::vector<PeerState>& initial_states);
+  /// True if step k is an exchange step (coverage deltas go out and come in).
+  bool exchange_due(Step k) const { return k % static_cast<Step>(exchange_period_) == 0; }
+  /// Own coverage counters raised since the last exchange.
+  CoverageDelta take_delta();
+  /// Merges a peer's coverage delta. @returns counters raised.
+  int merge(const CoverageDelta& delta);
+  /// Decides the command for the last observed step.
+  ControllerOutput decide();
+
+  AgentMode mode() const;
+  bool partitioned() const { return !own_cell_.empty(); }
+  const CoverageReplica& coverage() const { return coverage_; }
+  const VoronoiCell& voronoi_cell() const { return cell_polygon_; }
+  int own_uncovered() const { return own_uncovered_; }
+
+ private:
+  void record_visits(const std::vector<CellIndex>& cells);
+
+  MissionConfig mission_;
+  RobotId self_;
+  Grid grid_;
+  int exchange_period_;
+  std::unique_ptr<Controller> controller_;
+  std::unique_ptr<Localization> localization_;
+  RandomStream rng_;
+  DiskSweep sweep_;
+  CoverageReplica coverage_;
+  std::optional<SensingFrame> last_;
+  Pose2 pose_;
+  std::vector<std::uint8_t> own_cell_;
+  VoronoiCell cell_polygon_;
+  int own_uncovered_ = 0;
+  std::vector<CellIndex> newly_covered_;
+};
+
+}  // namespace swarm

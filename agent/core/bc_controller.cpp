@@ -1,0 +1,178 @@
+#include "agent/core/bc_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace swarm {
+namespace {
+
+bool wanted(CellIndex cell, const CoverageReplica& coverage, const SearchArea& area) {
+  if (coverage.covered(cell)) return false;
+  return area.own_uncovered == 0 || (*area.own_cell)[cell] != 0;
+}
+
+/// Unsigned angle (rad) between two non-zero vectors.
+double angle_between(const Vec2& u, const Vec2& v) {
+  const double cross = u.x() * v.y() - u.y() * v.x();
+  return std::abs(std::atan2(cross, u.dot(v)));
+}
+
+Vec2 rotated(const Vec2& v, double angle) {
+  const double c = std::cos(angle);
+  const double s = std::sin(angle);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
+}  // namespace
+
+Vec2 repulsion(const std::vector<Vec2>& offsets) {
+  Vec2 sum{0.0, 0.0};
+  for (const Vec2& offset : offsets) {
+    const double d = offset.norm();
+    if (d > 1e-12) sum -= offset / d;  // Eq. 4: (N_i - N_m) / |N_i - N_m|, offset = N_m - N_i
+  }
+  return sum;
+}
+
+std::vector<CellIndex> nearest_uncovered(const Grid& grid, const CoverageReplica& coverage, const SearchArea& area,
+                                         const Vec2& from, double tolerance) {
+  const int c0 = grid.col_at(from.x());
+  const int r0 = grid.row_at(from.y());
+  const double l = grid.cell_length();
+  const int max_ring = std::max(grid.cols(), grid.rows());
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<std::pair<double, CellIndex>> found;
+  auto consider = [&](int col, int row) {
+    if (!grid.contains(col, row)) return;
+    const CellIndex cell = grid.index(col, row);
+    if (!wanted(cell, coverage, area)) return;
+    const double d = (grid.centre(col, row) - from).norm();
+    if (d > best + tolerance) return;
+    best = std::min(best, d);
+    found.emplace_back(d, cell);
+  };
+  for (int k = 0; k <= max_ring; ++k) {
+    if (k == 0) {
+      consider(c0, r0);
+    } else {
+      for (int dc = -k; dc <= k; ++dc) {
+        consider(c0 + dc, r0 - k);
+        consider(c0 + dc, r0 + k);
+      }
+      for (int dr = -k + 1; dr <= k - 1; ++dr) {
+        consider(c0 - k, r0 + dr);
+        consider(c0 + k, r0 + dr);
+      }
+    }
+    // Every centre of ring k+1 is at least (k + 0.5) L away, less the offset of `from`
+    // from its own cell centre (at most L along an axis when clamped at an edge).
+    if (best + tolerance < (k - 0.5) * l) break;
+  }
+  std::vector<CellIndex> out;
+  for (const auto& [d, cell] : found) {
+    if (d <= best + tolerance) out.push_back(cell);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+BcController::BcController(const BcParams& params, const Grid& grid) : params_(params), grid_(&grid) {}
+
+int BcController::settled_neighbours(CellIndex cell, const CoverageReplica& coverage, const SearchArea& area) const {
+  const int col = grid_->col_of(cell);
+  const int row = grid_->row_of(cell);
+  int settled = 0;
+  for (int dr = -1; dr <= 1; ++dr) {
+    for (int dc = -1; dc <= 1; ++dc) {
+      if (dr == 0 && dc == 0) continue;
+      if (!grid_->contains(col + dc, row + dr) || !wanted(grid_->index(col + dc, row + dr), coverage, area)) ++settled;
+    }
+  }
+  return settled;
+}
+
+CellIndex BcController::choose(const std::vector<CellIndex>& all, const ControllerInput& in, RandomStream& rng,
+                               ControllerOutput& out) const {
+  std::vector<CellIndex> candidates = all;
+  if (params_.frontier_bias && candidates.size() > 1) {
+    std::vector<int> score(candidates.size());
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      score[i] = settled_neighbours(candidates[i], *in.coverage, in.area);
+    }
+    const int top = *std::max_element(score.begin(), score.end());
+    std::vector<CellIndex> kept;
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      if (score[i] == top) kept.push_back(candidates[i]);
+    }
+    candidates.swap(kept);
+  }
+  if (candidates.size() == 1) return candidates.front();
+  const Vec2& p = in.pose.position;
+  // Algorithm 1, line 5: keep moving straight when the current direction leads to one.
+  if (heading_.squaredNorm() > 0.0) {
+    for (CellIndex c : candidates) {
+      if (angle_between(heading_, grid_->centre(c) - p) <= params_.straight_tolerance_rad) {
+        out.kept_straight = true;
+        return c;
+      }
+    }
+  }
+  // Eq. 5 with nu = 0: a turn, smaller |theta| more likely, theta ~ N(0, sigma^2).
+  std::vector<double> weights(candidates.size(), 1.0);
+  if (heading_.squaredNorm() > 0.0) {
+    const double s2 = 2.0 * params_.turn_sigma_rad * params_.turn_sigma_rad;
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      const double theta = angle_between(heading_, grid_->centre(candidates[i]) - p);
+      weights[i] = std::exp(-theta * theta / s2) + 1e-12;
+    }
+  }
+  std::discrete_distribution<std::size_t> pick(weights.begin(), weights.end());
+  return candidates[pick(rng)];
+}
+
+ControllerOutput BcController::step(const ControllerInput& in, RandomStream& rng) {
+  ControllerOutput out;
+  const Vec2& p = in.pose.position;
+  const double l = grid_->cell_length();
+  const bool stuck = last_position_ && last_step_length_ > 1e-9 &&
+                     (p - *last_position_).norm() < params_.stuck_fraction * last_step_length_;
+  last_position_ = p;
+
+  std::optional<CellIndex> goal;
+  if (travel_goal_ && !stuck && wanted(*travel_goal_, *in.coverage, in.area) &&
+      (grid_->centre(*travel_goal_) - p).norm() > 3.0 * l) {
+    goal = travel_goal_;
+  } else {
+    travel_goal_.reset();
+    const auto candidates = nearest_uncovered(*grid_, *in.coverage, in.area, p, 1e-6 * l);
+    if (!candidates.empty()) {
+      goal = choose(candidates, in, rng, out);
+      if ((grid_->centre(*goal) - p).norm() > 3.0 * l) travel_goal_ = goal;
+    }
+  }
+  if (!goal) {  // nothing left to cover: hold still
+    last_step_length_ = 0.0;
+    return out;
+  }
+  out.goal = goal;
+  const Vec2 to_goal = grid_->centre(*goal) - p;
+  const double distance = to_goal.norm();
+  Vec2 direction = distance > 1e-12 ? Vec2(to_goal / distance) : heading_;
+  if (stuck) {  // Algorithm 1, line 6: trapped in a local optimum, turn at random
+    std::normal_distribution<double> turn(0.0, params_.turn_sigma_rad);
+    direction = rotated(direction, turn(rng));
+    out.escaped = true;
+  }
+  const double b = params_.b > 0.0 ? params_.b : in.max_speed;
+  Vec2 velocity = direction * std::min(b, distance) + params_.a * repulsion(in.neighbour_offsets);  // Eq. 2
+  const double speed = velocity.norm();
+  if (speed > in.max_speed) velocity *= in.max_speed / speed;
+  heading_ = direction;
+  last_step_length_ = velocity.norm();
+  out.command.velocity = velocity;
+  return out;
+}
+
+}  // namespace swarm

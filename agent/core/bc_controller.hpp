@@ -1,0 +1,41 @@
+#pragma once
+/// Bacterial-chemotaxis controller for area coverage (paper Algorithm 1, Eqs. 2-7).
+#include <optional>
+
+#include "agent/core/controller.hpp"
+
+namespace swarm {
+
+/// Repulsion D_i of Eqs. 3-4: the sum of unit vectors pointing away from each neighbour.
+/// @param offsets neighbour positions relative to the robot (m). Coincident ones are skipped.
+Vec2 repulsion(const std::vector<Vec2>& offsets);
+
+/// Nearest uncovered cells of the search area: every cell whose distance to `from` is
+/// within `tolerance` (m) of the minimum. Empty when the area has no uncovered cell.
+/// `own_only` restricts the search to the robot's own cell.
+std::vector<CellIndex> nearest_uncovered(const Grid& grid, const CoverageReplica& coverage, const SearchArea& area,
+                                         const Vec2& from, double tolerance);
+
+class BcController final : public Controller {
+ public:
+  BcController(const BcParams& params, const Grid& grid);
+  std::string_view name() const override { return "bc"; }
+  ControllerOutput step(const ControllerInput& in, RandomStream& rng) override;
+
+ private:
+  /// Count of the 8 neighbours of `cell` that need no visit (covered, or outside the area).
+  int settled_neighbours(CellIndex cell, const CoverageReplica& coverage, const SearchArea& area) const;
+  CellIndex choose(const std::vector<CellIndex>& candidates, const ControllerInput& in, RandomStream& rng,
+                   ControllerOutput& out) const;
+
+  BcParams params_;
+  const Grid* grid_;
+  /// Current direction delta_i(j) (unit vector), or zero before the first move.
+  Vec2 heading_{0.0, 0.0};
+  std::optional<Vec2> last_position_;
+  double last_step_length_ = 0.0;
+  /// A far goal the robot keeps while it travels (no uncovered cell near it).
+  std::optional<CellIndex> travel_goal_;
+};
+
+}  // namespace swarm

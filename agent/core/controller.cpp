@@ -1,0 +1,18 @@
+#include "agent/core/controller.hpp"
+
+#include <stdexcept>
+
+#include "agent/core/bc_controller.hpp"
+
+namespace swarm {
+
+std::vector<std::string> controller_names() { return {"bc"}; }
+
+std::unique_ptr<Controller> make_controller(const ControllerSpec& spec, const Grid& grid) {
+  if (spec.name == "bc") return std::make_unique<BcController>(spec.bc, grid);
+  std::string known;
+  for (const auto& n : controller_names()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown controller '" + spec.name + "' (known: " + known + ")");
+}
+
+}  // namespace swarm

@@ -1,0 +1,62 @@
+#pragma once
+/// The controller interface: every motion strategy (the paper's BC, baselines) sits behind
+/// it and is chosen by name from the scenario.
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "agent/core/coverage_replica.hpp"
+#include "common/grid.hpp"
+#include "common/mission.hpp"
+#include "common/rng.hpp"
+#include "common/types.hpp"
+
+namespace swarm {
+
+/// The search area an agent works on (Algorithm 1, M_i).
+struct SearchArea {
+  /// 1 for the grid cells of this robot's Voronoi cell.
+  const std::vector<std::uint8_t>* own_cell = nullptr;
+  /// Uncovered cells left in the own cell (0: search in other cells, line 10).
+  int own_uncovered = 0;
+};
+
+/// Everything a controller may use for one decision.
+struct ControllerInput {
+  Step step = 0;
+  /// Own pose in the swarm frame.
+  Pose2 pose;
+  /// Positions of sensed neighbours relative to this robot (m, swarm-frame axes).
+  std::vector<Vec2> neighbour_offsets;
+  const CoverageReplica* coverage = nullptr;
+  SearchArea area;
+  /// Speed limit (m per step).
+  double max_speed = 0.0;
+};
+
+/// What a controller decided, with the reason kept for logs and tests.
+struct ControllerOutput {
+  VelocityCommand command;
+  /// Cell the robot is heading for, if any.
+  std::optional<CellIndex> goal;
+  /// True when the robot kept its previous direction (Algorithm 1, line 5).
+  bool kept_straight = false;
+  /// True when the robot was found stuck and turned randomly (line 6).
+  bool escaped = false;
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual std::string_view name() const = 0;
+  /// One chemotaxis step. @param rng the robot's own random stream.
+  virtual ControllerOutput step(const ControllerInput& in, RandomStream& rng) = 0;
+};
+
+/// Names accepted by make_controller.
+std::vector<std::string> controller_names();
+/// @throws std::invalid_argument for an unknown name.
+std::unique_ptr<Controller> make_controller(const ControllerSpec& spec, const Grid& grid);
+
+}  // namespace swarm

@@ -1,0 +1,87 @@
+#include "agent/core/coverage_replica.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "common/rng.hpp"
+
+namespace swarm {
+
+CoverageReplica::CoverageReplica(int robots, int cells)
+    : cells_(cells), per_robot_(static_cast<std::size_t>(robots)), total_(static_cast<std::size_t>(cells), 0),
+      dirty_(static_cast<std::size_t>(robots)) {
+  if (robots <= 0 || cells <= 0) throw std::invalid_argument("coverage replica: robots and cells must be positive");
+}
+
+std::vector<std::uint16_t>& CoverageReplica::counters(RobotId robot) {
+  auto& c = per_robot_.at(robot);
+  if (c.empty()) c.assign(static_cast<std::size_t>(cells_), 0);
+  return c;
+}
+
+void CoverageReplica::raise(RobotId robot, CellIndex cell, std::uint16_t count) {
+  auto& c = counters(robot);
+  const std::uint16_t old = c[cell];
+  if (count <= old) return;
+  if (total_[cell] == 0) ++covered_cells_;
+  total_[cell] += static_cast<std::uint32_t>(count - old);
+  c[cell] = count;
+}
+
+void CoverageReplica::add_visit(RobotId robot, CellIndex cell) {
+  if (cell >= static_cast<CellIndex>(cells_)) throw std::out_of_range("coverage replica: cell out of range");
+  auto& c = counters(robot);
+  if (c[cell] == std::numeric_limits<std::uint16_t>::max()) return;  // saturated
+  dirty_[robot].push_back(cell);
+  raise(robot, cell, static_cast<std::uint16_t>(c[cell] + 1));
+}
+
+int CoverageReplica::merge(const CoverageDelta& delta, std::vector<CellIndex>* newly_covered) {
+  if (delta.robot >= per_robot_.size()) throw std::out_of_range("coverage replica: robot id out of range");
+  int raised = 0;
+  for (const auto& [cell, count] : delta.counts) {
+    if (cell >= static_cast<CellIndex>(cells_)) throw std::out_of_range("coverage replica: cell out of range");
+    if (count > counters(delta.robot)[cell]) {
+      if (newly_covered && total_[cell] == 0) newly_covered->push_back(cell);
+      raise(delta.robot, cell, count);
+      ++raised;
+    }
+  }
+  return raised;
+}
+
+CoverageDelta CoverageReplica::take_delta(RobotId robot, Step step) {
+  CoverageDelta d{robot, step, {}};
+  auto& dirty = dirty_.at(robot);
+  std::sort(dirty.begin(), dirty.end());
+  dirty.erase(std::unique(dirty.begin(), dirty.end()), dirty.end());
+  const auto& c = counters(robot);
+  d.counts.reserve(dirty.size());
+  for (CellIndex cell : dirty) d.counts.emplace_back(cell, c[cell]);
+  dirty.clear();
+  return d;
+}
+
+CoverageDelta CoverageReplica::snapshot(RobotId robot, Step step) const {
+  CoverageDelta d{robot, step, {}};
+  const auto& c = per_robot_.at(robot);
+  for (std::size_t cell = 0; cell < c.size(); ++cell) {
+    if (c[cell] > 0) d.counts.emplace_back(static_cast<CellIndex>(cell), c[cell]);
+  }
+  return d;
+}
+
+std::uint64_t CoverageReplica::digest() const {
+  std::uint64_t h = 0x243F6A8885A308D3ULL;
+  for (std::size_t r = 0; r < per_robot_.size(); ++r) {
+    const auto& c = per_robot_[r];
+    for (std::size_t cell = 0; cell < c.size(); ++cell) {
+      if (c[cell] != 0) h ^= splitmix64((static_cast<std::uint64_t>(r) << 48U) ^ (cell << 16U) ^ c[cell]);
+    }
+  }
+  return h;
+}
+
+}  // namespace swarm

@@ -1,0 +1,49 @@
+#pragma once
+/// An agent's replica of the swarm's coverage map: a grow-only counter per (robot, cell),
+/// merged by max, so merging is idempotent, commutative and associative: duplicates,
+/// late samples and any delivery order converge to the same map.
+#include <cstdint>
+#include <vector>
+
+#include "common/messages.hpp"
+#include "common/types.hpp"
+
+namespace swarm {
+
+class CoverageReplica {
+ public:
+  /// @param robots number of robots (ids 0 .. robots-1); @param cells number of grid cells.
+  CoverageReplica(int robots, int cells);
+
+  /// Records `robot`'s own new visit of `cell` (local observation).
+  void add_visit(RobotId robot, CellIndex cell);
+  /// Merges a peer's delta (max per counter).
+  /// @returns the number of counters it raised (0 for a duplicate or stale delta).
+  /// @param newly_covered if given, receives the cells that were uncovered before.
+  int merge(const CoverageDelta& delta, std::vector<CellIndex>* newly_covered = nullptr);
+  /// The counters of `robot` raised since the last call, as a delta stamped with `step`.
+  CoverageDelta take_delta(RobotId robot, Step step);
+  /// Full state of one robot's counters (for snapshots).
+  CoverageDelta snapshot(RobotId robot, Step step) const;
+
+  /// Visits of `cell` summed over robots; concentration is A0 / 2^visits (Eq. 7).
+  std::uint32_t visits(CellIndex cell) const { return total_[cell]; }
+  bool covered(CellIndex cell) const { return total_[cell] > 0; }
+  int covered_cells() const { return covered_cells_; }
+  int cell_count() const { return static_cast<int>(total_.size()); }
+  int robots() const { return static_cast<int>(per_robot_.size()); }
+  /// 64-bit digest of all counters (replicas holding the same state have equal digests).
+  std::uint64_t digest() const;
+
+ private:
+  void raise(RobotId robot, CellIndex cell, std::uint16_t count);
+  std::vector<std::uint16_t>& counters(RobotId robot);
+
+  int cells_;
+  std::vector<std::vector<std::uint16_t>> per_robot_;  ///< allocated on first use
+  std::vector<std::uint32_t> total_;
+  std::vector<std::vector<CellIndex>> dirty_;
+  int covered_cells_ = 0;
+};
+
+}  // namespace swarm

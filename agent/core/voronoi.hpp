@@ -1,0 +1,29 @@
+#pragma once
+/// Voronoi partition of the field among the robots' initial positions (paper step 2).
+#include <vector>
+
+#include "common/grid.hpp"
+#include "common/mission.hpp"
+#include "common/types.hpp"
+
+namespace swarm {
+
+/// A Voronoi cell clipped to the field: a convex polygon, counter-clockwise.
+struct VoronoiCell {
+  std::vector<Vec2> polygon;
+  /// Area (m^2).
+  double area = 0.0;
+};
+
+/// Bounded Voronoi cells of all sites (CGAL Delaunay triangulation, cells clipped to the
+/// field). A site that duplicates an earlier one gets an empty cell.
+/// @throws std::invalid_argument if a site lies outside the field or is not finite.
+std::vector<VoronoiCell> bounded_voronoi_cells(const std::vector<Vec2>& sites, const FieldSpec& field);
+
+/// For each grid cell, the index of the site nearest to its centre (ties: lowest index).
+std::vector<RobotId> nearest_site_of_cells(const Grid& grid, const std::vector<Vec2>& sites);
+
+/// True if p lies inside or on a convex counter-clockwise polygon (tolerance `eps`, m).
+bool polygon_contains(const std::vector<Vec2>& polygon, const Vec2& p, double eps = 1e-9);
+
+}  // namespace swarm

@@ -1,0 +1,51 @@
+#pragma once
+/// Plain-struct forms of what flows between the world and the agents (the DDS nodes
+/// convert IDL samples to and from these; the in-process driver passes them directly).
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "common/types.hpp"
+
+namespace swarm {
+
+/// One relative measurement, in the measuring robot's frame.
+struct RangeBearing {
+  int id = 0;
+  /// Distance (m) between centres.
+  double range = 0.0;
+  /// Angle (rad) from the robot's heading, counter-clockwise, in (-pi, pi].
+  double bearing = 0.0;
+};
+
+/// What robot `robot` senses at the end of step `step`.
+struct SensingFrame {
+  RobotId robot = 0;
+  Step step = 0;
+  /// Odometry pose. Until the local coordinate system lands, this is in the mission frame.
+  Pose2 odometry;
+  std::vector<RangeBearing> neighbours;
+  std::vector<RangeBearing> targets;
+};
+
+/// Operating mode of an agent (ARCHITECTURE.md robot_state).
+enum class AgentMode : std::uint8_t { kSearching = 0, kLeading = 1, kTrapping = 2, kFinished = 3, kFailed = 4 };
+
+/// What an agent announces about itself.
+struct PeerState {
+  RobotId robot = 0;
+  Step step = 0;
+  /// Pose in the swarm's shared frame (m, rad).
+  Pose2 pose;
+  AgentMode mode = AgentMode::kSearching;
+};
+
+/// Absolute visit counters of one robot for the cells that changed since its last delta.
+struct CoverageDelta {
+  RobotId robot = 0;
+  Step step = 0;
+  /// (cell, number of visits by `robot` so far), cells strictly increasing.
+  std::vector<std::pair<CellIndex, std::uint16_t>> counts;
+};
+
+}  // namespace swarm

@@ -1,0 +1,101 @@
+#pragma once
+/// The mission as the cores see it: a validated, plain-struct form of a scenario file.
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/types.hpp"
+
+namespace swarm {
+
+/// Axis-aligned rectangular field [0, width] x [0, height] (m).
+struct FieldSpec {
+  double width = 300.0;
+  double height = 300.0;
+};
+
+/// Parameters of the bacterial-chemotaxis controller (paper Eqs. 2-7, Algorithm 1).
+struct BcParams {
+  /// Coefficient a of the repulsion term a*D_i (Eq. 2), dimensionless.
+  double a = 0.025;
+  /// Coefficient b of the chemotaxis term (m per step); 0 means the robot's max speed.
+  double b = 0.0;
+  /// Initial concentration A0 (Eq. 1); only compared, never used in arithmetic here.
+  double a0 = 1.0e6;
+  /// Standard deviation (rad) of the Gaussian turn distribution of Eq. 5 (mean 0).
+  double turn_sigma_rad = 0.7;
+  /// Largest angle (rad) between the current heading and a candidate that still counts
+  /// as "moving straight" (Algorithm 1, line 5).
+  double straight_tolerance_rad = 0.05;
+  /// A step shorter than this fraction of the commanded one means "stuck" (line 6).
+  double stuck_fraction = 0.2;
+  /// Among equally near uncovered cells, prefer those with more covered neighbours, so
+  /// the sweep hugs the covered frontier and leaves no islands (false = the paper's rule).
+  bool frontier_bias = true;
+};
+
+/// Which controller drives the agents and its parameters.
+struct ControllerSpec {
+  std::string name = "bc";
+  BcParams bc;
+};
+
+/// Robot set: how many, where they start, and their bodies.
+struct RobotsSpec {
+  int count = 10;
+  /// Explicit start positions (m, mission frame); empty means uniform random from the seed.
+  std::vector<Vec2> positions;
+  /// Keep random starts at least this far from the field's edges (m).
+  double placement_margin = 0.0;
+  /// Body radius (m); centres closer than twice this are a collision.
+  double body_radius = 0.05;
+  /// Speed limit (m per step); 0 means one grid length per step (SPEC.md).
+  double max_speed = 0.0;
+};
+
+/// A static target (later issues add motion).
+struct TargetSpec {
+  int id = 0;
+  Vec2 position{0.0, 0.0};
+  double body_radius = 0.1;
+};
+
+struct TerminationSpec {
+  /// End the run at the first step at which every free cell was visited.
+  bool stop_on_full_coverage = true;
+  /// A run that ends without full coverage is a failed run (non-zero exit).
+  bool require_full_coverage = true;
+  /// Hard limit on world steps.
+  int max_steps = 100000;
+};
+
+/// Lockstep and middleware settings.
+struct LockstepSpec {
+  /// DDS domain id of the run.
+  int domain_id = 0;
+  /// Agents exchange coverage deltas every this many steps (1 = every step).
+  int exchange_period = 10;
+  /// The world waits this long (ms) for a robot's command before it holds still.
+  int command_timeout_ms = 3000;
+};
+
+struct MissionConfig {
+  std::string name = "default";
+  std::uint64_t seed = 1;
+  FieldSpec field;
+  /// Sensing range R (m).
+  double sensing_range = 0.8;
+  RobotsSpec robots;
+  ControllerSpec controller;
+  std::vector<TargetSpec> targets;
+  TerminationSpec termination;
+  LockstepSpec lockstep;
+
+  /// Grid length L = R * sqrt(2) (m), SPEC.md.
+  double grid_length() const { return sensing_range * std::sqrt(2.0); }
+  /// Effective speed limit (m per step).
+  double max_speed() const { return robots.max_speed > 0.0 ? robots.max_speed : grid_length(); }
+};
+
+}  // namespace swarm

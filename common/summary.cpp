@@ -1,0 +1,70 @@
+#include "common/summary.hpp"
+
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace swarm {
+
+std::string to_json(const RunSummary& s, int indent) {
+  nlohmann::ordered_json j;
+  j["scenario"] = s.scenario;
+  j["controller"] = s.controller;
+  j["robots"] = s.robots;
+  j["seed"] = s.seed;
+  j["free_cells"] = s.free_cells;
+  j["covered_cells"] = s.covered_cells;
+  j["coverage_pct"] = s.coverage_pct;
+  j["steps_to_full_coverage"] = s.steps_to_full_coverage ? nlohmann::ordered_json(*s.steps_to_full_coverage) : nullptr;
+  j["recovered_rate_pct"] = s.recovered_rate_pct;
+  j["redundancy"] = s.redundancy;
+  j["one_cell_per_step_ref"] = s.one_cell_per_step_ref;
+  j["efficiency"] = s.efficiency ? nlohmann::ordered_json(*s.efficiency) : nullptr;
+  nlohmann::ordered_json targets = nlohmann::ordered_json::object();
+  for (const auto& t : s.targets_detected) {
+    targets[std::to_string(t.target_id)] = {{"step", t.step}, {"robot", t.robot_id}};
+  }
+  j["targets_detected"] = targets;
+  j["collisions"] = s.collisions;
+  j["time_to_trap"] = nullptr;
+  j["ring_radius_ratio"] = nullptr;
+  j["angular_uniformity"] = nullptr;
+  j["takeover_steps"] = nullptr;
+  j["steps"] = s.steps;
+  j["silent_robot_steps"] = s.silent_robot_steps;
+  j["live_robots"] = s.live_robots;
+  j["full_coverage"] = s.full_coverage;
+  j["wall_s"] = s.wall_s;
+  j["steps_per_s"] = s.steps_per_s;
+  return j.dump(indent);
+}
+
+std::string to_table(const RunSummary& s) {
+  std::ostringstream out;
+  auto row = [&out](const char* name, const std::string& value) {
+    out << "  " << std::left << std::setw(24) << name << value << '\n';
+  };
+  auto num = [](double v, int digits) {
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(digits) << v;
+    return o.str();
+  };
+  row("scenario", s.scenario);
+  row("controller", s.controller);
+  row("robots", std::to_string(s.robots));
+  row("seed", std::to_string(s.seed));
+  row("steps_to_full_coverage", s.steps_to_full_coverage ? std::to_string(*s.steps_to_full_coverage) : "-");
+  row("coverage_pct", num(s.coverage_pct, 2));
+  row("covered_cells", std::to_string(s.covered_cells) + " / " + std::to_string(s.free_cells));
+  row("recovered_rate_pct", num(s.recovered_rate_pct, 3));
+  row("redundancy", num(s.redundancy, 4));
+  row("one_cell_per_step_ref", std::to_string(s.one_cell_per_step_ref));
+  row("efficiency", s.efficiency ? num(*s.efficiency, 4) : "-");
+  row("collisions", std::to_string(s.collisions));
+  row("silent_robot_steps", std::to_string(s.silent_robot_steps));
+  row("wall_s", num(s.wall_s, 2));
+  row("steps_per_s", num(s.steps_per_s, 1));
+  return out.str();
+}
+
+}  // namespace swarm

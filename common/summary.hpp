@@ -1,0 +1,50 @@
+#pragma once
+/// The summary of one run, with the metric names of SPEC.md.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace swarm {
+
+struct TargetDetection {
+  int target_id = 0;
+  /// First step at whose end a robot was within R of the target.
+  std::int64_t step = -1;
+  int robot_id = -1;
+};
+
+struct RunSummary {
+  std::string scenario;
+  std::string controller;
+  int robots = 0;
+  std::uint64_t seed = 0;
+  int free_cells = 0;
+  int covered_cells = 0;
+  double coverage_pct = 0.0;
+  /// First step at whose end every free cell had a visit; empty if never.
+  std::optional<std::int64_t> steps_to_full_coverage;
+  double recovered_rate_pct = 0.0;
+  double redundancy = 0.0;
+  int one_cell_per_step_ref = 0;
+  /// one_cell_per_step_ref / steps_to_full_coverage; empty without full coverage.
+  std::optional<double> efficiency;
+  std::vector<TargetDetection> targets_detected;
+  int collisions = 0;
+  /// Steps the world ran.
+  std::int64_t steps = 0;
+  /// Robot-steps in which a live robot sent no command in time and held still.
+  std::int64_t silent_robot_steps = 0;
+  /// Robots alive at the end.
+  int live_robots = 0;
+  bool full_coverage = false;
+  double wall_s = 0.0;
+  double steps_per_s = 0.0;
+};
+
+/// JSON text of a summary (keys of SPEC.md; not-applicable metrics are null).
+std::string to_json(const RunSummary& s, int indent = 2);
+/// Short human table of the main metrics, one "name  value" line each.
+std::string to_table(const RunSummary& s);
+
+}  // namespace swarm

@@ -1,0 +1,10 @@
+# swarm_deploy: drivers of a whole mission (in-process, and multi-process with DDS).
+add_library(swarm_deploy STATIC
+  inproc_driver.cpp
+  progress.cpp
+)
+target_include_directories(swarm_deploy PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarm_deploy PUBLIC swarm_common PRIVATE swarm_agent_core swarm_world_core)
+target_compile_options(swarm_deploy PRIVATE ${SWARM_WARNINGS})
+
+add_subdirectory(launch)

@@ -1,0 +1,4 @@
+# swarm_launch: starts a mission (in-process, or world + N agent processes over DDS).
+add_executable(swarm_launch main.cpp)
+target_link_libraries(swarm_launch PRIVATE swarm_deploy swarm_scenario_io CLI11::CLI11 spdlog::spdlog)
+target_compile_options(swarm_launch PRIVATE ${SWARM_WARNINGS})

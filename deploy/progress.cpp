@@ -1,0 +1,33 @@
+#include "deploy/progress.hpp"
+
+#include <string>
+#include <unistd.h>
+
+namespace swarm {
+
+ProgressBar::ProgressBar(bool enabled, int robots, int max_steps)
+    : enabled_(enabled), tty_(isatty(STDERR_FILENO) != 0), robots_(robots), max_steps_(max_steps),
+      last_(std::chrono::steady_clock::now() - std::chrono::hours(1)) {}
+
+void ProgressBar::update(Step step, double coverage_pct, int live) {
+  if (!enabled_) return;
+  const auto now = std::chrono::steady_clock::now();
+  const auto period = tty_ ? std::chrono::milliseconds(100) : std::chrono::milliseconds(5000);
+  if (now - last_ < period) return;
+  last_ = now;
+  constexpr int kWidth = 30;
+  const int filled = static_cast<int>(coverage_pct / 100.0 * kWidth + 0.5);
+  std::string bar(static_cast<std::size_t>(std::max(0, std::min(kWidth, filled))), '#');
+  bar.resize(kWidth, '-');
+  std::fprintf(stderr, "%s[%s] step %6u/%d  coverage %6.2f%%  live %d/%d%s", tty_ ? "\r" : "", bar.c_str(), step,
+               max_steps_, coverage_pct, live, robots_, tty_ ? "  " : "\n");
+  std::fflush(stderr);
+  drawn_ = true;
+}
+
+void ProgressBar::finish() {
+  if (enabled_ && tty_ && drawn_) std::fprintf(stderr, "\n");
+  drawn_ = false;
+}
+
+}  // namespace swarm

@@ -1,0 +1,220 @@
+#include "idl/proto/scenario_loader.hpp"
+
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include "agent/core/controller.hpp"
+#include "scenario.pb.h"
+
+namespace swarm {
+namespace {
+
+namespace pb = google::protobuf;
+
+class CollectErrors final : public pb::io::ErrorCollector {
+ public:
+  explicit CollectErrors(std::string source) : source_(std::move(source)) {}
+  void AddError(int line, pb::io::ColumnNumber column, const std::string& message) override {
+    if (first_.empty()) first_ = source_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
+  }
+  void AddWarning(int, pb::io::ColumnNumber, const std::string&) override {}
+  const std::string& first() const { return first_; }
+
+ private:
+  std::string source_;
+  std::string first_;
+};
+
+/// Names fields by their path in the file ("robots.position[3].x") and finds their line.
+class Validator {
+ public:
+  Validator(const scenario::Scenario& msg, const pb::TextFormat::ParseInfoTree& tree, std::string source)
+      : root_(msg), tree_(tree), source_(std::move(source)) {}
+
+  /// One step of a path: a field name and the index for repeated fields (-1 otherwise).
+  struct Step {
+    std::string field;
+    int index = -1;
+  };
+
+  [[noreturn]] void fail(const std::vector<Step>& path, const std::string& what) const {
+    std::string name;
+    for (const auto& s : path) {
+      name += (name.empty() ? "" : ".") + s.field + (s.index >= 0 ? "[" + std::to_string(s.index) + "]" : "");
+    }
+    throw ScenarioError(source_ + ":" + line_of(path) + ": field '" + name + "': " + what);
+  }
+
+  void range(const std::vector<Step>& path, double value, double lo, double hi, bool lo_open = false) const {
+    const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && value <= hi;
+    if (!ok) {
+      std::ostringstream o;
+      o << "must be in " << (lo_open ? "(" : "[") << lo << ", " << hi << "], got " << value;
+      fail(path, o.str());
+    }
+  }
+
+ private:
+  std::string line_of(const std::vector<Step>& path) const {
+    const pb::Message* msg = &root_;
+    const pb::TextFormat::ParseInfoTree* tree = &tree_;
+    int line = -1;
+    for (std::size_t i = 0; i < path.size() && msg && tree; ++i) {
+      const pb::FieldDescriptor* f = msg->GetDescriptor()->FindFieldByName(path[i].field);
+      if (!f) break;
+      const auto loc = tree->GetLocation(f, path[i].index);
+      if (loc.line >= 0) line = loc.line;
+      if (f->type() != pb::FieldDescriptor::TYPE_MESSAGE) break;
+      const pb::Reflection* r = msg->GetReflection();
+      if (f->is_repeated()) {
+        if (path[i].index < 0 || path[i].index >= r->FieldSize(*msg, f)) break;
+        msg = &r->GetRepeatedMessage(*msg, f, path[i].index);
+      } else {
+        msg = &r->GetMessage(*msg, f);
+      }
+      tree = tree->GetTreeForNested(f, path[i].index);
+    }
+    return line >= 0 ? std::to_string(line + 1) : "?";
+  }
+
+  const scenario::Scenario& root_;
+  const pb::TextFormat::ParseInfoTree& tree_;
+  std::string source_;
+};
+
+MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
+  using P = std::vector<Validator::Step>;
+  MissionConfig m;
+  m.name = s.has_name() ? s.name() : "unnamed";
+  m.seed = s.seed();
+  m.field.width = s.field().width();
+  m.field.height = s.field().height();
+  v.range({{"field"}, {"width"}}, m.field.width, 0.0, 1e5, true);
+  v.range({{"field"}, {"height"}}, m.field.height, 0.0, 1e5, true);
+  m.sensing_range = s.sensing_range();
+  v.range({{"sensing_range"}}, m.sensing_range, 0.0, std::min(m.field.width, m.field.height), true);
+
+  const auto& r = s.robots();
+  m.robots.count = r.count();
+  if (!r.has_count() && r.position_size() > 0) m.robots.count = r.position_size();
+  v.range({{"robots"}, {"count"}}, m.robots.count, 1, 1000);
+  if (r.position_size() > 0 && r.position_size() != m.robots.count) {
+    v.fail({{"robots"}, {"count"}}, "is " + std::to_string(m.robots.count) + " but " +
+                                         std::to_string(r.position_size()) + " positions are listed");
+  }
+  for (int i = 0; i < r.position_size(); ++i) {
+    v.range({{"robots"}, {"position", i}, {"x"}}, r.position(i).x(), 0.0, m.field.width);
+    v.range({{"robots"}, {"position", i}, {"y"}}, r.position(i).y(), 0.0, m.field.height);
+    m.robots.positions.emplace_back(r.position(i).x(), r.position(i).y());
+  }
+  m.robots.placement_margin = r.placement_margin();
+  v.range({{"robots"}, {"placement_margin"}}, m.robots.placement_margin, 0.0,
+          0.5 * std::min(m.field.width, m.field.height) * 0.999);
+  m.robots.body_radius = r.body_radius();
+  v.range({{"robots"}, {"body_radius"}}, m.robots.body_radius, 0.0, 0.5 * m.sensing_range);
+  m.robots.max_speed = r.max_speed();
+  v.range({{"robots"}, {"max_speed"}}, m.robots.max_speed, 0.0, 100.0 * m.grid_length());
+
+  const auto& c = s.controller();
+  m.controller.name = c.name();
+  const auto names = controller_names();
+  if (std::find(names.begin(), names.end(), m.controller.name) == names.end()) {
+    std::string known;
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    v.fail({{"controller"}, {"name"}}, "unknown controller '" + m.controller.name + "' (known: " + known + ")");
+  }
+  const auto& bc = c.bc();
+  const P bcp{{"controller"}, {"bc"}};
+  auto at = [&bcp](const char* f) {
+    P p = bcp;
+    p.push_back({f});
+    return p;
+  };
+  m.controller.bc.a = bc.a();
+  v.range(at("a"), bc.a(), 0.0, 10.0);
+  m.controller.bc.b = bc.b();
+  v.range(at("b"), bc.b(), 0.0, 100.0 * m.grid_length());
+  m.controller.bc.a0 = bc.a0();
+  v.range(at("a0"), bc.a0(), 0.0, 1e300, true);
+  m.controller.bc.turn_sigma_rad = bc.turn_sigma_rad();
+  v.range(at("turn_sigma_rad"), bc.turn_sigma_rad(), 0.0, M_PI, true);
+  m.controller.bc.straight_tolerance_rad = bc.straight_tolerance_rad();
+  v.range(at("straight_tolerance_rad"), bc.straight_tolerance_rad(), 0.0, M_PI / 2);
+  m.controller.bc.stuck_fraction = bc.stuck_fraction();
+  v.range(at("stuck_fraction"), bc.stuck_fraction(), 0.0, 1.0);
+  m.controller.bc.frontier_bias = bc.frontier_bias();
+
+  std::set<int> ids;
+  for (int i = 0; i < s.target_size(); ++i) {
+    const auto& t = s.target(i);
+    if (!ids.insert(t.id()).second) v.fail({{"target", i}, {"id"}}, "duplicate target id " + std::to_string(t.id()));
+    v.range({{"target", i}, {"id"}}, t.id(), 0, 65535);
+    v.range({{"target", i}, {"position"}, {"x"}}, t.position().x(), 0.0, m.field.width);
+    v.range({{"target", i}, {"position"}, {"y"}}, t.position().y(), 0.0, m.field.height);
+    v.range({{"target", i}, {"body_radius"}}, t.body_radius(), 0.0, 0.25 * std::min(m.field.width, m.field.height));
+    m.targets.push_back(TargetSpec{t.id(), Vec2(t.position().x(), t.position().y()), t.body_radius()});
+  }
+
+  const auto& term = s.termination();
+  m.termination.stop_on_full_coverage = term.stop_on_full_coverage();
+  m.termination.require_full_coverage = term.require_full_coverage();
+  m.termination.max_steps = term.max_steps();
+  v.range({{"termination"}, {"max_steps"}}, term.max_steps(), 1, 1e7);
+
+  const auto& ls = s.lockstep();
+  m.lockstep.domain_id = ls.domain_id();
+  v.range({{"lockstep"}, {"domain_id"}}, ls.domain_id(), 0, 232);
+  m.lockstep.exchange_period = ls.exchange_period();
+  v.range({{"lockstep"}, {"exchange_period"}}, ls.exchange_period(), 1, 1000);
+  m.lockstep.command_timeout_ms = ls.command_timeout_ms();
+  v.range({{"lockstep"}, {"command_timeout_ms"}}, ls.command_timeout_ms(), 10, 600000);
+  return m;
+}
+
+}  // namespace
+
+MissionConfig parse_scenario(const std::string& text, const std::string& source) {
+  scenario::Scenario msg;
+  pb::TextFormat::Parser parser;
+  CollectErrors errors(source);
+  pb::TextFormat::ParseInfoTree tree;
+  parser.RecordErrorsTo(&errors);
+  parser.WriteLocationsTo(&tree);
+  if (!parser.ParseFromString(text, &msg)) {
+    throw ScenarioError(errors.first().empty() ? source + ": cannot parse scenario" : errors.first());
+  }
+  Validator validator(msg, tree, source);
+  return convert(msg, validator);
+}
+
+MissionConfig load_scenario_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError(path + ": cannot open scenario file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ScenarioError(path + ": read error");
+  return parse_scenario(text.str(), path);
+}
+
+MissionConfig default_scenario() {
+  static const char* const kDefault = R"pb(
+    name: "default"
+    seed: 1
+    field { width: 40 height: 40 }
+    sensing_range: 0.8
+    robots { count: 8 }
+    controller { name: "bc" }
+    termination { max_steps: 20000 }
+    lockstep { domain_id: 0 exchange_period: 10 }
+  )pb";
+  return parse_scenario(kDefault, "<built-in default scenario>");
+}
+
+}  // namespace swarm

@@ -1,0 +1,24 @@
+#pragma once
+/// Reads scenario files (Protobuf text format) into the cores' MissionConfig.
+#include <stdexcept>
+#include <string>
+
+#include "common/mission.hpp"
+
+namespace swarm {
+
+/// A scenario that cannot be used; what() names the file, line and field.
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// @param source name used in error messages (usually the file path).
+/// @throws ScenarioError on a syntax error, unknown field or out-of-range value.
+MissionConfig parse_scenario(const std::string& text, const std::string& source);
+/// @throws ScenarioError if the file cannot be read or is invalid.
+MissionConfig load_scenario_file(const std::string& path);
+/// The built-in default mission (used by scripts/run when no file is given).
+MissionConfig default_scenario();
+
+}  // namespace swarm

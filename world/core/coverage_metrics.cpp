@@ -1,0 +1,43 @@
+#include "world/core/coverage_metrics.hpp"
+
+#include <stdexcept>
+
+namespace swarm {
+
+CoverageMetrics::CoverageMetrics(const Grid& grid)
+    : free_(static_cast<std::size_t>(grid.cell_count()), 1), visits_(static_cast<std::size_t>(grid.cell_count()), 0),
+      free_cells_(grid.cell_count()) {}
+
+void CoverageMetrics::add_visits(const std::vector<CellIndex>& cells) {
+  for (CellIndex c : cells) {
+    if (c >= visits_.size()) throw std::out_of_range("coverage metrics: cell out of range");
+    if (!free_[c]) continue;
+    if (visits_[c]++ == 0) ++covered_cells_;
+    ++total_visits_;
+  }
+}
+
+void CoverageMetrics::end_step(Step step) {
+  if (!full_step_ && full()) full_step_ = step;
+}
+
+double CoverageMetrics::recovered_rate_pct() const {
+  if (free_cells_ == 0) return 0.0;
+  int twice = 0;
+  for (std::size_t c = 0; c < visits_.size(); ++c) {
+    if (free_[c] && visits_[c] >= 2) ++twice;
+  }
+  return 100.0 * twice / free_cells_;
+}
+
+double CoverageMetrics::redundancy() const {
+  if (free_cells_ == 0) return 0.0;
+  return (static_cast<double>(total_visits_) - free_cells_) / free_cells_;
+}
+
+int CoverageMetrics::one_cell_per_step_ref(int robots) const {
+  if (robots <= 0) throw std::invalid_argument("coverage metrics: robots must be positive");
+  return (free_cells_ + robots - 1) / robots;
+}
+
+}  // namespace swarm

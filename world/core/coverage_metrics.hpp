@@ -1,0 +1,43 @@
+#pragma once
+/// Ground-truth coverage bookkeeping and the metrics of SPEC.md, computed from the true
+/// robot paths only.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "common/grid.hpp"
+#include "common/types.hpp"
+
+namespace swarm {
+
+class CoverageMetrics {
+ public:
+  explicit CoverageMetrics(const Grid& grid);
+
+  /// Counts one visit of each listed cell (non-free cells are ignored).
+  void add_visits(const std::vector<CellIndex>& cells);
+  /// Closes step `step`: records it as the full-coverage step if it is the first one.
+  void end_step(Step step);
+
+  int free_cells() const { return free_cells_; }
+  int covered_cells() const { return covered_cells_; }
+  bool full() const { return covered_cells_ == free_cells_; }
+  std::optional<Step> steps_to_full_coverage() const { return full_step_; }
+  std::uint32_t visits(CellIndex c) const { return visits_[c]; }
+  /// Free cells with two or more visits, in % of free cells.
+  double recovered_rate_pct() const;
+  /// (all visits - free cells) / free cells.
+  double redundancy() const;
+  /// ceil(free_cells / robots).
+  int one_cell_per_step_ref(int robots) const;
+
+ private:
+  std::vector<std::uint8_t> free_;
+  std::vector<std::uint32_t> visits_;
+  int free_cells_ = 0;
+  int covered_cells_ = 0;
+  std::uint64_t total_visits_ = 0;
+  std::optional<Step> full_step_;
+};
+
+}  // namespace swarm

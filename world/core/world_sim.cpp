@@ -1,0 +1,185 @@
+#include "world/core/world_sim.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace swarm {
+namespace {
+
+double wrap_angle(double a) {
+  while (a > std::numbers::pi) a -= 2.0 * std::numbers::pi;
+  while (a <= -std::numbers::pi) a += 2.0 * std::numbers::pi;
+  return a;
+}
+
+RangeBearing measure(const Pose2& from, const Vec2& to, int id) {
+  const Vec2 d = to - from.position;
+  return RangeBearing{id, d.norm(), wrap_angle(std::atan2(d.y(), d.x()) - from.heading)};
+}
+
+}  // namespace
+
+std::vector<Vec2> initial_positions(const MissionConfig& mission) {
+  const auto& f = mission.field;
+  if (!mission.robots.positions.empty()) {
+    for (std::size_t i = 0; i < mission.robots.positions.size(); ++i) {
+      const Vec2& p = mission.robots.positions[i];
+      if (!(p.x() >= 0.0 && p.y() >= 0.0 && p.x() <= f.width && p.y() <= f.height)) {
+        throw std::invalid_argument("robot " + std::to_string(i) + " starts outside the field");
+      }
+    }
+    return mission.robots.positions;
+  }
+  RandomStream rng = make_stream(mission.seed, kWorldStream);
+  const double m = mission.robots.placement_margin;
+  std::uniform_real_distribution<double> ux(m, f.width - m);
+  std::uniform_real_distribution<double> uy(m, f.height - m);
+  std::vector<Vec2> out;
+  out.reserve(static_cast<std::size_t>(mission.robots.count));
+  for (int i = 0; i < mission.robots.count; ++i) {
+    const double x = ux(rng);
+    const double y = uy(rng);
+    out.emplace_back(x, y);
+  }
+  return out;
+}
+
+WorldSim::WorldSim(const MissionConfig& mission)
+    : mission_(mission), grid_(mission.field, mission.grid_length()), metrics_(grid_) {
+  const auto starts = initial_positions(mission_);
+  robots_.reserve(starts.size());
+  sweeps_.reserve(starts.size());
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    robots_.push_back(RobotTruth{static_cast<RobotId>(i), Pose2{starts[i], 0.0}, true});
+    sweeps_.emplace_back(grid_, mission_.sensing_range);
+    metrics_.add_visits(sweeps_.back().place(starts[i]));
+  }
+  metrics_.end_step(0);
+  update_contacts();
+  update_detections();
+}
+
+std::vector<RobotId> WorldSim::live_robots() const {
+  std::vector<RobotId> out;
+  for (const auto& r : robots_) {
+    if (r.alive) out.push_back(r.id);
+  }
+  return out;
+}
+
+SensingFrame WorldSim::sense(RobotId id) const {
+  const RobotTruth& me = robots_.at(id);
+  SensingFrame s;
+  s.robot = id;
+  s.step = step_;
+  s.odometry = me.pose;
+  const double r2 = mission_.sensing_range * mission_.sensing_range;
+  for (const auto& other : robots_) {
+    if (other.id == id || !other.alive) continue;
+    if ((other.pose.position - me.pose.position).squaredNorm() <= r2) {
+      s.neighbours.push_back(measure(me.pose, other.pose.position, other.id));
+    }
+  }
+  for (const auto& t : mission_.targets) {
+    if ((t.position - me.pose.position).squaredNorm() <= r2) s.targets.push_back(measure(me.pose, t.position, t.id));
+  }
+  return s;
+}
+
+void WorldSim::advance(const std::vector<std::optional<VelocityCommand>>& commands) {
+  if (commands.size() != robots_.size()) throw std::invalid_argument("world: one command slot per robot expected");
+  const double vmax = mission_.max_speed();
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    RobotTruth& r = robots_[i];
+    if (!r.alive) continue;
+    if (!commands[i]) {
+      ++silent_robot_steps_;
+      metrics_.add_visits(sweeps_[i].move(r.pose.position, r.pose.position));
+      continue;
+    }
+    Vec2 v = commands[i]->velocity;
+    if (!std::isfinite(v.x()) || !std::isfinite(v.y())) {
+      ++rejected_commands_;
+      v = Vec2::Zero();
+    }
+    const double speed = v.norm();
+    if (speed > vmax) v *= vmax / speed;
+    const Vec2 from = r.pose.position;
+    Vec2 to = from + v;
+    to.x() = std::clamp(to.x(), 0.0, mission_.field.width);
+    to.y() = std::clamp(to.y(), 0.0, mission_.field.height);
+    if ((to - from).squaredNorm() > 1e-18) r.pose.heading = std::atan2(to.y() - from.y(), to.x() - from.x());
+    r.pose.position = to;
+    metrics_.add_visits(sweeps_[i].move(from, to));
+  }
+  ++step_;
+  metrics_.end_step(step_);
+  update_contacts();
+  update_detections();
+}
+
+void WorldSim::update_contacts() {
+  const double d2 = 4.0 * mission_.robots.body_radius * mission_.robots.body_radius;
+  std::set<std::pair<RobotId, RobotId>> now;
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    if (!robots_[i].alive) continue;
+    for (std::size_t j = i + 1; j < robots_.size(); ++j) {
+      if (!robots_[j].alive) continue;
+      if ((robots_[i].pose.position - robots_[j].pose.position).squaredNorm() < d2) {
+        const auto pair = std::make_pair(robots_[i].id, robots_[j].id);
+        if (!contacts_.count(pair)) ++collisions_;  // a contact counts once, when it begins
+        now.insert(pair);
+      }
+    }
+  }
+  contacts_.swap(now);
+}
+
+void WorldSim::update_detections() {
+  const double r2 = mission_.sensing_range * mission_.sensing_range;
+  for (const auto& t : mission_.targets) {
+    bool known = false;
+    for (const auto& d : detections_) known = known || d.target_id == t.id;
+    if (known) continue;
+    for (const auto& r : robots_) {
+      if (r.alive && (t.position - r.pose.position).squaredNorm() <= r2) {
+        detections_.push_back(TargetDetection{t.id, static_cast<std::int64_t>(step_), r.id});
+        break;
+      }
+    }
+  }
+}
+
+bool WorldSim::done() const {
+  if (mission_.termination.stop_on_full_coverage && metrics_.full()) return true;
+  return step_ >= static_cast<Step>(mission_.termination.max_steps);
+}
+
+RunSummary WorldSim::summary() const {
+  RunSummary s;
+  s.scenario = mission_.name;
+  s.controller = mission_.controller.name;
+  s.robots = static_cast<int>(robots_.size());
+  s.seed = mission_.seed;
+  s.free_cells = metrics_.free_cells();
+  s.covered_cells = metrics_.covered_cells();
+  s.coverage_pct = s.free_cells ? 100.0 * s.covered_cells / s.free_cells : 100.0;
+  s.recovered_rate_pct = metrics_.recovered_rate_pct();
+  s.redundancy = metrics_.redundancy();
+  s.one_cell_per_step_ref = metrics_.one_cell_per_step_ref(s.robots);
+  if (auto full = metrics_.steps_to_full_coverage()) {
+    s.steps_to_full_coverage = *full;
+    s.efficiency = *full > 0 ? static_cast<double>(s.one_cell_per_step_ref) / *full : 1.0;
+  }
+  s.full_coverage = metrics_.full();
+  s.targets_detected = detections_;
+  s.collisions = collisions_;
+  s.steps = step_;
+  s.silent_robot_steps = silent_robot_steps_;
+  s.live_robots = static_cast<int>(live_robots().size());
+  return s;
+}
+
+}  // namespace swarm
