@@ -3,6 +3,7 @@
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 
 namespace swarm {
 
@@ -34,9 +35,45 @@ std::string to_json(const RunSummary& s, int indent) {
   j["silent_robot_steps"] = s.silent_robot_steps;
   j["live_robots"] = s.live_robots;
   j["full_coverage"] = s.full_coverage;
+  j["rejected_samples"] = s.rejected_samples;
+  j["driver"] = s.driver;
   j["wall_s"] = s.wall_s;
   j["steps_per_s"] = s.steps_per_s;
   return j.dump(indent);
+}
+
+RunSummary summary_from_json(const std::string& text) {
+  RunSummary s;
+  try {
+    const auto j = nlohmann::json::parse(text);
+    j.at("scenario").get_to(s.scenario);
+    j.at("controller").get_to(s.controller);
+    j.at("robots").get_to(s.robots);
+    j.at("seed").get_to(s.seed);
+    j.at("free_cells").get_to(s.free_cells);
+    j.at("covered_cells").get_to(s.covered_cells);
+    j.at("coverage_pct").get_to(s.coverage_pct);
+    if (!j.at("steps_to_full_coverage").is_null()) s.steps_to_full_coverage = j.at("steps_to_full_coverage").get<std::int64_t>();
+    j.at("recovered_rate_pct").get_to(s.recovered_rate_pct);
+    j.at("redundancy").get_to(s.redundancy);
+    j.at("one_cell_per_step_ref").get_to(s.one_cell_per_step_ref);
+    if (!j.at("efficiency").is_null()) s.efficiency = j.at("efficiency").get<double>();
+    for (const auto& [id, t] : j.at("targets_detected").items()) {
+      s.targets_detected.push_back(TargetDetection{std::stoi(id), t.at("step").get<std::int64_t>(), t.at("robot").get<int>()});
+    }
+    j.at("collisions").get_to(s.collisions);
+    j.at("steps").get_to(s.steps);
+    j.at("silent_robot_steps").get_to(s.silent_robot_steps);
+    j.at("live_robots").get_to(s.live_robots);
+    j.at("full_coverage").get_to(s.full_coverage);
+    j.at("rejected_samples").get_to(s.rejected_samples);
+    j.at("driver").get_to(s.driver);
+    j.at("wall_s").get_to(s.wall_s);
+    j.at("steps_per_s").get_to(s.steps_per_s);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(std::string("summary JSON: ") + e.what());
+  }
+  return s;
 }
 
 std::string to_table(const RunSummary& s) {
@@ -62,6 +99,8 @@ std::string to_table(const RunSummary& s) {
   row("efficiency", s.efficiency ? num(*s.efficiency, 4) : "-");
   row("collisions", std::to_string(s.collisions));
   row("silent_robot_steps", std::to_string(s.silent_robot_steps));
+  row("rejected_samples", std::to_string(s.rejected_samples));
+  row("live_robots", std::to_string(s.live_robots));
   row("wall_s", num(s.wall_s, 2));
   row("steps_per_s", num(s.steps_per_s, 1));
   return out.str();

@@ -38,12 +38,19 @@ struct RunSummary {
   /// Robots alive at the end.
   int live_robots = 0;
   bool full_coverage = false;
+  /// Samples or commands from the network rejected by validation (dropped, counted).
+  std::int64_t rejected_samples = 0;
+  /// Which driver ran the mission: "inproc" or "lockstep-dds" (not a metric).
+  std::string driver;
   double wall_s = 0.0;
   double steps_per_s = 0.0;
 };
 
 /// JSON text of a summary (keys of SPEC.md; not-applicable metrics are null).
 std::string to_json(const RunSummary& s, int indent = 2);
+/// Reads a summary written by to_json.
+/// @throws std::runtime_error naming the first missing or mistyped key.
+RunSummary summary_from_json(const std::string& text);
 /// Short human table of the main metrics, one "name  value" line each.
 std::string to_table(const RunSummary& s);
 

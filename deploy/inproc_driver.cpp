@@ -44,6 +44,7 @@ RunSummary run_inproc(const MissionConfig& mission, const ProgressFn& progress) 
                            static_cast<int>(world.live_robots().size()));
   }
   RunSummary s = world.summary();
+  s.driver = "inproc";
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   s.steps_per_s = s.wall_s > 0.0 ? static_cast<double>(s.steps) / s.wall_s : 0.0;
   return s;

@@ -217,4 +217,13 @@ MissionConfig default_scenario() {
   return parse_scenario(kDefault, "<built-in default scenario>");
 }
 
+void validate_mission(const MissionConfig& mission) {
+  const auto names = controller_names();
+  if (std::find(names.begin(), names.end(), mission.controller.name) == names.end()) {
+    std::string known;
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw ScenarioError("--controller: unknown controller '" + mission.controller.name + "' (known: " + known + ")");
+  }
+}
+
 }  // namespace swarm

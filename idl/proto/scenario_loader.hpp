@@ -18,6 +18,9 @@ class ScenarioError : public std::runtime_error {
 MissionConfig parse_scenario(const std::string& text, const std::string& source);
 /// @throws ScenarioError if the file cannot be read or is invalid.
 MissionConfig load_scenario_file(const std::string& path);
+/// Checks a mission after command-line overrides (controller name known).
+/// @throws ScenarioError naming the offending option.
+void validate_mission(const MissionConfig& mission);
 /// The built-in default mission (used by scripts/run when no file is given).
 MissionConfig default_scenario();
 

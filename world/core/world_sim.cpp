@@ -178,6 +178,7 @@ RunSummary WorldSim::summary() const {
   s.collisions = collisions_;
   s.steps = step_;
   s.silent_robot_steps = silent_robot_steps_;
+  s.rejected_samples = rejected_commands_;
   s.live_robots = static_cast<int>(live_robots().size());
   return s;
 }

@@ -1,0 +1,178 @@
+#include "agent/agent_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+namespace swarm {
+
+AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions options)
+    : mission_(mission),
+      self_(id),
+      options_(options),
+      core_(mission, id),
+      limits_{mission.robots.count, static_cast<std::uint32_t>(Grid(mission.field, mission.grid_length()).cell_count()),
+              1024},
+      participant_(mission.lockstep.domain_id, "swarm_agent_" + std::to_string(id)),
+      sensing_inbox_(waker_),
+      state_inbox_(waker_),
+      coverage_inbox_(waker_) {
+  using namespace swarm_dds;
+  sensing_reader_ = participant_.reader(participant_.topic<SensingPubSubType>(dds::sensing_topic(id)), "world_reader",
+                                        &sensing_inbox_);
+  auto* state_topic = participant_.topic<RobotStatePubSubType>(dds::kRobotStateTopic);
+  auto* coverage_topic = participant_.topic<CoveragePubSubType>(dds::kCoverageTopic);
+  state_reader_ = participant_.reader(state_topic, "agent_reader", &state_inbox_);
+  coverage_reader_ = participant_.reader(coverage_topic, "agent_reader", &coverage_inbox_);
+  command_writer_ = participant_.writer(participant_.topic<CommandPubSubType>(dds::kCommandTopic), "agent_writer");
+  state_writer_ = participant_.writer(state_topic, "agent_writer");
+  coverage_writer_ = participant_.writer(coverage_topic, "agent_writer");
+  liveliness_thread_ = std::thread([this] { assert_liveliness_loop(); });
+}
+
+AgentNode::~AgentNode() {
+  liveliness_running_ = false;
+  if (liveliness_thread_.joinable()) liveliness_thread_.join();
+}
+
+void AgentNode::assert_liveliness_loop() {
+  // MANUAL_BY_TOPIC: the process asserts each writer while it lives; a killed or stopped
+  // process stops asserting and its peers see the lease (1 s) expire.
+  while (liveliness_running_) {
+    for (auto* w : {command_writer_, state_writer_, coverage_writer_}) w->assert_liveliness();
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  }
+}
+
+std::optional<swarm_dds::Sensing> AgentNode::wait_sensing(std::optional<Step> after) {
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
+  while (!stop_requested_) {
+    const auto seen = waker_.generation();
+    for (auto& s : sensing_inbox_.drain()) pending_sensing_.push_back(std::move(s));
+    drain_peers();
+    // Oldest frame newer than the last one handled.
+    auto best = pending_sensing_.end();
+    for (auto it = pending_sensing_.begin(); it != pending_sensing_.end(); ++it) {
+      if (after && it->step() <= *after) continue;
+      if (best == pending_sensing_.end() || it->step() < best->step()) best = it;
+    }
+    if (best != pending_sensing_.end()) {
+      swarm_dds::Sensing out = *best;
+      pending_sensing_.erase(std::remove_if(pending_sensing_.begin(), pending_sensing_.end(),
+                                            [&](const swarm_dds::Sensing& s) { return s.step() <= out.step(); }),
+                             pending_sensing_.end());
+      return out;
+    }
+    if (!waker_.wait_after(seen, deadline) && Clock::now() >= deadline) {
+      throw std::runtime_error("no sensing from the world for " + std::to_string(options_.world_timeout_s) + " s");
+    }
+  }
+  return std::nullopt;
+}
+
+void AgentNode::drain_peers() {
+  for (const auto& sample : state_inbox_.drain()) {
+    auto checked = dds::from_sample(sample, limits_);
+    if (!checked.value) {
+      ++stats_.rejected_samples;
+      spdlog::warn("agent {}: rejected a robot_state sample: {}", self_, checked.error);
+      continue;
+    }
+    if (checked.value->step == 0) initial_states_[checked.value->robot] = *checked.value;
+  }
+  for (const auto& sample : coverage_inbox_.drain()) {
+    if (sample.robot_id() == self_) continue;  // our own delta, already counted
+    auto checked = dds::from_sample(sample, limits_);
+    if (!checked.value) {
+      ++stats_.rejected_samples;
+      spdlog::warn("agent {}: rejected a coverage sample: {}", self_, checked.error);
+      continue;
+    }
+    core_.merge(*checked.value);
+    Step& latest = peer_delta_step_[checked.value->robot];
+    latest = std::max(latest, checked.value->step);
+  }
+}
+
+template <class Pred>
+bool AgentNode::wait_peers(Pred ready) {
+  const auto deadline = Clock::now() + std::chrono::milliseconds(mission_.lockstep.command_timeout_ms);
+  while (!stop_requested_) {
+    const auto seen = waker_.generation();
+    drain_peers();
+    if (ready()) return true;
+    if (!waker_.wait_after(seen, deadline) && Clock::now() >= deadline) {
+      drain_peers();
+      return ready();
+    }
+  }
+  return false;
+}
+
+AgentNodeStats AgentNode::run() {
+  std::optional<Step> last;
+  while (!stop_requested_) {
+    auto sample = wait_sensing(last);
+    if (!sample) break;
+    auto checked = dds::from_sample(*sample, limits_);
+    if (!checked.value || sample->robot_id() != self_) {
+      ++stats_.rejected_samples;
+      spdlog::warn("agent {}: rejected a sensing sample: {}", self_,
+                   checked.value ? "it is for robot " + std::to_string(sample->robot_id()) : checked.error);
+      continue;
+    }
+    const Step k = sample->step();
+    last = k;
+    if (sample->phase() != static_cast<uint8_t>(dds::Phase::kRunning)) {
+      stats_.world_finished = sample->phase() == static_cast<uint8_t>(dds::Phase::kFinished);
+      break;
+    }
+    const auto& [frame, live] = *checked.value;
+    core_.observe(frame);
+    stats_.last_step = k;
+
+    if (!core_.partitioned()) {
+      swarm_dds::RobotState own = dds::to_sample(core_.state());
+      state_writer_->write(&own);
+      const bool complete = wait_peers([&] {
+        return std::all_of(live.begin(), live.end(), [&](RobotId p) { return initial_states_.count(p) > 0; });
+      });
+      if (!complete) {
+        ++stats_.peer_wait_timeouts;
+        spdlog::warn("agent {}: not every initial state arrived in time; partitioning with {} of {}", self_,
+                     initial_states_.size(), live.size());
+      }
+      std::vector<PeerState> states;
+      for (RobotId p : live) {
+        if (auto it = initial_states_.find(p); it != initial_states_.end()) states.push_back(it->second);
+      }
+      core_.partition(states);
+    }
+
+    if (core_.exchange_due(k)) {
+      swarm_dds::Coverage delta = dds::to_sample(core_.take_delta());
+      coverage_writer_->write(&delta);
+      const bool complete = wait_peers([&] {
+        return std::all_of(live.begin(), live.end(), [&](RobotId p) {
+          if (p == self_) return true;
+          auto it = peer_delta_step_.find(p);
+          return it != peer_delta_step_.end() && it->second >= k;
+        });
+      });
+      if (!complete && !stop_requested_) {
+        ++stats_.peer_wait_timeouts;
+        spdlog::warn("agent {}: step {}: not every live peer's coverage delta arrived in time", self_, k);
+      }
+    }
+
+    const ControllerOutput out = core_.decide();
+    swarm_dds::Command command = dds::to_sample(self_, k, out.command);
+    command_writer_->write(&command);
+  }
+  return stats_;
+}
+
+}  // namespace swarm

@@ -1,0 +1,85 @@
+#pragma once
+/// One robot's DDS node: a thin lockstep wrapper around AgentCore. It reads its own
+/// sensing topic, exchanges coverage deltas with its peers on exchange steps (and initial
+/// states at step 0), and writes one command per step. Listener callbacks only queue
+/// samples; everything else runs on the thread that calls run().
+#include <atomic>
+#include <map>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "agent/core/agent_core.hpp"
+#include "common/mission.hpp"
+#include "idl/dds/convert.hpp"
+#include "idl/dds/dds_node.hpp"
+#include "swarmPubSubTypes.h"
+
+namespace swarm {
+
+struct AgentNodeOptions {
+  /// Give up if no sensing arrives for this long (s): the world is gone.
+  double world_timeout_s = 120.0;
+};
+
+/// Counters of one agent's run, logged at the end.
+struct AgentNodeStats {
+  Step last_step = 0;
+  std::int64_t rejected_samples = 0;
+  std::int64_t peer_wait_timeouts = 0;
+  bool world_finished = false;
+};
+
+class AgentNode {
+ public:
+  /// @throws std::invalid_argument for a bad id, std::runtime_error if an entity fails.
+  AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions options);
+  ~AgentNode();
+  AgentNode(const AgentNode&) = delete;
+  AgentNode& operator=(const AgentNode&) = delete;
+
+  /// Runs until the world ends the mission or stop() is called.
+  /// @throws std::runtime_error if the world goes silent for world_timeout_s.
+  AgentNodeStats run();
+  /// Asks run() to return (thread- and signal-safe).
+  void stop() { stop_requested_ = true; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+
+  /// The next sensing frame after `after` (or of step 0 first).
+  std::optional<swarm_dds::Sensing> wait_sensing(std::optional<Step> after);
+  void drain_peers();
+  /// Waits until `ready()` holds, draining peer samples. @returns false on timeout.
+  template <class Pred>
+  bool wait_peers(Pred ready);
+  void assert_liveliness_loop();
+
+  MissionConfig mission_;
+  RobotId self_;
+  AgentNodeOptions options_;
+  AgentCore core_;
+  dds::SampleLimits limits_;
+  dds::Waker waker_;
+  dds::Participant participant_;
+  dds::Inbox<swarm_dds::Sensing> sensing_inbox_;
+  dds::Inbox<swarm_dds::RobotState> state_inbox_;
+  dds::Inbox<swarm_dds::Coverage> coverage_inbox_;
+  eprosima::fastdds::dds::DataReader* sensing_reader_ = nullptr;
+  eprosima::fastdds::dds::DataReader* state_reader_ = nullptr;
+  eprosima::fastdds::dds::DataReader* coverage_reader_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* command_writer_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* state_writer_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* coverage_writer_ = nullptr;
+  std::vector<swarm_dds::Sensing> pending_sensing_;
+  std::map<RobotId, PeerState> initial_states_;
+  /// Step of the latest coverage delta merged from each peer.
+  std::map<RobotId, Step> peer_delta_step_;
+  AgentNodeStats stats_;
+  std::atomic<bool> stop_requested_{false};
+  std::atomic<bool> liveliness_running_{true};
+  std::thread liveliness_thread_;
+};
+
+}  // namespace swarm

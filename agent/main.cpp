@@ -1,0 +1,68 @@
+// swarm_agent: one robot of a swarm-bc mission. The same binary runs beside the simulator
+// and on a robot computer: it reads only its sensing and its peers' topics over DDS.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <csignal>
+
+#include "agent/agent_node.hpp"
+#include "idl/proto/mission_options.hpp"
+
+namespace {
+
+std::atomic<swarm::AgentNode*> g_node{nullptr};  // only for the signal handler
+
+void on_signal(int) {
+  if (auto* node = g_node.load()) node->stop();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"swarm_agent: one robot of a swarm-bc mission (BC controller over DDS)"};
+  swarm::MissionOptions mission_options;
+  mission_options.add_to(app);
+  int id = -1;
+  std::string qos_file;
+  double world_timeout_s = 120.0;
+  std::string log_level = "warn";
+  app.add_option("--id", id, "this robot's id, 0 .. robots-1")->required()->check(CLI::Range(0, 999));
+  app.add_option("--qos", qos_file, "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
+  app.add_option("--world-timeout", world_timeout_s, "seconds without sensing before giving up")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  CLI11_PARSE(app, argc, argv);
+
+  auto logger = spdlog::stderr_color_mt("agent" + std::to_string(id));
+  spdlog::set_default_logger(logger);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+
+  try {
+    const swarm::MissionConfig mission = mission_options.load();
+    if (id >= mission.robots.count) {
+      spdlog::error("--id {} out of range: the mission has {} robots (ids 0 .. {})", id, mission.robots.count,
+                    mission.robots.count - 1);
+      return 2;
+    }
+    swarm::dds::quiet_fastdds_log();
+    swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
+    swarm::AgentNode node(mission, static_cast<swarm::RobotId>(id), swarm::AgentNodeOptions{world_timeout_s});
+    g_node = &node;
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    const swarm::AgentNodeStats stats = node.run();
+    g_node = nullptr;
+    spdlog::info("agent {}: ended at step {}, {} rejected samples, {} peer wait timeouts", id, stats.last_step,
+                 stats.rejected_samples, stats.peer_wait_timeouts);
+    return 0;
+  } catch (const swarm::ScenarioError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("agent {}: {}", id, e.what());
+    return 1;
+  }
+}

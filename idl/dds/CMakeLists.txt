@@ -1,0 +1,19 @@
+# swarm_idl: the DDS topic types (generated at build time by Debian's fastddsgen 2.3.0,
+# Fast CDR 1.x) and the thin participant/reader/writer helpers the nodes share.
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+set(GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
+set(GEN_FILES ${GEN_DIR}/swarm.h ${GEN_DIR}/swarm.cxx ${GEN_DIR}/swarmPubSubTypes.h ${GEN_DIR}/swarmPubSubTypes.cxx)
+add_custom_command(
+  OUTPUT ${GEN_FILES}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${GEN_DIR}
+  COMMAND ${FASTDDSGEN} -replace -d ${GEN_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/swarm.idl > /dev/null
+  DEPENDS swarm.idl
+  COMMENT "fastddsgen swarm.idl"
+  VERBATIM)
+
+add_library(swarm_idl STATIC ${GEN_DIR}/swarm.cxx ${GEN_DIR}/swarmPubSubTypes.cxx dds_node.cpp convert.cpp)
+target_include_directories(swarm_idl PUBLIC ${PROJECT_SOURCE_DIR} ${GEN_DIR})
+target_link_libraries(swarm_idl PUBLIC swarm_common fastrtps fastcdr)
+target_compile_definitions(swarm_idl PRIVATE SWARM_DEFAULT_QOS_FILE="${PROJECT_SOURCE_DIR}/deploy/qos/swarm_profiles.xml")
+set_source_files_properties(${GEN_DIR}/swarm.cxx ${GEN_DIR}/swarmPubSubTypes.cxx PROPERTIES COMPILE_OPTIONS "-w")
+set_source_files_properties(dds_node.cpp convert.cpp PROPERTIES COMPILE_OPTIONS "${SWARM_WARNINGS}")

@@ -1,0 +1,184 @@
+#include "idl/dds/convert.hpp"
+
+#include <cmath>
+
+namespace swarm::dds {
+namespace {
+
+bool finite(double v) { return std::isfinite(v); }
+
+std::string robot_id_error(int id, const SampleLimits& limits) {
+  if (id < 0 || id >= limits.robot_count) {
+    return "robot_id " + std::to_string(id) + " out of range [0, " + std::to_string(limits.robot_count) + ")";
+  }
+  return {};
+}
+
+std::vector<swarm_dds::RangeBearing> to_readings(const std::vector<RangeBearing>& in) {
+  std::vector<swarm_dds::RangeBearing> out;
+  out.reserve(in.size());
+  for (const auto& r : in) {
+    swarm_dds::RangeBearing s;
+    s.id(r.id);
+    s.range(r.range);
+    s.bearing(r.bearing);
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::string from_readings(const std::vector<swarm_dds::RangeBearing>& in, const SampleLimits& limits,
+                          const char* what, std::vector<RangeBearing>& out) {
+  if (in.size() > limits.max_readings) {
+    return std::string(what) + ": " + std::to_string(in.size()) + " readings, more than " +
+           std::to_string(limits.max_readings);
+  }
+  for (const auto& s : in) {
+    if (!finite(s.range()) || !finite(s.bearing()) || s.range() < 0.0) {
+      return std::string(what) + ": non-finite or negative reading of id " + std::to_string(s.id());
+    }
+    out.push_back(RangeBearing{s.id(), s.range(), s.bearing()});
+  }
+  return {};
+}
+
+}  // namespace
+
+swarm_dds::Sensing to_sample(const SensingFrame& frame, const std::vector<RobotId>& live_robots) {
+  swarm_dds::Sensing s;
+  s.robot_id(frame.robot);
+  s.step(frame.step);
+  s.phase(0);
+  s.x(frame.odometry.position.x());
+  s.y(frame.odometry.position.y());
+  s.theta(frame.odometry.heading);
+  s.neighbours(to_readings(frame.neighbours));
+  s.targets(to_readings(frame.targets));
+  s.live_robots(std::vector<uint16_t>(live_robots.begin(), live_robots.end()));
+  return s;
+}
+
+Checked<std::pair<SensingFrame, std::vector<RobotId>>> from_sample(const swarm_dds::Sensing& s,
+                                                                    const SampleLimits& limits) {
+  Checked<std::pair<SensingFrame, std::vector<RobotId>>> out;
+  if (out.error = robot_id_error(s.robot_id(), limits); !out.error.empty()) return out;
+  if (!finite(s.x()) || !finite(s.y()) || !finite(s.theta())) {
+    out.error = "non-finite odometry";
+    return out;
+  }
+  SensingFrame frame;
+  frame.robot = s.robot_id();
+  frame.step = s.step();
+  frame.odometry.position = Vec2(s.x(), s.y());
+  frame.odometry.heading = s.theta();
+  if (out.error = from_readings(s.neighbours(), limits, "neighbours", frame.neighbours); !out.error.empty()) return out;
+  if (out.error = from_readings(s.targets(), limits, "targets", frame.targets); !out.error.empty()) return out;
+  if (s.live_robots().size() > static_cast<std::size_t>(limits.robot_count)) {
+    out.error = "live_robots lists " + std::to_string(s.live_robots().size()) + " ids";
+    return out;
+  }
+  std::vector<RobotId> live;
+  for (auto id : s.live_robots()) {
+    if (out.error = robot_id_error(id, limits); !out.error.empty()) return out;
+    live.push_back(id);
+  }
+  out.value.emplace(std::move(frame), std::move(live));
+  return out;
+}
+
+swarm_dds::Command to_sample(RobotId robot, Step step, const VelocityCommand& command) {
+  swarm_dds::Command c;
+  c.robot_id(robot);
+  c.step(step);
+  c.vx(command.velocity.x());
+  c.vy(command.velocity.y());
+  return c;
+}
+
+Checked<std::pair<Step, VelocityCommand>> from_sample(const swarm_dds::Command& c, const SampleLimits& limits) {
+  Checked<std::pair<Step, VelocityCommand>> out;
+  if (out.error = robot_id_error(c.robot_id(), limits); !out.error.empty()) return out;
+  if (!finite(c.vx()) || !finite(c.vy())) {
+    out.error = "non-finite velocity";
+    return out;
+  }
+  VelocityCommand v;
+  v.velocity = Vec2(c.vx(), c.vy());
+  out.value.emplace(c.step(), v);
+  return out;
+}
+
+swarm_dds::RobotState to_sample(const PeerState& state) {
+  swarm_dds::RobotState s;
+  s.robot_id(state.robot);
+  s.step(state.step);
+  s.x(state.pose.position.x());
+  s.y(state.pose.position.y());
+  s.theta(state.pose.heading);
+  s.mode(static_cast<uint8_t>(state.mode));
+  return s;
+}
+
+Checked<PeerState> from_sample(const swarm_dds::RobotState& s, const SampleLimits& limits) {
+  Checked<PeerState> out;
+  if (out.error = robot_id_error(s.robot_id(), limits); !out.error.empty()) return out;
+  if (!finite(s.x()) || !finite(s.y()) || !finite(s.theta())) {
+    out.error = "non-finite pose";
+    return out;
+  }
+  if (s.mode() > static_cast<uint8_t>(AgentMode::kFailed)) {
+    out.error = "unknown mode " + std::to_string(s.mode());
+    return out;
+  }
+  PeerState p;
+  p.robot = s.robot_id();
+  p.step = s.step();
+  p.pose.position = Vec2(s.x(), s.y());
+  p.pose.heading = s.theta();
+  p.mode = static_cast<AgentMode>(s.mode());
+  out.value = p;
+  return out;
+}
+
+swarm_dds::Coverage to_sample(const CoverageDelta& delta) {
+  swarm_dds::Coverage c;
+  c.robot_id(delta.robot);
+  c.step(delta.step);
+  c.counts().reserve(delta.counts.size());
+  for (const auto& [cell, count] : delta.counts) {
+    swarm_dds::CellCount cc;
+    cc.cell(cell);
+    cc.count(count);
+    c.counts().push_back(cc);
+  }
+  return c;
+}
+
+Checked<CoverageDelta> from_sample(const swarm_dds::Coverage& c, const SampleLimits& limits) {
+  Checked<CoverageDelta> out;
+  if (out.error = robot_id_error(c.robot_id(), limits); !out.error.empty()) return out;
+  if (c.counts().size() > limits.cell_count) {
+    out.error = "coverage delta of " + std::to_string(c.counts().size()) + " cells, the grid has " +
+                std::to_string(limits.cell_count);
+    return out;
+  }
+  CoverageDelta d;
+  d.robot = c.robot_id();
+  d.step = c.step();
+  d.counts.reserve(c.counts().size());
+  for (const auto& cc : c.counts()) {
+    if (cc.cell() >= limits.cell_count) {
+      out.error = "cell " + std::to_string(cc.cell()) + " out of range [0, " + std::to_string(limits.cell_count) + ")";
+      return out;
+    }
+    if (!d.counts.empty() && cc.cell() <= d.counts.back().first) {
+      out.error = "cells not strictly increasing at " + std::to_string(cc.cell());
+      return out;
+    }
+    d.counts.emplace_back(cc.cell(), cc.count());
+  }
+  out.value = std::move(d);
+  return out;
+}
+
+}  // namespace swarm::dds

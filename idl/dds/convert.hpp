@@ -1,0 +1,42 @@
+#pragma once
+/// Conversions between IDL samples and the cores' plain structs, with validation of
+/// everything that came from the network: a sample that fails is dropped and counted
+/// by the caller, never trusted.
+#include <optional>
+#include <string>
+
+#include "common/messages.hpp"
+#include "swarm.h"
+
+namespace swarm::dds {
+
+/// Limits a received sample is checked against.
+struct SampleLimits {
+  int robot_count = 0;
+  std::uint32_t cell_count = 0;
+  /// Largest neighbour / target list accepted in one sensing sample.
+  std::size_t max_readings = 1024;
+};
+
+/// Result of a conversion: the value, or why the sample was rejected.
+template <class T>
+struct Checked {
+  std::optional<T> value;
+  std::string error;
+};
+
+swarm_dds::Sensing to_sample(const SensingFrame& frame, const std::vector<RobotId>& live_robots);
+/// @returns the frame and the world's live robots, or an error.
+Checked<std::pair<SensingFrame, std::vector<RobotId>>> from_sample(const swarm_dds::Sensing& s,
+                                                                    const SampleLimits& limits);
+
+swarm_dds::Command to_sample(RobotId robot, Step step, const VelocityCommand& command);
+Checked<std::pair<Step, VelocityCommand>> from_sample(const swarm_dds::Command& c, const SampleLimits& limits);
+
+swarm_dds::RobotState to_sample(const PeerState& state);
+Checked<PeerState> from_sample(const swarm_dds::RobotState& s, const SampleLimits& limits);
+
+swarm_dds::Coverage to_sample(const CoverageDelta& delta);
+Checked<CoverageDelta> from_sample(const swarm_dds::Coverage& c, const SampleLimits& limits);
+
+}  // namespace swarm::dds

@@ -1,0 +1,106 @@
+#include "idl/dds/dds_node.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+
+namespace swarm::dds {
+
+using eprosima::fastdds::dds::DomainParticipantFactory;
+using eprosima::fastrtps::types::ReturnCode_t;
+namespace fdds = eprosima::fastdds::dds;
+
+std::string profiles_path(const std::string& explicit_path) {
+  if (!explicit_path.empty()) return explicit_path;
+  if (const char* env = std::getenv("SWARM_QOS_FILE"); env != nullptr && *env != '\0') return env;
+  return SWARM_DEFAULT_QOS_FILE;
+}
+
+void load_profiles(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) {
+    throw std::runtime_error("QoS profiles file not found: " + path);
+  }
+  auto* factory = DomainParticipantFactory::get_instance();
+  if (factory->load_XML_profiles_file(path) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("QoS profiles file rejected by Fast DDS (invalid XML or profile): " + path);
+  }
+}
+
+void quiet_fastdds_log() { fdds::Log::SetVerbosity(fdds::Log::Kind::Error); }
+
+Participant::Participant(int domain_id, const std::string& name) {
+  auto* factory = DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile("swarm_participant", qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("QoS profile 'swarm_participant' not found: was load_profiles() called?");
+  }
+  qos.name(name);
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos);
+  if (participant_ == nullptr) {
+    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id));
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    throw std::runtime_error("cannot create a DDS publisher or subscriber");
+  }
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Participant::make_topic(const std::string& name, fdds::TypeSupport type) {
+  if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+  if (participant_->find_type(type.get_type_name()).get() == nullptr &&
+      type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("cannot register DDS type " + type.get_type_name());
+  }
+  fdds::Topic* topic = participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) throw std::runtime_error("cannot create DDS topic " + name);
+  topics_[name] = topic;
+  return topic;
+}
+
+fdds::DataWriter* Participant::writer(fdds::Topic* topic, const std::string& profile) {
+  fdds::DataWriter* w = publisher_->create_datawriter_with_profile(topic, profile);
+  if (w == nullptr) {
+    throw std::runtime_error("cannot create a DDS writer on " + topic->get_name() + " with profile '" + profile + "'");
+  }
+  return w;
+}
+
+fdds::DataReader* Participant::reader(fdds::Topic* topic, const std::string& profile,
+                                      fdds::DataReaderListener* listener) {
+  // Only data_available and liveliness: a data_on_readers bit would swallow data_available.
+  fdds::StatusMask mask = fdds::StatusMask::data_available() << fdds::StatusMask::liveliness_changed();
+  fdds::DataReader* r = subscriber_->create_datareader_with_profile(topic, profile, listener, mask);
+  if (r == nullptr) {
+    throw std::runtime_error("cannot create a DDS reader on " + topic->get_name() + " with profile '" + profile + "'");
+  }
+  return r;
+}
+
+int matched_readers(fdds::DataWriter* writer) {
+  fdds::PublicationMatchedStatus status;
+  writer->get_publication_matched_status(status);
+  return status.current_count;
+}
+
+int matched_writers(fdds::DataReader* reader) {
+  fdds::SubscriptionMatchedStatus status;
+  reader->get_subscription_matched_status(status);
+  return status.current_count;
+}
+
+int alive_writers(fdds::DataReader* reader) {
+  fdds::LivelinessChangedStatus status;
+  reader->get_liveliness_changed_status(status);
+  return status.alive_count;
+}
+
+}  // namespace swarm::dds

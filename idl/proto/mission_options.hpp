@@ -1,0 +1,63 @@
+#pragma once
+/// The command-line options every binary accepts to pick and override a scenario, so
+/// the launcher can hand the world and each agent exactly the mission it runs.
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "idl/proto/scenario_loader.hpp"
+
+namespace swarm {
+
+struct MissionOptions {
+  std::string scenario;
+  int robots = 0;
+  long long seed = -1;
+  std::string controller;
+  int max_steps = 0;
+  int domain = -1;
+
+  void add_to(CLI::App& app) {
+    app.add_option("--scenario", scenario, "scenario file (.pbtxt); default: the built-in default mission")
+        ->check(CLI::ExistingFile);
+    app.add_option("--robots", robots, "number of robots (overrides the scenario)")->check(CLI::Range(1, 1000));
+    app.add_option("--seed", seed, "scenario seed (overrides the scenario)")->check(CLI::NonNegativeNumber);
+    app.add_option("--controller", controller, "controller name (overrides the scenario)");
+    app.add_option("--max-steps", max_steps, "step limit (overrides the scenario)")->check(CLI::Range(1, 10000000));
+    app.add_option("--domain", domain, "DDS domain id (overrides the scenario)")->check(CLI::Range(0, 232));
+  }
+
+  /// The arguments that reproduce these options in a child process.
+  std::vector<std::string> to_args() const {
+    std::vector<std::string> a;
+    if (!scenario.empty()) a.insert(a.end(), {"--scenario", scenario});
+    if (robots > 0) a.insert(a.end(), {"--robots", std::to_string(robots)});
+    if (seed >= 0) a.insert(a.end(), {"--seed", std::to_string(seed)});
+    if (!controller.empty()) a.insert(a.end(), {"--controller", controller});
+    if (max_steps > 0) a.insert(a.end(), {"--max-steps", std::to_string(max_steps)});
+    if (domain >= 0) a.insert(a.end(), {"--domain", std::to_string(domain)});
+    return a;
+  }
+
+  /// The scenario with the overrides applied.
+  /// @throws ScenarioError if the file is invalid or an override conflicts with it.
+  MissionConfig load() const {
+    MissionConfig m = scenario.empty() ? default_scenario() : load_scenario_file(scenario);
+    if (robots > 0) {
+      if (!m.robots.positions.empty() && static_cast<int>(m.robots.positions.size()) != robots) {
+        throw ScenarioError("--robots " + std::to_string(robots) + " conflicts with the " +
+                            std::to_string(m.robots.positions.size()) + " start positions listed in " + scenario);
+      }
+      m.robots.count = robots;
+    }
+    if (seed >= 0) m.seed = static_cast<std::uint64_t>(seed);
+    if (!controller.empty()) m.controller.name = controller;
+    if (max_steps > 0) m.termination.max_steps = max_steps;
+    if (domain >= 0) m.lockstep.domain_id = domain;
+    validate_mission(m);
+    return m;
+  }
+};
+
+}  // namespace swarm

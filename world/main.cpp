@@ -1,0 +1,83 @@
+// swarm_world: the simulator process. Runs one mission in lockstep with the agents over
+// DDS and writes the ground-truth summary.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "idl/proto/mission_options.hpp"
+#include "world/world_node.hpp"
+
+namespace {
+
+std::atomic<swarm::WorldNode*> g_node{nullptr};  // only for the signal handler
+
+void on_signal(int) {
+  if (auto* node = g_node.load()) node->stop();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"swarm_world: the simulator of a swarm-bc mission (ground truth, lockstep driver)"};
+  swarm::MissionOptions mission_options;
+  mission_options.add_to(app);
+  std::string qos_file;
+  std::string summary_json;
+  bool machine_progress = false;
+  double discovery_timeout_s = 60.0;
+  std::string log_level = "warn";
+  app.add_option("--qos", qos_file, "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
+  app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
+  app.add_flag("--progress-lines", machine_progress, "print 'progress STEP PCT LIVE' lines on stdout (for the launcher)");
+  app.add_option("--discovery-timeout", discovery_timeout_s, "seconds to wait for all agents")->check(CLI::PositiveNumber);
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  CLI11_PARSE(app, argc, argv);
+
+  auto logger = spdlog::stderr_color_mt("world");
+  spdlog::set_default_logger(logger);
+  spdlog::set_level(spdlog::level::from_str(log_level));
+
+  try {
+    const swarm::MissionConfig mission = mission_options.load();
+    swarm::dds::quiet_fastdds_log();
+    swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
+    swarm::WorldNodeOptions options;
+    options.discovery_timeout_s = discovery_timeout_s;
+    if (machine_progress) {
+      options.progress = [](swarm::Step k, double pct, int live) {
+        std::printf("progress %u %.4f %d\n", k, pct, live);
+        std::fflush(stdout);
+      };
+    }
+    swarm::WorldNode node(mission, options);
+    g_node = &node;
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    const swarm::RunSummary summary = node.run();
+    g_node = nullptr;
+    if (!summary_json.empty()) {
+      std::ofstream out(summary_json);
+      out << swarm::to_json(summary) << '\n';
+      if (!out) {
+        spdlog::error("cannot write the summary to {}", summary_json);
+        return 1;
+      }
+    }
+    if (!machine_progress) std::cout << swarm::to_table(summary);
+    if (mission.termination.require_full_coverage && !summary.full_coverage) return 3;
+    return 0;
+  } catch (const swarm::ScenarioError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}

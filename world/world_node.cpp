@@ -1,0 +1,134 @@
+#include "world/world_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+namespace swarm {
+
+using Clock = std::chrono::steady_clock;
+
+WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
+    : mission_(mission),
+      options_(std::move(options)),
+      sim_(mission),
+      limits_{mission.robots.count, static_cast<std::uint32_t>(sim_.grid().cell_count()), 1024},
+      participant_(mission.lockstep.domain_id, "swarm_world"),
+      commands_inbox_(waker_) {
+  for (int i = 0; i < mission_.robots.count; ++i) {
+    auto* topic = participant_.topic<swarm_dds::SensingPubSubType>(dds::sensing_topic(i));
+    sensing_writers_.push_back(participant_.writer(topic, "world_writer"));
+  }
+  tick_writer_ = participant_.writer(participant_.topic<swarm_dds::TickPubSubType>(dds::kTickTopic), "world_writer");
+  command_reader_ = participant_.reader(participant_.topic<swarm_dds::CommandPubSubType>(dds::kCommandTopic),
+                                        "agent_reader", &commands_inbox_);
+}
+
+void WorldNode::wait_for_agents() {
+  const auto deadline = Clock::now() + std::chrono::duration<double>(options_.discovery_timeout_s);
+  const int n = mission_.robots.count;
+  auto all_matched = [&] {
+    if (dds::matched_writers(command_reader_) < n) return false;
+    for (auto* w : sensing_writers_) {
+      if (dds::matched_readers(w) < 1) return false;
+    }
+    return true;
+  };
+  while (!all_matched()) {
+    if (stop_requested_) throw std::runtime_error("stopped while waiting for agents");
+    if (Clock::now() > deadline) {
+      int sensing = 0;
+      for (auto* w : sensing_writers_) sensing += dds::matched_readers(w) > 0 ? 1 : 0;
+      throw std::runtime_error("discovery timed out after " + std::to_string(options_.discovery_timeout_s) +
+                               " s: " + std::to_string(dds::matched_writers(command_reader_)) + " of " +
+                               std::to_string(n) + " command writers and " + std::to_string(sensing) +
+                               " sensing readers matched");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  spdlog::debug("world: all {} agents matched", n);
+}
+
+void WorldNode::publish_step(dds::Phase phase) {
+  const auto live = sim_.live_robots();
+  for (RobotId i : live) {
+    swarm_dds::Sensing s = dds::to_sample(sim_.sense(i), live);
+    s.phase(static_cast<uint8_t>(phase));
+    sensing_writers_[i]->write(&s);
+  }
+  swarm_dds::Tick tick;
+  tick.step(sim_.step());
+  tick.phase(static_cast<uint8_t>(phase));
+  tick.coverage_pct(100.0 * sim_.coverage().covered_cells() / std::max(1, sim_.coverage().free_cells()));
+  tick.live_robots(std::vector<uint16_t>(live.begin(), live.end()));
+  tick_writer_->write(&tick);
+}
+
+std::vector<std::optional<VelocityCommand>> WorldNode::collect_commands(Step k, const std::vector<RobotId>& live) {
+  std::vector<std::optional<VelocityCommand>> commands(static_cast<std::size_t>(mission_.robots.count));
+  std::vector<bool> expected(commands.size(), false);
+  for (RobotId i : live) expected[i] = true;
+  std::size_t missing = live.size();
+  const auto deadline = Clock::now() + std::chrono::milliseconds(mission_.lockstep.command_timeout_ms);
+  while (missing > 0) {
+    const auto seen = waker_.generation();
+    for (const auto& sample : commands_inbox_.drain()) {
+      auto checked = dds::from_sample(sample, limits_);
+      if (!checked.value) {
+        ++rejected_samples_;
+        spdlog::warn("world: rejected a command sample: {}", checked.error);
+        continue;
+      }
+      const auto& [step, command] = *checked.value;
+      const RobotId id = sample.robot_id();
+      if (step < k) continue;  // late duplicate of an earlier step
+      if (step > k || !expected[id]) {
+        ++rejected_samples_;
+        spdlog::warn("world: rejected a command of robot {} for step {} at step {}", id, step, k);
+        continue;
+      }
+      if (!commands[id]) --missing;
+      commands[id] = command;
+    }
+    if (missing == 0 || stop_requested_) break;
+    if (!waker_.wait_after(seen, deadline) && Clock::now() >= deadline) {
+      for (RobotId i : live) {
+        if (!commands[i]) spdlog::warn("world: robot {} sent no command for step {} in time; it holds still", i, k);
+      }
+      break;
+    }
+  }
+  return commands;
+}
+
+RunSummary WorldNode::run() {
+  const auto t0 = Clock::now();
+  wait_for_agents();
+  const auto t_start = Clock::now();
+  while (!sim_.done() && !stop_requested_) {
+    const Step k = sim_.step();
+    publish_step(dds::Phase::kRunning);
+    const auto commands = collect_commands(k, sim_.live_robots());
+    sim_.advance(commands);
+    if (options_.progress) {
+      options_.progress(sim_.step(), 100.0 * sim_.coverage().covered_cells() / std::max(1, sim_.coverage().free_cells()),
+                        static_cast<int>(sim_.live_robots().size()));
+    }
+  }
+  const auto t_end = Clock::now();
+  publish_step(stop_requested_ ? dds::Phase::kAborted : dds::Phase::kFinished);
+  // Let the agents read the end of the run before the participant goes away.
+  for (auto* w : sensing_writers_) w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+
+  RunSummary s = sim_.summary();
+  s.driver = "lockstep-dds";
+  s.rejected_samples += rejected_samples_;
+  s.wall_s = std::chrono::duration<double>(t_end - t_start).count();
+  s.steps_per_s = s.wall_s > 0.0 ? static_cast<double>(s.steps) / s.wall_s : 0.0;
+  spdlog::debug("world: discovery took {:.2f} s", std::chrono::duration<double>(t_start - t0).count());
+  return s;
+}
+
+}  // namespace swarm

@@ -1,0 +1,58 @@
+#pragma once
+/// The simulator's DDS node: a thin lockstep driver around WorldSim. It publishes each
+/// live robot's sensing on its own topic, waits for every live robot's command (or the
+/// timeout), integrates one step, and publishes a tick for observers.
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/mission.hpp"
+#include "common/summary.hpp"
+#include "idl/dds/convert.hpp"
+#include "idl/dds/dds_node.hpp"
+#include "swarmPubSubTypes.h"
+#include "world/core/world_sim.hpp"
+
+namespace swarm {
+
+struct WorldNodeOptions {
+  /// Give up if the agents have not all matched within this time (s).
+  double discovery_timeout_s = 60.0;
+  /// Called after every step with (step, coverage %, live robots).
+  std::function<void(Step, double, int)> progress;
+};
+
+class WorldNode {
+ public:
+  /// Creates the participant and every endpoint.
+  /// @throws std::runtime_error if an entity cannot be created.
+  WorldNode(const MissionConfig& mission, WorldNodeOptions options);
+
+  /// Waits for the agents, runs the mission in lockstep to its end and returns the
+  /// summary (ground truth). @throws std::runtime_error if discovery times out.
+  RunSummary run();
+  /// Asks run() to end after the current step (thread- and signal-safe).
+  void stop() { stop_requested_ = true; }
+
+ private:
+  void wait_for_agents();
+  void publish_step(dds::Phase phase);
+  std::vector<std::optional<VelocityCommand>> collect_commands(Step k, const std::vector<RobotId>& live);
+
+  MissionConfig mission_;
+  WorldNodeOptions options_;
+  WorldSim sim_;
+  dds::SampleLimits limits_;
+  dds::Waker waker_;
+  dds::Participant participant_;
+  dds::Inbox<swarm_dds::Command> commands_inbox_;
+  std::vector<eprosima::fastdds::dds::DataWriter*> sensing_writers_;
+  eprosima::fastdds::dds::DataWriter* tick_writer_ = nullptr;
+  eprosima::fastdds::dds::DataReader* command_reader_ = nullptr;
+  std::atomic<bool> stop_requested_{false};
+  std::int64_t rejected_samples_ = 0;
+};
+
+}  // namespace swarm
