@@ -15,7 +15,7 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
       core_(mission, id),
       limits_{mission.robots.count, static_cast<std::uint32_t>(Grid(mission.field, mission.grid_length()).cell_count()),
               1024},
-      participant_(mission.lockstep.domain_id, "swarm_agent_" + std::to_string(id)),
+      participant_(mission.lockstep.domain_id, "swarm_agent_" + std::to_string(id), dds::agent_participant_id(id)),
       sensing_inbox_(waker_),
       state_inbox_(waker_),
       coverage_inbox_(waker_) {
@@ -26,7 +26,6 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
   auto* coverage_topic = participant_.topic<CoveragePubSubType>(dds::kCoverageTopic);
   state_reader_ = participant_.reader(state_topic, "agent_reader", &state_inbox_);
   coverage_reader_ = participant_.reader(coverage_topic, "agent_reader", &coverage_inbox_);
-  command_writer_ = participant_.writer(participant_.topic<CommandPubSubType>(dds::kCommandTopic), "agent_writer");
   state_writer_ = participant_.writer(state_topic, "agent_writer");
   coverage_writer_ = participant_.writer(coverage_topic, "agent_writer");
   liveliness_thread_ = std::thread([this] { assert_liveliness_loop(); });
@@ -41,7 +40,9 @@ void AgentNode::assert_liveliness_loop() {
   // MANUAL_BY_TOPIC: the process asserts each writer while it lives; a killed or stopped
   // process stops asserting and its peers see the lease (1 s) expire.
   while (liveliness_running_) {
-    for (auto* w : {command_writer_, state_writer_, coverage_writer_}) w->assert_liveliness();
+    for (auto* w : {command_writer_.load(), state_writer_, coverage_writer_}) {
+      if (w != nullptr) w->assert_liveliness();
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(250));
   }
 }
@@ -112,7 +113,31 @@ bool AgentNode::wait_peers(Pred ready) {
   return false;
 }
 
+void AgentNode::wait_for_peers_matched() {
+  // The world's sensing writer and every robot's state and coverage endpoints (ours
+  // included) must be matched before
+  // the command writer exists: the world starts only when it sees all command writers,
+  // so no agent then waits for a peer it has not discovered.
+  const int n = mission_.robots.count;
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
+  auto matched = [&] {
+    return dds::matched_writers(sensing_reader_) >= 1 && dds::matched_writers(state_reader_) >= n && dds::matched_writers(coverage_reader_) >= n &&
+           dds::matched_readers(state_writer_) >= n && dds::matched_readers(coverage_writer_) >= n;
+  };
+  while (!matched() && !stop_requested_) {
+    if (Clock::now() > deadline) {
+      throw std::runtime_error("discovery timed out: " + std::to_string(dds::matched_writers(coverage_reader_)) + " of " +
+                               std::to_string(n) + " coverage writers matched");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  command_writer_ = participant_.writer(participant_.topic<swarm_dds::CommandPubSubType>(dds::kCommandTopic),
+                                        "agent_writer");
+}
+
 AgentNodeStats AgentNode::run() {
+  wait_for_peers_matched();
   std::optional<Step> last;
   while (!stop_requested_) {
     auto sample = wait_sensing(last);
@@ -125,6 +150,7 @@ AgentNodeStats AgentNode::run() {
       continue;
     }
     const Step k = sample->step();
+    if (k == 0 || !last) spdlog::debug("agent {}: first sensing, step {}", self_, k);
     last = k;
     if (sample->phase() != static_cast<uint8_t>(dds::Phase::kRunning)) {
       stats_.world_finished = sample->phase() == static_cast<uint8_t>(dds::Phase::kFinished);
@@ -136,14 +162,19 @@ AgentNodeStats AgentNode::run() {
 
     if (!core_.partitioned()) {
       swarm_dds::RobotState own = dds::to_sample(core_.state());
-      state_writer_->write(&own);
+      if (!state_writer_->write(&own)) spdlog::error("agent {}: robot_state write failed", self_);
+      spdlog::debug("agent {}: wrote initial state", self_);
       const bool complete = wait_peers([&] {
         return std::all_of(live.begin(), live.end(), [&](RobotId p) { return initial_states_.count(p) > 0; });
       });
       if (!complete) {
         ++stats_.peer_wait_timeouts;
-        spdlog::warn("agent {}: not every initial state arrived in time; partitioning with {} of {}", self_,
-                     initial_states_.size(), live.size());
+        std::string missing;
+        for (RobotId p : live) {
+          if (initial_states_.count(p) == 0) missing += " " + std::to_string(p);
+        }
+        spdlog::warn("agent {}: initial states missing from robots{} ({} state writers matched, {} alive)", self_,
+                     missing, dds::matched_writers(state_reader_), dds::alive_writers(state_reader_));
       }
       std::vector<PeerState> states;
       for (RobotId p : live) {
@@ -170,7 +201,7 @@ AgentNodeStats AgentNode::run() {
 
     const ControllerOutput out = core_.decide();
     swarm_dds::Command command = dds::to_sample(self_, k, out.command);
-    command_writer_->write(&command);
+    command_writer_.load()->write(&command);
   }
   return stats_;
 }

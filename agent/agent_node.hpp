@@ -51,6 +51,8 @@ class AgentNode {
   /// The next sensing frame after `after` (or of step 0 first).
   std::optional<swarm_dds::Sensing> wait_sensing(std::optional<Step> after);
   void drain_peers();
+  /// Blocks until every peer endpoint is matched, then creates the command writer.
+  void wait_for_peers_matched();
   /// Waits until `ready()` holds, draining peer samples. @returns false on timeout.
   template <class Pred>
   bool wait_peers(Pred ready);
@@ -69,7 +71,7 @@ class AgentNode {
   eprosima::fastdds::dds::DataReader* sensing_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* state_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* coverage_reader_ = nullptr;
-  eprosima::fastdds::dds::DataWriter* command_writer_ = nullptr;
+  std::atomic<eprosima::fastdds::dds::DataWriter*> command_writer_{nullptr};
   eprosima::fastdds::dds::DataWriter* state_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* coverage_writer_ = nullptr;
   std::vector<swarm_dds::Sensing> pending_sensing_;

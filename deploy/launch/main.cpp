@@ -1,98 +1,114 @@
-// swarm_launch: runs a mission and prints its summary.
+// swarm_launch: runs a mission (world + N agent processes over DDS, or --inproc in one
+// process) and prints its summary.
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
-#include <cstdio>
+#include <atomic>
+#include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "deploy/inproc_driver.hpp"
+#include "deploy/local_launcher.hpp"
 #include "deploy/progress.hpp"
-#include "idl/proto/scenario_loader.hpp"
+#include "idl/proto/mission_options.hpp"
 
 namespace {
 
-struct Options {
-  std::string scenario;
-  int robots = 0;
-  long long seed = -1;
-  std::string controller;
-  int max_steps = 0;
-  int domain = -1;
-  std::string summary_json;
-  bool inproc = false;
-  bool quiet = false;
-};
+std::atomic<bool> g_interrupted{false};  // only for the signal handler
 
-swarm::MissionConfig mission_from(const Options& o) {
-  swarm::MissionConfig m = o.scenario.empty() ? swarm::default_scenario() : swarm::load_scenario_file(o.scenario);
-  if (o.robots > 0) {
-    if (!m.robots.positions.empty() && static_cast<int>(m.robots.positions.size()) != o.robots) {
-      throw swarm::ScenarioError("--robots " + std::to_string(o.robots) + " conflicts with the " +
-                                 std::to_string(m.robots.positions.size()) + " start positions listed in " +
-                                 o.scenario);
-    }
-    m.robots.count = o.robots;
-  }
-  if (o.seed >= 0) m.seed = static_cast<std::uint64_t>(o.seed);
-  if (!o.controller.empty()) m.controller.name = o.controller;
-  if (o.max_steps > 0) m.termination.max_steps = o.max_steps;
-  if (o.domain >= 0) m.lockstep.domain_id = o.domain;
-  return m;
+void on_signal(int) { g_interrupted = true; }
+
+/// Folder of this executable (swarm_world and swarm_agent are built beside it).
+std::string own_dir() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string(".") : exe.parent_path().string();
 }
 
-bool run_ok(const swarm::MissionConfig& m, const swarm::RunSummary& s) {
-  return !m.termination.require_full_coverage || s.full_coverage;
-}
+enum ExitCode { kOk = 0, kError = 1, kBadInput = 2, kIncomplete = 3, kRunFailed = 4, kInterrupted = 130 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"swarm_launch: run a BC swarm mission (world + agents) and print its summary"};
-  Options o;
-  app.add_option("--scenario", o.scenario, "scenario file (.pbtxt); default: the built-in default mission")
-      ->check(CLI::ExistingFile);
-  app.add_option("--robots", o.robots, "number of robots (overrides the scenario)")->check(CLI::Range(1, 1000));
-  app.add_option("--seed", o.seed, "scenario seed (overrides the scenario)")->check(CLI::NonNegativeNumber);
-  app.add_option("--controller", o.controller, "controller name (overrides the scenario)");
-  app.add_option("--max-steps", o.max_steps, "step limit (overrides the scenario)")->check(CLI::Range(1, 10000000));
-  app.add_option("--domain", o.domain, "DDS domain id (overrides the scenario)")->check(CLI::Range(0, 232));
-  app.add_option("--summary-json", o.summary_json, "write the run summary as JSON to this file");
-  app.add_flag("--inproc", o.inproc, "run agents and world in this process, without DDS (same result)");
-  app.add_flag("-q,--quiet", o.quiet, "no progress bar");
+  swarm::MissionOptions mission_options;
+  mission_options.add_to(app);
+  std::string summary_json;
+  std::string bin_dir = own_dir();
+  std::string qos_file;
+  std::string log_level = "warn";
+  double timeout_s = 1800.0;
+  bool inproc = false;
+  bool quiet = false;
+  app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
+  app.add_flag("--inproc", inproc, "run agents and world in this process, without DDS (same result)");
+  app.add_option("--bin-dir", bin_dir, "folder of swarm_world and swarm_agent (default: beside swarm_launch)")
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--qos", qos_file, "Fast DDS XML profiles for every child")->check(CLI::ExistingFile);
+  app.add_option("--timeout", timeout_s, "fail the run after this many seconds")->check(CLI::PositiveNumber);
+  app.add_option("--log-level", log_level, "log level of the children: trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  app.add_flag("-q,--quiet", quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);
 
+  swarm::MissionConfig mission;
   try {
-    const swarm::MissionConfig mission = mission_from(o);
-    swarm::ProgressBar bar(!o.quiet, mission.robots.count, mission.termination.max_steps);
-    swarm::RunSummary summary;
-    if (o.inproc) {
-      summary = swarm::run_inproc(mission, [&bar](swarm::Step k, double pct, int live) { bar.update(k, pct, live); });
-    } else {
-      spdlog::error("multi-process mode is not available in this build yet; use --inproc");
-      return 2;
-    }
-    bar.finish();
-    std::cout << "Summary (" << (o.inproc ? "in-process" : "multi-process") << ")\n" << swarm::to_table(summary);
-    if (!o.summary_json.empty()) {
-      std::ofstream out(o.summary_json);
-      out << swarm::to_json(summary) << '\n';
-      if (!out) {
-        spdlog::error("cannot write summary to {}", o.summary_json);
-        return 1;
-      }
-    }
-    if (!run_ok(mission, summary)) {
-      spdlog::error("run failed: coverage {:.2f}% after {} steps (the scenario requires full coverage)",
-                    summary.coverage_pct, summary.steps);
-      return 3;
-    }
-    return 0;
-  } catch (const swarm::ScenarioError& e) {
-    spdlog::error("{}", e.what());
-    return 2;
+    mission = mission_options.load();
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return kBadInput;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+
+  try {
+    swarm::ProgressBar bar(!quiet, mission.robots.count, mission.termination.max_steps);
+    auto progress = [&bar](swarm::Step k, double pct, int live) { bar.update(k, pct, live); };
+    nlohmann::ordered_json json;
+    swarm::RunSummary summary;
+    if (inproc) {
+      summary = swarm::run_inproc(mission, progress);
+      json = nlohmann::ordered_json::parse(swarm::to_json(summary));
+    } else {
+      swarm::LocalLaunchPlan plan;
+      plan.bin_dir = bin_dir;
+      plan.mission_args = mission_options.to_args();
+      plan.robots = mission.robots.count;
+      plan.timeout_s = timeout_s;
+      plan.child_args = {"--log-level", log_level};
+      if (!qos_file.empty()) plan.child_args.insert(plan.child_args.end(), {"--qos", qos_file});
+      const auto result = swarm::launch_local(plan, progress, g_interrupted);
+      bar.finish();
+      if (!result.failure.empty()) {
+        spdlog::error("run failed: {}", result.failure);
+        return result.interrupted ? kInterrupted : kRunFailed;
+      }
+      summary = swarm::summary_from_json(*result.summary_json);
+      json = nlohmann::ordered_json::parse(*result.summary_json);
+      json["processes"] = {{"world_pid", result.world_pid}, {"agent_pids", result.agent_pids}};
+    }
+    bar.finish();
+    std::cout << "Summary (" << summary.driver << ")\n" << swarm::to_table(summary);
+    if (!summary_json.empty()) {
+      std::ofstream out(summary_json);
+      out << json.dump(2) << '\n';
+      if (!out) {
+        spdlog::error("cannot write the summary to {}", summary_json);
+        return kError;
+      }
+    }
+    if (mission.termination.require_full_coverage && !summary.full_coverage) {
+      spdlog::error("run failed: coverage {:.2f}% after {} steps (the scenario requires full coverage)",
+                    summary.coverage_pct, summary.steps);
+      return kIncomplete;
+    }
+    return kOk;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kError;
   }
 }

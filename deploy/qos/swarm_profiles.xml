@@ -63,6 +63,13 @@
           <kind>KEEP_LAST</kind>
           <depth>4</depth>
         </historyQos>
+        <!-- Keyed by robot id: the default of 10 instances would drop robots 10 and up. -->
+        <resourceLimitsQos>
+          <max_samples>4096</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>4</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>
@@ -72,6 +79,13 @@
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
       </qos>
+      <!-- A lost sample is repaired within 50 ms (the default heartbeat is 3 s). -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>50000000</nanosec>
+        </heartbeatPeriod>
+      </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
 
@@ -86,6 +100,13 @@
           <kind>KEEP_LAST</kind>
           <depth>8</depth>
         </historyQos>
+        <!-- Keyed by robot id: the default of 10 instances would drop robots 10 and up. -->
+        <resourceLimitsQos>
+          <max_samples>8192</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>8</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>
@@ -101,6 +122,13 @@
           </lease_duration>
         </liveliness>
       </qos>
+      <!-- A lost sample is repaired within 50 ms (the default heartbeat is 3 s). -->
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>50000000</nanosec>
+        </heartbeatPeriod>
+      </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
 
@@ -110,6 +138,13 @@
           <kind>KEEP_LAST</kind>
           <depth>8</depth>
         </historyQos>
+        <!-- Keyed by robot id: the default of 10 instances would drop robots 10 and up. -->
+        <resourceLimitsQos>
+          <max_samples>8192</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>8</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>
@@ -129,6 +164,13 @@
           <kind>KEEP_LAST</kind>
           <depth>8</depth>
         </historyQos>
+        <!-- Keyed by robot id: the default of 10 instances would drop robots 10 and up. -->
+        <resourceLimitsQos>
+          <max_samples>8192</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>8</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>

@@ -30,13 +30,14 @@ void load_profiles(const std::string& path) {
 
 void quiet_fastdds_log() { fdds::Log::SetVerbosity(fdds::Log::Kind::Error); }
 
-Participant::Participant(int domain_id, const std::string& name) {
+Participant::Participant(int domain_id, const std::string& name, int participant_id) {
   auto* factory = DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile("swarm_participant", qos) != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("QoS profile 'swarm_participant' not found: was load_profiles() called?");
   }
   qos.name(name);
+  if (participant_id >= 0) qos.wire_protocol().participant_id = participant_id;
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos);
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id));

@@ -105,8 +105,11 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
 /// and deletes them in its destructor.
 class Participant {
  public:
+  /// @param participant_id fixes the RTPS participant id (and so its ports); processes
+  ///        started at once may otherwise pick the same id over shared memory and steal
+  ///        each other's samples. -1 lets Fast DDS choose.
   /// @throws std::runtime_error if the participant cannot be created.
-  Participant(int domain_id, const std::string& name);
+  Participant(int domain_id, const std::string& name, int participant_id = -1);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -139,6 +142,11 @@ int matched_readers(eprosima::fastdds::dds::DataWriter* writer);
 int matched_writers(eprosima::fastdds::dds::DataReader* reader);
 /// Writers currently alive (liveliness) for a reader.
 int alive_writers(eprosima::fastdds::dds::DataReader* reader);
+
+/// Participant ids of a lockstep run on one host: the world 0, agent i i+1 (the RTPS
+/// port scheme allows 0..119 per domain); -1 (automatic) beyond.
+inline int world_participant_id() { return 0; }
+inline int agent_participant_id(int robot_id) { return robot_id + 1 <= 119 ? robot_id + 1 : -1; }
 
 /// Topic names.
 inline std::string sensing_topic(int robot_id) { return "swarm/sensing/" + std::to_string(robot_id); }

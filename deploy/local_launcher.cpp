@@ -1,0 +1,228 @@
+#include "deploy/local_launcher.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <spdlog/spdlog.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+extern char** environ;
+
+namespace swarm {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Child {
+  std::string name;
+  pid_t pid = -1;
+  bool running = true;
+  int status = 0;
+};
+
+/// Starts `argv` with stdout to `stdout_fd` (-1: inherited). @throws std::runtime_error.
+pid_t spawn(const std::vector<std::string>& argv, int stdout_fd) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (stdout_fd >= 0) posix_spawn_file_actions_adddup2(&actions, stdout_fd, STDOUT_FILENO);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
+  return pid;
+}
+
+std::string describe_status(int status) {
+  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return std::string("signal ") + strsignal(WTERMSIG(status));
+  return "status " + std::to_string(status);
+}
+
+/// Reaps exited children without blocking.
+void reap(std::vector<Child>& children) {
+  for (auto& c : children) {
+    if (!c.running) continue;
+    int status = 0;
+    const pid_t r = waitpid(c.pid, &status, WNOHANG);
+    if (r == c.pid) {
+      c.running = false;
+      c.status = status;
+    }
+  }
+}
+
+bool any_running(const std::vector<Child>& children) {
+  for (const auto& c : children) {
+    if (c.running) return true;
+  }
+  return false;
+}
+
+/// SIGTERM, then SIGKILL after `grace`, and reap.
+void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
+  for (auto& c : children) {
+    if (c.running) kill(c.pid, SIGTERM);
+  }
+  const auto deadline = Clock::now() + grace;
+  while (any_running(children) && Clock::now() < deadline) {
+    reap(children);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (auto& c : children) {
+    if (!c.running) continue;
+    kill(c.pid, SIGKILL);
+    waitpid(c.pid, &c.status, 0);
+    c.running = false;
+  }
+}
+
+/// Parses the world's "progress STEP PCT LIVE" lines out of `buffer`.
+void parse_progress(std::string& buffer, const ProgressFn& progress) {
+  std::size_t nl;
+  while ((nl = buffer.find('\n')) != std::string::npos) {
+    std::istringstream line(buffer.substr(0, nl));
+    buffer.erase(0, nl + 1);
+    std::string word;
+    Step k = 0;
+    double pct = 0.0;
+    int live = 0;
+    if (line >> word >> k >> pct >> live && word == "progress" && progress) progress(k, pct, live);
+  }
+}
+
+}  // namespace
+
+void clean_dead_shared_memory() {
+  // The tool is part of Debian's fastdds-tools; without it the files stay (and we say so).
+  if (std::system("fastdds shm clean > /dev/null 2>&1") != 0) {
+    spdlog::warn("'fastdds shm clean' failed: /dev/shm may keep files of stopped participants");
+  }
+}
+
+LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& progress,
+                               const std::atomic<bool>& interrupt) {
+  LocalLaunchResult result;
+  const auto summary_path = std::filesystem::temp_directory_path() /
+                            ("swarm_launch_" + std::to_string(getpid()) + "_summary.json");
+  std::filesystem::remove(summary_path);
+
+  int pipe_fds[2];
+  if (pipe2(pipe_fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+
+  std::vector<Child> children;
+  auto args_for = [&](const std::string& binary) {
+    std::vector<std::string> a{(std::filesystem::path(plan.bin_dir) / binary).string()};
+    a.insert(a.end(), plan.mission_args.begin(), plan.mission_args.end());
+    a.insert(a.end(), plan.child_args.begin(), plan.child_args.end());
+    return a;
+  };
+  try {
+    auto world_args = args_for("swarm_world");
+    world_args.insert(world_args.end(), {"--progress-lines", "--summary-json", summary_path.string()});
+    children.push_back(Child{"swarm_world", spawn(world_args, pipe_fds[1])});
+    result.world_pid = children.back().pid;
+    for (int i = 0; i < plan.robots; ++i) {
+      auto agent_args = args_for("swarm_agent");
+      agent_args.insert(agent_args.end(), {"--id", std::to_string(i)});
+      children.push_back(Child{"swarm_agent " + std::to_string(i), spawn(agent_args, -1)});
+      result.agent_pids.push_back(children.back().pid);
+      spdlog::debug("started swarm_agent {} as pid {}", i, children.back().pid);
+    }
+  } catch (const std::exception& e) {
+    close(pipe_fds[0]);
+    close(pipe_fds[1]);
+    stop_all(children, std::chrono::milliseconds(2000));
+    clean_dead_shared_memory();
+    result.failure = e.what();
+    return result;
+  }
+  close(pipe_fds[1]);
+
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                           std::chrono::duration<double>(plan.timeout_s));
+  std::string buffer;
+  bool world_open = true;
+  while (result.failure.empty()) {
+    if (world_open) {
+      pollfd p{pipe_fds[0], POLLIN, 0};
+      if (poll(&p, 1, 100) > 0) {
+        char chunk[4096];
+        const ssize_t n = read(pipe_fds[0], chunk, sizeof chunk);
+        if (n > 0) {
+          buffer.append(chunk, static_cast<std::size_t>(n));
+          parse_progress(buffer, progress);
+        } else if (n == 0) {
+          world_open = false;
+        }
+      }
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    reap(children);
+    if (!children[0].running) break;  // the world ended the run
+    for (std::size_t i = 1; i < children.size(); ++i) {
+      const auto& c = children[i];
+      // An agent ends with 0 once it read the end of the run, maybe before the world exits.
+      if (!c.running && !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) {
+        result.failure = c.name + " (pid " + std::to_string(c.pid) + ") ended before the world: " +
+                         describe_status(c.status);
+        break;
+      }
+    }
+    if (interrupt) {
+      result.interrupted = true;
+      result.failure = "interrupted";
+    } else if (Clock::now() > deadline) {
+      result.failure = "timed out after " + std::to_string(plan.timeout_s) + " s";
+    }
+  }
+  close(pipe_fds[0]);
+
+  if (!children[0].running) {
+    const int status = children[0].status;
+    result.world_exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (!WIFEXITED(status) && result.failure.empty()) result.failure = "swarm_world ended by " + describe_status(status);
+    // The agents end on their own once they read the end of the run.
+    const auto agents_deadline = Clock::now() + std::chrono::seconds(5);
+    while (any_running(children) && Clock::now() < agents_deadline) {
+      reap(children);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  stop_all(children, std::chrono::milliseconds(3000));
+  for (std::size_t i = 1; i < children.size() && result.failure.empty(); ++i) {
+    const int status = children[i].status;
+    if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+      result.failure = children[i].name + " (pid " + std::to_string(children[i].pid) + ") ended with " +
+                       describe_status(status);
+    }
+  }
+  clean_dead_shared_memory();
+
+  if (std::ifstream in(summary_path); in) {
+    std::ostringstream text;
+    text << in.rdbuf();
+    result.summary_json = text.str();
+  }
+  std::filesystem::remove(summary_path);
+  if (result.failure.empty() && !result.summary_json) result.failure = "swarm_world wrote no summary";
+  return result;
+}
+
+}  // namespace swarm

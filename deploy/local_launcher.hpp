@@ -1,0 +1,48 @@
+#pragma once
+/// Runs a mission as separate processes on this host: one swarm_world and N swarm_agent
+/// children, their progress read from the world, the summary collected from its JSON.
+/// Every child is stopped and the shared-memory files of dead participants removed at
+/// the end, on failure and on interruption.
+#include <sys/types.h>
+
+#include <atomic>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "deploy/inproc_driver.hpp"
+
+namespace swarm {
+
+struct LocalLaunchPlan {
+  /// Folder holding swarm_world and swarm_agent.
+  std::string bin_dir;
+  /// Mission arguments every child gets (--scenario, --robots, --seed, ...).
+  std::vector<std::string> mission_args;
+  int robots = 0;
+  /// Extra arguments for every child (e.g. --qos FILE, --log-level).
+  std::vector<std::string> child_args;
+  /// Whole-run limit (s); the run fails when it passes.
+  double timeout_s = 1800.0;
+};
+
+struct LocalLaunchResult {
+  /// The world's summary JSON text, if the world wrote one.
+  std::optional<std::string> summary_json;
+  /// Empty on success, else what went wrong (a child crashed, timeout, interrupted).
+  std::string failure;
+  bool interrupted = false;
+  int world_exit_code = -1;
+  pid_t world_pid = -1;
+  std::vector<pid_t> agent_pids;
+};
+
+/// Runs the plan to its end. `interrupt` may be set from a signal handler.
+LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& progress,
+                               const std::atomic<bool>& interrupt);
+
+/// Removes the /dev/shm files of Fast DDS participants that no longer run
+/// (`fastdds shm clean`; it leaves files of live participants alone).
+void clean_dead_shared_memory();
+
+}  // namespace swarm
