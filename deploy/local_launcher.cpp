@@ -4,6 +4,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,6 +15,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <set>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -108,10 +110,39 @@ void parse_progress(std::string& buffer, const ProgressFn& progress) {
 
 }  // namespace
 
+/// Paths under /dev/shm that some process on this host has mapped now.
+std::set<std::string> mapped_shm_files() {
+  std::set<std::string> mapped;
+  std::error_code ec;
+  for (const auto& proc : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string pid = proc.path().filename().string();
+    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream maps(proc.path() / "maps");
+    std::string line;
+    while (std::getline(maps, line)) {
+      const auto at = line.find("/dev/shm/");
+      if (at != std::string::npos) mapped.insert(line.substr(at));
+    }
+  }
+  return mapped;
+}
+
 void clean_dead_shared_memory() {
-  // The tool is part of Debian's fastdds-tools; without it the files stay (and we say so).
+  // Fast DDS's own tool first (Debian's fastdds-tools) ...
   if (std::system("fastdds shm clean > /dev/null 2>&1") != 0) {
-    spdlog::warn("'fastdds shm clean' failed: /dev/shm may keep files of stopped participants");
+    spdlog::debug("'fastdds shm clean' failed");
+  }
+  // ... then every Fast DDS port, segment or semaphore file that no live process maps
+  // (the tool leaves port files of processes that died without their lock files).
+  const auto mapped = mapped_shm_files();
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator("/dev/shm", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.find("fastrtps_") == std::string::npos) continue;
+    if (mapped.count(entry.path().string()) > 0) continue;
+    struct stat st {};
+    if (stat(entry.path().c_str(), &st) != 0 || st.st_uid != geteuid()) continue;
+    std::filesystem::remove(entry.path(), ec);
   }
 }
 
@@ -205,7 +236,7 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   }
-  stop_all(children, std::chrono::milliseconds(3000));
+  stop_all(children, std::chrono::milliseconds(5000));
   for (std::size_t i = 1; i < children.size() && result.failure.empty(); ++i) {
     const int status = children[i].status;
     if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {

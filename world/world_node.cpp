@@ -120,7 +120,13 @@ RunSummary WorldNode::run() {
   const auto t_end = Clock::now();
   publish_step(stop_requested_ ? dds::Phase::kAborted : dds::Phase::kFinished);
   // Let the agents read the end of the run before the participant goes away.
-  for (auto* w : sensing_writers_) w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+  // One budget of 2 s for all writers: agents that are already gone never acknowledge.
+  const auto ack_deadline = Clock::now() + std::chrono::seconds(2);
+  for (auto* w : sensing_writers_) {
+    const auto left = std::chrono::duration<double>(ack_deadline - Clock::now()).count();
+    if (left <= 0.0) break;
+    w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(left));
+  }
 
   RunSummary s = sim_.summary();
   s.driver = "lockstep-dds";

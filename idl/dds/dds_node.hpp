@@ -2,6 +2,7 @@
 /// Thin helpers over Fast DDS 2.9 shared by the world and agent nodes: XML profiles,
 /// a participant that owns its entities, and an inbox reader whose listener only copies
 /// samples out. The step logic of a node runs on its own thread and waits on a Waker.
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -50,11 +51,13 @@ class Waker {
     std::lock_guard<std::mutex> lock(mutex_);
     return generation_;
   }
-  /// Blocks until notify() was called after `seen` or `deadline` passed.
-  /// @returns false on timeout.
+  /// Blocks until notify() was called after `seen`, `deadline` passed, or 100 ms went
+  /// by (so that callers notice a stop request from a signal handler).
+  /// @returns false if nothing was notified.
   bool wait_after(std::uint64_t seen, std::chrono::steady_clock::time_point deadline) {
     std::unique_lock<std::mutex> lock(mutex_);
-    return cv_.wait_until(lock, deadline, [&] { return generation_ != seen; });
+    const auto slice = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
+    return cv_.wait_until(lock, std::min(deadline, slice), [&] { return generation_ != seen; });
   }
 
  private:

@@ -1,0 +1,25 @@
+# Tests: gtest unit tests of the cores and the sample validators, and process tests that
+# start real swarm_world / swarm_agent processes through swarm_launch (bounded in time).
+add_executable(swarm_unit_tests
+  unit/test_voronoi.cpp
+  unit/test_coverage.cpp
+  unit/test_bc_controller.cpp
+  unit/test_scenario.cpp
+  unit/test_samples.cpp
+  unit/test_inproc.cpp
+)
+target_link_libraries(swarm_unit_tests PRIVATE swarm_agent_core swarm_world_core swarm_scenario_io swarm_idl swarm_deploy
+                      GTest::gtest_main)
+target_compile_options(swarm_unit_tests PRIVATE ${SWARM_WARNINGS})
+include(GoogleTest)
+gtest_discover_tests(swarm_unit_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(PROCESS_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/process_tests.py)
+foreach(name five_agents_full_coverage same_seed_same_summary multiprocess_equals_inproc malformed_scenario
+        ctrl_c_cleans_up)
+  add_test(NAME process.${name}
+           COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
+                   --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
+  set_tests_properties(process.${name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+endforeach()

@@ -1,0 +1,213 @@
+#!/usr/bin/env python3
+"""Process tests: real swarm_world and swarm_agent processes started by swarm_launch.
+
+Each test is bounded in time, uses its own DDS domain, and checks that no process of it
+and no shared-memory file is left behind.  Usage: process_tests.py NAME --bin-dir DIR
+--scenarios DIR
+"""
+import argparse
+import json
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+IGNORED_KEYS = {"wall_s", "steps_per_s", "driver", "processes"}
+
+
+def fail(msg):
+    print("FAIL: " + msg, file=sys.stderr)
+    sys.exit(1)
+
+
+def shm_files():
+    try:
+        return {f for f in os.listdir("/dev/shm") if "fastrtps" in f}
+    except FileNotFoundError:
+        return set()
+
+
+def processes_on_domain(domain):
+    """PIDs of swarm_* processes whose command line names --domain DOMAIN."""
+    out = {}
+    for pid in os.listdir("/proc"):
+        if not pid.isdigit():
+            continue
+        try:
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                argv = f.read().split(b"\0")
+        except OSError:
+            continue
+        if not argv or not argv[0]:
+            continue
+        exe = os.path.basename(argv[0].decode())
+        if exe not in ("swarm_agent", "swarm_world"):
+            continue
+        args = [a.decode() for a in argv]
+        if "--domain" in args and args[args.index("--domain") + 1] == str(domain):
+            out[int(pid)] = exe
+    return out
+
+
+class Runner:
+    def __init__(self, bin_dir, scenarios):
+        self.launch = os.path.join(bin_dir, "swarm_launch")
+        self.scenarios = scenarios
+        self.tmp = tempfile.mkdtemp(prefix="swarm_test_")
+
+    def scenario(self, name):
+        return os.path.join(self.scenarios, name)
+
+    def run(self, args, timeout=90, watch_domain=None):
+        """Runs swarm_launch; returns (rc, stderr, summary or None, PIDs seen on the domain)."""
+        summary_path = os.path.join(self.tmp, f"summary_{time.monotonic_ns()}.json")
+        cmd = [self.launch, "-q", "--summary-json", summary_path, "--timeout", str(timeout)] + args
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        seen = {}
+        deadline = time.monotonic() + timeout + 15
+        while proc.poll() is None:
+            if watch_domain is not None:
+                seen.update(processes_on_domain(watch_domain))
+            if time.monotonic() > deadline:
+                proc.kill()
+                fail(f"swarm_launch did not end within {timeout + 15} s: {' '.join(cmd)}")
+            time.sleep(0.02)
+        out, err = proc.communicate()
+        summary = None
+        if os.path.exists(summary_path):
+            with open(summary_path) as f:
+                summary = json.load(f)
+        return proc.returncode, out + err, summary, seen
+
+
+def comparable(summary):
+    return {k: v for k, v in summary.items() if k not in IGNORED_KEYS}
+
+
+def check_clean(domain, shm_before):
+    left = processes_on_domain(domain)
+    if left:
+        fail(f"processes left on domain {domain}: {left}")
+    extra = shm_files() - shm_before
+    if extra:
+        fail(f"shared-memory files left behind: {sorted(extra)}")
+
+
+def five_agents_full_coverage(r):
+    domain = 51
+    shm = shm_files()
+    rc, log, s, seen = r.run(["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain)],
+                             watch_domain=domain)
+    if rc != 0 or s is None:
+        fail(f"exit code {rc}\n{log}")
+    if not s["full_coverage"] or s["coverage_pct"] != 100.0:
+        fail(f"coverage incomplete: {s['coverage_pct']}")
+    agents = {pid for pid, exe in seen.items() if exe == "swarm_agent"}
+    worlds = {pid for pid, exe in seen.items() if exe == "swarm_world"}
+    if len(agents) != 5 or len(worlds) != 1:
+        fail(f"expected 5 swarm_agent and 1 swarm_world processes, saw {seen}")
+    if set(s["processes"]["agent_pids"]) != agents:
+        fail(f"launcher reports agent PIDs {s['processes']['agent_pids']}, seen {sorted(agents)}")
+    if s["driver"] != "lockstep-dds" or s["silent_robot_steps"] != 0:
+        fail(f"unexpected summary: {s}")
+    check_clean(domain, shm)
+    print(f"ok: full coverage in {s['steps_to_full_coverage']} steps by agent PIDs {sorted(agents)}")
+
+
+def same_seed_same_summary(r):
+    domain = 52
+    shm = shm_files()
+    args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--seed", "11"]
+    runs = [r.run(args) for _ in range(2)]
+    for rc, log, s, _ in runs:
+        if rc != 0 or s is None:
+            fail(f"exit code {rc}\n{log}")
+    a, b = comparable(runs[0][2]), comparable(runs[1][2])
+    if a != b:
+        fail("summaries differ: " + str({k: (a[k], b[k]) for k in a if a[k] != b.get(k)}))
+    check_clean(domain, shm)
+    print(f"ok: two runs, identical summaries ({a['steps']} steps)")
+
+
+def multiprocess_equals_inproc(r):
+    domain = 53
+    shm = shm_files()
+    for robots, seed in ((5, 2), (7, 5)):
+        args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--robots", str(robots),
+                "--seed", str(seed)]
+        rc1, log1, multi, _ = r.run(args)
+        rc2, log2, inproc, _ = r.run(args + ["--inproc"])
+        if rc1 != 0 or rc2 != 0 or multi is None or inproc is None:
+            fail(f"exit codes {rc1} / {rc2}\n{log1}\n{log2}")
+        a, b = comparable(multi), comparable(inproc)
+        if a != b:
+            fail("multi-process and in-process differ: " + str({k: (a[k], b[k]) for k in a if a[k] != b.get(k)}))
+        if multi["driver"] != "lockstep-dds" or inproc["driver"] != "inproc":
+            fail("drivers not as expected")
+        print(f"ok: {robots} robots seed {seed}: identical summaries ({a['steps']} steps)")
+    check_clean(domain, shm)
+
+
+def malformed_scenario(r):
+    bad = os.path.join(r.tmp, "bad.pbtxt")
+    with open(bad, "w") as f:
+        f.write('name: "bad"\nrobots {\n  count: -3\n}\n')
+    for binary in ("swarm_launch", "swarm_world"):
+        exe = os.path.join(os.path.dirname(r.launch), binary)
+        p = subprocess.run([exe, "--scenario", bad], capture_output=True, text=True, timeout=30)
+        msg = p.stdout + p.stderr
+        if p.returncode == 0 or "bad.pbtxt:3" not in msg or "robots.count" not in msg:
+            fail(f"{binary}: exit {p.returncode}, message: {msg!r}")
+    with open(bad, "w") as f:
+        f.write('name: "bad"\nfield { widht: 3 }\n')
+    p = subprocess.run([os.path.join(os.path.dirname(r.launch), "swarm_agent"), "--id", "0", "--scenario", bad],
+                       capture_output=True, text=True, timeout=30)
+    if p.returncode == 0 or "bad.pbtxt:2" not in p.stderr or "widht" not in p.stderr:
+        fail(f"swarm_agent: exit {p.returncode}, message: {p.stderr!r}")
+    p = subprocess.run([r.launch, "--robots", "0"], capture_output=True, text=True, timeout=30)
+    if p.returncode == 0 or "--robots" not in p.stdout + p.stderr:
+        fail(f"--robots 0 accepted: {p.returncode} {p.stderr!r}")
+    print("ok: malformed scenarios and options rejected with file, line and field")
+
+
+def ctrl_c_cleans_up(r):
+    domain = 54
+    shm = shm_files()
+    cmd = [r.launch, "-q", "--scenario", r.scenario("paper_e1.pbtxt"), "--robots", "6", "--domain", str(domain)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 30
+    while len(processes_on_domain(domain)) < 7:
+        if time.monotonic() > deadline or proc.poll() is not None:
+            proc.kill()
+            fail("the mission did not start")
+        time.sleep(0.05)
+    time.sleep(3.0)  # running by now
+    proc.send_signal(signal.SIGINT)
+    try:
+        rc = proc.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        fail("swarm_launch did not stop within 20 s of SIGINT")
+    if rc != 130:
+        fail(f"exit code {rc} after SIGINT, expected 130")
+    check_clean(domain, shm)
+    print("ok: SIGINT stopped every child and left no shared-memory file")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("test")
+    ap.add_argument("--bin-dir", required=True)
+    ap.add_argument("--scenarios", required=True)
+    a = ap.parse_args()
+    tests = {f.__name__: f for f in (five_agents_full_coverage, same_seed_same_summary, multiprocess_equals_inproc,
+                                     malformed_scenario, ctrl_c_cleans_up)}
+    if a.test not in tests:
+        fail(f"unknown test {a.test}; known: {', '.join(tests)}")
+    tests[a.test](Runner(a.bin_dir, a.scenarios))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,136 @@
+// Properties of one BC step (Algorithm 1, Eqs. 2-7).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "agent/core/bc_controller.hpp"
+#include "agent/core/coverage_replica.hpp"
+#include "common/grid.hpp"
+#include "common/rng.hpp"
+
+namespace swarm {
+namespace {
+
+struct Fixture {
+  Grid grid{FieldSpec{10.0, 10.0}, 1.0};
+  CoverageReplica coverage{1, grid.cell_count()};
+  std::vector<std::uint8_t> all{std::vector<std::uint8_t>(static_cast<std::size_t>(grid.cell_count()), 1)};
+  RandomStream rng = make_stream(1, 0);
+
+  ControllerInput input(const Vec2& p) {
+    ControllerInput in;
+    in.pose.position = p;
+    in.coverage = &coverage;
+    in.area.own_cell = &all;
+    in.area.own_uncovered = grid.cell_count() - coverage.covered_cells();
+    in.max_speed = 1.0;
+    return in;
+  }
+  void cover_all_but(std::initializer_list<CellIndex> keep) {
+    for (CellIndex c = 0; c < static_cast<CellIndex>(grid.cell_count()); ++c) {
+      if (std::find(keep.begin(), keep.end(), c) == keep.end()) coverage.add_visit(0, c);
+    }
+  }
+};
+
+TEST(Repulsion, SumOfUnitVectorsAwayFromNeighbours) {
+  const Vec2 d = repulsion({Vec2(1.0, 0.0), Vec2(0.0, 2.0)});
+  EXPECT_NEAR(d.x(), -1.0, 1e-12);
+  EXPECT_NEAR(d.y(), -1.0, 1e-12);
+  EXPECT_NEAR(repulsion({Vec2(1.0, 0.0), Vec2(-3.0, 0.0)}).norm(), 0.0, 1e-12);  // symmetric pair cancels
+  EXPECT_EQ(repulsion({Vec2(0.0, 0.0)}), Vec2(0.0, 0.0));                         // coincident skipped
+}
+
+TEST(BcController, MovesTowardTheNearestUncoveredCell) {
+  Fixture f;
+  f.cover_all_but({f.grid.index(7, 2)});
+  BcController bc(BcParams{}, f.grid);
+  const auto out = bc.step(f.input(Vec2(2.5, 2.5)), f.rng);
+  ASSERT_TRUE(out.goal);
+  EXPECT_EQ(*out.goal, f.grid.index(7, 2));
+  EXPECT_NEAR(out.command.velocity.x(), 1.0, 1e-12);  // full speed along +x
+  EXPECT_NEAR(out.command.velocity.y(), 0.0, 1e-12);
+}
+
+TEST(BcController, StopsAtTheGoalInsteadOfOvershooting) {
+  Fixture f;
+  f.cover_all_but({f.grid.index(3, 2)});
+  BcController bc(BcParams{}, f.grid);
+  const auto out = bc.step(f.input(Vec2(3.2, 2.5)), f.rng);
+  EXPECT_NEAR(out.command.velocity.norm(), 0.3, 1e-12);  // min(b, distance), Eq. 2
+}
+
+TEST(BcController, KeepsStraightWhenTheHeadingLeadsToANearestCell) {
+  Fixture f;
+  BcParams p;
+  p.frontier_bias = false;
+  // Step 1: only (8,5) is uncovered, so the robot at (5.5,5.5) heads +x and moves 1 m.
+  f.cover_all_but({f.grid.index(8, 5)});
+  // Step 2 sees another map: (3,5) and (9,5) are both 3 m away from (6.5,5.5).
+  CoverageReplica tie(1, f.grid.cell_count());
+  for (CellIndex c = 0; c < static_cast<CellIndex>(f.grid.cell_count()); ++c) {
+    if (c != f.grid.index(3, 5) && c != f.grid.index(9, 5)) tie.add_visit(0, c);
+  }
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    BcController bc(p, f.grid);
+    RandomStream rng = make_stream(seed, 0);
+    const auto first = bc.step(f.input(Vec2(5.5, 5.5)), rng);
+    ASSERT_NEAR(first.command.velocity.x(), 1.0, 1e-12);
+    auto in = f.input(Vec2(6.5, 5.5));
+    in.coverage = &tie;
+    in.area.own_uncovered = 2;
+    const auto second = bc.step(in, rng);
+    ASSERT_TRUE(second.goal);
+    EXPECT_EQ(*second.goal, f.grid.index(9, 5)) << "seed " << seed;
+    EXPECT_TRUE(second.kept_straight);
+  }
+  // Without a heading the tie is broken at random: both cells get picked.
+  std::set<CellIndex> picked;
+  for (std::uint64_t seed = 0; seed < 40; ++seed) {
+    BcController bc(p, f.grid);
+    RandomStream rng = make_stream(seed, 0);
+    auto in = f.input(Vec2(6.5, 5.5));
+    in.coverage = &tie;
+    picked.insert(*bc.step(in, rng).goal);
+  }
+  EXPECT_EQ(picked.size(), 2u);
+}
+
+TEST(BcController, LeavesALocalOptimumWithAGaussianTurn) {
+  Fixture f;
+  f.cover_all_but({f.grid.index(8, 5)});
+  BcController bc(BcParams{}, f.grid);
+  auto in = f.input(Vec2(2.5, 5.5));
+  const auto first = bc.step(in, f.rng);
+  EXPECT_FALSE(first.escaped);
+  // The robot did not move (blocked): the next step is a random turn off the straight line.
+  const auto second = bc.step(in, f.rng);
+  EXPECT_TRUE(second.escaped);
+  EXPECT_GT(std::abs(second.command.velocity.y()), 1e-9);
+  EXPECT_LE(second.command.velocity.norm(), 1.0 + 1e-12);
+}
+
+TEST(BcController, SpeedIsClampedWithRepulsion) {
+  Fixture f;
+  f.cover_all_but({f.grid.index(9, 5)});
+  BcParams p;
+  p.a = 5.0;  // strong repulsion pushing along +x as well
+  BcController bc(p, f.grid);
+  auto in = f.input(Vec2(2.5, 5.5));
+  in.neighbour_offsets = {Vec2(-0.5, 0.0)};
+  const auto out = bc.step(in, f.rng);
+  EXPECT_NEAR(out.command.velocity.norm(), 1.0, 1e-12);
+}
+
+TEST(BcController, HoldsStillWhenEverythingIsCovered) {
+  Fixture f;
+  f.cover_all_but({});
+  BcController bc(BcParams{}, f.grid);
+  const auto out = bc.step(f.input(Vec2(2.5, 5.5)), f.rng);
+  EXPECT_FALSE(out.goal);
+  EXPECT_EQ(out.command.velocity, Vec2(0.0, 0.0));
+}
+
+}  // namespace
+}  // namespace swarm

@@ -1,0 +1,103 @@
+// Coverage replica (CRDT merge), disk sweep and the ground-truth metrics of SPEC.md.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "agent/core/coverage_replica.hpp"
+#include "common/disk_sweep.hpp"
+#include "common/grid.hpp"
+#include "world/core/coverage_metrics.hpp"
+
+namespace swarm {
+namespace {
+
+std::vector<CoverageDelta> random_deltas(int robots, int cells, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<CoverageReplica> sources;
+  for (int r = 0; r < robots; ++r) sources.emplace_back(robots, cells);
+  std::vector<CoverageDelta> deltas;
+  for (Step k = 0; k < 20; ++k) {
+    for (int r = 0; r < robots; ++r) {
+      for (int v = 0; v < 5; ++v) sources[r].add_visit(static_cast<RobotId>(r), static_cast<CellIndex>(rng() % cells));
+      deltas.push_back(sources[r].take_delta(static_cast<RobotId>(r), k));
+    }
+  }
+  return deltas;
+}
+
+TEST(CoverageReplica, MergeIsIdempotentAndOrderIndependent) {
+  const int robots = 4, cells = 50;
+  const auto deltas = random_deltas(robots, cells, 3);
+  CoverageReplica in_order(robots, cells);
+  for (const auto& d : deltas) in_order.merge(d);
+
+  auto shuffled = deltas;
+  std::mt19937_64 rng(9);
+  for (int trial = 0; trial < 5; ++trial) {
+    std::shuffle(shuffled.begin(), shuffled.end(), rng);
+    CoverageReplica other(robots, cells);
+    for (const auto& d : shuffled) other.merge(d);
+    for (std::size_t i = 0; i < shuffled.size(); i += 3) {
+      EXPECT_EQ(other.merge(shuffled[i]), 0) << "duplicate raised";
+    }
+    EXPECT_EQ(other.digest(), in_order.digest());
+    for (int c = 0; c < cells; ++c) {
+      EXPECT_EQ(other.visits(static_cast<CellIndex>(c)), in_order.visits(static_cast<CellIndex>(c)));
+    }
+  }
+}
+
+TEST(CoverageReplica, StaleDeltaRaisesNothingAndNewlyCoveredIsReported) {
+  CoverageReplica source(2, 10), sink(2, 10);
+  source.add_visit(1, 3);
+  const auto first = source.take_delta(1, 0);
+  source.add_visit(1, 3);
+  source.add_visit(1, 7);
+  const auto second = source.take_delta(1, 1);
+  std::vector<CellIndex> fresh;
+  EXPECT_EQ(sink.merge(second, &fresh), 2);
+  EXPECT_EQ(fresh, (std::vector<CellIndex>{3, 7}));
+  EXPECT_EQ(sink.merge(first), 0);  // counts are absolute: the older delta is dominated
+  EXPECT_EQ(sink.visits(3), 2u);
+  EXPECT_EQ(sink.covered_cells(), 2);
+}
+
+TEST(DiskSweep, VisitsAreCellsNewlyInsideTheDisk) {
+  const Grid grid(FieldSpec{10.0, 10.0}, 1.0);
+  DiskSweep sweep(grid, 0.6);
+  const auto start = sweep.place(Vec2(0.5, 0.5));
+  EXPECT_EQ(start, (std::vector<CellIndex>{grid.index(0, 0)}));
+  // Moving along row 0 to x = 3.5 enters the centres of columns 1, 2, 3 once each.
+  const auto visits = sweep.move(Vec2(0.5, 0.5), Vec2(3.5, 0.5));
+  EXPECT_EQ(visits, (std::vector<CellIndex>{grid.index(1, 0), grid.index(2, 0), grid.index(3, 0)}));
+  // Staying put visits nothing.
+  EXPECT_TRUE(sweep.move(Vec2(3.5, 0.5), Vec2(3.5, 0.5)).empty());
+}
+
+TEST(CoverageMetrics, HandMadePath) {
+  // 3 x 1 grid of free cells; one robot goes 0 -> 1 -> 2 -> 1 -> 0.
+  const Grid grid(FieldSpec{3.0, 1.0}, 1.0);
+  CoverageMetrics m(grid);
+  ASSERT_EQ(m.free_cells(), 3);
+  m.add_visits({0});
+  m.end_step(0);
+  m.add_visits({1});
+  m.end_step(1);
+  EXPECT_FALSE(m.full());
+  m.add_visits({2});
+  m.end_step(2);
+  EXPECT_TRUE(m.full());
+  m.add_visits({1});
+  m.end_step(3);
+  m.add_visits({0});
+  m.end_step(4);
+  EXPECT_EQ(m.steps_to_full_coverage(), 2u);
+  EXPECT_NEAR(m.recovered_rate_pct(), 100.0 * 2.0 / 3.0, 1e-12);  // cells 0 and 1 twice
+  EXPECT_NEAR(m.redundancy(), (5.0 - 3.0) / 3.0, 1e-12);
+  EXPECT_EQ(m.one_cell_per_step_ref(1), 3);
+  EXPECT_EQ(m.one_cell_per_step_ref(2), 2);  // ceil(3 / 2)
+}
+
+}  // namespace
+}  // namespace swarm

@@ -1,0 +1,55 @@
+// Validation of samples received over DDS (idl/dds/convert.cpp): no participant needed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "idl/dds/convert.hpp"
+
+namespace swarm {
+namespace {
+
+const dds::SampleLimits kLimits{5, 100, 16};
+
+TEST(Samples, RoundTripOfACoverageDelta) {
+  CoverageDelta d{2, 30, {{1, 1}, {5, 3}}};
+  const auto back = dds::from_sample(dds::to_sample(d), kLimits);
+  ASSERT_TRUE(back.value) << back.error;
+  EXPECT_EQ(back.value->robot, 2);
+  EXPECT_EQ(back.value->step, 30u);
+  EXPECT_EQ(back.value->counts, d.counts);
+}
+
+TEST(Samples, RejectsBadCoverage) {
+  EXPECT_FALSE(dds::from_sample(dds::to_sample(CoverageDelta{7, 0, {}}), kLimits).value);       // robot id
+  EXPECT_FALSE(dds::from_sample(dds::to_sample(CoverageDelta{1, 0, {{100, 1}}}), kLimits).value);  // cell
+  EXPECT_FALSE(dds::from_sample(dds::to_sample(CoverageDelta{1, 0, {{5, 1}, {5, 2}}}), kLimits).value);
+}
+
+TEST(Samples, RejectsNonFiniteCommandsAndPoses) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  VelocityCommand v;
+  v.velocity = Vec2(nan, 0.0);
+  EXPECT_FALSE(dds::from_sample(dds::to_sample(1, 0, v), kLimits).value);
+  PeerState s;
+  s.robot = 1;
+  s.pose.position = Vec2(0.0, std::numeric_limits<double>::infinity());
+  EXPECT_FALSE(dds::from_sample(dds::to_sample(s), kLimits).value);
+  s.pose.position = Vec2(1.0, 2.0);
+  EXPECT_TRUE(dds::from_sample(dds::to_sample(s), kLimits).value);
+}
+
+TEST(Samples, RejectsOversizedOrBadSensing) {
+  SensingFrame f;
+  f.robot = 1;
+  f.neighbours.assign(17, RangeBearing{0, 1.0, 0.0});
+  EXPECT_FALSE(dds::from_sample(dds::to_sample(f, {0, 1}), kLimits).value);
+  f.neighbours.assign(2, RangeBearing{0, 1.0, 0.0});
+  EXPECT_TRUE(dds::from_sample(dds::to_sample(f, {0, 1}), kLimits).value);
+  EXPECT_FALSE(dds::from_sample(dds::to_sample(f, {0, 9}), kLimits).value);  // live id out of range
+  f.neighbours[0].range = -1.0;
+  EXPECT_FALSE(dds::from_sample(dds::to_sample(f, {0, 1}), kLimits).value);
+}
+
+}  // namespace
+}  // namespace swarm

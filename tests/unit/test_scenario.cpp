@@ -1,0 +1,55 @@
+// Scenario files: errors name the file, line and field.
+#include <gtest/gtest.h>
+
+#include "idl/proto/scenario_loader.hpp"
+
+namespace swarm {
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    parse_scenario(text, "bad.pbtxt");
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scenario, DefaultIsValid) {
+  const MissionConfig m = default_scenario();
+  EXPECT_GT(m.robots.count, 1);
+  EXPECT_NEAR(m.grid_length(), m.sensing_range * std::sqrt(2.0), 1e-12);
+}
+
+TEST(Scenario, ParsesFields) {
+  const auto m = parse_scenario("name: 'x' seed: 5 field { width: 20 height: 10 } robots { count: 3 }", "x");
+  EXPECT_EQ(m.name, "x");
+  EXPECT_EQ(m.seed, 5u);
+  EXPECT_EQ(m.field.width, 20.0);
+  EXPECT_EQ(m.robots.count, 3);
+}
+
+TEST(Scenario, OutOfRangeValueNamesFileLineAndField) {
+  const auto e = error_of("name: 'x'\nrobots {\n  count: 0\n}\n");
+  EXPECT_NE(e.find("bad.pbtxt:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("robots.count"), std::string::npos) << e;
+}
+
+TEST(Scenario, UnknownFieldIsAnError) {
+  const auto e = error_of("name: 'x'\nrobotz { count: 3 }\n");
+  EXPECT_NE(e.find("bad.pbtxt:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("robotz"), std::string::npos) << e;
+}
+
+TEST(Scenario, UnknownControllerIsAnError) {
+  const auto e = error_of("controller { name: 'nope' }\n");
+  EXPECT_NE(e.find("controller.name"), std::string::npos) << e;
+  EXPECT_NE(e.find("nope"), std::string::npos) << e;
+}
+
+TEST(Scenario, SyntaxErrorIsAnError) {
+  EXPECT_NE(error_of("field { width: }").find("bad.pbtxt:1"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace swarm

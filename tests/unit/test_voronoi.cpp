@@ -1,0 +1,96 @@
+// Voronoi partition (agent/core/voronoi.cpp) against brute force and geometry.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "agent/core/voronoi.hpp"
+#include "common/grid.hpp"
+
+namespace swarm {
+namespace {
+
+std::vector<Vec2> random_sites(int n, const FieldSpec& f, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> ux(0.0, f.width), uy(0.0, f.height);
+  std::vector<Vec2> s;
+  for (int i = 0; i < n; ++i) s.emplace_back(ux(rng), uy(rng));
+  return s;
+}
+
+int brute_nearest(const std::vector<Vec2>& sites, const Vec2& p) {
+  int best = 0;
+  for (int i = 1; i < static_cast<int>(sites.size()); ++i) {
+    if ((sites[i] - p).squaredNorm() < (sites[best] - p).squaredNorm()) best = i;
+  }
+  return best;
+}
+
+TEST(Voronoi, CellsContainExactlyTheirNearestPoints) {
+  const FieldSpec field{50.0, 30.0};
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const auto sites = random_sites(12, field, seed);
+    const auto cells = bounded_voronoi_cells(sites, field);
+    ASSERT_EQ(cells.size(), sites.size());
+    std::mt19937_64 rng(seed * 77);
+    std::uniform_real_distribution<double> ux(0.0, field.width), uy(0.0, field.height);
+    for (int k = 0; k < 2000; ++k) {
+      const Vec2 p(ux(rng), uy(rng));
+      const int nearest = brute_nearest(sites, p);
+      // Skip points within 1e-6 m of a bisector, where both answers are right.
+      double second = 1e300;
+      for (int i = 0; i < static_cast<int>(sites.size()); ++i) {
+        if (i != nearest) second = std::min(second, (sites[i] - p).norm());
+      }
+      if (second - (sites[nearest] - p).norm() < 1e-6) continue;
+      EXPECT_TRUE(polygon_contains(cells[nearest].polygon, p)) << "seed " << seed << " point " << p.transpose();
+      for (int i = 0; i < static_cast<int>(sites.size()); ++i) {
+        if (i != nearest) {
+          EXPECT_FALSE(polygon_contains(cells[i].polygon, p, -1e-9));
+        }
+      }
+    }
+  }
+}
+
+TEST(Voronoi, CellsTileTheField) {
+  const FieldSpec field{300.0, 300.0};
+  for (int n : {1, 2, 10, 30}) {
+    const auto cells = bounded_voronoi_cells(random_sites(n, field, static_cast<unsigned>(n)), field);
+    double area = 0.0;
+    for (const auto& c : cells) area += c.area;
+    EXPECT_NEAR(area, field.width * field.height, 1e-6 * field.width * field.height) << n << " sites";
+  }
+}
+
+TEST(Voronoi, TwoSitesSplitAtTheBisector) {
+  const FieldSpec field{10.0, 4.0};
+  const auto cells = bounded_voronoi_cells({Vec2(2.0, 2.0), Vec2(6.0, 2.0)}, field);
+  EXPECT_NEAR(cells[0].area, 4.0 * 4.0, 1e-9);  // x in [0, 4]
+  EXPECT_NEAR(cells[1].area, 6.0 * 4.0, 1e-9);  // x in [4, 10]
+}
+
+TEST(Voronoi, GridCellsGoToTheNearestSiteWithLowestIdOnTies) {
+  const FieldSpec field{4.0, 4.0};
+  const Grid grid(field, 1.0);
+  // Both sites are equally near every cell centre on the line x = 2 ... none here, but
+  // the mirror pair below ties on every centre of column 1 and 2 symmetrically.
+  const auto owner = nearest_site_of_cells(grid, {Vec2(1.0, 2.0), Vec2(3.0, 2.0)});
+  for (int row = 0; row < grid.rows(); ++row) {
+    EXPECT_EQ(owner[grid.index(0, row)], 0);
+    EXPECT_EQ(owner[grid.index(1, row)], 0);
+    EXPECT_EQ(owner[grid.index(2, row)], 1);
+    EXPECT_EQ(owner[grid.index(3, row)], 1);
+  }
+  const auto tie = nearest_site_of_cells(grid, {Vec2(2.5, 2.0), Vec2(2.5, 2.0)});
+  for (RobotId o : tie) {
+    EXPECT_EQ(o, 0);
+  }
+}
+
+TEST(Voronoi, RejectsSitesOutsideTheField) {
+  EXPECT_THROW(bounded_voronoi_cells({Vec2(-1.0, 1.0)}, FieldSpec{5.0, 5.0}), std::invalid_argument);
+  EXPECT_THROW(bounded_voronoi_cells({Vec2(std::nan(""), 1.0)}, FieldSpec{5.0, 5.0}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace swarm
