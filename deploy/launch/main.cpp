@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   swarm::MissionOptions mission_options;
   mission_options.add_to(app);
   std::string summary_json;
+  std::string processes_json;
   std::string bin_dir = own_dir();
   std::string qos_file;
   std::string log_level = "warn";
@@ -45,6 +46,7 @@ int main(int argc, char** argv) {
   bool inproc = false;
   bool quiet = false;
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
+  app.add_option("--processes-json", processes_json, "write the PIDs of the world and agent processes to this file");
   app.add_flag("--inproc", inproc, "run agents and world in this process, without DDS (same result)");
   app.add_option("--bin-dir", bin_dir, "folder of swarm_world and swarm_agent (default: beside swarm_launch)")
       ->check(CLI::ExistingDirectory);
@@ -89,7 +91,10 @@ int main(int argc, char** argv) {
       }
       summary = swarm::summary_from_json(*result.summary_json);
       json = nlohmann::ordered_json::parse(*result.summary_json);
-      json["processes"] = {{"world_pid", result.world_pid}, {"agent_pids", result.agent_pids}};
+      if (!processes_json.empty()) {
+        std::ofstream out(processes_json);
+        out << nlohmann::json{{"world_pid", result.world_pid}, {"agent_pids", result.agent_pids}}.dump() << '\n';
+      }
     }
     bar.finish();
     std::cout << "Summary (" << summary.driver << ")\n" << swarm::to_table(summary);

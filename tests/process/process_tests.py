@@ -14,7 +14,7 @@ import sys
 import tempfile
 import time
 
-IGNORED_KEYS = {"wall_s", "steps_per_s", "driver", "processes"}
+IGNORED_KEYS = {"wall_s", "steps_per_s", "driver"}
 
 
 def fail(msg):
@@ -62,8 +62,11 @@ class Runner:
 
     def run(self, args, timeout=90, watch_domain=None):
         """Runs swarm_launch; returns (rc, stderr, summary or None, PIDs seen on the domain)."""
-        summary_path = os.path.join(self.tmp, f"summary_{time.monotonic_ns()}.json")
-        cmd = [self.launch, "-q", "--summary-json", summary_path, "--timeout", str(timeout)] + args
+        stamp = time.monotonic_ns()
+        summary_path = os.path.join(self.tmp, f"summary_{stamp}.json")
+        self.processes_path = os.path.join(self.tmp, f"processes_{stamp}.json")
+        cmd = [self.launch, "-q", "--summary-json", summary_path, "--processes-json", self.processes_path,
+               "--timeout", str(timeout)] + args
         proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         seen = {}
         deadline = time.monotonic() + timeout + 15
@@ -108,8 +111,10 @@ def five_agents_full_coverage(r):
     worlds = {pid for pid, exe in seen.items() if exe == "swarm_world"}
     if len(agents) != 5 or len(worlds) != 1:
         fail(f"expected 5 swarm_agent and 1 swarm_world processes, saw {seen}")
-    if set(s["processes"]["agent_pids"]) != agents:
-        fail(f"launcher reports agent PIDs {s['processes']['agent_pids']}, seen {sorted(agents)}")
+    with open(r.processes_path) as f:
+        reported = json.load(f)
+    if set(reported["agent_pids"]) != agents or len(reported["agent_pids"]) != 5:
+        fail(f"launcher reports agent PIDs {reported['agent_pids']}, seen {sorted(agents)}")
     if s["driver"] != "lockstep-dds" or s["silent_robot_steps"] != 0:
         fail(f"unexpected summary: {s}")
     check_clean(domain, shm)
