@@ -44,6 +44,8 @@ struct PeerState {
 struct CoverageDelta {
   RobotId robot = 0;
   Step step = 0;
+  /// Sender's position (m, swarm frame) at `step`, for work sharing.
+  Vec2 position{0.0, 0.0};
   /// (cell, number of visits by `robot` so far), cells strictly increasing.
   std::vector<std::pair<CellIndex, std::uint16_t>> counts;
 };

@@ -33,6 +33,9 @@ struct BcParams {
   /// Among equally near uncovered cells, prefer those with more covered neighbours, so
   /// the sweep hugs the covered frontier and leaves no islands (false = the paper's rule).
   bool frontier_bias = true;
+  /// Once its own cell is covered, join the cell that would finish last (work_sharing.hpp)
+  /// instead of the nearest uncovered cell (false = the paper's rule).
+  bool share_work = true;
 };
 
 /// Which controller drives the agents and its parameters.

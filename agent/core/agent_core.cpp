@@ -28,11 +28,16 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
   }
 }
 
+void AgentCore::count_newly_covered(CellIndex c) {
+  if (!own_cell_.empty() && own_cell_[c]) --own_uncovered_;
+  if (!work_mask_.empty() && work_mask_[c]) --work_uncovered_;
+}
+
 void AgentCore::record_visits(const std::vector<CellIndex>& cells) {
   for (CellIndex c : cells) {
     const bool was_uncovered = !coverage_.covered(c);
     coverage_.add_visit(self_, c);
-    if (was_uncovered && !own_cell_.empty() && own_cell_[c]) --own_uncovered_;
+    if (was_uncovered) count_newly_covered(c);
   }
 }
 
@@ -69,29 +74,73 @@ void AgentCore::partition(const std::vector<PeerState>& initial_states) {
     if (!seen[i]) throw std::invalid_argument("agent: no initial state of robot " + std::to_string(i));
   }
   cell_polygon_ = bounded_voronoi_cells(sites, mission_.field)[self_];
-  const auto owner = nearest_site_of_cells(grid_, sites);
-  own_cell_.assign(owner.size(), 0);
+  owner_ = nearest_site_of_cells(grid_, sites);
+  own_cell_.assign(owner_.size(), 0);
   own_uncovered_ = 0;
-  for (std::size_t c = 0; c < owner.size(); ++c) {
-    if (owner[c] == self_) {
+  for (std::size_t c = 0; c < owner_.size(); ++c) {
+    if (owner_[c] == self_) {
       own_cell_[c] = 1;
       if (!coverage_.covered(static_cast<CellIndex>(c))) ++own_uncovered_;
     }
   }
+  positions_.assign(n, std::nullopt);
+  position_steps_.assign(n, 0);
+  for (const auto& st : initial_states) positions_[st.robot] = st.pose.position;
+  set_work_area(self_);
+}
+
+void AgentCore::set_work_area(int owner) {
+  works_in_ = owner;
+  if (owner == self_) {
+    work_mask_ = own_cell_;
+    work_uncovered_ = own_uncovered_;
+    return;
+  }
+  work_mask_.assign(owner_.size(), 0);
+  work_uncovered_ = 0;
+  if (owner < 0) return;
+  for (std::size_t c = 0; c < owner_.size(); ++c) {
+    if (owner_[c] == owner) {
+      work_mask_[c] = 1;
+      if (!coverage_.covered(static_cast<CellIndex>(c))) ++work_uncovered_;
+    }
+  }
+}
+
+void AgentCore::rebalance() {
+  const auto n = static_cast<std::size_t>(mission_.robots.count);
+  std::vector<CellWork> cells(n);
+  for (std::size_t c = 0; c < owner_.size(); ++c) {
+    if (coverage_.covered(static_cast<CellIndex>(c))) continue;
+    CellWork& w = cells[owner_[c]];
+    ++w.remaining;
+    w.centroid += grid_.centre(static_cast<CellIndex>(c));
+  }
+  for (auto& w : cells) {
+    if (w.remaining > 0) w.centroid /= static_cast<double>(w.remaining);
+  }
+  positions_[self_] = pose_.position;
+  assignment_ = assign_help(cells, positions_, mission_.max_speed(), assignment_);
+  const int target = mission_.controller.bc.share_work ? assignment_.works_in[self_] : self_;
+  if (target != works_in_) set_work_area(target);
 }
 
 int AgentCore::merge(const CoverageDelta& delta) {
   newly_covered_.clear();
   const int raised = coverage_.merge(delta, &newly_covered_);
-  if (!own_cell_.empty()) {
-    for (CellIndex c : newly_covered_) {
-      if (own_cell_[c]) --own_uncovered_;
-    }
+  for (CellIndex c : newly_covered_) count_newly_covered(c);
+  if (delta.robot < positions_.size() && delta.step >= position_steps_[delta.robot]) {
+    positions_[delta.robot] = delta.position;
+    position_steps_[delta.robot] = delta.step;
   }
   return raised;
 }
 
-CoverageDelta AgentCore::take_delta() { return coverage_.take_delta(self_, last_ ? last_->step : 0); }
+CoverageDelta AgentCore::take_delta() {
+  CoverageDelta d = coverage_.take_delta(self_, last_ ? last_->step : 0);
+  d.position = pose_.position;
+  return d;
+}
 
 AgentMode AgentCore::mode() const {
   if (coverage_.covered_cells() == coverage_.cell_count()) return AgentMode::kFinished;
@@ -105,7 +154,8 @@ ControllerOutput AgentCore::decide() {
   in.pose = pose_;
   in.neighbour_offsets = localization_->neighbour_offsets(*last_, pose_);
   in.coverage = &coverage_;
-  in.area = SearchArea{&own_cell_, own_uncovered_};
+  if (exchange_due(last_->step)) rebalance();
+  in.area = SearchArea{&work_mask_, work_uncovered_, !mission_.controller.bc.share_work};
   in.max_speed = mission_.max_speed();
   return controller_->step(in, rng_);
 }

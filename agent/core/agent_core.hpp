@@ -13,6 +13,7 @@
 #include "agent/core/coverage_replica.hpp"
 #include "agent/core/localization.hpp"
 #include "agent/core/voronoi.hpp"
+#include "agent/core/work_sharing.hpp"
 #include "common/disk_sweep.hpp"
 #include "common/grid.hpp"
 #include "common/messages.hpp"
@@ -49,9 +50,15 @@ class AgentCore {
   const CoverageReplica& coverage() const { return coverage_; }
   const VoronoiCell& voronoi_cell() const { return cell_polygon_; }
   int own_uncovered() const { return own_uncovered_; }
+  /// Owner id of the cell this robot works in now (itself, a robot it helps, or -1).
+  int works_in() const { return works_in_; }
 
  private:
   void record_visits(const std::vector<CellIndex>& cells);
+  void count_newly_covered(CellIndex cell);
+  /// Recomputes the work-sharing assignment (at exchange steps, when replicas agree).
+  void rebalance();
+  void set_work_area(int owner);
 
   MissionConfig mission_;
   RobotId self_;
@@ -68,6 +75,16 @@ class AgentCore {
   VoronoiCell cell_polygon_;
   int own_uncovered_ = 0;
   std::vector<CellIndex> newly_covered_;
+  /// Voronoi owner of every grid cell.
+  std::vector<RobotId> owner_;
+  /// Last known position of every robot (from its coverage deltas; own pose for self).
+  std::vector<std::optional<Vec2>> positions_;
+  std::vector<Step> position_steps_;
+  HelpAssignment assignment_;
+  /// The cell worked in (owner id, -1: none) and its mask and uncovered count.
+  int works_in_ = -1;
+  std::vector<std::uint8_t> work_mask_;
+  int work_uncovered_ = 0;
 };
 
 }  // namespace swarm

@@ -10,7 +10,8 @@ namespace {
 
 bool wanted(CellIndex cell, const CoverageReplica& coverage, const SearchArea& area) {
   if (coverage.covered(cell)) return false;
-  return area.own_uncovered == 0 || (*area.own_cell)[cell] != 0;
+  if (area.own_uncovered == 0) return area.elsewhere_when_done;
+  return (*area.own_cell)[cell] != 0;
 }
 
 /// Unsigned angle (rad) between two non-zero vectors.

@@ -20,6 +20,9 @@ struct SearchArea {
   const std::vector<std::uint8_t>* own_cell = nullptr;
   /// Uncovered cells left in the own cell (0: search in other cells, line 10).
   int own_uncovered = 0;
+  /// With nothing left in the own cell: search every other cell (true, the paper's line
+  /// 10) or hold still (false: work sharing decided nobody needs this robot now).
+  bool elsewhere_when_done = true;
 };
 
 /// Everything a controller may use for one decision.

@@ -144,6 +144,8 @@ swarm_dds::Coverage to_sample(const CoverageDelta& delta) {
   swarm_dds::Coverage c;
   c.robot_id(delta.robot);
   c.step(delta.step);
+  c.x(delta.position.x());
+  c.y(delta.position.y());
   c.counts().reserve(delta.counts.size());
   for (const auto& [cell, count] : delta.counts) {
     swarm_dds::CellCount cc;
@@ -162,9 +164,14 @@ Checked<CoverageDelta> from_sample(const swarm_dds::Coverage& c, const SampleLim
                 std::to_string(limits.cell_count);
     return out;
   }
+  if (!finite(c.x()) || !finite(c.y())) {
+    out.error = "non-finite position";
+    return out;
+  }
   CoverageDelta d;
   d.robot = c.robot_id();
   d.step = c.step();
+  d.position = Vec2(c.x(), c.y());
   d.counts.reserve(c.counts().size());
   for (const auto& cc : c.counts()) {
     if (cc.cell() >= limits.cell_count) {

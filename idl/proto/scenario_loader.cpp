@@ -150,6 +150,7 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
   m.controller.bc.stuck_fraction = bc.stuck_fraction();
   v.range(at("stuck_fraction"), bc.stuck_fraction(), 0.0, 1.0);
   m.controller.bc.frontier_bias = bc.frontier_bias();
+  m.controller.bc.share_work = bc.share_work();
 
   std::set<int> ids;
   for (int i = 0; i < s.target_size(); ++i) {

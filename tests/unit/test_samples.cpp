@@ -12,18 +12,19 @@ namespace {
 const dds::SampleLimits kLimits{5, 100, 16};
 
 TEST(Samples, RoundTripOfACoverageDelta) {
-  CoverageDelta d{2, 30, {{1, 1}, {5, 3}}};
+  CoverageDelta d{2, 30, Vec2(0.5, 1.5), {{1, 1}, {5, 3}}};
   const auto back = dds::from_sample(dds::to_sample(d), kLimits);
   ASSERT_TRUE(back.value) << back.error;
   EXPECT_EQ(back.value->robot, 2);
   EXPECT_EQ(back.value->step, 30u);
   EXPECT_EQ(back.value->counts, d.counts);
+  EXPECT_EQ(back.value->position, d.position);
 }
 
 TEST(Samples, RejectsBadCoverage) {
-  EXPECT_FALSE(dds::from_sample(dds::to_sample(CoverageDelta{7, 0, {}}), kLimits).value);       // robot id
-  EXPECT_FALSE(dds::from_sample(dds::to_sample(CoverageDelta{1, 0, {{100, 1}}}), kLimits).value);  // cell
-  EXPECT_FALSE(dds::from_sample(dds::to_sample(CoverageDelta{1, 0, {{5, 1}, {5, 2}}}), kLimits).value);
+  EXPECT_FALSE(dds::from_sample(dds::to_sample(CoverageDelta{7, 0, Vec2(0.5, 1.5), {}}), kLimits).value);       // robot id
+  EXPECT_FALSE(dds::from_sample(dds::to_sample(CoverageDelta{1, 0, Vec2(0.5, 1.5), {{100, 1}}}), kLimits).value);  // cell
+  EXPECT_FALSE(dds::from_sample(dds::to_sample(CoverageDelta{1, 0, Vec2(0.5, 1.5), {{5, 1}, {5, 2}}}), kLimits).value);
 }
 
 TEST(Samples, RejectsNonFiniteCommandsAndPoses) {

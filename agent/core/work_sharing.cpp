@@ -1,0 +1,40 @@
+#include "agent/core/work_sharing.hpp"
+
+namespace swarm {
+
+HelpAssignment assign_help(const std::vector<CellWork>& cells, const std::vector<std::optional<Vec2>>& positions,
+                           double speed, const HelpAssignment& previous, double stickiness) {
+  const int n = static_cast<int>(cells.size());
+  HelpAssignment out;
+  out.works_in.assign(static_cast<std::size_t>(n), -1);
+  std::vector<int> workers(static_cast<std::size_t>(n), 0);
+  for (int j = 0; j < n; ++j) {
+    if (cells[j].remaining > 0) {
+      out.works_in[j] = j;  // the owner works its own cell
+      workers[j] = 1;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (cells[i].remaining > 0 || !positions[i]) continue;
+    const int before = i < static_cast<int>(previous.works_in.size()) ? previous.works_in[i] : -1;
+    int best = -1;
+    double best_score = 0.0;
+    for (int j = 0; j < n; ++j) {
+      if (cells[j].remaining == 0) continue;
+      const double load = static_cast<double>(cells[j].remaining) / static_cast<double>(workers[j] + 1);
+      const double travel_steps = (cells[j].centroid - *positions[i]).norm() / speed;
+      if (travel_steps >= load) continue;  // the work would be done before it arrives
+      const double gain = load - travel_steps;  // work left for it on arrival
+      const double score = j == before ? stickiness * gain : gain;
+      if (score > best_score) {
+        best_score = score;
+        best = j;
+      }
+    }
+    out.works_in[i] = best;
+    if (best >= 0) ++workers[best];
+  }
+  return out;
+}
+
+}  // namespace swarm
