@@ -37,12 +37,18 @@ AgentNode::~AgentNode() {
 }
 
 void AgentNode::assert_liveliness_loop() {
-  // MANUAL_BY_TOPIC: the process asserts each writer while it lives; a killed or stopped
-  // process stops asserting and its peers see the lease (1 s) expire.
+  // MANUAL_BY_TOPIC: while the process lives, every writer that peers watch (coverage for
+  // the agents, command for the world) is asserted unless it wrote within the last
+  // 300 ms (a write asserts too); a killed or stopped process stops, and its peers see
+  // the 1 s lease expire. Asserting only idle writers keeps this traffic near zero
+  // during a fast lockstep run.
+  constexpr auto kIdle = std::chrono::milliseconds(300);
   while (liveliness_running_) {
-    for (auto* w : {command_writer_.load(), state_writer_, coverage_writer_}) {
-      if (w != nullptr) w->assert_liveliness();
+    const auto now = Clock::now().time_since_epoch().count();
+    if (auto* w = command_writer_.load(); w != nullptr && now - last_command_write_.load() > kIdle.count() * 1000000) {
+      w->assert_liveliness();
     }
+    if (now - last_coverage_write_.load() > kIdle.count() * 1000000) coverage_writer_->assert_liveliness();
     std::this_thread::sleep_for(std::chrono::milliseconds(250));
   }
 }
@@ -186,6 +192,7 @@ AgentNodeStats AgentNode::run() {
     if (core_.exchange_due(k)) {
       swarm_dds::Coverage delta = dds::to_sample(core_.take_delta());
       coverage_writer_->write(&delta);
+      last_coverage_write_ = Clock::now().time_since_epoch().count();
       const bool complete = wait_peers([&] {
         return std::all_of(live.begin(), live.end(), [&](RobotId p) {
           if (p == self_) return true;
@@ -202,6 +209,7 @@ AgentNodeStats AgentNode::run() {
     const ControllerOutput out = core_.decide();
     swarm_dds::Command command = dds::to_sample(self_, k, out.command);
     command_writer_.load()->write(&command);
+    last_command_write_ = Clock::now().time_since_epoch().count();
   }
   return stats_;
 }

@@ -81,6 +81,9 @@ class AgentNode {
   AgentNodeStats stats_;
   std::atomic<bool> stop_requested_{false};
   std::atomic<bool> liveliness_running_{true};
+  /// steady_clock time (ns) of the last write on the writers peers watch.
+  std::atomic<std::int64_t> last_command_write_{0};
+  std::atomic<std::int64_t> last_coverage_write_{0};
   std::thread liveliness_thread_;
 };
 

@@ -79,11 +79,11 @@
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
       </qos>
-      <!-- A lost sample is repaired within 50 ms (the default heartbeat is 3 s). -->
+      <!-- A lost sample is repaired within 200 ms (the default heartbeat is 3 s). -->
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
-          <nanosec>50000000</nanosec>
+          <nanosec>200000000</nanosec>
         </heartbeatPeriod>
       </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -122,11 +122,11 @@
           </lease_duration>
         </liveliness>
       </qos>
-      <!-- A lost sample is repaired within 50 ms (the default heartbeat is 3 s). -->
+      <!-- A lost sample is repaired within 200 ms (the default heartbeat is 3 s). -->
       <times>
         <heartbeatPeriod>
           <sec>0</sec>
-          <nanosec>50000000</nanosec>
+          <nanosec>200000000</nanosec>
         </heartbeatPeriod>
       </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
