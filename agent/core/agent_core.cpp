@@ -29,6 +29,11 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
 }
 
 void AgentCore::count_newly_covered(CellIndex c) {
+  if (!owner_.empty()) {
+    CellWork& w = cell_work_[owner_[c]];
+    --w.remaining;
+    uncovered_sum_[owner_[c]] -= grid_.centre(c);
+  }
   if (!own_cell_.empty() && own_cell_[c]) --own_uncovered_;
   if (!work_mask_.empty() && work_mask_[c]) --work_uncovered_;
 }
@@ -83,6 +88,13 @@ void AgentCore::partition(const std::vector<PeerState>& initial_states) {
       if (!coverage_.covered(static_cast<CellIndex>(c))) ++own_uncovered_;
     }
   }
+  cell_work_.assign(n, CellWork{});
+  uncovered_sum_.assign(n, Vec2(0.0, 0.0));
+  for (std::size_t c = 0; c < owner_.size(); ++c) {
+    if (coverage_.covered(static_cast<CellIndex>(c))) continue;
+    ++cell_work_[owner_[c]].remaining;
+    uncovered_sum_[owner_[c]] += grid_.centre(static_cast<CellIndex>(c));
+  }
   positions_.assign(n, std::nullopt);
   position_steps_.assign(n, 0);
   for (const auto& st : initial_states) positions_[st.robot] = st.pose.position;
@@ -108,19 +120,12 @@ void AgentCore::set_work_area(int owner) {
 }
 
 void AgentCore::rebalance() {
-  const auto n = static_cast<std::size_t>(mission_.robots.count);
-  std::vector<CellWork> cells(n);
-  for (std::size_t c = 0; c < owner_.size(); ++c) {
-    if (coverage_.covered(static_cast<CellIndex>(c))) continue;
-    CellWork& w = cells[owner_[c]];
-    ++w.remaining;
-    w.centroid += grid_.centre(static_cast<CellIndex>(c));
-  }
-  for (auto& w : cells) {
-    if (w.remaining > 0) w.centroid /= static_cast<double>(w.remaining);
+  for (std::size_t j = 0; j < cell_work_.size(); ++j) {
+    CellWork& w = cell_work_[j];
+    w.centroid = w.remaining > 0 ? Vec2(uncovered_sum_[j] / static_cast<double>(w.remaining)) : Vec2(0.0, 0.0);
   }
   positions_[self_] = pose_.position;
-  assignment_ = assign_help(cells, positions_, mission_.max_speed(), assignment_);
+  assignment_ = assign_help(cell_work_, positions_, mission_.max_speed(), assignment_);
   const int target = mission_.controller.bc.share_work ? assignment_.works_in[self_] : self_;
   if (target != works_in_) set_work_area(target);
 }

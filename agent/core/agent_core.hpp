@@ -81,6 +81,10 @@ class AgentCore {
   std::vector<std::optional<Vec2>> positions_;
   std::vector<Step> position_steps_;
   HelpAssignment assignment_;
+  /// Uncovered cells per Voronoi cell (by owner) and the sum of their centres, kept
+  /// up to date as cells get covered.
+  std::vector<CellWork> cell_work_;
+  std::vector<Vec2> uncovered_sum_;
   /// The cell worked in (owner id, -1: none) and its mask and uncovered count.
   int works_in_ = -1;
   std::vector<std::uint8_t> work_mask_;
