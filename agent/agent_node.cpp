@@ -18,7 +18,8 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
       participant_(mission.lockstep.domain_id, "swarm_agent_" + std::to_string(id), dds::agent_participant_id(id)),
       sensing_inbox_(waker_),
       state_inbox_(waker_),
-      coverage_inbox_(waker_) {
+      coverage_inbox_(waker_),
+      targets_inbox_(waker_) {
   using namespace swarm_dds;
   sensing_reader_ = participant_.reader(participant_.topic<SensingPubSubType>(dds::sensing_topic(id)), "world_reader",
                                         &sensing_inbox_);
@@ -26,6 +27,9 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
   auto* coverage_topic = participant_.topic<CoveragePubSubType>(dds::kCoverageTopic);
   state_reader_ = participant_.reader(state_topic, "agent_reader", &state_inbox_);
   coverage_reader_ = participant_.reader(coverage_topic, "agent_reader", &coverage_inbox_);
+  auto* targets_topic = participant_.topic<TargetReportPubSubType>(dds::kTargetsTopic);
+  targets_reader_ = participant_.reader(targets_topic, "agent_reader", &targets_inbox_);
+  targets_writer_ = participant_.writer(targets_topic, "agent_writer");
   state_writer_ = participant_.writer(state_topic, "agent_writer");
   coverage_writer_ = participant_.writer(coverage_topic, "agent_writer");
   liveliness_thread_ = std::thread([this] { assert_liveliness_loop(); });
@@ -90,6 +94,17 @@ void AgentNode::drain_peers() {
     }
     if (checked.value->step == 0) initial_states_[checked.value->robot] = *checked.value;
   }
+  for (const auto& sample : targets_inbox_.drain()) {
+    auto checked = dds::from_sample(sample, limits_);
+    if (!checked.value) {
+      ++stats_.rejected_samples;
+      spdlog::warn("agent {}: rejected a target report: {}", self_, checked.error);
+      continue;
+    }
+    if (core_.merge_target(*checked.value)) {
+      spdlog::debug("agent {}: target {} reported by robot {}", self_, checked.value->target, checked.value->reporter);
+    }
+  }
   for (const auto& sample : coverage_inbox_.drain()) {
     if (sample.robot_id() == self_) continue;  // our own delta, already counted
     auto checked = dds::from_sample(sample, limits_);
@@ -129,7 +144,8 @@ void AgentNode::wait_for_peers_matched() {
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
   auto matched = [&] {
     return dds::matched_writers(sensing_reader_) >= 1 && dds::matched_writers(state_reader_) >= n && dds::matched_writers(coverage_reader_) >= n &&
-           dds::matched_readers(state_writer_) >= n && dds::matched_readers(coverage_writer_) >= n;
+           dds::matched_readers(state_writer_) >= n && dds::matched_readers(coverage_writer_) >= n &&
+           dds::matched_writers(targets_reader_) >= n && dds::matched_readers(targets_writer_) >= n;
   };
   while (!matched() && !stop_requested_) {
     if (Clock::now() > deadline) {
@@ -165,6 +181,12 @@ AgentNodeStats AgentNode::run() {
     const auto& [frame, live] = *checked.value;
     core_.observe(frame);
     stats_.last_step = k;
+    for (const auto& report : core_.take_target_reports()) {
+      swarm_dds::TargetReport r = dds::to_sample(report);
+      targets_writer_->write(&r);
+      spdlog::info("agent {}: target {} seen at ({:.2f}, {:.2f}) at step {}", self_, report.target, report.position.x(),
+                   report.position.y(), k);
+    }
 
     if (!core_.partitioned()) {
       swarm_dds::RobotState own = dds::to_sample(core_.state());

@@ -68,9 +68,12 @@ class AgentNode {
   dds::Inbox<swarm_dds::Sensing> sensing_inbox_;
   dds::Inbox<swarm_dds::RobotState> state_inbox_;
   dds::Inbox<swarm_dds::Coverage> coverage_inbox_;
+  dds::Inbox<swarm_dds::TargetReport> targets_inbox_;
   eprosima::fastdds::dds::DataReader* sensing_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* state_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* coverage_reader_ = nullptr;
+  eprosima::fastdds::dds::DataReader* targets_reader_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* targets_writer_ = nullptr;
   std::atomic<eprosima::fastdds::dds::DataWriter*> command_writer_{nullptr};
   eprosima::fastdds::dds::DataWriter* state_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* coverage_writer_ = nullptr;

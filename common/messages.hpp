@@ -40,6 +40,16 @@ struct PeerState {
   AgentMode mode = AgentMode::kSearching;
 };
 
+/// A target seen by an agent (shared on the targets topic; every agent keeps the same list).
+struct TargetReport {
+  int target = 0;
+  RobotId reporter = 0;
+  /// Step of the sighting.
+  Step step = 0;
+  /// Estimated target position (m, swarm frame).
+  Vec2 position{0.0, 0.0};
+};
+
 /// Absolute visit counters of one robot for the cells that changed since its last delta.
 struct CoverageDelta {
   RobotId robot = 0;

@@ -23,6 +23,11 @@ RunSummary run_inproc(const MissionConfig& mission, const ProgressFn& progress) 
     const Step k = world.step();
     const auto live = world.live_robots();
     for (RobotId i : live) agents[i]->observe(world.sense(i));
+    for (RobotId i : live) {
+      for (const auto& report : agents[i]->take_target_reports()) {
+        for (RobotId j : live) agents[j]->merge_target(report);
+      }
+    }
     if (k == 0) {
       std::vector<PeerState> states;
       for (RobotId i : live) states.push_back(agents[i]->state());

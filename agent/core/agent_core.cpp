@@ -6,10 +6,10 @@
 
 namespace swarm {
 
-std::vector<Vec2> MissionFrameLocalization::neighbour_offsets(const SensingFrame& sensing, const Pose2& own) const {
+std::vector<Vec2> MissionFrameLocalization::offsets(const std::vector<RangeBearing>& readings, const Pose2& own) const {
   std::vector<Vec2> out;
-  out.reserve(sensing.neighbours.size());
-  for (const auto& n : sensing.neighbours) {
+  out.reserve(readings.size());
+  for (const auto& n : readings) {
     const double angle = own.heading + n.bearing;
     out.emplace_back(n.range * std::cos(angle), n.range * std::sin(angle));
   }
@@ -60,6 +60,31 @@ void AgentCore::observe(const SensingFrame& sensing) {
   }
   pose_ = pose;
   last_ = sensing;
+  const auto target_offsets = localization_->offsets(sensing.targets, pose_);
+  for (std::size_t i = 0; i < sensing.targets.size(); ++i) {
+    const TargetReport seen{sensing.targets[i].id, self_, sensing.step, Vec2(pose_.position + target_offsets[i])};
+    if (merge_target(seen)) {
+      pending_reports_.push_back(seen);
+      leading_ = true;
+    }
+  }
+}
+
+bool AgentCore::merge_target(const TargetReport& report) {
+  auto [it, inserted] = known_targets_.try_emplace(report.target, report);
+  if (inserted) return true;
+  // Every agent keeps the earliest sighting (ties: lowest reporter id), whatever the order.
+  TargetReport& known = it->second;
+  if (report.step < known.step || (report.step == known.step && report.reporter < known.reporter)) {
+    known = report;
+  }
+  return false;
+}
+
+std::vector<TargetReport> AgentCore::take_target_reports() {
+  std::vector<TargetReport> out;
+  out.swap(pending_reports_);
+  return out;
 }
 
 PeerState AgentCore::state() const {
@@ -149,7 +174,7 @@ CoverageDelta AgentCore::take_delta() {
 
 AgentMode AgentCore::mode() const {
   if (coverage_.covered_cells() == coverage_.cell_count()) return AgentMode::kFinished;
-  return AgentMode::kSearching;
+  return leading_ ? AgentMode::kLeading : AgentMode::kSearching;
 }
 
 ControllerOutput AgentCore::decide() {
@@ -157,7 +182,7 @@ ControllerOutput AgentCore::decide() {
   ControllerInput in;
   in.step = last_->step;
   in.pose = pose_;
-  in.neighbour_offsets = localization_->neighbour_offsets(*last_, pose_);
+  in.neighbour_offsets = localization_->offsets(last_->neighbours, pose_);
   in.coverage = &coverage_;
   if (exchange_due(last_->step)) rebalance();
   in.area = SearchArea{&work_mask_, work_uncovered_, !mission_.controller.bc.share_work};

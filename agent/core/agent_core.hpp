@@ -5,6 +5,7 @@
 /// Per step k: observe(sensing k); if exchange_due(k): take_delta(k), publish it, merge
 /// every live peer's delta of step k; then decide() and send the command.
 /// Step 0 additionally exchanges initial states: start() before, partition() after.
+#include <map>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -45,6 +46,14 @@ class AgentCore {
   /// Decides the command for the last observed step.
   ControllerOutput decide();
 
+  /// Targets first seen by this robot since the last call (to publish on `targets`).
+  std::vector<TargetReport> take_target_reports();
+  /// Adds a peer's target report. @returns true if the target was unknown.
+  bool merge_target(const TargetReport& report);
+  const std::map<int, TargetReport>& known_targets() const { return known_targets_; }
+
+  /// Searching; leading once it has seen a target itself (paper: it reports it and
+  /// leads); finished when its replica holds the whole field covered.
   AgentMode mode() const;
   bool partitioned() const { return !own_cell_.empty(); }
   const CoverageReplica& coverage() const { return coverage_; }
@@ -75,6 +84,9 @@ class AgentCore {
   VoronoiCell cell_polygon_;
   int own_uncovered_ = 0;
   std::vector<CellIndex> newly_covered_;
+  std::map<int, TargetReport> known_targets_;
+  std::vector<TargetReport> pending_reports_;
+  bool leading_ = false;
   /// Voronoi owner of every grid cell.
   std::vector<RobotId> owner_;
   /// Last known position of every robot (from its coverage deltas; own pose for self).

@@ -13,8 +13,9 @@ class Localization {
   virtual ~Localization() = default;
   /// Own pose in the swarm frame from this step's sensing.
   virtual Pose2 own_pose(const SensingFrame& sensing) const = 0;
-  /// Neighbour positions relative to the robot, in swarm-frame axes (m).
-  virtual std::vector<Vec2> neighbour_offsets(const SensingFrame& sensing, const Pose2& own) const = 0;
+  /// Positions of sensed objects (neighbours, targets) relative to the robot, in
+  /// swarm-frame axes (m), from range-and-bearing readings in the robot frame.
+  virtual std::vector<Vec2> offsets(const std::vector<RangeBearing>& readings, const Pose2& own) const = 0;
 };
 
 /// Odometry already in the mission frame (the simulator's default until the local
@@ -22,7 +23,7 @@ class Localization {
 class MissionFrameLocalization final : public Localization {
  public:
   Pose2 own_pose(const SensingFrame& sensing) const override { return sensing.odometry; }
-  std::vector<Vec2> neighbour_offsets(const SensingFrame& sensing, const Pose2& own) const override;
+  std::vector<Vec2> offsets(const std::vector<RangeBearing>& readings, const Pose2& own) const override;
 };
 
 }  // namespace swarm

@@ -188,4 +188,25 @@ Checked<CoverageDelta> from_sample(const swarm_dds::Coverage& c, const SampleLim
   return out;
 }
 
+swarm_dds::TargetReport to_sample(const TargetReport& report) {
+  swarm_dds::TargetReport r;
+  r.target_id(static_cast<uint16_t>(report.target));
+  r.reporter(report.reporter);
+  r.step(report.step);
+  r.x(report.position.x());
+  r.y(report.position.y());
+  return r;
+}
+
+Checked<TargetReport> from_sample(const swarm_dds::TargetReport& r, const SampleLimits& limits) {
+  Checked<TargetReport> out;
+  if (out.error = robot_id_error(r.reporter(), limits); !out.error.empty()) return out;
+  if (!finite(r.x()) || !finite(r.y())) {
+    out.error = "non-finite target position";
+    return out;
+  }
+  out.value = TargetReport{r.target_id(), r.reporter(), r.step(), Vec2(r.x(), r.y())};
+  return out;
+}
+
 }  // namespace swarm::dds

@@ -39,4 +39,7 @@ Checked<PeerState> from_sample(const swarm_dds::RobotState& s, const SampleLimit
 swarm_dds::Coverage to_sample(const CoverageDelta& delta);
 Checked<CoverageDelta> from_sample(const swarm_dds::Coverage& c, const SampleLimits& limits);
 
+swarm_dds::TargetReport to_sample(const TargetReport& report);
+Checked<TargetReport> from_sample(const swarm_dds::TargetReport& r, const SampleLimits& limits);
+
 }  // namespace swarm::dds

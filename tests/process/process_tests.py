@@ -101,8 +101,8 @@ def check_clean(domain, shm_before):
 def five_agents_full_coverage(r):
     domain = 51
     shm = shm_files()
-    rc, log, s, seen = r.run(["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain)],
-                             watch_domain=domain)
+    rc, log, s, seen = r.run(["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain),
+                              "--log-level", "info"], watch_domain=domain)
     if rc != 0 or s is None:
         fail(f"exit code {rc}\n{log}")
     if not s["full_coverage"] or s["coverage_pct"] != 100.0:
@@ -115,6 +115,10 @@ def five_agents_full_coverage(r):
         reported = json.load(f)
     if set(reported["agent_pids"]) != agents or len(reported["agent_pids"]) != 5:
         fail(f"launcher reports agent PIDs {reported['agent_pids']}, seen {sorted(agents)}")
+    if "7" not in s["targets_detected"]:
+        fail(f"target 7 of small_5.pbtxt not detected: {s['targets_detected']}")
+    if "target 7 seen" not in log:
+        fail("no agent reported target 7")
     if s["driver"] != "lockstep-dds" or s["silent_robot_steps"] != 0:
         fail(f"unexpected summary: {s}")
     check_clean(domain, shm)
