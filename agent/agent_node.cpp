@@ -84,39 +84,34 @@ std::optional<swarm_dds::Sensing> AgentNode::wait_sensing(std::optional<Step> af
   return std::nullopt;
 }
 
+template <class Sample, class Handle>
+void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, const char* topic, Handle handle) {
+  for (const auto& sample : inbox.drain()) {
+    auto checked = dds::from_sample(sample, limits_);
+    if (!checked.value) {
+      ++stats_.rejected_samples;
+      spdlog::warn("agent {}: rejected a {} sample: {}", self_, topic, checked.error);
+      continue;
+    }
+    handle(*checked.value);
+  }
+}
+
 void AgentNode::drain_peers() {
-  for (const auto& sample : state_inbox_.drain()) {
-    auto checked = dds::from_sample(sample, limits_);
-    if (!checked.value) {
-      ++stats_.rejected_samples;
-      spdlog::warn("agent {}: rejected a robot_state sample: {}", self_, checked.error);
-      continue;
+  drain_valid(state_inbox_, "robot_state", [&](const PeerState& state) {
+    if (state.step == 0) initial_states_[state.robot] = state;
+  });
+  drain_valid(targets_inbox_, "targets", [&](const TargetReport& report) {
+    if (core_.merge_target(report)) {
+      spdlog::debug("agent {}: target {} reported by robot {}", self_, report.target, report.reporter);
     }
-    if (checked.value->step == 0) initial_states_[checked.value->robot] = *checked.value;
-  }
-  for (const auto& sample : targets_inbox_.drain()) {
-    auto checked = dds::from_sample(sample, limits_);
-    if (!checked.value) {
-      ++stats_.rejected_samples;
-      spdlog::warn("agent {}: rejected a target report: {}", self_, checked.error);
-      continue;
-    }
-    if (core_.merge_target(*checked.value)) {
-      spdlog::debug("agent {}: target {} reported by robot {}", self_, checked.value->target, checked.value->reporter);
-    }
-  }
-  for (const auto& sample : coverage_inbox_.drain()) {
-    if (sample.robot_id() == self_) continue;  // our own delta, already counted
-    auto checked = dds::from_sample(sample, limits_);
-    if (!checked.value) {
-      ++stats_.rejected_samples;
-      spdlog::warn("agent {}: rejected a coverage sample: {}", self_, checked.error);
-      continue;
-    }
-    core_.merge(*checked.value);
-    Step& latest = peer_delta_step_[checked.value->robot];
-    latest = std::max(latest, checked.value->step);
-  }
+  });
+  drain_valid(coverage_inbox_, "coverage", [&](const CoverageDelta& delta) {
+    if (delta.robot == self_) return;  // our own delta, already counted
+    core_.merge(delta);
+    Step& latest = peer_delta_step_[delta.robot];
+    latest = std::max(latest, delta.step);
+  });
 }
 
 template <class Pred>

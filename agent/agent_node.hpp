@@ -51,6 +51,10 @@ class AgentNode {
   /// The next sensing frame after `after` (or of step 0 first).
   std::optional<swarm_dds::Sensing> wait_sensing(std::optional<Step> after);
   void drain_peers();
+  /// Validates every queued sample of `inbox`; counts and logs the bad ones, hands the
+  /// good ones (as core structs) to `handle`.
+  template <class Sample, class Handle>
+  void drain_valid(dds::Inbox<Sample>& inbox, const char* topic, Handle handle);
   /// Blocks until every peer endpoint is matched, then creates the command writer.
   void wait_for_peers_matched();
   /// Waits until `ready()` holds, draining peer samples. @returns false on timeout.
