@@ -1,6 +1,7 @@
 #include "agent/core/agent_core.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -128,18 +129,40 @@ void AgentCore::partition(const std::vector<PeerState>& initial_states) {
 
 void AgentCore::set_work_area(int owner) {
   works_in_ = owner;
-  if (owner == self_) {
+  if (owner == self_ && (assignment_.works_in.empty() || !mission_.controller.bc.share_work)) {
     work_mask_ = own_cell_;
     work_uncovered_ = own_uncovered_;
     return;
   }
   work_mask_.assign(owner_.size(), 0);
   work_uncovered_ = 0;
+  if (owner != cell_mask_owner_) {
+    cell_mask_owner_ = owner;
+    cell_mask_.assign(owner_.size(), 0);
+    for (std::size_t c = 0; c < owner_.size(); ++c) cell_mask_[c] = owner_[c] == owner ? 1 : 0;
+  }
   if (owner < 0) return;
+  // The robots working this Voronoi cell split its uncovered grid cells by nearness, so
+  // an owner and its helpers do not sweep the same part (ties: lowest id).
+  std::vector<std::pair<RobotId, Vec2>> workers;
+  for (std::size_t i = 0; i < assignment_.works_in.size(); ++i) {
+    if (assignment_.works_in[i] == owner && positions_[i]) workers.emplace_back(static_cast<RobotId>(i), *positions_[i]);
+  }
   for (std::size_t c = 0; c < owner_.size(); ++c) {
-    if (owner_[c] == owner) {
+    if (owner_[c] != owner || coverage_.covered(static_cast<CellIndex>(c))) continue;
+    const Vec2 centre = grid_.centre(static_cast<CellIndex>(c));
+    RobotId nearest = self_;
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& [id, p] : workers) {
+      const double d = (p - centre).squaredNorm();
+      if (d < best) {
+        best = d;
+        nearest = id;
+      }
+    }
+    if (nearest == self_) {
       work_mask_[c] = 1;
-      if (!coverage_.covered(static_cast<CellIndex>(c))) ++work_uncovered_;
+      ++work_uncovered_;
     }
   }
 }
@@ -151,8 +174,13 @@ void AgentCore::rebalance() {
   }
   positions_[self_] = pose_.position;
   assignment_ = assign_help(cell_work_, positions_, mission_.max_speed(), assignment_);
-  const int target = mission_.controller.bc.share_work ? assignment_.works_in[self_] : self_;
-  if (target != works_in_) set_work_area(target);
+  if (!mission_.controller.bc.share_work) return;
+  const int target = assignment_.works_in[self_];
+  int workers = 0;
+  for (int w : assignment_.works_in) workers += target >= 0 && w == target ? 1 : 0;
+  // Re-split whenever the cell is shared (the workers move); keep the mask otherwise.
+  if (target != works_in_ || workers > 1 || shared_last_) set_work_area(target);
+  shared_last_ = workers > 1;
 }
 
 int AgentCore::merge(const CoverageDelta& delta) {
@@ -186,6 +214,10 @@ ControllerOutput AgentCore::decide() {
   in.coverage = &coverage_;
   if (exchange_due(last_->step)) rebalance();
   in.area = SearchArea{&work_mask_, work_uncovered_, !mission_.controller.bc.share_work};
+  if (work_uncovered_ == 0 && works_in_ >= 0 && cell_mask_owner_ == works_in_ && cell_work_[works_in_].remaining > 0) {
+    // Its share of a split cell is done before the next exchange: help with the rest.
+    in.area = SearchArea{&cell_mask_, cell_work_[works_in_].remaining, false};
+  }
   in.max_speed = mission_.max_speed();
   return controller_->step(in, rng_);
 }

@@ -101,6 +101,11 @@ class AgentCore {
   int works_in_ = -1;
   std::vector<std::uint8_t> work_mask_;
   int work_uncovered_ = 0;
+  /// The work area was split with other robots at the last exchange.
+  bool shared_last_ = false;
+  /// Mask of the whole Voronoi cell worked in (owner cell_mask_owner_).
+  std::vector<std::uint8_t> cell_mask_;
+  int cell_mask_owner_ = -2;
 };
 
 }  // namespace swarm
