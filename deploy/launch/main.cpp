@@ -1,6 +1,7 @@
 // swarm_launch: runs a mission (world + N agent processes over DDS, or --inproc in one
 // process) and prints its summary.
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -56,6 +57,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   app.add_flag("-q,--quiet", quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);
+  spdlog::set_default_logger(spdlog::stderr_color_mt("launch"));
 
   swarm::MissionConfig mission;
   try {

@@ -205,6 +205,43 @@ def ctrl_c_cleans_up(r):
     print("ok: SIGINT stopped every child and left no shared-memory file")
 
 
+def crashed_agent_fails_the_run(r):
+    domain = 55
+    shm = shm_files()
+    cmd = [r.launch, "-q", "--scenario", r.scenario("paper_e1.pbtxt"), "--robots", "4", "--domain", str(domain)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 30
+    agents = []
+    while len(agents) < 4:
+        if time.monotonic() > deadline or proc.poll() is not None:
+            proc.kill()
+            fail("the mission did not start")
+        agents = sorted(pid for pid, exe in processes_on_domain(domain).items() if exe == "swarm_agent")
+        time.sleep(0.05)
+    time.sleep(2.0)
+    os.kill(agents[1], signal.SIGKILL)
+    try:
+        out, err = proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        fail("swarm_launch did not end within 30 s of an agent crash")
+    if proc.returncode != 4 or "ended before the world" not in err:
+        fail(f"exit code {proc.returncode} after an agent crash, expected 4 with the reason: {err[-500:]}")
+    check_clean(domain, shm)
+    print(f"ok: agent crash detected ({err.strip().splitlines()[-1]}), every child stopped, no file left")
+
+
+def timeout_fails_the_run(r):
+    domain = 56
+    shm = shm_files()
+    rc, log, s, _ = r.run(["--scenario", r.scenario("paper_e1.pbtxt"), "--robots", "3", "--domain", str(domain)],
+                          timeout=4)
+    if rc != 4 or "timed out" not in log:
+        fail(f"exit code {rc} for a run past --timeout, expected 4: {log[-500:]}")
+    check_clean(domain, shm)
+    print("ok: a run past --timeout fails with exit code 4 and leaves nothing behind")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("test")
@@ -212,7 +249,8 @@ def main():
     ap.add_argument("--scenarios", required=True)
     a = ap.parse_args()
     tests = {f.__name__: f for f in (five_agents_full_coverage, same_seed_same_summary, multiprocess_equals_inproc,
-                                     malformed_scenario, ctrl_c_cleans_up)}
+                                     malformed_scenario, ctrl_c_cleans_up, crashed_agent_fails_the_run,
+                                     timeout_fails_the_run)}
     if a.test not in tests:
         fail(f"unknown test {a.test}; known: {', '.join(tests)}")
     tests[a.test](Runner(a.bin_dir, a.scenarios))
