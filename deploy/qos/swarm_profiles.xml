@@ -22,8 +22,8 @@
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
-        <!-- Unicast discovery reaches participant ids 0..99 of the domain on this host. -->
-        <maxInitialPeersRange>100</maxInitialPeersRange>
+        <!-- Unicast discovery reaches participant ids 0..63 of the domain on this host. -->
+        <maxInitialPeersRange>64</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
 
@@ -43,13 +43,13 @@
             </locator>
           </initialPeersList>
           <discovery_config>
-            <!-- A killed process is dropped after 3 s (the default is 20 s). -->
+            <!-- A killed process is dropped after 3 s (the default is 20 s); announcing every
+                 second keeps discovery traffic low with tens of participants. -->
             <leaseDuration>
               <sec>3</sec>
             </leaseDuration>
             <leaseAnnouncement>
-              <sec>0</sec>
-              <nanosec>750000000</nanosec>
+              <sec>1</sec>
             </leaseAnnouncement>
           </discovery_config>
         </builtin>
