@@ -22,8 +22,8 @@
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
-        <!-- Unicast discovery reaches participant ids 0..63 of the domain on this host. -->
-        <maxInitialPeersRange>64</maxInitialPeersRange>
+        <!-- Unicast discovery reaches participant ids 0..119 (the world and 119 agents) of the domain on this host. -->
+        <maxInitialPeersRange>120</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
 
