@@ -66,6 +66,12 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return kBadInput;
   }
+  if (!inproc && qos_file.empty() && mission.robots.count > 119) {
+    spdlog::error("--robots {}: a multi-process run on one host takes at most 119 agents with the default QoS "
+                  "profile (fixed RTPS participant ids 1..119); use --inproc or --qos with another discovery setup",
+                  mission.robots.count);
+    return kBadInput;
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
