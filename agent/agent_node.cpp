@@ -15,11 +15,11 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
       core_(mission, id),
       limits_{mission.robots.count, static_cast<std::uint32_t>(Grid(mission.field, mission.grid_length()).cell_count()),
               1024},
-      participant_(mission.lockstep.domain_id, "swarm_agent_" + std::to_string(id), dds::agent_participant_id(id)),
       sensing_inbox_(waker_),
       state_inbox_(waker_),
       coverage_inbox_(waker_),
-      targets_inbox_(waker_) {
+      targets_inbox_(waker_),
+      participant_(mission.lockstep.domain_id, "swarm_agent_" + std::to_string(id), dds::agent_participant_id(id)) {
   using namespace swarm_dds;
   sensing_reader_ = participant_.reader(participant_.topic<SensingPubSubType>(dds::sensing_topic(id)), "world_reader",
                                         &sensing_inbox_);
@@ -116,7 +116,10 @@ void AgentNode::drain_peers() {
 
 template <class Pred>
 bool AgentNode::wait_peers(Pred ready) {
-  const auto deadline = Clock::now() + std::chrono::milliseconds(mission_.lockstep.command_timeout_ms);
+  // Peers' samples are reliable and transient-local: wait for them as long as for the
+  // world, so a slow peer delays the step instead of splitting the replicas.
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
   while (!stop_requested_) {
     const auto seen = waker_.generation();
     drain_peers();
@@ -171,6 +174,7 @@ AgentNodeStats AgentNode::run() {
     last = k;
     if (sample->phase() != static_cast<uint8_t>(dds::Phase::kRunning)) {
       stats_.world_finished = sample->phase() == static_cast<uint8_t>(dds::Phase::kFinished);
+      stats_.run_ended = true;
       break;
     }
     const auto& [frame, live] = *checked.value;
@@ -190,14 +194,15 @@ AgentNodeStats AgentNode::run() {
       const bool complete = wait_peers([&] {
         return std::all_of(live.begin(), live.end(), [&](RobotId p) { return initial_states_.count(p) > 0; });
       });
+      if (stop_requested_) break;
       if (!complete) {
         ++stats_.peer_wait_timeouts;
         std::string missing;
         for (RobotId p : live) {
           if (initial_states_.count(p) == 0) missing += " " + std::to_string(p);
         }
-        spdlog::warn("agent {}: initial states missing from robots{} ({} state writers matched, {} alive)", self_,
-                     missing, dds::matched_writers(state_reader_), dds::alive_writers(state_reader_));
+        throw std::runtime_error("initial states missing from robots" + missing + " after " +
+                                 std::to_string(options_.world_timeout_s) + " s");
       }
       std::vector<PeerState> states;
       for (RobotId p : live) {

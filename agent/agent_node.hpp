@@ -29,6 +29,8 @@ struct AgentNodeStats {
   std::int64_t rejected_samples = 0;
   std::int64_t peer_wait_timeouts = 0;
   bool world_finished = false;
+  /// The world ended the run (finished or aborted) before this agent stopped.
+  bool run_ended = false;
 };
 
 class AgentNode {
@@ -67,12 +69,14 @@ class AgentNode {
   AgentNodeOptions options_;
   AgentCore core_;
   dds::SampleLimits limits_;
+  // The listeners outlive the participant (declared before it, destroyed after it): a
+  // Fast DDS thread may be inside a callback until the readers are deleted.
   dds::Waker waker_;
-  dds::Participant participant_;
   dds::Inbox<swarm_dds::Sensing> sensing_inbox_;
   dds::Inbox<swarm_dds::RobotState> state_inbox_;
   dds::Inbox<swarm_dds::Coverage> coverage_inbox_;
   dds::Inbox<swarm_dds::TargetReport> targets_inbox_;
+  dds::Participant participant_;
   eprosima::fastdds::dds::DataReader* sensing_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* state_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* coverage_reader_ = nullptr;

@@ -18,6 +18,14 @@ void on_signal(int) {
   if (auto* node = g_node.load()) node->stop();
 }
 
+/// Points the signal handler at a node for the node's lifetime.
+struct SignalTarget {
+  explicit SignalTarget(swarm::AgentNode& node) { g_node = &node; }
+  ~SignalTarget() { g_node = nullptr; }
+  SignalTarget(const SignalTarget&) = delete;
+  SignalTarget& operator=(const SignalTarget&) = delete;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -50,14 +58,14 @@ int main(int argc, char** argv) {
     swarm::dds::quiet_fastdds_log();
     swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
     swarm::AgentNode node(mission, static_cast<swarm::RobotId>(id), swarm::AgentNodeOptions{world_timeout_s});
-    g_node = &node;
+    SignalTarget target(node);
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     const swarm::AgentNodeStats stats = node.run();
-    g_node = nullptr;
     spdlog::info("agent {}: ended at step {}, {} rejected samples, {} peer wait timeouts", id, stats.last_step,
                  stats.rejected_samples, stats.peer_wait_timeouts);
-    return 0;
+    // 0 only when the world ended the run; stopped by a signal before that: 130.
+    return stats.run_ended ? 0 : 130;
   } catch (const swarm::ScenarioError& e) {
     spdlog::error("{}", e.what());
     return 2;

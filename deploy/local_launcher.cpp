@@ -4,6 +4,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,6 +12,9 @@
 #include <spdlog/spdlog.h>
 
 #include <cerrno>
+#include <csignal>
+#include <optional>
+#include <regex>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -62,7 +66,7 @@ void reap(std::vector<Child>& children) {
     if (!c.running) continue;
     int status = 0;
     const pid_t r = waitpid(c.pid, &status, WNOHANG);
-    if (r == c.pid) {
+    if (r == c.pid || (r < 0 && errno == ECHILD)) {
       c.running = false;
       c.status = status;
     }
@@ -110,45 +114,77 @@ void parse_progress(std::string& buffer, const ProgressFn& progress) {
 
 }  // namespace
 
-/// Paths under /dev/shm that some process on this host has mapped now.
-std::set<std::string> mapped_shm_files() {
-  std::set<std::string> mapped;
-  std::error_code ec;
-  for (const auto& proc : std::filesystem::directory_iterator("/proc", ec)) {
-    const std::string pid = proc.path().filename().string();
-    if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream maps(proc.path() / "maps");
-    std::string line;
-    while (std::getline(maps, line)) {
-      const auto at = line.find("/dev/shm/");
-      if (at != std::string::npos) mapped.insert(line.substr(at));
-    }
-  }
-  return mapped;
-}
-
-void clean_dead_shared_memory() {
-  // Fast DDS's own tool first (Debian's fastdds-tools) ...
+void clean_dead_shared_memory(int domain) {
+  // Segments (and their locks) of dead participants: Fast DDS's own tool (fastdds-tools).
   if (std::system("fastdds shm clean > /dev/null 2>&1") != 0) {
     spdlog::debug("'fastdds shm clean' failed");
   }
-  // ... then every Fast DDS port, segment or semaphore file that no live process maps
-  // (the tool leaves port files of processes that died without their lock files).
-  const auto mapped = mapped_shm_files();
+  // Port files of this domain that no live process holds: a port is in use while some
+  // process holds the flock of its "_el" file (Fast DDS's RobustExclusiveLock). The tool
+  // above leaves port files whose processes were killed before they made that file.
+  const int first = 7400 + 250 * domain;
+  const std::regex port_file(R"(^(sem\.)?fastrtps_port(\d+)(_el|_mutex)?$)");
+  std::set<int> ports;
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator("/dev/shm", ec)) {
+    std::smatch m;
     const std::string name = entry.path().filename().string();
-    if (name.find("fastrtps_") == std::string::npos) continue;
-    if (mapped.count(entry.path().string()) > 0) continue;
-    struct stat st {};
-    if (stat(entry.path().c_str(), &st) != 0 || st.st_uid != geteuid()) continue;
-    std::filesystem::remove(entry.path(), ec);
+    if (!std::regex_match(name, m, port_file)) continue;
+    const int port = std::stoi(m[2].str());
+    if (port >= first && port < first + 250) ports.insert(port);
+  }
+  for (int port : ports) {
+    const std::string base = "/dev/shm/fastrtps_port" + std::to_string(port);
+    const int lock = open((base + "_el").c_str(), O_RDWR | O_CLOEXEC);
+    if (lock >= 0 && flock(lock, LOCK_EX | LOCK_NB) != 0) {
+      close(lock);  // held by a live participant
+      continue;
+    }
+    for (const std::string& f : {base, base + "_el", "/dev/shm/sem.fastrtps_port" + std::to_string(port) + "_mutex"}) {
+      std::filesystem::remove(f, ec);
+    }
+    if (lock >= 0) close(lock);
   }
 }
+
+namespace {
+
+/// Holds an exclusive lock on a DDS domain for this host's swarm_launch runs.
+class DomainLock {
+ public:
+  explicit DomainLock(int domain) {
+    const std::string path = (std::filesystem::temp_directory_path() / ("swarm-bc-domain-" + std::to_string(domain) + ".lock")).string();
+    fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0 || flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      if (fd_ >= 0) close(fd_);
+      fd_ = -1;
+      throw std::runtime_error("DDS domain " + std::to_string(domain) +
+                               " is in use by another swarm_launch on this host; pick another with --domain");
+    }
+  }
+  ~DomainLock() {
+    if (fd_ >= 0) close(fd_);
+  }
+  DomainLock(const DomainLock&) = delete;
+  DomainLock& operator=(const DomainLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace
 
 LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& progress,
                                const std::atomic<bool>& interrupt) {
   LocalLaunchResult result;
+  std::signal(SIGCHLD, SIG_DFL);  // an inherited SIG_IGN would make waitpid lose the children
+  std::optional<DomainLock> domain_lock;
+  try {
+    domain_lock.emplace(plan.domain);
+  } catch (const std::exception& e) {
+    result.failure = e.what();
+    return result;
+  }
   const auto summary_path = std::filesystem::temp_directory_path() /
                             ("swarm_launch_" + std::to_string(getpid()) + "_summary.json");
   std::filesystem::remove(summary_path);
@@ -179,7 +215,7 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
     close(pipe_fds[0]);
     close(pipe_fds[1]);
     stop_all(children, std::chrono::milliseconds(2000));
-    clean_dead_shared_memory();
+    clean_dead_shared_memory(plan.domain);
     result.failure = e.what();
     return result;
   }
@@ -216,6 +252,7 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
         break;
       }
     }
+    if (!result.failure.empty()) break;
     if (interrupt) {
       result.interrupted = true;
       result.failure = "interrupted";
@@ -223,12 +260,12 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
       result.failure = "timed out after " + std::to_string(plan.timeout_s) + " s";
     }
   }
-  close(pipe_fds[0]);
-
   if (!children[0].running) {
     const int status = children[0].status;
     result.world_exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    if (!WIFEXITED(status) && result.failure.empty()) result.failure = "swarm_world ended by " + describe_status(status);
+    if (result.failure.empty() && !(result.world_exit_code == 0 || result.world_exit_code == 3)) {
+      result.failure = "swarm_world ended with " + describe_status(status);
+    }
     // The agents end on their own once they read the end of the run.
     const auto agents_deadline = Clock::now() + std::chrono::seconds(5);
     while (any_running(children) && Clock::now() < agents_deadline) {
@@ -237,6 +274,7 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
     }
   }
   stop_all(children, std::chrono::milliseconds(5000));
+  close(pipe_fds[0]);  // only now: a world still running must not die of SIGPIPE
   for (std::size_t i = 1; i < children.size() && result.failure.empty(); ++i) {
     const int status = children[i].status;
     if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
@@ -244,7 +282,7 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
                        describe_status(status);
     }
   }
-  clean_dead_shared_memory();
+  clean_dead_shared_memory(plan.domain);
 
   if (std::ifstream in(summary_path); in) {
     std::ostringstream text;

@@ -20,6 +20,8 @@ struct LocalLaunchPlan {
   /// Mission arguments every child gets (--scenario, --robots, --seed, ...).
   std::vector<std::string> mission_args;
   int robots = 0;
+  /// DDS domain of the run: locked for the run so two launches never share it.
+  int domain = 0;
   /// Extra arguments for every child (e.g. --qos FILE, --log-level).
   std::vector<std::string> child_args;
   /// Whole-run limit (s); the run fails when it passes.
@@ -41,8 +43,9 @@ struct LocalLaunchResult {
 LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& progress,
                                const std::atomic<bool>& interrupt);
 
-/// Removes the /dev/shm files of Fast DDS participants that no longer run
-/// (`fastdds shm clean`; it leaves files of live participants alone).
-void clean_dead_shared_memory();
+/// Removes the /dev/shm files of Fast DDS participants that no longer run: segments
+/// through `fastdds shm clean`, and port files of `domain` whose lock no process holds.
+/// Files of live participants are left alone.
+void clean_dead_shared_memory(int domain);
 
 }  // namespace swarm

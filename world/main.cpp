@@ -21,6 +21,14 @@ void on_signal(int) {
   if (auto* node = g_node.load()) node->stop();
 }
 
+/// Points the signal handler at a node for the node's lifetime.
+struct SignalTarget {
+  explicit SignalTarget(swarm::WorldNode& node) { g_node = &node; }
+  ~SignalTarget() { g_node = nullptr; }
+  SignalTarget(const SignalTarget&) = delete;
+  SignalTarget& operator=(const SignalTarget&) = delete;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -57,11 +65,11 @@ int main(int argc, char** argv) {
       };
     }
     swarm::WorldNode node(mission, options);
-    g_node = &node;
+    SignalTarget target(node);
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
+    std::signal(SIGPIPE, SIG_IGN);  // a closed progress pipe must not kill the run's end
     const swarm::RunSummary summary = node.run();
-    g_node = nullptr;
     if (!summary_json.empty()) {
       std::ofstream out(summary_json);
       out << swarm::to_json(summary) << '\n';
@@ -71,6 +79,10 @@ int main(int argc, char** argv) {
       }
     }
     if (!machine_progress) std::cout << swarm::to_table(summary);
+    if (node.stopped()) {
+      spdlog::error("the run was stopped at step {} before its end", summary.steps);
+      return 130;
+    }
     if (mission.termination.require_full_coverage && !summary.full_coverage) return 3;
     return 0;
   } catch (const swarm::ScenarioError& e) {

@@ -15,8 +15,8 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
       options_(std::move(options)),
       sim_(mission),
       limits_{mission.robots.count, static_cast<std::uint32_t>(sim_.grid().cell_count()), 1024},
-      participant_(mission.lockstep.domain_id, "swarm_world", dds::world_participant_id()),
-      commands_inbox_(waker_) {
+      commands_inbox_(waker_),
+      participant_(mission.lockstep.domain_id, "swarm_world", dds::world_participant_id()) {
   for (int i = 0; i < mission_.robots.count; ++i) {
     auto* topic = participant_.topic<swarm_dds::SensingPubSubType>(dds::sensing_topic(i));
     sensing_writers_.push_back(participant_.writer(topic, "world_writer"));

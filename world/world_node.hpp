@@ -35,6 +35,8 @@ class WorldNode {
   RunSummary run();
   /// Asks run() to end after the current step (thread- and signal-safe).
   void stop() { stop_requested_ = true; }
+  /// True if run() ended because stop() was called.
+  bool stopped() const { return stop_requested_; }
 
  private:
   void wait_for_agents();
@@ -45,9 +47,10 @@ class WorldNode {
   WorldNodeOptions options_;
   WorldSim sim_;
   dds::SampleLimits limits_;
+  // The listener outlives the participant (see AgentNode).
   dds::Waker waker_;
-  dds::Participant participant_;
   dds::Inbox<swarm_dds::Command> commands_inbox_;
+  dds::Participant participant_;
   std::vector<eprosima::fastdds::dds::DataWriter*> sensing_writers_;
   eprosima::fastdds::dds::DataWriter* tick_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* command_reader_ = nullptr;

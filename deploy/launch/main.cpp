@@ -88,6 +88,7 @@ int main(int argc, char** argv) {
       plan.bin_dir = bin_dir;
       plan.mission_args = mission_options.to_args();
       plan.robots = mission.robots.count;
+      plan.domain = mission.lockstep.domain_id;
       plan.timeout_s = timeout_s;
       plan.child_args = {"--log-level", log_level};
       if (!qos_file.empty()) plan.child_args.insert(plan.child_args.end(), {"--qos", qos_file});

@@ -242,6 +242,27 @@ def timeout_fails_the_run(r):
     print("ok: a run past --timeout fails with exit code 4 and leaves nothing behind")
 
 
+def busy_domain_is_refused(r):
+    domain = 57
+    shm = shm_files()
+    first = subprocess.Popen([r.launch, "-q", "--scenario", r.scenario("paper_e1.pbtxt"), "--robots", "3",
+                              "--domain", str(domain), "--max-steps", "100000"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 30
+    while len(processes_on_domain(domain)) < 4:
+        if time.monotonic() > deadline:
+            first.kill()
+            fail("the first mission did not start")
+        time.sleep(0.05)
+    rc, log, _, _ = r.run(["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain)], timeout=20)
+    first.send_signal(signal.SIGINT)
+    first.wait(timeout=20)
+    if rc == 0 or "in use by another swarm_launch" not in log:
+        fail(f"a second run on a busy domain was not refused: exit {rc}: {log[-300:]}")
+    check_clean(domain, shm)
+    print("ok: a second launch on a busy domain is refused")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("test")
@@ -250,7 +271,7 @@ def main():
     a = ap.parse_args()
     tests = {f.__name__: f for f in (five_agents_full_coverage, same_seed_same_summary, multiprocess_equals_inproc,
                                      malformed_scenario, ctrl_c_cleans_up, crashed_agent_fails_the_run,
-                                     timeout_fails_the_run)}
+                                     timeout_fails_the_run, busy_domain_is_refused)}
     if a.test not in tests:
         fail(f"unknown test {a.test}; known: {', '.join(tests)}")
     tests[a.test](Runner(a.bin_dir, a.scenarios))
