@@ -1,5 +1,6 @@
 #pragma once
 /// The mission as the cores see it: a validated, plain-struct form of a scenario file.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -77,7 +78,8 @@ struct TerminationSpec {
 struct LockstepSpec {
   /// DDS domain id of the run.
   int domain_id = 0;
-  /// Agents exchange coverage deltas every this many steps (1 = every step).
+  /// Agents exchange coverage deltas every this many steps (1 = every step); 0 = auto:
+  /// max(10, robots), so the exchange costs about N deliveries per step, not N^2 / 10.
   int exchange_period = 10;
   /// The world waits this long (ms) for a robot's command before it holds still.
   int command_timeout_ms = 3000;
@@ -97,6 +99,10 @@ struct MissionConfig {
 
   /// Grid length L = R * sqrt(2) (m), SPEC.md.
   double grid_length() const { return sensing_range * std::sqrt(2.0); }
+  /// Steps between coverage exchanges after resolving "auto" (0).
+  int exchange_period() const {
+    return lockstep.exchange_period > 0 ? lockstep.exchange_period : std::max(10, robots.count);
+  }
   /// Effective speed limit (m per step).
   double max_speed() const { return robots.max_speed > 0.0 ? robots.max_speed : grid_length(); }
 };

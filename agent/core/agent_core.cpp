@@ -19,7 +19,7 @@ std::vector<Vec2> MissionFrameLocalization::offsets(const std::vector<RangeBeari
 
 AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
     : mission_(mission), self_(self), grid_(mission.field, mission.grid_length()),
-      exchange_period_(std::max(1, mission.lockstep.exchange_period)),
+      exchange_period_(std::max(1, mission.exchange_period())),
       controller_(make_controller(mission.controller, grid_)),
       localization_(std::make_unique<MissionFrameLocalization>()), rng_(make_stream(mission.seed, self)),
       sweep_(grid_, mission.sensing_range), coverage_(mission.robots.count, grid_.cell_count()) {

@@ -173,7 +173,7 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
   m.lockstep.domain_id = ls.domain_id();
   v.range({{"lockstep"}, {"domain_id"}}, ls.domain_id(), 0, 232);
   m.lockstep.exchange_period = ls.exchange_period();
-  v.range({{"lockstep"}, {"exchange_period"}}, ls.exchange_period(), 1, 1000);
+  v.range({{"lockstep"}, {"exchange_period"}}, ls.exchange_period(), 0, 1000);
   m.lockstep.command_timeout_ms = ls.command_timeout_ms();
   v.range({{"lockstep"}, {"command_timeout_ms"}}, ls.command_timeout_ms(), 10, 600000);
   return m;

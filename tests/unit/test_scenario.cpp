@@ -53,3 +53,18 @@ TEST(Scenario, SyntaxErrorIsAnError) {
 
 }  // namespace
 }  // namespace swarm
+
+namespace swarm {
+namespace {
+
+TEST(Scenario, AutoExchangePeriodGrowsWithTheSwarm) {
+  auto m = parse_scenario("robots { count: 30 } lockstep { exchange_period: 0 }", "x");
+  EXPECT_EQ(m.exchange_period(), 30);
+  m.robots.count = 4;
+  EXPECT_EQ(m.exchange_period(), 10);
+  EXPECT_EQ(parse_scenario("lockstep { exchange_period: 7 }", "x").exchange_period(), 7);
+  EXPECT_NE(error_of("lockstep { exchange_period: -1 }").find("lockstep.exchange_period"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace swarm
