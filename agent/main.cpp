@@ -8,25 +8,9 @@
 #include <csignal>
 
 #include "agent/agent_node.hpp"
+#include "common/stop_on_signal.hpp"
 #include "idl/proto/mission_options.hpp"
 
-namespace {
-
-std::atomic<swarm::AgentNode*> g_node{nullptr};  // only for the signal handler
-
-void on_signal(int) {
-  if (auto* node = g_node.load()) node->stop();
-}
-
-/// Points the signal handler at a node for the node's lifetime.
-struct SignalTarget {
-  explicit SignalTarget(swarm::AgentNode& node) { g_node = &node; }
-  ~SignalTarget() { g_node = nullptr; }
-  SignalTarget(const SignalTarget&) = delete;
-  SignalTarget& operator=(const SignalTarget&) = delete;
-};
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"swarm_agent: one robot of a swarm-bc mission (BC controller over DDS)"};
@@ -58,9 +42,7 @@ int main(int argc, char** argv) {
     swarm::dds::quiet_fastdds_log();
     swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
     swarm::AgentNode node(mission, static_cast<swarm::RobotId>(id), swarm::AgentNodeOptions{world_timeout_s});
-    SignalTarget target(node);
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    const swarm::StopOnSignal<swarm::AgentNode> stop_on_signal(node);
     const swarm::AgentNodeStats stats = node.run();
     spdlog::info("agent {}: ended at step {}, {} rejected samples, {} peer wait timeouts", id, stats.last_step,
                  stats.rejected_samples, stats.peer_wait_timeouts);

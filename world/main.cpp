@@ -10,26 +10,10 @@
 #include <fstream>
 #include <iostream>
 
+#include "common/stop_on_signal.hpp"
 #include "idl/proto/mission_options.hpp"
 #include "world/world_node.hpp"
 
-namespace {
-
-std::atomic<swarm::WorldNode*> g_node{nullptr};  // only for the signal handler
-
-void on_signal(int) {
-  if (auto* node = g_node.load()) node->stop();
-}
-
-/// Points the signal handler at a node for the node's lifetime.
-struct SignalTarget {
-  explicit SignalTarget(swarm::WorldNode& node) { g_node = &node; }
-  ~SignalTarget() { g_node = nullptr; }
-  SignalTarget(const SignalTarget&) = delete;
-  SignalTarget& operator=(const SignalTarget&) = delete;
-};
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"swarm_world: the simulator of a swarm-bc mission (ground truth, lockstep driver)"};
@@ -65,9 +49,7 @@ int main(int argc, char** argv) {
       };
     }
     swarm::WorldNode node(mission, options);
-    SignalTarget target(node);
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    const swarm::StopOnSignal<swarm::WorldNode> stop_on_signal(node);
     std::signal(SIGPIPE, SIG_IGN);  // a closed progress pipe must not kill the run's end
     const swarm::RunSummary summary = node.run();
     if (!summary_json.empty()) {
