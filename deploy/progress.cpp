@@ -30,7 +30,6 @@ void ProgressBar::draw(Step step, double coverage_pct, int live) {
   std::fprintf(stderr, "%s[%s] step %6u/%d  coverage %6.2f%%  live %d/%d%s", tty_ ? "\r" : "", bar.c_str(), step,
                max_steps_, coverage_pct, live, robots_, tty_ ? "  " : "\n");
   std::fflush(stderr);
-  drawn_ = true;
 }
 
 void ProgressBar::finish() {
@@ -38,7 +37,6 @@ void ProgressBar::finish() {
   draw(last_step_, last_pct_, last_live_);  // the final state, whatever the throttle skipped
   if (tty_) std::fprintf(stderr, "\n");
   have_update_ = false;
-  drawn_ = false;
 }
 
 }  // namespace swarm

@@ -23,7 +23,6 @@ class ProgressBar {
   int robots_;
   int max_steps_;
   std::chrono::steady_clock::time_point last_;
-  bool drawn_ = false;
   bool have_update_ = false;
   Step last_step_ = 0;
   double last_pct_ = 0.0;

@@ -78,11 +78,11 @@ int main(int argc, char** argv) {
   try {
     swarm::ProgressBar bar(!quiet, mission.robots.count, mission.termination.max_steps);
     auto progress = [&bar](swarm::Step k, double pct, int live) { bar.update(k, pct, live); };
-    nlohmann::ordered_json json;
+    std::string json_text;  // the summary JSON as the driver wrote it
     swarm::RunSummary summary;
     if (inproc) {
       summary = swarm::run_inproc(mission, progress);
-      json = nlohmann::ordered_json::parse(swarm::to_json(summary));
+      json_text = swarm::to_json(summary) + "\n";
     } else {
       swarm::LocalLaunchPlan plan;
       plan.bin_dir = bin_dir;
@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
         return result.interrupted ? kInterrupted : kRunFailed;
       }
       summary = swarm::summary_from_json(*result.summary_json);
-      json = nlohmann::ordered_json::parse(*result.summary_json);
+      json_text = *result.summary_json;
       if (!processes_json.empty()) {
         std::ofstream out(processes_json);
         out << nlohmann::json{{"world_pid", result.world_pid}, {"agent_pids", result.agent_pids}}.dump() << '\n';
@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
     std::cout << "Summary (" << summary.driver << ")\n" << swarm::to_table(summary);
     if (!summary_json.empty()) {
       std::ofstream out(summary_json);
-      out << json.dump(2) << '\n';
+      out << json_text;
       if (!out) {
         spdlog::error("cannot write the summary to {}", summary_json);
         return kError;

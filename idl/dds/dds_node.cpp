@@ -98,10 +98,4 @@ int matched_writers(fdds::DataReader* reader) {
   return status.current_count;
 }
 
-int alive_writers(fdds::DataReader* reader) {
-  fdds::LivelinessChangedStatus status;
-  reader->get_liveliness_changed_status(status);
-  return status.alive_count;
-}
-
 }  // namespace swarm::dds

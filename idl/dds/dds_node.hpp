@@ -143,8 +143,6 @@ class Participant {
 /// Matched remote endpoints of a writer / reader.
 int matched_readers(eprosima::fastdds::dds::DataWriter* writer);
 int matched_writers(eprosima::fastdds::dds::DataReader* reader);
-/// Writers currently alive (liveliness) for a reader.
-int alive_writers(eprosima::fastdds::dds::DataReader* reader);
 
 /// Participant ids of a lockstep run on one host: the world 0, agent i i+1 (the RTPS
 /// port scheme allows 0..119 per domain); -1 (automatic) beyond.

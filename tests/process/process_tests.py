@@ -85,6 +85,24 @@ class Runner:
         return proc.returncode, out + err, summary, seen
 
 
+def start_mission(r, domain, robots, extra=()):
+    """Starts a long paper_e1 mission in the background; returns (process, agent PIDs) once
+    the world and every agent run."""
+    cmd = [r.launch, "-q", "--scenario", r.scenario("paper_e1.pbtxt"), "--robots", str(robots),
+           "--domain", str(domain)] + list(extra)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 30
+    while True:
+        seen = processes_on_domain(domain)
+        agents = sorted(pid for pid, exe in seen.items() if exe == "swarm_agent")
+        if len(agents) == robots and len(seen) == robots + 1:
+            return proc, agents
+        if time.monotonic() > deadline or proc.poll() is not None:
+            proc.kill()
+            fail("the mission did not start")
+        time.sleep(0.05)
+
+
 def comparable(summary):
     return {k: v for k, v in summary.items() if k not in IGNORED_KEYS}
 
@@ -184,14 +202,7 @@ def malformed_scenario(r):
 def ctrl_c_cleans_up(r):
     domain = 54
     shm = shm_files()
-    cmd = [r.launch, "-q", "--scenario", r.scenario("paper_e1.pbtxt"), "--robots", "6", "--domain", str(domain)]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 30
-    while len(processes_on_domain(domain)) < 7:
-        if time.monotonic() > deadline or proc.poll() is not None:
-            proc.kill()
-            fail("the mission did not start")
-        time.sleep(0.05)
+    proc, _ = start_mission(r, domain, 6)
     time.sleep(3.0)  # running by now
     proc.send_signal(signal.SIGINT)
     try:
@@ -208,16 +219,7 @@ def ctrl_c_cleans_up(r):
 def crashed_agent_fails_the_run(r):
     domain = 55
     shm = shm_files()
-    cmd = [r.launch, "-q", "--scenario", r.scenario("paper_e1.pbtxt"), "--robots", "4", "--domain", str(domain)]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    deadline = time.monotonic() + 30
-    agents = []
-    while len(agents) < 4:
-        if time.monotonic() > deadline or proc.poll() is not None:
-            proc.kill()
-            fail("the mission did not start")
-        agents = sorted(pid for pid, exe in processes_on_domain(domain).items() if exe == "swarm_agent")
-        time.sleep(0.05)
+    proc, agents = start_mission(r, domain, 4)
     time.sleep(2.0)
     os.kill(agents[1], signal.SIGKILL)
     try:
@@ -245,18 +247,10 @@ def timeout_fails_the_run(r):
 def busy_domain_is_refused(r):
     domain = 57
     shm = shm_files()
-    first = subprocess.Popen([r.launch, "-q", "--scenario", r.scenario("paper_e1.pbtxt"), "--robots", "3",
-                              "--domain", str(domain), "--max-steps", "100000"],
-                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 30
-    while len(processes_on_domain(domain)) < 4:
-        if time.monotonic() > deadline:
-            first.kill()
-            fail("the first mission did not start")
-        time.sleep(0.05)
+    first, _ = start_mission(r, domain, 3, ["--max-steps", "100000"])
     rc, log, _, _ = r.run(["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain)], timeout=20)
     first.send_signal(signal.SIGINT)
-    first.wait(timeout=20)
+    first.communicate(timeout=20)
     if rc == 0 or "in use by another swarm_launch" not in log:
         fail(f"a second run on a busy domain was not refused: exit {rc}: {log[-300:]}")
     check_clean(domain, shm)
