@@ -19,6 +19,7 @@ std::string to_json(const RunSummary& s, int indent) {
   j["steps_to_full_coverage"] = s.steps_to_full_coverage ? nlohmann::ordered_json(*s.steps_to_full_coverage) : nullptr;
   j["recovered_rate_pct"] = s.recovered_rate_pct;
   j["redundancy"] = s.redundancy;
+  j["area_sensed_pct"] = s.area_sensed_pct;
   j["one_cell_per_step_ref"] = s.one_cell_per_step_ref;
   j["efficiency"] = s.efficiency ? nlohmann::ordered_json(*s.efficiency) : nullptr;
   nlohmann::ordered_json targets = nlohmann::ordered_json::object();
@@ -78,6 +79,7 @@ RunSummary summary_from_json(const std::string& text) {
     if (!j.at("steps_to_full_coverage").is_null()) s.steps_to_full_coverage = j.at("steps_to_full_coverage").get<std::int64_t>();
     j.at("recovered_rate_pct").get_to(s.recovered_rate_pct);
     j.at("redundancy").get_to(s.redundancy);
+    j.at("area_sensed_pct").get_to(s.area_sensed_pct);
     j.at("one_cell_per_step_ref").get_to(s.one_cell_per_step_ref);
     if (!j.at("efficiency").is_null()) s.efficiency = j.at("efficiency").get<double>();
     for (const auto& [id, t] : j.at("targets_detected").items()) {
@@ -131,6 +133,7 @@ std::string to_table(const RunSummary& s) {
   row("covered_cells", std::to_string(s.covered_cells) + " / " + std::to_string(s.free_cells));
   row("recovered_rate_pct", num(s.recovered_rate_pct, 3));
   row("redundancy", num(s.redundancy, 4));
+  row("area_sensed_pct", num(s.area_sensed_pct, 3));
   row("one_cell_per_step_ref", std::to_string(s.one_cell_per_step_ref));
   row("efficiency", s.efficiency ? num(*s.efficiency, 4) : "-");
   row("collisions", std::to_string(s.collisions));

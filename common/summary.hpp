@@ -48,6 +48,10 @@ struct RunSummary {
   std::optional<std::int64_t> steps_to_full_coverage;
   double recovered_rate_pct = 0.0;
   double redundancy = 0.0;
+  /// Share (%) of the field's area that lay within R of a robot's path when the field was
+  /// fully covered (at the end if it never was): the cell-centre metrics above can be met
+  /// while parts of the area stay unsensed (world/core/area_sensing.hpp).
+  double area_sensed_pct = 0.0;
   int one_cell_per_step_ref = 0;
   /// one_cell_per_step_ref / steps_to_full_coverage; empty without full coverage.
   std::optional<double> efficiency;

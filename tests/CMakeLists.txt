@@ -3,6 +3,7 @@
 add_executable(swarm_unit_tests
   unit/test_voronoi.cpp
   unit/test_coverage.cpp
+  unit/test_area_sensing.cpp
   unit/test_bc_controller.cpp
   unit/test_scenario.cpp
   unit/test_samples.cpp
@@ -25,4 +26,13 @@ foreach(name five_agents_full_coverage same_seed_same_summary multiprocess_equal
            COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
                    --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
   set_tests_properties(process.${name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+endforeach()
+
+# The benchmark suite itself runs (one seed of each fast experiment), so a broken
+# scripts/bench cannot hide until someone needs its numbers.
+foreach(experiment E1 E7 E9 E10)
+  add_test(NAME bench.${experiment}_one_seed
+           COMMAND ${PROJECT_SOURCE_DIR}/scripts/bench ${experiment} --seeds 1 --bin-dir $<TARGET_FILE_DIR:swarm_launch>
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/bench_${experiment}_one_seed.json)
+  set_tests_properties(bench.${experiment}_one_seed PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 endforeach()

@@ -11,6 +11,9 @@
 namespace swarm {
 namespace {
 
+/// Raster points per cell side for the area-sensed measure (AreaSensing): L / 8 apart.
+constexpr double kAreaPointsPerCell = 8.0;
+
 double wrap_angle(double a) {
   while (a > std::numbers::pi) a -= 2.0 * std::numbers::pi;
   while (a <= -std::numbers::pi) a += 2.0 * std::numbers::pi;
@@ -121,7 +124,8 @@ std::vector<Vec2> initial_positions(const MissionConfig& mission) {
 }
 
 WorldSim::WorldSim(const MissionConfig& mission)
-    : mission_(mission), grid_(mission.field, mission.grid_length()), metrics_(grid_) {
+    : mission_(mission), grid_(mission.field, mission.grid_length()), metrics_(grid_),
+      area_(mission.field, mission.grid_length() / kAreaPointsPerCell, mission.sensing_range) {
   const auto starts = initial_positions(mission_);
   robots_.reserve(starts.size());
   sweeps_.reserve(starts.size());
@@ -129,9 +133,11 @@ WorldSim::WorldSim(const MissionConfig& mission)
     robots_.push_back(RobotTruth{static_cast<RobotId>(i), Pose2{starts[i], 0.0}, true});
     sweeps_.emplace_back(grid_, mission_.sensing_range);
     metrics_.add_visits(sweeps_.back().place(starts[i]));
+    area_.sweep(starts[i], starts[i]);
   }
   for (const auto& t : mission_.targets) targets_.push_back(TargetTruth{t.id, t.position, t.velocity, 0});
   metrics_.end_step(0);
+  if (metrics_.full()) area_sensed_at_full_pct_ = area_.sensed_pct();
   update_contacts();
   update_detections();
   update_traps();
@@ -197,10 +203,12 @@ void WorldSim::advance(const std::vector<std::optional<VelocityCommand>>& comman
     if ((to - from).squaredNorm() > 1e-18) r.pose.heading = std::atan2(to.y() - from.y(), to.x() - from.x());
     r.pose.position = to;
     metrics_.add_visits(sweeps_[i].move(from, to));
+    area_.sweep(from, to);
   }
   move_targets();
   ++step_;
   metrics_.end_step(step_);
+  if (!area_sensed_at_full_pct_ && metrics_.full()) area_sensed_at_full_pct_ = area_.sensed_pct();
   update_contacts();
   update_detections();
   update_traps();
@@ -330,6 +338,7 @@ RunSummary WorldSim::summary() const {
   s.coverage_pct = s.free_cells ? 100.0 * s.covered_cells / s.free_cells : 100.0;
   s.recovered_rate_pct = metrics_.recovered_rate_pct();
   s.redundancy = metrics_.redundancy();
+  s.area_sensed_pct = area_sensed_at_full_pct_.value_or(area_.sensed_pct());
   s.one_cell_per_step_ref = metrics_.one_cell_per_step_ref(s.robots);
   if (auto full = metrics_.steps_to_full_coverage()) {
     s.steps_to_full_coverage = *full;

@@ -12,6 +12,7 @@
 #include "common/mission.hpp"
 #include "common/rng.hpp"
 #include "common/summary.hpp"
+#include "world/core/area_sensing.hpp"
 #include "world/core/coverage_metrics.hpp"
 
 namespace swarm {
@@ -63,6 +64,7 @@ class WorldSim {
   /// True when the run is over (full coverage if the scenario stops there, or max steps).
   bool done() const;
   const CoverageMetrics& coverage() const { return metrics_; }
+  const AreaSensing& area_sensing() const { return area_; }
   /// The summary of the run so far (wall-clock fields left at zero).
   RunSummary summary() const;
 
@@ -82,6 +84,9 @@ class WorldSim {
   std::vector<RobotTruth> robots_;
   std::vector<DiskSweep> sweeps_;
   CoverageMetrics metrics_;
+  /// Area within R of the robots' paths, and its share at full coverage.
+  AreaSensing area_;
+  std::optional<double> area_sensed_at_full_pct_;
   Step step_ = 0;
   std::set<std::pair<RobotId, RobotId>> contacts_;
   int collisions_ = 0;

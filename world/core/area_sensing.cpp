@@ -1,0 +1,55 @@
+#include "world/core/area_sensing.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace swarm {
+namespace {
+
+/// Squared distance (m^2) from p to the segment a -> b.
+double squared_distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).squaredNorm();
+}
+
+}  // namespace
+
+AreaSensing::AreaSensing(const FieldSpec& field, double spacing, double radius) : spacing_(spacing), radius_(radius) {
+  if (!(spacing > 0.0) || !(radius > 0.0)) throw std::invalid_argument("area sensing: spacing and radius must be positive");
+  cols_ = static_cast<int>(std::floor(field.width / spacing - 0.5)) + 1;
+  rows_ = static_cast<int>(std::floor(field.height / spacing - 0.5)) + 1;
+  cols_ = std::max(cols_, 0);
+  rows_ = std::max(rows_, 0);
+  sensed_.assign(static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_), 0);
+}
+
+void AreaSensing::sweep(const Vec2& from, const Vec2& to) {
+  const double r2 = radius_ * radius_;
+  // Raster indices of the capsule's bounding box: point i sits at (i + 1/2) spacing.
+  auto first = [&](double v) { return std::max(0, static_cast<int>(std::ceil((v - radius_) / spacing_ - 0.5))); };
+  auto last = [&](double v, int n) { return std::min(n - 1, static_cast<int>(std::floor((v + radius_) / spacing_ - 0.5))); };
+  const int i0 = first(std::min(from.x(), to.x()));
+  const int i1 = last(std::max(from.x(), to.x()), cols_);
+  const int j0 = first(std::min(from.y(), to.y()));
+  const int j1 = last(std::max(from.y(), to.y()), rows_);
+  for (int j = j0; j <= j1; ++j) {
+    for (int i = i0; i <= i1; ++i) {
+      const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(i);
+      if (sensed_[k]) continue;
+      const Vec2 p((i + 0.5) * spacing_, (j + 0.5) * spacing_);
+      if (squared_distance_to_segment(p, from, to) <= r2) {
+        sensed_[k] = 1;
+        ++sensed_count_;
+      }
+    }
+  }
+}
+
+double AreaSensing::sensed_pct() const {
+  return sensed_.empty() ? 100.0 : 100.0 * static_cast<double>(sensed_count_) / static_cast<double>(sensed_.size());
+}
+
+}  // namespace swarm
