@@ -29,7 +29,8 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
       exchange_period_(std::max(1, mission.exchange_period())),
       controller_(make_controller(mission.controller, grid_)),
       localization_(std::make_unique<MissionFrameLocalization>()), rng_(make_stream(mission.seed, self)),
-      sweep_(grid_, mission.sensing_range), coverage_(mission.robots.count, grid_.cell_count()) {
+      lanes_(grid_, mission.controller.bc.lane_width_r, mission.sensing_range),
+      sweep_(grid_, lanes_, mission.sensing_range), coverage_(mission.robots.count, grid_.cell_count()) {
   const double body = mission.robots.body_radius;
   robot_clearance_ = 3.0 * body;  // two bodies and a body's margin
   double target_body = 0.0;
@@ -229,6 +230,7 @@ void AgentCore::rebalance() {
   HelpCosts costs;
   costs.speed = mission_.max_speed();
   costs.min_work_per_travel = mission_.controller.bc.help_min_work_per_travel;
+  if (lanes_.enabled()) costs.cells_per_step = lanes_.height() / mission_.grid_length();
   std::vector<bool> busy(cell_work_.size(), false);
   for (std::size_t j = 0; j < busy.size(); ++j) {
     busy[j] = (j < trap_assignment_.target_of.size() && trap_assignment_.target_of[j] >= 0) ||

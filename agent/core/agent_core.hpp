@@ -16,7 +16,7 @@
 #include "agent/core/trapping.hpp"
 #include "agent/core/voronoi.hpp"
 #include "agent/core/work_sharing.hpp"
-#include "common/disk_sweep.hpp"
+#include "agent/core/lanes.hpp"
 #include "common/grid.hpp"
 #include "common/messages.hpp"
 #include "common/mission.hpp"
@@ -99,7 +99,9 @@ class AgentCore {
   std::unique_ptr<Controller> controller_;
   std::unique_ptr<Localization> localization_;
   RandomStream rng_;
-  DiskSweep sweep_;
+  Lanes lanes_;
+  /// The robot's own visits (on lane lines only, with lanes).
+  LaneSweep sweep_;
   CoverageReplica coverage_;
   std::optional<SensingFrame> last_;
   Pose2 pose_;

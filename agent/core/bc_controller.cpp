@@ -10,6 +10,9 @@
 namespace swarm {
 namespace {
 
+/// How much more a metre across lanes counts than one along them (nearest_uncovered).
+constexpr double kLaneChangeCost = 2.0;
+
 bool wanted(CellIndex cell, const CoverageReplica& coverage, const SearchArea& area) {
   if (coverage.covered(cell)) return false;
   if (area.own_uncovered == 0) return area.elsewhere_when_done;
@@ -54,8 +57,8 @@ Vec2 keep_clearance(Vec2 velocity, const std::vector<Vec2>& offsets, double clea
   return velocity;
 }
 
-std::vector<CellIndex> nearest_uncovered(const Grid& grid, const CoverageReplica& coverage, const SearchArea& area,
-                                         const Vec2& from, double tolerance) {
+std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, const CoverageReplica& coverage,
+                                         const SearchArea& area, const Vec2& from, double tolerance) {
   const int c0 = grid.col_at(from.x());
   const int r0 = grid.row_at(from.y());
   const double l = grid.cell_length();
@@ -66,7 +69,10 @@ std::vector<CellIndex> nearest_uncovered(const Grid& grid, const CoverageReplica
     if (!grid.contains(col, row)) return;
     const CellIndex cell = grid.index(col, row);
     if (!wanted(cell, coverage, area)) return;
-    const double d = (grid.centre(col, row) - from).norm();
+    const Vec2 offset = lanes.aim(cell) - from;
+    // On lanes a change of lane costs more than a step along one, so a robot finishes
+    // its lane before it takes the next.
+    const double d = lanes.enabled() ? std::hypot(offset.x(), kLaneChangeCost * offset.y()) : offset.norm();
     if (d > best + tolerance) return;
     best = std::min(best, d);
     found.emplace_back(d, cell);
@@ -85,8 +91,9 @@ std::vector<CellIndex> nearest_uncovered(const Grid& grid, const CoverageReplica
       }
     }
     // Every centre of ring k+1 is at least (k + 0.5) L away, less the offset of `from`
-    // from its own cell centre (at most L along an axis when clamped at an edge).
-    if (best + tolerance < (k - 0.5) * l) break;
+    // from its own cell centre (at most L along an axis when clamped at an edge), less
+    // the offset of an aim point from its cell's centre (under R < L on a lane line).
+    if (best + tolerance < (k - (lanes.enabled() ? 1.5 : 0.5)) * l) break;  // (kLaneChangeCost >= 1 only adds)
   }
   std::vector<CellIndex> out;
   for (const auto& [d, cell] : found) {
@@ -96,7 +103,38 @@ std::vector<CellIndex> nearest_uncovered(const Grid& grid, const CoverageReplica
   return out;
 }
 
-BcController::BcController(const BcParams& params, const Grid& grid) : params_(params), grid_(&grid) {}
+BcController::BcController(const BcParams& params, const Grid& grid)
+    : params_(params), grid_(&grid), lanes_(grid, params.lane_width_r, grid.cell_length() / std::numbers::sqrt2) {}
+
+Vec2 BcController::aim_for(CellIndex goal, const Vec2& p, const ControllerInput& in) const {
+  const Vec2 aim = lanes_.aim(goal);
+  const double l = grid_->cell_length();
+  if (!lanes_.enabled() || (aim - p).norm() > 2.0 * l) return aim;  // no lanes, or a trip
+  const int col = grid_->col_of(goal);
+  const auto [first, last] = lanes_.rows(lanes_.lane_of(goal));
+  auto open = [&](int c) {  // the lane still has work in column c
+    if (c < 0 || c >= grid_->cols()) return false;
+    for (int row = first; row <= last; ++row) {
+      if (wanted(grid_->index(c, row), *in.coverage, in.area)) return true;
+    }
+    return false;
+  };
+  auto edge = [&](int side) {  // the goal column's edge on that side, on the lane line
+    return Vec2(std::clamp(aim.x() + 0.5 * side * l, 0.0, grid_->field().width), aim.y());
+  };
+  const int onward = heading_.x() >= 0.0 ? 1 : -1;
+  if (!lanes_.near_line(p, goal, 0.25 * l)) {
+    // Arriving from off the lane (not only pushed off its line by a neighbour): the sweep starts at the goal column's back edge, so
+    // the strip behind it is not left to the disk at one point.
+    const bool right = open(col + 1);
+    const bool left = open(col - 1);
+    const int ahead = right && !left ? 1 : left && !right ? -1 : onward;
+    return edge(-ahead);
+  }
+  const double dx = aim.x() - p.x();
+  const int ahead = dx > 1e-9 ? 1 : dx < -1e-9 ? -1 : onward;
+  return open(col + ahead) ? aim : edge(ahead);
+}
 
 int BcController::settled_neighbours(CellIndex cell, const CoverageReplica& coverage, const SearchArea& area) const {
   const int col = grid_->col_of(cell);
@@ -131,7 +169,7 @@ CellIndex BcController::choose(const std::vector<CellIndex>& all, const Controll
   // Algorithm 1, line 5: keep moving straight when the current direction leads to one.
   if (heading_.squaredNorm() > 0.0) {
     for (CellIndex c : candidates) {
-      if (angle_between(heading_, grid_->centre(c) - p) <= params_.straight_tolerance_rad) {
+      if (angle_between(heading_, lanes_.aim(c) - p) <= params_.straight_tolerance_rad) {
         out.kept_straight = true;
         return c;
       }
@@ -142,7 +180,7 @@ CellIndex BcController::choose(const std::vector<CellIndex>& all, const Controll
   if (heading_.squaredNorm() > 0.0) {
     const double s2 = 2.0 * params_.turn_sigma_rad * params_.turn_sigma_rad;
     for (std::size_t i = 0; i < candidates.size(); ++i) {
-      const double theta = angle_between(heading_, grid_->centre(candidates[i]) - p);
+      const double theta = angle_between(heading_, lanes_.aim(candidates[i]) - p);
       weights[i] = std::exp(-theta * theta / s2) + 1e-12;
     }
   }
@@ -187,6 +225,7 @@ ControllerOutput BcController::trap_step(const ControllerInput& in, RandomStream
   last_position_ = p;
   last_step_length_ = velocity.norm();
   travel_goal_.reset();
+  lane_end_.reset();
   out.command.velocity = velocity;
   return out;
 }
@@ -220,6 +259,7 @@ ControllerOutput BcController::roam_step(const ControllerInput& in, RandomStream
   last_position_ = p;
   last_step_length_ = velocity.norm();
   travel_goal_.reset();
+  lane_end_.reset();
   out.command.velocity = velocity;
   return out;
 }
@@ -233,25 +273,33 @@ ControllerOutput BcController::step(const ControllerInput& in, RandomStream& rng
                      (p - *last_position_).norm() < params_.stuck_fraction * last_step_length_;
   last_position_ = p;
 
-  std::optional<CellIndex> goal;
-  if (travel_goal_ && !stuck && wanted(*travel_goal_, *in.coverage, in.area) &&
-      (grid_->centre(*travel_goal_) - p).norm() > 3.0 * l) {
-    goal = travel_goal_;
+  Vec2 aim;
+  if (lane_end_ && !stuck && (*lane_end_ - p).norm() > 0.05 * l) {
+    aim = *lane_end_;  // finish the lane's strip, although its cells are counted
   } else {
-    travel_goal_.reset();
-    const auto candidates = nearest_uncovered(*grid_, *in.coverage, in.area, p, 1e-6 * l);
-    if (!candidates.empty()) {
-      goal = choose(candidates, in, rng, out);
-      if ((grid_->centre(*goal) - p).norm() > 3.0 * l) travel_goal_ = goal;
+    lane_end_.reset();
+    std::optional<CellIndex> goal;
+    if (travel_goal_ && !stuck && wanted(*travel_goal_, *in.coverage, in.area) &&
+        (lanes_.aim(*travel_goal_) - p).norm() > 3.0 * l) {
+      goal = travel_goal_;
+    } else {
+      travel_goal_.reset();
+      const auto candidates = nearest_uncovered(*grid_, lanes_, *in.coverage, in.area, p, 1e-6 * l);
+      if (!candidates.empty()) {
+        goal = choose(candidates, in, rng, out);
+        if ((lanes_.aim(*goal) - p).norm() > 3.0 * l) travel_goal_ = goal;
+      }
     }
+    if (!goal) {  // nothing left to cover: hold still, or roam
+      if (in.area.roam_when_done) return roam_step(in, rng);
+      last_step_length_ = 0.0;
+      return out;
+    }
+    out.goal = goal;
+    aim = aim_for(*goal, p, in);
+    if ((aim - lanes_.aim(*goal)).squaredNorm() > 0.0) lane_end_ = aim;
   }
-  if (!goal) {  // nothing left to cover: hold still, or roam
-    if (in.area.roam_when_done) return roam_step(in, rng);
-    last_step_length_ = 0.0;
-    return out;
-  }
-  out.goal = goal;
-  const Vec2 to_goal = grid_->centre(*goal) - p;
+  const Vec2 to_goal = aim - p;
   const double distance = to_goal.norm();
   Vec2 direction = distance > 1e-12 ? Vec2(to_goal / distance) : heading_;
   if (stuck) {  // Algorithm 1, line 6: trapped in a local optimum, turn at random
@@ -260,10 +308,16 @@ ControllerOutput BcController::step(const ControllerInput& in, RandomStream& rng
     out.escaped = true;
   }
   const double b = params_.b > 0.0 ? params_.b : in.max_speed;
-  Vec2 velocity = direction * std::min(b, distance) + params_.a * repulsion_with_tumble(in.neighbour_offsets, rng);  // Eq. 2
+  Vec2 push = params_.a * repulsion_with_tumble(in.neighbour_offsets, rng);
+  // On a lane line the neighbours push along it only: a robot pushed off its line would
+  // not count the cells it passes (LaneSweep), and would sweep the lane again.
+  if (lanes_.enabled() && !stuck && std::abs(aim.y() - p.y()) < 1e-9) push.y() = 0.0;
+  Vec2 velocity = direction * std::min(b, distance) + push;  // Eq. 2
+  // "Stuck" (line 6) compares the motion with the step the robot wanted, so a robot held
+  // back by the clearance from a neighbour in its way (head-on on a lane) turns too.
+  last_step_length_ = velocity.norm();
   velocity = limited(velocity, in);
   heading_ = direction;
-  last_step_length_ = velocity.norm();
   out.command.velocity = velocity;
   return out;
 }

@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "agent/core/controller.hpp"
+#include "agent/core/lanes.hpp"
 
 namespace swarm {
 
@@ -16,11 +17,11 @@ Vec2 repulsion(const std::vector<Vec2>& offsets);
 /// step. Motion away from or past an obstacle is left as it is.
 Vec2 keep_clearance(Vec2 velocity, const std::vector<Vec2>& offsets, double clearance);
 
-/// Nearest uncovered cells of the search area: every cell whose distance to `from` is
-/// within `tolerance` (m) of the minimum. Empty when the area has no uncovered cell.
-/// `own_only` restricts the search to the robot's own cell.
-std::vector<CellIndex> nearest_uncovered(const Grid& grid, const CoverageReplica& coverage, const SearchArea& area,
-                                         const Vec2& from, double tolerance);
+/// Nearest uncovered cells of the search area: every cell whose aim point (Lanes::aim:
+/// the centre, or its column on its lane line) is within `tolerance` (m) of the minimum
+/// distance to `from`. Empty when the area has no uncovered cell.
+std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, const CoverageReplica& coverage,
+                                         const SearchArea& area, const Vec2& from, double tolerance);
 
 class BcController final : public Controller {
  public:
@@ -43,15 +44,24 @@ class BcController final : public Controller {
   Vec2 repulsion_with_tumble(const std::vector<Vec2>& offsets, RandomStream& rng) const;
   CellIndex choose(const std::vector<CellIndex>& candidates, const ControllerInput& in, RandomStream& rng,
                    ControllerOutput& out) const;
+  /// With lanes: the point to drive to for `goal` from `p`. A sweep runs from edge to edge
+  /// of its columns, so that the strips of two sweeps that meet leave no gap: a robot
+  /// that arrives on the lane from off it starts at the goal column's back edge, and when
+  /// the next column ahead has nothing left for it (the field's edge, the end of its
+  /// area, ground already swept) it drives on to the goal column's far edge.
+  Vec2 aim_for(CellIndex goal, const Vec2& p, const ControllerInput& in) const;
 
   BcParams params_;
   const Grid* grid_;
+  Lanes lanes_;
   /// Current direction delta_i(j) (unit vector), or zero before the first move.
   Vec2 heading_{0.0, 0.0};
   std::optional<Vec2> last_position_;
   double last_step_length_ = 0.0;
   /// A far goal the robot keeps while it travels (no uncovered cell near it).
   std::optional<CellIndex> travel_goal_;
+  /// A lane end the robot drives to although the cells there are counted (aim_for).
+  std::optional<Vec2> lane_end_;
 };
 
 }  // namespace swarm

@@ -22,8 +22,9 @@ HelpAssignment assign_help(const std::vector<CellWork>& cells, const std::vector
     double best_score = 0.0;
     for (int j = 0; j < n; ++j) {
       if (cells[j].remaining == 0) continue;
-      // Steps of sweeping (one cell per step) left for each of the cell's robots if it joins.
-      const double load = static_cast<double>(cells[j].remaining) / static_cast<double>(workers[j] + 1);
+      // Steps of sweeping left for each of the cell's robots if it joins.
+      const double load =
+          static_cast<double>(cells[j].remaining) / (costs.cells_per_step * static_cast<double>(workers[j] + 1));
       const double travel_steps = (cells[j].centroid - *positions[i]).norm() / costs.speed;
       // Not worth the trip: the work would be (nearly) done before it arrives, and every
       // step of travel over covered ground re-covers cells.

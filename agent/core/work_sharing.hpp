@@ -29,6 +29,8 @@ struct HelpAssignment {
 struct HelpCosts {
   /// Distance (m) a robot moves per step.
   double speed = 1.0;
+  /// Grid cells one robot covers per step while it sweeps (about w / sqrt(2) on lanes).
+  double cells_per_step = 1.0;
   /// A robot joins a cell only if the steps of work it would find there are at least this
   /// many times its travel steps (1: any gain at all). Travel crosses covered ground and
   /// re-covers about 1.4 cells per step, so a larger value trades steps for fewer

@@ -48,6 +48,18 @@ void AreaSensing::sweep(const Vec2& from, const Vec2& to) {
   }
 }
 
+std::vector<Vec2> AreaSensing::unsensed(std::size_t max) const {
+  std::vector<Vec2> out;
+  for (int j = 0; j < rows_ && out.size() < max; ++j) {
+    for (int i = 0; i < cols_ && out.size() < max; ++i) {
+      if (!sensed_[static_cast<std::size_t>(j) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(i)]) {
+        out.emplace_back((i + 0.5) * spacing_, (j + 0.5) * spacing_);
+      }
+    }
+  }
+  return out;
+}
+
 double AreaSensing::sensed_pct() const {
   return sensed_.empty() ? 100.0 : 100.0 * static_cast<double>(sensed_count_) / static_cast<double>(sensed_.size());
 }

@@ -27,6 +27,8 @@ class AreaSensing {
 
   std::int64_t points() const { return static_cast<std::int64_t>(sensed_.size()); }
   std::int64_t sensed_points() const { return sensed_count_; }
+  /// Raster points not sensed yet (m, mission frame), in row order, at most `max`.
+  std::vector<Vec2> unsensed(std::size_t max) const;
   /// Sensed points in % of all raster points.
   double sensed_pct() const;
 
