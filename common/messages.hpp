@@ -18,6 +18,14 @@ struct RangeBearing {
   double bearing = 0.0;
 };
 
+/// One proximity ray that hit an obstacle, in the measuring robot's frame.
+struct ObstacleReading {
+  /// Ray angle (rad) from the robot's heading, counter-clockwise, in (-pi, pi].
+  double bearing = 0.0;
+  /// Distance (m) from the robot's centre to the obstacle's boundary along the ray.
+  double range = 0.0;
+};
+
 /// What robot `robot` senses at the end of step `step`.
 struct SensingFrame {
   RobotId robot = 0;
@@ -26,6 +34,8 @@ struct SensingFrame {
   Pose2 odometry;
   std::vector<RangeBearing> neighbours;
   std::vector<RangeBearing> targets;
+  /// The rays of the robot's proximity ring that hit an obstacle within R.
+  std::vector<ObstacleReading> obstacles;
 };
 
 /// Operating mode of an agent (ARCHITECTURE.md robot_state).
