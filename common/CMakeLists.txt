@@ -3,6 +3,7 @@
 add_library(swarm_common STATIC
   grid.cpp
   disk_sweep.cpp
+  obstacle_geometry.cpp
   summary.cpp
 )
 target_include_directories(swarm_common PUBLIC ${PROJECT_SOURCE_DIR})

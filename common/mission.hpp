@@ -80,18 +80,43 @@ struct RobotsSpec {
   double max_speed = 0.0;
 };
 
-/// A target: static, at a constant velocity (reflected at the field's edges), or on a
-/// loop of waypoints.
-struct TargetSpec {
-  int id = 0;
-  /// Start position (m, mission frame).
-  Vec2 position{0.0, 0.0};
-  double body_radius = 0.1;
+/// How a target or an obstacle moves: not at all, at a constant velocity (reflected at
+/// the field's edges), or around a loop of waypoints.
+struct MotionSpec {
   /// Constant velocity (m per step); used when `waypoints` is empty.
   Vec2 velocity{0.0, 0.0};
   /// Loop start -> waypoints[0] -> ... -> back to the start, at `speed` (m per step).
   std::vector<Vec2> waypoints;
   double speed = 0.0;
+
+  bool moving() const { return !waypoints.empty() ? speed > 0.0 : velocity.squaredNorm() > 0.0; }
+};
+
+struct TargetSpec {
+  int id = 0;
+  /// Start position (m, mission frame).
+  Vec2 position{0.0, 0.0};
+  double body_radius = 0.1;
+  MotionSpec motion;
+};
+
+/// An obstacle: a circle (radius > 0) or a convex polygon (vertices counter-clockwise, in
+/// the mission frame at the start). Its reference point (the circle's centre, the mean of
+/// the polygon's vertices) follows `motion`.
+struct ObstacleSpec {
+  int id = 0;
+  Vec2 centre{0.0, 0.0};
+  double radius = 0.0;
+  std::vector<Vec2> vertices;
+  MotionSpec motion;
+};
+
+/// The robots' proximity ring (world/core/obstacle_geometry.hpp: ray_ring).
+struct ObstacleSensingSpec {
+  /// Rays, evenly spaced around the robot.
+  int rays = 16;
+  /// Standard deviation (m) of the range error of a reading.
+  double range_noise = 0.0;
 };
 
 /// Target trapping (paper Algorithm 2).
@@ -146,6 +171,8 @@ struct MissionConfig {
   RobotsSpec robots;
   ControllerSpec controller;
   std::vector<TargetSpec> targets;
+  std::vector<ObstacleSpec> obstacles;
+  ObstacleSensingSpec obstacle_sensing;
   TrappingSpec trapping;
   TerminationSpec termination;
   LockstepSpec lockstep;

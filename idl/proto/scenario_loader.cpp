@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "agent/core/controller.hpp"
+#include "common/obstacle_geometry.hpp"
 #include "scenario.pb.h"
 
 namespace swarm {
@@ -91,6 +92,64 @@ class Validator {
   std::string source_;
   std::string note_;
 };
+
+/// The motion of a target or an obstacle (`item`: its path, e.g. {"target", 2}); both
+/// messages carry velocity, waypoint and speed. Moving things must be slower than the
+/// robots, and their waypoints inside the field.
+template <typename Message>
+MotionSpec motion_of(const Message& t, const Validator::Step& item, const MissionConfig& m, const Validator& v) {
+  MotionSpec motion;
+  if (t.has_velocity() && t.waypoint_size() > 0) v.fail({item, {"velocity"}}, "give a velocity or waypoints, not both");
+  const double vmax = m.max_speed();
+  if (t.has_velocity()) {
+    motion.velocity = Vec2(t.velocity().x(), t.velocity().y());
+    v.range({item, {"velocity"}, {"x"}}, t.velocity().x(), -vmax, vmax);
+    v.range({item, {"velocity"}, {"y"}}, t.velocity().y(), -vmax, vmax);
+    if (motion.velocity.norm() >= vmax) v.fail({item, {"velocity"}}, "must be slower than the robots");
+  }
+  for (int k = 0; k < t.waypoint_size(); ++k) {
+    v.range({item, {"waypoint", k}, {"x"}}, t.waypoint(k).x(), 0.0, m.field.width);
+    v.range({item, {"waypoint", k}, {"y"}}, t.waypoint(k).y(), 0.0, m.field.height);
+    motion.waypoints.emplace_back(t.waypoint(k).x(), t.waypoint(k).y());
+  }
+  motion.speed = t.speed();
+  v.range({item, {"speed"}}, t.speed(), 0.0, vmax);
+  if (t.speed() >= vmax && t.speed() > 0.0) v.fail({item, {"speed"}}, "must be slower than the robots");
+  return motion;
+}
+
+/// An obstacle of the scenario: exactly one shape, inside the field, valid geometry.
+ObstacleSpec obstacle_of(const scenario::Obstacle& o, int i, const MissionConfig& m, const Validator& v) {
+  const Validator::Step item{"obstacle", i};
+  ObstacleSpec spec;
+  spec.id = o.id();
+  v.range({item, {"id"}}, o.id(), 0, 65535);
+  if (o.has_circle() == o.has_polygon()) v.fail({item}, "give exactly one of circle or polygon");
+  auto inside = [&](std::vector<Validator::Step> path, const scenario::Point& p) {
+    path.push_back({"x"});
+    v.range(path, p.x(), 0.0, m.field.width);
+    path.back() = {"y"};
+    v.range(path, p.y(), 0.0, m.field.height);
+  };
+  if (o.has_circle()) {
+    inside({item, {"circle"}, {"centre"}}, o.circle().centre());
+    v.range({item, {"circle"}, {"radius"}}, o.circle().radius(), 0.0, 0.5 * std::min(m.field.width, m.field.height), true);
+    spec.centre = Vec2(o.circle().centre().x(), o.circle().centre().y());
+    spec.radius = o.circle().radius();
+  } else {
+    for (int k = 0; k < o.polygon().vertex_size(); ++k) {
+      inside({item, {"polygon"}, {"vertex", k}}, o.polygon().vertex(k));
+      spec.vertices.emplace_back(o.polygon().vertex(k).x(), o.polygon().vertex(k).y());
+    }
+    try {
+      spec.centre = Shape::polygon(spec.vertices).centre;
+    } catch (const std::invalid_argument& e) {
+      v.fail({item, {"polygon"}}, e.what());
+    }
+  }
+  spec.motion = motion_of(o, item, m, v);
+  return spec;
+}
 
 MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
   using P = std::vector<Validator::Step>;
@@ -178,27 +237,21 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
     v.range({{"target", i}, {"position"}, {"x"}}, t.position().x(), 0.0, m.field.width);
     v.range({{"target", i}, {"position"}, {"y"}}, t.position().y(), 0.0, m.field.height);
     v.range({{"target", i}, {"body_radius"}}, t.body_radius(), 0.0, 0.25 * std::min(m.field.width, m.field.height));
-    TargetSpec spec{t.id(), Vec2(t.position().x(), t.position().y()), t.body_radius(), Vec2(0.0, 0.0), {}, 0.0};
-    if (t.has_velocity() && t.waypoint_size() > 0) {
-      v.fail({{"target", i}, {"velocity"}}, "give a velocity or waypoints, not both");
-    }
-    const double vmax = m.max_speed();
-    if (t.has_velocity()) {
-      spec.velocity = Vec2(t.velocity().x(), t.velocity().y());
-      v.range({{"target", i}, {"velocity"}, {"x"}}, t.velocity().x(), -vmax, vmax);
-      v.range({{"target", i}, {"velocity"}, {"y"}}, t.velocity().y(), -vmax, vmax);
-      if (spec.velocity.norm() >= vmax) v.fail({{"target", i}, {"velocity"}}, "must be slower than the robots");
-    }
-    for (int k = 0; k < t.waypoint_size(); ++k) {
-      v.range({{"target", i}, {"waypoint", k}, {"x"}}, t.waypoint(k).x(), 0.0, m.field.width);
-      v.range({{"target", i}, {"waypoint", k}, {"y"}}, t.waypoint(k).y(), 0.0, m.field.height);
-      spec.waypoints.emplace_back(t.waypoint(k).x(), t.waypoint(k).y());
-    }
-    spec.speed = t.speed();
-    v.range({{"target", i}, {"speed"}}, t.speed(), 0.0, vmax);
-    if (t.speed() >= vmax && t.speed() > 0.0) v.fail({{"target", i}, {"speed"}}, "must be slower than the robots");
-    m.targets.push_back(spec);
+    m.targets.push_back(TargetSpec{t.id(), Vec2(t.position().x(), t.position().y()), t.body_radius(),
+                                   motion_of(t, Validator::Step{"target", i}, m, v)});
   }
+
+  std::set<int> obstacle_ids;
+  for (int i = 0; i < s.obstacle_size(); ++i) {
+    m.obstacles.push_back(obstacle_of(s.obstacle(i), i, m, v));
+    if (!obstacle_ids.insert(s.obstacle(i).id()).second) {
+      v.fail({{"obstacle", i}, {"id"}}, "duplicate obstacle id " + std::to_string(s.obstacle(i).id()));
+    }
+  }
+  m.obstacle_sensing.rays = s.obstacle_sensing().rays();
+  v.range({{"obstacle_sensing"}, {"rays"}}, s.obstacle_sensing().rays(), 1, 3600);
+  m.obstacle_sensing.range_noise = s.obstacle_sensing().range_noise();
+  v.range({{"obstacle_sensing"}, {"range_noise"}}, s.obstacle_sensing().range_noise(), 0.0, m.sensing_range);
 
   std::set<int> failing;
   for (int i = 0; i < s.failure_size(); ++i) {

@@ -94,8 +94,8 @@ TEST(InprocTrapping, TwoStaticTargetsGetFourEvenlySpacedRobotsEach) {
   MissionConfig m = default_scenario();
   m.field = FieldSpec{20.0, 20.0};
   m.robots.count = 8;
-  m.targets = {TargetSpec{1, Vec2(5.0, 14.0), 0.1, Vec2(0.0, 0.0), {}, 0.0},
-               TargetSpec{2, Vec2(14.0, 6.0), 0.1, Vec2(0.0, 0.0), {}, 0.0}};
+  m.targets = {TargetSpec{1, Vec2(5.0, 14.0), 0.1, {}},
+               TargetSpec{2, Vec2(14.0, 6.0), 0.1, {}}};
   m.trapping.enabled = true;
   m.trapping.ring_radius = 0.7;
   m.trapping.hold_steps = 300;

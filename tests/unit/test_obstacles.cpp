@@ -4,7 +4,9 @@
 #include <cmath>
 #include <numbers>
 
-#include "world/core/obstacle_geometry.hpp"
+#include "common/obstacle_geometry.hpp"
+#include "idl/proto/scenario_loader.hpp"
+#include "world/core/world_sim.hpp"
 
 namespace swarm {
 namespace {
@@ -77,6 +79,106 @@ TEST(ProximityRing, NoiseIsDeterministicPerKeyAndBounded) {
     if (i < c.size()) differs |= a[i].range != c[i].range;
   }
   EXPECT_TRUE(differs);
+}
+
+}  // namespace
+}  // namespace swarm
+
+namespace swarm {
+namespace {
+
+MissionConfig obstacle_mission() {
+  MissionConfig m = default_scenario();
+  m.field = FieldSpec{10.0, 10.0};
+  m.robots.count = 1;
+  m.robots.positions = {Vec2(1.0, 1.0)};
+  m.termination.stop_on_full_coverage = false;
+  m.termination.max_steps = 100;
+  ObstacleSpec disk;
+  disk.id = 4;
+  disk.centre = Vec2(5.0, 5.0);
+  disk.radius = 1.5;
+  m.obstacles.push_back(disk);
+  return m;
+}
+
+TEST(WorldObstacles, CellsWithTheirCentreInAStaticObstacleAreNotFree) {
+  const MissionConfig m = obstacle_mission();
+  WorldSim world(m);
+  int inside = 0;
+  for (CellIndex c = 0; c < static_cast<CellIndex>(world.grid().cell_count()); ++c) {
+    if ((world.grid().centre(c) - Vec2(5.0, 5.0)).norm() <= 1.5) ++inside;
+  }
+  ASSERT_GT(inside, 0);
+  EXPECT_EQ(world.coverage().free_cells(), world.grid().cell_count() - inside);
+  // The area inside needs no sensing either: pi 1.5^2 of 100 m^2 is left out.
+  const AreaSensing whole(m.field, m.grid_length() / 8.0, m.sensing_range);
+  EXPECT_NEAR(static_cast<double>(world.area_sensing().points()) / static_cast<double>(whole.points()),
+              1.0 - std::numbers::pi * 2.25 / 100.0, 0.005);
+}
+
+TEST(WorldObstacles, AContactIsOneCollisionAndTheRobotSensesTheObstacle) {
+  MissionConfig m = obstacle_mission();
+  m.robots.positions = {Vec2(3.0, 5.0)};
+  WorldSim world(m);
+  EXPECT_FALSE(world.sense(0).obstacles.empty());  // 0.5 m from the surface: within R
+  EXPECT_EQ(world.summary().collisions, 0);
+  std::vector<std::optional<VelocityCommand>> toward{VelocityCommand{Vec2(0.3, 0.0)}};
+  for (int k = 0; k < 3; ++k) world.advance(toward);  // x = 3.9: the body is in the disk
+  EXPECT_EQ(world.summary().collisions, 1);           // counted once, while it lasts
+}
+
+TEST(WorldObstacles, AMovingObstacleStaysInTheFieldAndKeepsItsShape) {
+  MissionConfig m = obstacle_mission();
+  m.obstacles[0].motion.velocity = Vec2(0.7, 0.3);
+  WorldSim world(m);
+  EXPECT_EQ(world.coverage().free_cells(), world.grid().cell_count());  // moving: no cell blocked
+  std::vector<std::optional<VelocityCommand>> hold{VelocityCommand{}};
+  for (int k = 0; k < 100; ++k) {
+    world.advance(hold);
+    const Shape s = world.obstacles()[0].shape();
+    EXPECT_GE(s.centre.x(), 1.5 - 1e-9);
+    EXPECT_LE(s.centre.x(), 8.5 + 1e-9);
+    EXPECT_GE(s.centre.y(), 1.5 - 1e-9);
+    EXPECT_LE(s.centre.y(), 8.5 + 1e-9);
+    EXPECT_DOUBLE_EQ(s.radius, 1.5);
+  }
+}
+
+TEST(WorldObstacles, RandomStartsAvoidObstaclesAndListedOnesOnThemAreRejected) {
+  MissionConfig m = obstacle_mission();
+  m.robots.positions.clear();
+  m.robots.count = 50;
+  for (const Vec2& p : initial_positions(m)) EXPECT_GE((p - Vec2(5.0, 5.0)).norm(), 1.5 + m.robots.body_radius);
+  m.robots.positions = {Vec2(5.0, 5.5)};
+  m.robots.count = 1;
+  EXPECT_THROW(initial_positions(m), std::invalid_argument);
+}
+
+TEST(ScenarioObstacles, ShapesAreValidatedWithTheirPath) {
+  const auto ok = parse_scenario(
+      "obstacle { id: 1 circle { centre { x: 5 y: 5 } radius: 1 } }\n"
+      "obstacle { id: 2 polygon { vertex { x: 1 y: 1 } vertex { x: 3 y: 1 } vertex { x: 2 y: 3 } } velocity { x: 0.2 y: 0 } }\n",
+      "ok.pbtxt");
+  ASSERT_EQ(ok.obstacles.size(), 2u);
+  EXPECT_EQ(ok.obstacles[1].vertices.size(), 3u);
+  EXPECT_TRUE(ok.obstacles[1].motion.moving());
+  auto error_of = [](const std::string& text) {
+    try {
+      parse_scenario(text, "bad.pbtxt");
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const auto clockwise = error_of(
+      "obstacle {\n  polygon { vertex { x: 1 y: 1 } vertex { x: 2 y: 3 } vertex { x: 3 y: 1 } }\n}\n");
+  EXPECT_NE(clockwise.find("obstacle[0].polygon"), std::string::npos) << clockwise;
+  EXPECT_NE(clockwise.find("bad.pbtxt:2"), std::string::npos) << clockwise;
+  const auto both = error_of("obstacle { circle { centre { x: 1 y: 1 } radius: 1 } polygon { } }");
+  EXPECT_NE(both.find("exactly one"), std::string::npos) << both;
+  const auto outside = error_of("obstacle { circle { centre { x: 400 y: 1 } radius: 1 } }");
+  EXPECT_NE(outside.find("obstacle[0].circle.centre.x"), std::string::npos) << outside;
 }
 
 }  // namespace

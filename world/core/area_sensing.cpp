@@ -5,17 +5,6 @@
 #include <stdexcept>
 
 namespace swarm {
-namespace {
-
-/// Squared distance (m^2) from p to the segment a -> b.
-double squared_distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const Vec2 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * ab)).squaredNorm();
-}
-
-}  // namespace
 
 AreaSensing::AreaSensing(const FieldSpec& field, double spacing, double radius) : spacing_(spacing), radius_(radius) {
   if (!(spacing > 0.0) || !(radius > 0.0)) throw std::invalid_argument("area sensing: spacing and radius must be positive");
@@ -24,6 +13,19 @@ AreaSensing::AreaSensing(const FieldSpec& field, double spacing, double radius) 
   cols_ = std::max(cols_, 0);
   rows_ = std::max(rows_, 0);
   sensed_.assign(static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_), 0);
+}
+
+// An excluded point is stored as sensed (2) so that sweeps skip it; it is in neither count.
+void AreaSensing::exclude(const Shape& shape) {
+  for (int j = 0; j < rows_; ++j) {
+    for (int i = 0; i < cols_; ++i) {
+      std::uint8_t& point = sensed_[static_cast<std::size_t>(j) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(i)];
+      if (point == 2 || !contains(shape, Vec2((i + 0.5) * spacing_, (j + 0.5) * spacing_))) continue;
+      if (point == 1) --sensed_count_;
+      point = 2;
+      ++excluded_;
+    }
+  }
 }
 
 void AreaSensing::sweep(const Vec2& from, const Vec2& to) {
@@ -61,7 +63,7 @@ std::vector<Vec2> AreaSensing::unsensed(std::size_t max) const {
 }
 
 double AreaSensing::sensed_pct() const {
-  return sensed_.empty() ? 100.0 : 100.0 * static_cast<double>(sensed_count_) / static_cast<double>(sensed_.size());
+  return points() <= 0 ? 100.0 : 100.0 * static_cast<double>(sensed_count_) / static_cast<double>(points());
 }
 
 }  // namespace swarm

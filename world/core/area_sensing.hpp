@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "common/mission.hpp"
+#include "common/obstacle_geometry.hpp"
 #include "common/types.hpp"
 
 namespace swarm {
@@ -22,12 +23,15 @@ class AreaSensing {
   /// @throws std::invalid_argument if spacing or radius is not positive
   AreaSensing(const FieldSpec& field, double spacing, double radius);
 
+  /// Leaves the raster points inside `shape` out (a static obstacle: nothing to sense).
+  void exclude(const Shape& shape);
   /// Marks every raster point within R of the segment from -> to (m, mission frame).
   void sweep(const Vec2& from, const Vec2& to);
 
-  std::int64_t points() const { return static_cast<std::int64_t>(sensed_.size()); }
+  /// Raster points to sense (those outside static obstacles).
+  std::int64_t points() const { return static_cast<std::int64_t>(sensed_.size()) - excluded_; }
   std::int64_t sensed_points() const { return sensed_count_; }
-  /// Raster points not sensed yet (m, mission frame), in row order, at most `max`.
+  /// Raster points not sensed yet (excluded ones are not listed) (m, mission frame), in row order, at most `max`.
   std::vector<Vec2> unsensed(std::size_t max) const;
   /// Sensed points in % of all raster points.
   double sensed_pct() const;
@@ -39,6 +43,7 @@ class AreaSensing {
   int rows_;
   std::vector<std::uint8_t> sensed_;
   std::int64_t sensed_count_ = 0;
+  std::int64_t excluded_ = 0;
 };
 
 }  // namespace swarm

@@ -8,6 +8,13 @@ CoverageMetrics::CoverageMetrics(const Grid& grid)
     : free_(static_cast<std::size_t>(grid.cell_count()), 1), visits_(static_cast<std::size_t>(grid.cell_count()), 0),
       free_cells_(grid.cell_count()) {}
 
+void CoverageMetrics::block(CellIndex cell) {
+  if (cell >= free_.size()) throw std::out_of_range("coverage metrics: cell out of range");
+  if (total_visits_ > 0) throw std::logic_error("coverage metrics: block cells before counting visits");
+  if (free_[cell]) --free_cells_;
+  free_[cell] = 0;
+}
+
 void CoverageMetrics::add_visits(const std::vector<CellIndex>& cells) {
   for (CellIndex c : cells) {
     if (c >= visits_.size()) throw std::out_of_range("coverage metrics: cell out of range");

@@ -14,6 +14,10 @@ class CoverageMetrics {
  public:
   explicit CoverageMetrics(const Grid& grid);
 
+  /// Marks a cell as not free (its centre lies inside a static obstacle): it needs no
+  /// visit and is left out of every metric. Call before the first visit is counted.
+  void block(CellIndex cell);
+
   /// Counts one visit of each listed cell (non-free cells are ignored).
   void add_visits(const std::vector<CellIndex>& cells);
   /// Closes step `step`: records it as the full-coverage step if it is the first one.

@@ -25,39 +25,50 @@ RangeBearing measure(const Pose2& from, const Vec2& to, int id) {
   return RangeBearing{id, d.norm(), wrap_angle(std::atan2(d.y(), d.x()) - from.heading)};
 }
 
-/// Moves a constant-velocity target, reflecting it at the field's edges.
-void move_straight(TargetTruth& t, const FieldSpec& f) {
-  Vec2 p = t.position + t.velocity;
-  for (int axis = 0; axis < 2; ++axis) {
-    const double hi = axis == 0 ? f.width : f.height;
-    if (p[axis] < 0.0) {
-      p[axis] = -p[axis];
-      t.velocity[axis] = -t.velocity[axis];
-    } else if (p[axis] > hi) {
-      p[axis] = 2.0 * hi - p[axis];
-      t.velocity[axis] = -t.velocity[axis];
-    }
-  }
-  t.position = p;
+}  // namespace
+
+Shape shape_of(const ObstacleSpec& spec) {
+  return spec.vertices.empty() ? Shape::circle(spec.centre, spec.radius) : Shape::polygon(spec.vertices);
 }
 
-/// Moves a waypoint target `speed` along its loop (start, waypoints..., start, ...).
-void move_on_loop(TargetTruth& t, const TargetSpec& spec) {
-  double left = spec.speed;
-  const std::size_t n = spec.waypoints.size() + 1;  // the start closes the loop
+void move_along(MovingState& m, const MotionSpec& motion, const Vec2& start, const FieldSpec& field,
+                const Vec2& margin) {
+  if (motion.waypoints.empty()) {
+    // Constant velocity, reflected where the thing (its reference point kept `margin`
+    // from the edges) would leave the field.
+    Vec2 p = m.position + m.velocity;
+    for (int axis = 0; axis < 2; ++axis) {
+      const double lo = margin[axis];
+      const double hi = (axis == 0 ? field.width : field.height) - margin[axis];
+      if (hi <= lo) continue;  // as large as the field: it cannot move on this axis
+      if (p[axis] < lo) {
+        p[axis] = 2.0 * lo - p[axis];
+        m.velocity[axis] = -m.velocity[axis];
+      } else if (p[axis] > hi) {
+        p[axis] = 2.0 * hi - p[axis];
+        m.velocity[axis] = -m.velocity[axis];
+      }
+    }
+    m.position = p;
+    return;
+  }
+  // `speed` along the loop start, waypoints..., start, ...
+  double left = motion.speed;
+  const std::size_t n = motion.waypoints.size() + 1;  // the start closes the loop
   for (std::size_t guard = 0; guard < 4 * n && left > 0.0; ++guard) {
-    const Vec2 goal = t.next_waypoint < spec.waypoints.size() ? spec.waypoints[t.next_waypoint] : spec.position;
-    const double d = (goal - t.position).norm();
+    const Vec2 goal = m.next_waypoint < motion.waypoints.size() ? motion.waypoints[m.next_waypoint] : start;
+    const double d = (goal - m.position).norm();
     if (d > left) {
-      t.position += (goal - t.position) * (left / d);
+      m.position += (goal - m.position) * (left / d);
       return;
     }
-    t.position = goal;
+    m.position = goal;
     left -= d;
-    t.next_waypoint = (t.next_waypoint + 1) % n;
+    m.next_waypoint = (m.next_waypoint + 1) % n;
   }
 }
 
+namespace {
 }  // namespace
 
 std::vector<TargetTrap> measure_traps(const std::vector<Vec2>& live_robots, const std::vector<TargetTruth>& targets,
@@ -74,7 +85,7 @@ std::vector<TargetTrap> measure_traps(const std::vector<Vec2>& live_robots, cons
     m.robots = static_cast<int>(quota[k]);
     std::vector<std::pair<double, double>> by_distance;  // (distance, angle)
     for (const Vec2& p : live_robots) {
-      const Vec2 d = p - sorted[k].position;
+      const Vec2 d = p - sorted[k].position();
       by_distance.emplace_back(d.norm(), std::atan2(d.y(), d.x()));
       if (std::abs(d.norm() - ring_radius) <= tolerance * ring_radius) ++m.on_ring;
     }
@@ -100,11 +111,23 @@ std::vector<TargetTrap> measure_traps(const std::vector<Vec2>& live_robots, cons
 
 std::vector<Vec2> initial_positions(const MissionConfig& mission) {
   const auto& f = mission.field;
+  std::vector<Shape> obstacles;
+  for (const auto& o : mission.obstacles) obstacles.push_back(shape_of(o));
+  // A body that overlaps an obstacle at the start (moving ones at their start place).
+  auto blocked = [&](const Vec2& p) -> const ObstacleSpec* {
+    for (std::size_t k = 0; k < obstacles.size(); ++k) {
+      if (distance_to(obstacles[k], p) < mission.robots.body_radius) return &mission.obstacles[k];
+    }
+    return nullptr;
+  };
   if (!mission.robots.positions.empty()) {
     for (std::size_t i = 0; i < mission.robots.positions.size(); ++i) {
       const Vec2& p = mission.robots.positions[i];
       if (!(p.x() >= 0.0 && p.y() >= 0.0 && p.x() <= f.width && p.y() <= f.height)) {
         throw std::invalid_argument("robot " + std::to_string(i) + " starts outside the field");
+      }
+      if (const ObstacleSpec* o = blocked(p)) {
+        throw std::invalid_argument("robot " + std::to_string(i) + " starts on obstacle " + std::to_string(o->id));
       }
     }
     return mission.robots.positions;
@@ -116,9 +139,15 @@ std::vector<Vec2> initial_positions(const MissionConfig& mission) {
   std::vector<Vec2> out;
   out.reserve(static_cast<std::size_t>(mission.robots.count));
   for (int i = 0; i < mission.robots.count; ++i) {
-    const double x = ux(rng);
-    const double y = uy(rng);
-    out.emplace_back(x, y);
+    // Drawn again while on an obstacle (the same stream, so the same starts for a seed).
+    for (int attempt = 0;; ++attempt) {
+      if (attempt == 10000) throw std::invalid_argument("no free start for robot " + std::to_string(i) + " off the obstacles");
+      const double x = ux(rng);
+      const double y = uy(rng);
+      if (blocked(Vec2(x, y))) continue;
+      out.emplace_back(x, y);
+      break;
+    }
   }
   return out;
 }
@@ -126,6 +155,18 @@ std::vector<Vec2> initial_positions(const MissionConfig& mission) {
 WorldSim::WorldSim(const MissionConfig& mission)
     : mission_(mission), grid_(mission.field, mission.grid_length()), metrics_(grid_),
       area_(mission.field, mission.grid_length() / kAreaPointsPerCell, mission.sensing_range) {
+  for (const auto& o : mission_.obstacles) {
+    const Shape start = shape_of(o);
+    obstacles_.push_back(ObstacleTruth{o.id, start, MovingState{start.centre, o.motion.velocity, 0}});
+    obstacle_shapes_.push_back(start);
+    if (o.motion.moving()) continue;
+    // Static obstacles: cells whose centre lies inside are not free (SPEC.md), and their
+    // area needs no sensing.
+    for (CellIndex c = 0; c < static_cast<CellIndex>(grid_.cell_count()); ++c) {
+      if (contains(start, grid_.centre(c))) metrics_.block(c);
+    }
+    area_.exclude(start);
+  }
   const auto starts = initial_positions(mission_);
   robots_.reserve(starts.size());
   sweeps_.reserve(starts.size());
@@ -135,7 +176,7 @@ WorldSim::WorldSim(const MissionConfig& mission)
     metrics_.add_visits(sweeps_.back().place(starts[i]));
     area_.sweep(starts[i], starts[i]);
   }
-  for (const auto& t : mission_.targets) targets_.push_back(TargetTruth{t.id, t.position, t.velocity, 0});
+  for (const auto& t : mission_.targets) targets_.push_back(TargetTruth{t.id, MovingState{t.position, t.motion.velocity, 0}});
   metrics_.end_step(0);
   if (metrics_.full()) area_sensed_at_full_pct_ = area_.sensed_pct();
   update_contacts();
@@ -164,11 +205,17 @@ SensingFrame WorldSim::sense(RobotId id) const {
       s.neighbours.push_back(measure(me.pose, other.pose.position, other.id));
     }
   }
+  if (!obstacle_shapes_.empty()) {
+    // The noise stream of this robot at this step: the same readings in any call order.
+    const RayNoise noise{mission_.obstacle_sensing.range_noise,
+                         (mission_.seed * 0x100000001b3ULL ^ step_) * 0x9e3779b97f4a7c15ULL + id};
+    s.obstacles = ray_ring(obstacle_shapes_, me.pose, mission_.obstacle_sensing.rays, mission_.sensing_range, noise);
+  }
   // A target is sensed if it came within R during the step (coverage is counted along the
   // path too), and reported as measured at the end of the step.
   for (std::size_t k = 0; k < targets_.size(); ++k) {
     if (closest_approach(id, k) <= mission_.sensing_range) {
-      s.targets.push_back(measure(me.pose, targets_[k].position, targets_[k].id));
+      s.targets.push_back(measure(me.pose, targets_[k].position(), targets_[k].id));
     }
   }
   return s;
@@ -180,7 +227,7 @@ void WorldSim::advance(const std::vector<std::optional<VelocityCommand>>& comman
   robots_before_.clear();
   for (const auto& r : robots_) robots_before_.push_back(r.pose.position);
   targets_before_.clear();
-  for (const auto& t : targets_) targets_before_.push_back(t.position);
+  for (const auto& t : targets_) targets_before_.push_back(t.position());
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     RobotTruth& r = robots_[i];
     if (!r.alive) continue;
@@ -206,6 +253,7 @@ void WorldSim::advance(const std::vector<std::optional<VelocityCommand>>& comman
     area_.sweep(from, to);
   }
   move_targets();
+  move_obstacles();
   ++step_;
   metrics_.end_step(step_);
   if (!area_sensed_at_full_pct_ && metrics_.full()) area_sensed_at_full_pct_ = area_.sensed_pct();
@@ -236,7 +284,7 @@ void WorldSim::apply_failures() {
 }
 
 double WorldSim::closest_approach(std::size_t robot, std::size_t target) const {
-  const Vec2 end = targets_[target].position - robots_[robot].pose.position;
+  const Vec2 end = targets_[target].position() - robots_[robot].pose.position;
   if (robots_before_.empty()) return end.norm();
   // Relative position moves linearly from `start` to `end` over the step.
   const Vec2 start = targets_before_[target] - robots_before_[robot];
@@ -248,11 +296,24 @@ double WorldSim::closest_approach(std::size_t robot, std::size_t target) const {
 void WorldSim::move_targets() {
   for (std::size_t k = 0; k < targets_.size(); ++k) {
     const TargetSpec& spec = mission_.targets[k];
-    if (spec.waypoints.empty()) {
-      move_straight(targets_[k], mission_.field);
+    move_along(targets_[k].motion, spec.motion, spec.position, mission_.field, Vec2::Zero());
+  }
+}
+
+void WorldSim::move_obstacles() {
+  for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+    ObstacleTruth& o = obstacles_[k];
+    const MotionSpec& motion = mission_.obstacles[k].motion;
+    if (!motion.moving()) continue;
+    // Reflected where the shape (its bounding box about the reference point) meets an edge.
+    Vec2 margin(0.0, 0.0);
+    if (o.start.kind == Shape::Kind::kCircle) {
+      margin = Vec2(o.start.radius, o.start.radius);
     } else {
-      move_on_loop(targets_[k], spec);
+      for (const Vec2& v : o.start.vertices) margin = margin.cwiseMax((v - o.start.centre).cwiseAbs());
     }
+    move_along(o.motion, motion, o.start.centre, mission_.field, margin);
+    obstacle_shapes_[k] = o.shape();
   }
 }
 
@@ -296,13 +357,24 @@ void WorldSim::update_contacts() {
   for (std::size_t k = 0; k < targets_.size(); ++k) {
     const double reach = mission_.robots.body_radius + mission_.targets[k].body_radius;
     for (const auto& r : robots_) {
-      if (!r.alive || (r.pose.position - targets_[k].position).squaredNorm() >= reach * reach) continue;
+      if (!r.alive || (r.pose.position - targets_[k].position()).squaredNorm() >= reach * reach) continue;
       const auto pair = std::make_pair(r.id, targets_[k].id);
       if (!target_contacts_.count(pair)) ++collisions_;
       touching.insert(pair);
     }
   }
   target_contacts_.swap(touching);
+  // Robot-obstacle contacts: the body overlaps the obstacle.
+  std::set<std::pair<RobotId, int>> blocked;
+  for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+    for (const auto& r : robots_) {
+      if (!r.alive || distance_to(obstacle_shapes_[k], r.pose.position) >= mission_.robots.body_radius) continue;
+      const auto pair = std::make_pair(r.id, obstacles_[k].id);
+      if (!obstacle_contacts_.count(pair)) ++collisions_;
+      blocked.insert(pair);
+    }
+  }
+  obstacle_contacts_.swap(blocked);
 }
 
 void WorldSim::update_detections() {

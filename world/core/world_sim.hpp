@@ -10,6 +10,7 @@
 #include "common/grid.hpp"
 #include "common/messages.hpp"
 #include "common/mission.hpp"
+#include "common/obstacle_geometry.hpp"
 #include "common/rng.hpp"
 #include "common/summary.hpp"
 #include "world/core/area_sensing.hpp"
@@ -17,20 +18,45 @@
 
 namespace swarm {
 
+/// Where a moving thing (a target, an obstacle's reference point) is and how it goes on.
+struct MovingState {
+  Vec2 position{0.0, 0.0};
+  /// Current velocity (m per step) of a constant-velocity motion (flips at the edges).
+  Vec2 velocity{0.0, 0.0};
+  /// Index of the next waypoint (waypoint motions).
+  std::size_t next_waypoint = 0;
+};
+
+/// One step of `motion` (MotionSpec) from `start`: at constant velocity, reflected where
+/// the reference point comes within `margin` (m, per axis) of the field's edges, or
+/// `speed` further along the waypoint loop.
+void move_along(MovingState& m, const MotionSpec& motion, const Vec2& start, const FieldSpec& field,
+                const Vec2& margin);
+
 /// A target's true state.
 struct TargetTruth {
   int id = 0;
-  Vec2 position{0.0, 0.0};
-  /// Current velocity (m per step) of a constant-velocity target (flips at the edges).
-  Vec2 velocity{0.0, 0.0};
-  /// Index of the next waypoint (waypoint targets).
-  std::size_t next_waypoint = 0;
+  MovingState motion;
+  const Vec2& position() const { return motion.position; }
 };
 
 /// Trapping measures of every target (by id) from true positions (TargetTrap: robots =
 /// the target's quota; the ratio and the uniformity over its quota nearest robots).
 std::vector<TargetTrap> measure_traps(const std::vector<Vec2>& live_robots, const std::vector<TargetTruth>& targets,
                                        double ring_radius, double tolerance);
+
+/// An obstacle's true state: its shape at the start and where its reference point is.
+struct ObstacleTruth {
+  int id = 0;
+  Shape start;
+  MovingState motion;
+  /// The shape now: the start shape moved with its reference point.
+  Shape shape() const { return start.translated(motion.position - start.centre); }
+};
+
+/// The shape of an obstacle of the scenario at the start.
+/// @throws std::invalid_argument on bad geometry (the loader rejects it first)
+Shape shape_of(const ObstacleSpec& spec);
 
 struct RobotTruth {
   RobotId id = 0;
@@ -52,6 +78,7 @@ class WorldSim {
   const Grid& grid() const { return grid_; }
   const MissionConfig& mission() const { return mission_; }
   const std::vector<RobotTruth>& robots() const { return robots_; }
+  const std::vector<ObstacleTruth>& obstacles() const { return obstacles_; }
   const std::vector<TargetTruth>& targets() const { return targets_; }
   std::vector<RobotId> live_robots() const;
   /// What robot `id` senses now.
@@ -70,6 +97,7 @@ class WorldSim {
 
  private:
   void update_contacts();
+  void move_obstacles();
   void update_detections();
   void move_targets();
   /// Smallest distance (m) between robot i and target k during the last step (both
@@ -98,6 +126,10 @@ class WorldSim {
   std::vector<Vec2> robots_before_;
   std::vector<Vec2> targets_before_;
   std::set<std::pair<RobotId, int>> target_contacts_;
+  std::vector<ObstacleTruth> obstacles_;
+  /// The obstacles' shapes now (kept with obstacles_).
+  std::vector<Shape> obstacle_shapes_;
+  std::set<std::pair<RobotId, int>> obstacle_contacts_;
   /// Trapping: the latest measures, the first trapped step, the current run of trapped steps.
   std::vector<TargetTrap> traps_;
   std::optional<Step> time_to_trap_;

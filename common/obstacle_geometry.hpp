@@ -28,6 +28,9 @@ struct Shape {
   Shape translated(const Vec2& offset) const;
 };
 
+/// Squared distance (m^2) from `p` to the segment a -> b.
+double squared_distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b);
+
 /// True when `p` lies inside the shape or on its boundary.
 bool contains(const Shape& s, const Vec2& p);
 

@@ -1,4 +1,4 @@
-#include "world/core/obstacle_geometry.hpp"
+#include "common/obstacle_geometry.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -30,14 +30,14 @@ double normal(std::uint64_t key, int k) {
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+}  // namespace
+
+double squared_distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 ab = b - a;
   const double len2 = ab.squaredNorm();
   const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * ab)).norm();
+  return (p - (a + t * ab)).squaredNorm();
 }
-
-}  // namespace
 
 Shape Shape::circle(const Vec2& centre, double radius) {
   if (!(radius > 0.0)) throw std::invalid_argument("obstacle: a circle's radius must be positive");
@@ -93,8 +93,8 @@ double distance_to(const Shape& s, const Vec2& p) {
   if (contains(s, p)) return 0.0;
   double best = std::numeric_limits<double>::infinity();
   const std::size_t n = s.vertices.size();
-  for (std::size_t i = 0; i < n; ++i) best = std::min(best, distance_to_segment(p, s.vertices[i], s.vertices[(i + 1) % n]));
-  return best;
+  for (std::size_t i = 0; i < n; ++i) best = std::min(best, squared_distance_to_segment(p, s.vertices[i], s.vertices[(i + 1) % n]));
+  return std::sqrt(best);
 }
 
 std::optional<double> ray_hit(const Shape& s, const Vec2& origin, const Vec2& dir) {
