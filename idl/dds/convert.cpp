@@ -49,6 +49,33 @@ std::string from_readings(const std::vector<swarm_dds::RangeBearing>& in, const 
   return {};
 }
 
+std::vector<swarm_dds::ObstacleReading> to_obstacle_readings(const std::vector<ObstacleReading>& in) {
+  std::vector<swarm_dds::ObstacleReading> out;
+  out.reserve(in.size());
+  for (const auto& r : in) {
+    swarm_dds::ObstacleReading s;
+    s.bearing(r.bearing);
+    s.range(r.range);
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::string from_obstacle_readings(const std::vector<swarm_dds::ObstacleReading>& in, const SampleLimits& limits,
+                                   std::vector<ObstacleReading>& out) {
+  if (in.size() > limits.obstacle_rays) {
+    return "obstacles: " + std::to_string(in.size()) + " readings from a ring of " + std::to_string(limits.obstacle_rays) +
+           " rays";
+  }
+  for (const auto& s : in) {
+    if (!finite(s.range()) || !finite(s.bearing()) || s.range() < 0.0 || s.range() > limits.sensing_range * (1.0 + 1e-9)) {
+      return "obstacles: reading out of [0, R] or non-finite (bearing " + std::to_string(s.bearing()) + ")";
+    }
+    out.push_back(ObstacleReading{s.bearing(), s.range()});
+  }
+  return {};
+}
+
 }  // namespace
 
 swarm_dds::Sensing to_sample(const SensingFrame& frame, const std::vector<RobotId>& live_robots) {
@@ -61,6 +88,7 @@ swarm_dds::Sensing to_sample(const SensingFrame& frame, const std::vector<RobotI
   s.theta(frame.odometry.heading);
   s.neighbours(to_readings(frame.neighbours));
   s.targets(to_readings(frame.targets));
+  s.obstacles(to_obstacle_readings(frame.obstacles));
   s.live_robots(std::vector<uint16_t>(live_robots.begin(), live_robots.end()));
   return s;
 }
@@ -80,6 +108,7 @@ Checked<std::pair<SensingFrame, std::vector<RobotId>>> from_sample(const swarm_d
   frame.odometry.heading = s.theta();
   if (out.error = from_readings(s.neighbours(), limits, "neighbours", frame.neighbours); !out.error.empty()) return out;
   if (out.error = from_readings(s.targets(), limits, "targets", frame.targets); !out.error.empty()) return out;
+  if (out.error = from_obstacle_readings(s.obstacles(), limits, frame.obstacles); !out.error.empty()) return out;
   if (s.live_robots().size() > static_cast<std::size_t>(limits.robot_count)) {
     out.error = "live_robots lists " + std::to_string(s.live_robots().size()) + " ids";
     return out;
@@ -248,6 +277,8 @@ SampleLimits limits_of(const MissionConfig& mission, std::uint32_t cell_count) {
   l.robot_count = mission.robots.count;
   l.cell_count = cell_count;
   for (const auto& t : mission.targets) l.target_ids.push_back(t.id);
+  l.obstacle_rays = mission.obstacles.empty() ? 0 : static_cast<std::size_t>(mission.obstacle_sensing.rays);
+  l.sensing_range = mission.sensing_range;
   std::sort(l.target_ids.begin(), l.target_ids.end());
   return l;
 }

@@ -73,5 +73,28 @@ TEST(Samples, RejectsOversizedOrBadSensing) {
   EXPECT_FALSE(dds::from_sample(dds::to_sample(f, {0, 1}), kLimits).value);
 }
 
+TEST(Samples, ObstacleReadingsRoundTripAndBadOnesAreRejected) {
+  dds::SampleLimits limits = kLimits;
+  limits.obstacle_rays = 8;
+  limits.sensing_range = 0.8;
+  SensingFrame f;
+  f.robot = 1;
+  f.obstacles = {ObstacleReading{0.5, 0.3}, ObstacleReading{-1.0, 0.8}};
+  const auto ok = dds::from_sample(dds::to_sample(f, {0, 1}), limits);
+  ASSERT_TRUE(ok.value) << ok.error;
+  ASSERT_EQ(ok.value->first.obstacles.size(), 2u);
+  EXPECT_EQ(ok.value->first.obstacles[1].bearing, -1.0);
+  EXPECT_EQ(ok.value->first.obstacles[1].range, 0.8);
+  EXPECT_FALSE(dds::from_sample(dds::to_sample(f, {0, 1}), kLimits).value);  // no obstacles in that scenario
+  f.obstacles.assign(9, ObstacleReading{0.0, 0.5});                           // more than the ring's rays
+  EXPECT_FALSE(dds::from_sample(dds::to_sample(f, {0, 1}), limits).value);
+  for (double bad : {-0.1, 0.9, std::nan("")}) {
+    f.obstacles = {ObstacleReading{0.0, bad}};
+    const auto r = dds::from_sample(dds::to_sample(f, {0, 1}), limits);
+    EXPECT_FALSE(r.value) << bad;
+    EXPECT_NE(r.error.find("obstacles"), std::string::npos) << r.error;
+  }
+}
+
 }  // namespace
 }  // namespace swarm
