@@ -34,7 +34,7 @@ struct SensingFrame {
   Pose2 odometry;
   std::vector<RangeBearing> neighbours;
   std::vector<RangeBearing> targets;
-  /// The rays of the robot's proximity ring that hit an obstacle within R.
+  /// The rays of the robot's proximity ring that hit an obstacle within their reach.
   std::vector<ObstacleReading> obstacles;
 };
 

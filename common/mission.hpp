@@ -114,7 +114,10 @@ struct ObstacleSpec {
 /// The robots' proximity ring (world/core/obstacle_geometry.hpp: ray_ring).
 struct ObstacleSensingSpec {
   /// Rays, evenly spaced around the robot.
-  int rays = 16;
+  int rays = 32;
+  /// Reach (m) of the rays; 0: twice the sensing range R, so that a robot sees what it
+  /// could run into within one step of L = R sqrt(2) (the coverage sensing alone could not).
+  double range = 0.0;
   /// Standard deviation (m) of the range error of a reading.
   double range_noise = 0.0;
 };
@@ -184,6 +187,8 @@ struct MissionConfig {
   int exchange_period() const {
     return lockstep.exchange_period > 0 ? lockstep.exchange_period : std::max(10, robots.count);
   }
+  /// Reach (m) of the obstacle rays after resolving the default (0).
+  double obstacle_range() const { return obstacle_sensing.range > 0.0 ? obstacle_sensing.range : 2.0 * sensing_range; }
   /// Effective speed limit (m per step).
   double max_speed() const { return robots.max_speed > 0.0 ? robots.max_speed : grid_length(); }
 };

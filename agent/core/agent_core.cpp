@@ -14,7 +14,11 @@ constexpr Step kMaxPredictionSteps = 100;
 
 }  // namespace
 
-std::vector<Vec2> MissionFrameLocalization::offsets(const std::vector<RangeBearing>& readings, const Pose2& own) const {
+namespace {
+
+/// Robot-frame range and bearing to an offset in the mission frame's axes.
+template <typename Reading>
+std::vector<Vec2> mission_frame_offsets(const std::vector<Reading>& readings, const Pose2& own) {
   std::vector<Vec2> out;
   out.reserve(readings.size());
   for (const auto& n : readings) {
@@ -22,6 +26,16 @@ std::vector<Vec2> MissionFrameLocalization::offsets(const std::vector<RangeBeari
     out.emplace_back(n.range * std::cos(angle), n.range * std::sin(angle));
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<Vec2> MissionFrameLocalization::offsets(const std::vector<RangeBearing>& readings, const Pose2& own) const {
+  return mission_frame_offsets(readings, own);
+}
+
+std::vector<Vec2> MissionFrameLocalization::offsets(const std::vector<ObstacleReading>& readings, const Pose2& own) const {
+  return mission_frame_offsets(readings, own);
 }
 
 AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
@@ -285,6 +299,8 @@ ControllerOutput AgentCore::decide() {
   in.target_offsets = localization_->offsets(last_->targets, pose_);
   in.robot_clearance = robot_clearance_;
   in.target_clearance = target_clearance_;
+  in.obstacle_offsets = localization_->offsets(last_->obstacles, pose_);
+  in.obstacle_clearance = 2.0 * mission_.robots.body_radius;
   in.coverage = &coverage_;
   const bool exchange_step = exchange_due(last_->step);
   if (exchange_step) rebalance();

@@ -42,6 +42,20 @@ Vec2 repulsion(const std::vector<Vec2>& offsets) {
   return sum;
 }
 
+Vec2 obstacle_repulsion(const std::vector<Vec2>& hits, double range, double clearance, double max_speed) {
+  Vec2 away(0.0, 0.0);
+  double strongest = 0.0;
+  for (const Vec2& h : hits) {
+    const double d = h.norm();
+    if (d < 1e-12 || d >= range) continue;
+    const double w = std::clamp((range - d) / std::max(range - clearance, 1e-12), 0.0, 1.0);
+    away -= w * h / d;
+    strongest = std::max(strongest, w);
+  }
+  const double n = away.norm();
+  return n > 1e-12 ? Vec2(away / n * (strongest * max_speed)) : Vec2(0.0, 0.0);
+}
+
 Vec2 keep_clearance(Vec2 velocity, const std::vector<Vec2>& offsets, double clearance) {
   if (clearance <= 0.0) return velocity;
   for (int pass = 0; pass < 3; ++pass) {  // a correction for one obstacle may break another
@@ -231,9 +245,13 @@ ControllerOutput BcController::trap_step(const ControllerInput& in, RandomStream
 }
 
 Vec2 BcController::limited(Vec2 velocity, const ControllerInput& in) const {
+  // Obstacles push from half the sensing range in (cells beside them stay reachable).
+  const double range = grid_->cell_length() / std::numbers::sqrt2;
+  velocity += obstacle_repulsion(in.obstacle_offsets, 0.5 * range, in.obstacle_clearance, in.max_speed);
   const double speed = velocity.norm();
   if (speed > in.max_speed) velocity *= in.max_speed / speed;
   velocity = keep_clearance(velocity, in.neighbour_offsets, in.robot_clearance);
+  velocity = keep_clearance(velocity, in.obstacle_offsets, in.obstacle_clearance);
   return keep_clearance(velocity, in.target_offsets, in.target_clearance);
 }
 
@@ -290,9 +308,10 @@ ControllerOutput BcController::step(const ControllerInput& in, RandomStream& rng
         if ((lanes_.aim(*goal) - p).norm() > 3.0 * l) travel_goal_ = goal;
       }
     }
-    if (!goal) {  // nothing left to cover: hold still, or roam
+    if (!goal) {  // nothing left to cover: hold still (out of an obstacle's way), or roam
       if (in.area.roam_when_done) return roam_step(in, rng);
       last_step_length_ = 0.0;
+      out.command.velocity = limited(Vec2(0.0, 0.0), in);
       return out;
     }
     out.goal = goal;

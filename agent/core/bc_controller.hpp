@@ -23,6 +23,12 @@ Vec2 keep_clearance(Vec2 velocity, const std::vector<Vec2>& offsets, double clea
 std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, const CoverageReplica& coverage,
                                          const SearchArea& area, const Vec2& from, double tolerance);
 
+/// Artificial repulsion from obstacle readings (Table II), a velocity (m per step) added
+/// to Eq. 2: away from the hit points, zero at the sensing range `range` and `max_speed`
+/// from `clearance` (m) inwards, so a robot backs off an obstacle coming at it.
+/// @param hits obstacle hit points relative to the robot (m)
+Vec2 obstacle_repulsion(const std::vector<Vec2>& hits, double range, double clearance, double max_speed);
+
 class BcController final : public Controller {
  public:
   BcController(const BcParams& params, const Grid& grid);
@@ -37,7 +43,8 @@ class BcController final : public Controller {
   /// Run and tumble, the bacterium's own search: straight on at full speed, mirrored at
   /// the field's edges, a Gaussian turn (Eq. 5) now and then.
   ControllerOutput roam_step(const ControllerInput& in, RandomStream& rng);
-  /// The speed limit, then the clearance from sensed neighbours and targets.
+  /// The obstacles' repulsion, the speed limit, then the clearance from sensed
+  /// neighbours, obstacles and targets.
   Vec2 limited(Vec2 velocity, const ControllerInput& in) const;
   /// Eq. 4 plus, for a neighbour at the robot's very position (no direction to push
   /// away from), a unit push in a random direction from the robot's own stream.

@@ -61,6 +61,10 @@ struct ControllerInput {
   /// Centre distances (m) to keep from a neighbour and from a target (bodies + margin).
   double robot_clearance = 0.0;
   double target_clearance = 0.0;
+  /// Where the proximity rays hit obstacles, relative to this robot (m, swarm-frame axes).
+  std::vector<Vec2> obstacle_offsets;
+  /// Distance (m) to keep between the robot's centre and an obstacle (body + margin).
+  double obstacle_clearance = 0.0;
   /// Set when the robot is trapping: the controller then ignores the search area.
   std::optional<TrapGoal> trap;
 };

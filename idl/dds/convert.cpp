@@ -278,7 +278,7 @@ SampleLimits limits_of(const MissionConfig& mission, std::uint32_t cell_count) {
   l.cell_count = cell_count;
   for (const auto& t : mission.targets) l.target_ids.push_back(t.id);
   l.obstacle_rays = mission.obstacles.empty() ? 0 : static_cast<std::size_t>(mission.obstacle_sensing.rays);
-  l.sensing_range = mission.sensing_range;
+  l.sensing_range = mission.obstacle_range();
   std::sort(l.target_ids.begin(), l.target_ids.end());
   return l;
 }

@@ -20,8 +20,8 @@ struct SampleLimits {
   std::size_t max_readings = 1024;
   /// The scenario's target ids, sorted: a report or sighting of any other is rejected.
   std::vector<int> target_ids;
-  /// Rays of the proximity ring (the most obstacle readings a sample may carry) and the
-  /// sensing range R (m, the longest reading).
+  /// Rays of the proximity ring (the most obstacle readings a sample may carry) and
+  /// their reach (m, the longest reading).
   std::size_t obstacle_rays = 0;
   double sensing_range = 0.0;
 };

@@ -252,6 +252,8 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
   v.range({{"obstacle_sensing"}, {"rays"}}, s.obstacle_sensing().rays(), 1, 3600);
   m.obstacle_sensing.range_noise = s.obstacle_sensing().range_noise();
   v.range({{"obstacle_sensing"}, {"range_noise"}}, s.obstacle_sensing().range_noise(), 0.0, m.sensing_range);
+  m.obstacle_sensing.range = s.obstacle_sensing().range();
+  v.range({{"obstacle_sensing"}, {"range"}}, s.obstacle_sensing().range(), 0.0, 100.0 * m.sensing_range);
 
   std::set<int> failing;
   for (int i = 0; i < s.failure_size(); ++i) {

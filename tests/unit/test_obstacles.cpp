@@ -5,6 +5,8 @@
 #include <numbers>
 
 #include "common/obstacle_geometry.hpp"
+#include "agent/core/bc_controller.hpp"
+#include "deploy/inproc_driver.hpp"
 #include "idl/proto/scenario_loader.hpp"
 #include "world/core/world_sim.hpp"
 
@@ -179,6 +181,63 @@ TEST(ScenarioObstacles, ShapesAreValidatedWithTheirPath) {
   EXPECT_NE(both.find("exactly one"), std::string::npos) << both;
   const auto outside = error_of("obstacle { circle { centre { x: 400 y: 1 } radius: 1 } }");
   EXPECT_NE(outside.find("obstacle[0].circle.centre.x"), std::string::npos) << outside;
+}
+
+}  // namespace
+}  // namespace swarm
+
+namespace swarm {
+namespace {
+
+TEST(ObstacleRepulsion, PointsAwayAndGrowsAsTheObstacleNears) {
+  EXPECT_EQ(obstacle_repulsion({Vec2(0.5, 0.0)}, 0.4, 0.1, 1.0), Vec2(0.0, 0.0));  // beyond reach
+  const Vec2 near = obstacle_repulsion({Vec2(0.2, 0.0)}, 0.4, 0.1, 1.0);
+  const Vec2 touching = obstacle_repulsion({Vec2(0.05, 0.0)}, 0.4, 0.1, 1.0);
+  EXPECT_LT(near.x(), 0.0);
+  EXPECT_NEAR(near.y(), 0.0, 1e-12);
+  EXPECT_NEAR(near.norm(), (0.4 - 0.2) / (0.4 - 0.1), 1e-12);
+  EXPECT_NEAR(touching.norm(), 1.0, 1e-12);  // full speed away inside the clearance
+  // Several rays on one wall push once, not once per ray.
+  EXPECT_NEAR(obstacle_repulsion({Vec2(0.2, 0.0), Vec2(0.2, 0.05), Vec2(0.2, -0.05)}, 0.4, 0.1, 1.0).norm(),
+              (0.4 - 0.2) / 0.3, 1e-12);
+}
+
+MissionConfig field_with(std::vector<ObstacleSpec> obstacles, std::uint64_t seed) {
+  MissionConfig m = default_scenario();
+  m.field = FieldSpec{12.0, 12.0};
+  m.robots.count = 3;
+  m.seed = seed;
+  m.termination.max_steps = 5000;
+  m.obstacles = std::move(obstacles);
+  return m;
+}
+
+TEST(ObstaclesClosedLoop, StaticObstaclesAreNeverTouchedAndTheFreeCellsGetCovered) {
+  ObstacleSpec disk;
+  disk.id = 1;
+  disk.centre = Vec2(4.0, 6.0);
+  disk.radius = 1.2;
+  ObstacleSpec block;
+  block.id = 2;
+  block.vertices = {Vec2(7.0, 2.0), Vec2(10.0, 2.5), Vec2(9.5, 5.0), Vec2(7.5, 4.5)};
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const RunSummary s = run_inproc(field_with({disk, block}, seed));
+    EXPECT_TRUE(s.full_coverage) << "seed " << seed;
+    EXPECT_EQ(s.collisions, 0) << "seed " << seed;
+  }
+}
+
+TEST(ObstaclesClosedLoop, ARobotBacksOffASlowObstacleComingAtIt) {
+  ObstacleSpec mover;
+  mover.id = 3;
+  mover.centre = Vec2(6.0, 6.0);
+  mover.radius = 0.8;
+  mover.motion.velocity = Vec2(0.2, 0.13);
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const RunSummary s = run_inproc(field_with({mover}, seed));
+    EXPECT_TRUE(s.full_coverage) << "seed " << seed;
+    EXPECT_EQ(s.collisions, 0) << "seed " << seed;
+  }
 }
 
 }  // namespace

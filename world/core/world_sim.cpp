@@ -209,7 +209,7 @@ SensingFrame WorldSim::sense(RobotId id) const {
     // The noise stream of this robot at this step: the same readings in any call order.
     const RayNoise noise{mission_.obstacle_sensing.range_noise,
                          (mission_.seed * 0x100000001b3ULL ^ step_) * 0x9e3779b97f4a7c15ULL + id};
-    s.obstacles = ray_ring(obstacle_shapes_, me.pose, mission_.obstacle_sensing.rays, mission_.sensing_range, noise);
+    s.obstacles = ray_ring(obstacle_shapes_, me.pose, mission_.obstacle_sensing.rays, mission_.obstacle_range(), noise);
   }
   // A target is sensed if it came within R during the step (coverage is counted along the
   // path too), and reported as measured at the end of the step.
