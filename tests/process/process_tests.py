@@ -287,6 +287,25 @@ def trapping_8_agents(r):
           f"{multi['angular_uniformity']}")
 
 
+def obstacles_6_agents(r):
+    """6 agent processes cover a field with two static obstacles and a moving one: every
+    free cell covered, no collision, and the readings that cross DDS give the in-process
+    summary exactly."""
+    domain = 60
+    shm = shm_files()
+    args = ["--scenario", r.scenario("obstacles_6.pbtxt"), "--domain", str(domain)]
+    log1, multi, seen = run_multi_and_inproc(r, args, watch_domain=domain)
+    agents = {pid for pid, exe in seen.items() if exe == "swarm_agent"}
+    if len(agents) != 6:
+        fail(f"expected 6 swarm_agent processes, saw {seen}")
+    if not multi["full_coverage"] or multi["collisions"] != 0:
+        fail(f"full coverage {multi['full_coverage']}, collisions {multi['collisions']}")
+    if multi["free_cells"] >= 18 * 18:
+        fail(f"the static obstacles block no cell: free_cells {multi['free_cells']}")
+    check_clean(domain, shm)
+    print(f"ok: {multi['free_cells']} free cells covered in {multi['steps_to_full_coverage']} steps, no collision")
+
+
 def kill_during_trapping(r):
     """16 agent processes trap a target; agent 5 gets SIGKILL at step 400 (--kill as in
     the scenario); the 15 others re-space, and the run equals the in-process one."""
@@ -319,7 +338,7 @@ def main():
     tests = {f.__name__: f for f in (five_agents_full_coverage, same_seed_same_summary, multiprocess_equals_inproc,
                                      malformed_scenario, ctrl_c_cleans_up, crashed_agent_fails_the_run,
                                      timeout_fails_the_run, busy_domain_is_refused, trapping_8_agents,
-                                     kill_during_trapping)}
+                                     kill_during_trapping, obstacles_6_agents)}
     if a.test not in tests:
         fail(f"unknown test {a.test}; known: {', '.join(tests)}")
     tests[a.test](Runner(a.bin_dir, a.scenarios))
