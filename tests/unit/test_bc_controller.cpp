@@ -111,6 +111,26 @@ TEST(BcController, LeavesALocalOptimumWithAGaussianTurn) {
   EXPECT_LE(second.command.velocity.norm(), 1.0 + 1e-12);
 }
 
+TEST(BcController, ARobotHeldBackByANeighbourInItsWayTurns) {
+  // Head-on: the neighbour sits right ahead at the clearance distance, so the clearance
+  // lets the robot take no step toward its goal. Without counting that as "stuck" (the
+  // robot commands nothing, so it never "fails to move") both would wait for ever.
+  Fixture f;
+  f.cover_all_but({f.grid.index(8, 5)});
+  BcParams p;
+  p.a = 0.0;  // no repulsion: only the clearance holds it back
+  BcController bc(p, f.grid);
+  auto in = f.input(Vec2(2.5, 5.5));
+  in.robot_clearance = 0.15;
+  in.neighbour_offsets = {Vec2(0.15, 0.0)};
+  const auto first = bc.step(in, f.rng);
+  EXPECT_NEAR(first.command.velocity.x(), 0.0, 1e-12);  // held back
+  EXPECT_FALSE(first.escaped);
+  const auto second = bc.step(in, f.rng);  // it did not move
+  EXPECT_TRUE(second.escaped);
+  EXPECT_GT(std::abs(second.command.velocity.y()), 1e-9);  // sideways, past the neighbour
+}
+
 TEST(BcController, SpeedIsClampedWithRepulsion) {
   Fixture f;
   f.cover_all_but({f.grid.index(9, 5)});
