@@ -126,8 +126,27 @@ TEST(WorldObstacles, AContactIsOneCollisionAndTheRobotSensesTheObstacle) {
   EXPECT_FALSE(world.sense(0).obstacles.empty());  // 0.5 m from the surface: within R
   EXPECT_EQ(world.summary().collisions, 0);
   std::vector<std::optional<VelocityCommand>> toward{VelocityCommand{Vec2(0.3, 0.0)}};
-  for (int k = 0; k < 3; ++k) world.advance(toward);  // x = 3.9: the body is in the disk
+  for (int k = 0; k < 3; ++k) world.advance(toward);  // 3.9 would put the body in the disk
   EXPECT_EQ(world.summary().collisions, 1);           // counted once, while it lasts
+  // The obstacle stopped the robot where its body touches the surface (x = 3.5 - 0.05).
+  EXPECT_NEAR(world.robots()[0].pose.position.x(), 3.45, 1e-9);
+  // It may back away, and then the contact is over.
+  std::vector<std::optional<VelocityCommand>> away{VelocityCommand{Vec2(-0.3, 0.0)}};
+  world.advance(away);
+  EXPECT_NEAR(world.robots()[0].pose.position.x(), 3.15, 1e-9);
+}
+
+TEST(WorldObstacles, AFastStepDoesNotTunnelThroughAThinObstacle) {
+  MissionConfig m = obstacle_mission();
+  m.obstacles[0].vertices = {Vec2(5.0, 2.0), Vec2(5.1, 2.0), Vec2(5.1, 8.0), Vec2(5.0, 8.0)};  // a 0.1 m wall
+  m.obstacles[0].radius = 0.0;
+  m.robots.positions = {Vec2(4.5, 5.0)};
+  m.robots.max_speed = 1.5;
+  WorldSim world(m);
+  std::vector<std::optional<VelocityCommand>> across{VelocityCommand{Vec2(1.2, 0.0)}};  // would end at 5.7
+  world.advance(across);
+  EXPECT_NEAR(world.robots()[0].pose.position.x(), 4.95, 1e-9);
+  EXPECT_EQ(world.summary().collisions, 1);
 }
 
 TEST(WorldObstacles, AMovingObstacleStaysInTheFieldAndKeepsItsShape) {

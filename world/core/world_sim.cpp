@@ -247,6 +247,7 @@ void WorldSim::advance(const std::vector<std::optional<VelocityCommand>>& comman
     Vec2 to = from + v;
     to.x() = std::clamp(to.x(), 0.0, mission_.field.width);
     to.y() = std::clamp(to.y(), 0.0, mission_.field.height);
+    to = stop_at_obstacles(from, to);
     if ((to - from).squaredNorm() > 1e-18) r.pose.heading = std::atan2(to.y() - from.y(), to.x() - from.x());
     r.pose.position = to;
     metrics_.add_visits(sweeps_[i].move(from, to));
@@ -298,6 +299,46 @@ void WorldSim::move_targets() {
     const TargetSpec& spec = mission_.targets[k];
     move_along(targets_[k].motion, spec.motion, spec.position, mission_.field, Vec2::Zero());
   }
+}
+
+Vec2 WorldSim::stop_at_obstacles(const Vec2& from, const Vec2& to) const {
+  const double body = mission_.robots.body_radius;
+  const Vec2 d = to - from;
+  double allowed = 1.0;  // fraction of the step the robot may take
+  for (const Shape& shape : obstacle_shapes_) {
+    auto gap = [&](double t) { return distance_to(shape, from + t * d); };
+    const double start = gap(0.0);
+    if (start > d.norm() + body) continue;  // out of reach of this step
+    if (start < body) {
+      // Already touching: it may only move away.
+      if (gap(1.0) <= start) allowed = 0.0;
+      continue;
+    }
+    // The gap along the segment is convex (convex shape): find its minimum, then the first
+    // point where it reaches the body radius.
+    double lo = 0.0, hi = 1.0;
+    for (int k = 0; k < 60; ++k) {
+      const double m1 = lo + (hi - lo) / 3.0, m2 = hi - (hi - lo) / 3.0;
+      if (gap(m1) < gap(m2)) {
+        hi = m2;
+      } else {
+        lo = m1;
+      }
+    }
+    const double t_min = 0.5 * (lo + hi);
+    if (gap(t_min) >= body) continue;
+    double clear = 0.0, hit = t_min;
+    for (int k = 0; k < 60; ++k) {
+      const double mid = 0.5 * (clear + hit);
+      if (gap(mid) >= body) {
+        clear = mid;
+      } else {
+        hit = mid;
+      }
+    }
+    allowed = std::min(allowed, clear);
+  }
+  return from + allowed * d;
 }
 
 void WorldSim::move_obstacles() {
@@ -364,11 +405,12 @@ void WorldSim::update_contacts() {
     }
   }
   target_contacts_.swap(touching);
-  // Robot-obstacle contacts: the body overlaps the obstacle.
+  // Robot-obstacle contacts: the body touches the obstacle (the world stops a robot right
+  // there, so touching counts, not only overlapping).
   std::set<std::pair<RobotId, int>> blocked;
   for (std::size_t k = 0; k < obstacles_.size(); ++k) {
     for (const auto& r : robots_) {
-      if (!r.alive || distance_to(obstacle_shapes_[k], r.pose.position) >= mission_.robots.body_radius) continue;
+      if (!r.alive || distance_to(obstacle_shapes_[k], r.pose.position) > mission_.robots.body_radius + 1e-9) continue;
       const auto pair = std::make_pair(r.id, obstacles_[k].id);
       if (!obstacle_contacts_.count(pair)) ++collisions_;
       blocked.insert(pair);

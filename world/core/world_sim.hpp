@@ -98,6 +98,9 @@ class WorldSim {
  private:
   void update_contacts();
   void move_obstacles();
+  /// The end of a robot's step from -> to, cut where its body would first touch an
+  /// obstacle (obstacles stop robots; a robot already touching one may only move away).
+  Vec2 stop_at_obstacles(const Vec2& from, const Vec2& to) const;
   void update_detections();
   void move_targets();
   /// Smallest distance (m) between robot i and target k during the last step (both
