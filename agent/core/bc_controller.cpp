@@ -244,15 +244,18 @@ ControllerOutput BcController::trap_step(const ControllerInput& in, RandomStream
   return out;
 }
 
-Vec2 BcController::limited(Vec2 velocity, const ControllerInput& in) const {
+Vec2 apply_limits(Vec2 velocity, const ControllerInput& in, double range) {
   // Obstacles push from half the sensing range in (cells beside them stay reachable).
-  const double range = grid_->cell_length() / std::numbers::sqrt2;
   velocity += obstacle_repulsion(in.obstacle_offsets, 0.5 * range, in.obstacle_clearance, in.max_speed);
   const double speed = velocity.norm();
   if (speed > in.max_speed) velocity *= in.max_speed / speed;
   velocity = keep_clearance(velocity, in.neighbour_offsets, in.robot_clearance);
   velocity = keep_clearance(velocity, in.obstacle_offsets, in.obstacle_clearance);
   return keep_clearance(velocity, in.target_offsets, in.target_clearance);
+}
+
+Vec2 BcController::limited(Vec2 velocity, const ControllerInput& in) const {
+  return apply_limits(velocity, in, grid_->cell_length() / std::numbers::sqrt2);
 }
 
 ControllerOutput BcController::roam_step(const ControllerInput& in, RandomStream& rng) {

@@ -29,6 +29,11 @@ std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, c
 /// @param hits obstacle hit points relative to the robot (m)
 Vec2 obstacle_repulsion(const std::vector<Vec2>& hits, double range, double clearance, double max_speed);
 
+/// The limits every controller applies to its velocity (m per step): the obstacles'
+/// repulsion (reach: half the sensing range `range`), the speed limit, then the
+/// clearance from sensed neighbours, obstacles and targets.
+Vec2 apply_limits(Vec2 velocity, const ControllerInput& in, double range);
+
 class BcController final : public Controller {
  public:
   BcController(const BcParams& params, const Grid& grid);
@@ -43,8 +48,7 @@ class BcController final : public Controller {
   /// Run and tumble, the bacterium's own search: straight on at full speed, mirrored at
   /// the field's edges, a Gaussian turn (Eq. 5) now and then.
   ControllerOutput roam_step(const ControllerInput& in, RandomStream& rng);
-  /// The obstacles' repulsion, the speed limit, then the clearance from sensed
-  /// neighbours, obstacles and targets.
+  /// apply_limits with the robot's sensing range.
   Vec2 limited(Vec2 velocity, const ControllerInput& in) const;
   /// Eq. 4 plus, for a neighbour at the robot's very position (no direction to push
   /// away from), a unit push in a random direction from the robot's own stream.

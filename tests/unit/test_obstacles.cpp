@@ -5,7 +5,10 @@
 #include <numbers>
 
 #include "common/obstacle_geometry.hpp"
+#include "agent/core/apf_controller.hpp"
 #include "agent/core/bc_controller.hpp"
+#include "agent/core/coverage_replica.hpp"
+#include "agent/core/localization.hpp"
 #include "deploy/inproc_driver.hpp"
 #include "idl/proto/scenario_loader.hpp"
 #include "world/core/world_sim.hpp"
@@ -257,6 +260,70 @@ TEST(ObstaclesClosedLoop, ARobotBacksOffASlowObstacleComingAtIt) {
     EXPECT_TRUE(s.full_coverage) << "seed " << seed;
     EXPECT_EQ(s.collisions, 0) << "seed " << seed;
   }
+}
+
+}  // namespace
+}  // namespace swarm
+
+namespace swarm {
+namespace {
+
+/// Fig. 9: a robot with an obstacle between it and the only cell left to cover, exactly
+/// in line. Runs `controller` in the world for `steps` steps. @returns whether the
+/// world counted a visit of that cell.
+bool reaches_the_cell_behind(Controller& controller, int steps, bool with_obstacle = true) {
+  MissionConfig m = default_scenario();
+  m.field = FieldSpec{12.0, 12.0};
+  m.robots.count = 1;
+  const Grid grid(m.field, m.grid_length());
+  const CellIndex goal = grid.index(7, 5);  // centre (8.49, 6.22)
+  ObstacleSpec wall;
+  wall.id = 1;
+  wall.centre = Vec2(6.8, grid.centre(goal).y());
+  wall.radius = 1.0;
+  if (with_obstacle) m.obstacles = {wall};
+  m.robots.positions = {Vec2(4.0, grid.centre(goal).y())};
+  m.termination.stop_on_full_coverage = false;
+  WorldSim world(m);
+  CoverageReplica coverage(1, grid.cell_count());
+  for (CellIndex c = 0; c < static_cast<CellIndex>(grid.cell_count()); ++c) {
+    if (c != goal) coverage.add_visit(0, c);
+  }
+  std::vector<std::uint8_t> all(static_cast<std::size_t>(grid.cell_count()), 1);
+  RandomStream rng = make_stream(5, 0);
+  MissionFrameLocalization localization;
+  for (int k = 0; k < steps; ++k) {
+    if (world.coverage().visits(goal) > 0) return true;
+    const SensingFrame s = world.sense(0);
+    ControllerInput in;
+    in.pose = s.odometry;
+    in.coverage = &coverage;
+    in.area.own_cell = &all;
+    in.area.own_uncovered = 1;
+    in.max_speed = m.max_speed();
+    in.obstacle_offsets = localization.offsets(s.obstacles, s.odometry);
+    in.obstacle_clearance = 2.0 * m.robots.body_radius;
+    world.advance({controller.step(in, rng).command});
+  }
+  return world.coverage().visits(goal) > 0;
+}
+
+TEST(LocalMinimum, ApfStaysStuckBehindTheObstacleAndBcLeaves) {
+  const MissionConfig m = default_scenario();
+  const Grid grid(FieldSpec{12.0, 12.0}, m.grid_length());
+  ApfController apf(m.controller.bc, grid);
+  BcController bc(m.controller.bc, grid);
+  ApfController apf_free(m.controller.bc, grid);
+  EXPECT_TRUE(reaches_the_cell_behind(apf_free, 500, false));  // without the obstacle it gets there
+  EXPECT_FALSE(reaches_the_cell_behind(apf, 500));
+  EXPECT_TRUE(reaches_the_cell_behind(bc, 500));
+}
+
+TEST(LocalMinimum, ApfIsChosenByName) {
+  ControllerSpec spec;
+  spec.name = "apf";
+  const Grid grid(FieldSpec{12.0, 12.0}, 1.0);
+  EXPECT_EQ(make_controller(spec, grid)->name(), "apf");
 }
 
 }  // namespace
