@@ -2,6 +2,7 @@
 /// The coverage grid of SPEC.md: square cells of side L = R*sqrt(2) laid from the
 /// field's lower-left corner; a partial cell at the far edges counts if its centre lies
 /// inside the field.
+#include <numbers>
 #include <optional>
 
 #include "common/mission.hpp"
@@ -19,6 +20,8 @@ class Grid {
   int cell_count() const { return cols_ * rows_; }
   /// Cell side L (m).
   double cell_length() const { return length_; }
+  /// The sensing range R = L / sqrt(2) the grid is laid for (m, SPEC.md).
+  double sensing_range() const { return length_ / std::numbers::sqrt2; }
   const FieldSpec& field() const { return field_; }
 
   CellIndex index(int col, int row) const { return static_cast<CellIndex>(row * cols_ + col); }

@@ -50,6 +50,7 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
   double target_body = 0.0;
   for (const auto& t : mission.targets) target_body = std::max(target_body, t.body_radius);
   target_clearance_ = 2.0 * body + target_body;
+  obstacle_clearance_ = 2.0 * body;  // a body and a body's margin
   if (self >= mission.robots.count) {
     throw std::invalid_argument("agent: robot id " + std::to_string(self) + " out of range (robots: " +
                                 std::to_string(mission.robots.count) + ")");
@@ -300,7 +301,7 @@ ControllerOutput AgentCore::decide() {
   in.robot_clearance = robot_clearance_;
   in.target_clearance = target_clearance_;
   in.obstacle_offsets = localization_->offsets(last_->obstacles, pose_);
-  in.obstacle_clearance = 2.0 * mission_.robots.body_radius;
+  in.obstacle_clearance = obstacle_clearance_;
   in.coverage = &coverage_;
   const bool exchange_step = exchange_due(last_->step);
   if (exchange_step) rebalance();

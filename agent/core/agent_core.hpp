@@ -120,9 +120,10 @@ class AgentCore {
   /// Robots the world declared dead, and how many.
   std::vector<bool> dead_;
   std::size_t dead_count_ = 0;
-  /// Centre distances (m) kept from neighbours and targets (bodies and a margin).
+  /// Centre distances (m) kept from neighbours, targets and obstacle surfaces (bodies and a margin).
   double robot_clearance_ = 0.0;
   double target_clearance_ = 0.0;
+  double obstacle_clearance_ = 0.0;
   HelpAssignment assignment_;
   /// Uncovered cells per Voronoi cell (by owner) and the sum of their centres, kept
   /// up to date as cells get covered.

@@ -1,12 +1,11 @@
 #include "agent/core/apf_controller.hpp"
 
 #include <algorithm>
-#include <numbers>
 
 namespace swarm {
 
 ApfController::ApfController(const BcParams& params, const Grid& grid)
-    : params_(params), grid_(&grid), centres_(grid, 0.0, grid.cell_length() / std::numbers::sqrt2), trap_(params, grid) {}
+    : params_(params), grid_(&grid), centres_(grid, 0.0, grid.sensing_range()), trap_(params, grid) {}
 
 ControllerOutput ApfController::step(const ControllerInput& in, RandomStream& rng) {
   if (in.trap) return trap_.step(in, rng);
@@ -14,17 +13,16 @@ ControllerOutput ApfController::step(const ControllerInput& in, RandomStream& rn
   const Vec2& p = in.pose.position;
   const auto candidates =
       nearest_uncovered(*grid_, centres_, *in.coverage, in.area, p, 1e-6 * grid_->cell_length());
-  if (candidates.empty()) {
-    out.command.velocity = apply_limits(Vec2(0.0, 0.0), in, grid_->cell_length() / std::numbers::sqrt2);
-    return out;
+  Vec2 velocity(0.0, 0.0);  // nothing left: hold still, out of an obstacle's way
+  if (!candidates.empty()) {
+    out.goal = candidates.front();  // the lowest index among the nearest: no random choice
+    const Vec2 to_goal = grid_->centre(*out.goal) - p;
+    const double distance = to_goal.norm();
+    const double b = params_.b > 0.0 ? params_.b : in.max_speed;
+    velocity = params_.a * repulsion(in.neighbour_offsets);
+    if (distance > 1e-12) velocity += to_goal / distance * std::min(b, distance);  // attraction
   }
-  out.goal = candidates.front();  // the lowest index among the nearest: no random choice
-  const Vec2 to_goal = grid_->centre(*out.goal) - p;
-  const double distance = to_goal.norm();
-  const double b = params_.b > 0.0 ? params_.b : in.max_speed;
-  Vec2 velocity = params_.a * repulsion(in.neighbour_offsets);
-  if (distance > 1e-12) velocity += to_goal / distance * std::min(b, distance);  // attraction
-  out.command.velocity = apply_limits(velocity, in, grid_->cell_length() / std::numbers::sqrt2);
+  out.command.velocity = apply_limits(velocity, in, grid_->sensing_range());
   return out;
 }
 

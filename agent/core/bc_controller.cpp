@@ -118,7 +118,7 @@ std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, c
 }
 
 BcController::BcController(const BcParams& params, const Grid& grid)
-    : params_(params), grid_(&grid), lanes_(grid, params.lane_width_r, grid.cell_length() / std::numbers::sqrt2) {}
+    : params_(params), grid_(&grid), lanes_(grid, params.lane_width_r, grid.sensing_range()) {}
 
 Vec2 BcController::aim_for(CellIndex goal, const Vec2& p, const ControllerInput& in) const {
   const Vec2 aim = lanes_.aim(goal);
@@ -214,7 +214,6 @@ Vec2 BcController::repulsion_with_tumble(const std::vector<Vec2>& offsets, Rando
 }
 
 ControllerOutput BcController::trap_step(const ControllerInput& in, RandomStream& rng) {
-  ControllerOutput out;
   const Vec2& p = in.pose.position;
   const TrapGoal& goal = *in.trap;
   const double off_ring = std::abs((p - goal.target).norm() - goal.ring_radius);
@@ -234,13 +233,17 @@ ControllerOutput BcController::trap_step(const ControllerInput& in, RandomStream
     const Vec2 tangent(-radial.y() / radial.norm(), radial.x() / radial.norm());
     velocity += params_.a * repulsion(offsets).dot(tangent) * tangent;
   }
-  velocity = limited(velocity, in);
   heading_ = direction.squaredNorm() > 0.0 ? direction : heading_;
-  last_position_ = p;
-  last_step_length_ = velocity.norm();
+  return free_move(velocity, in);
+}
+
+ControllerOutput BcController::free_move(const Vec2& velocity, const ControllerInput& in) {
+  ControllerOutput out;
+  out.command.velocity = limited(velocity, in);
+  last_position_ = in.pose.position;
+  last_step_length_ = out.command.velocity.norm();
   travel_goal_.reset();
   lane_end_.reset();
-  out.command.velocity = velocity;
   return out;
 }
 
@@ -255,11 +258,10 @@ Vec2 apply_limits(Vec2 velocity, const ControllerInput& in, double range) {
 }
 
 Vec2 BcController::limited(Vec2 velocity, const ControllerInput& in) const {
-  return apply_limits(velocity, in, grid_->cell_length() / std::numbers::sqrt2);
+  return apply_limits(velocity, in, grid_->sensing_range());
 }
 
 ControllerOutput BcController::roam_step(const ControllerInput& in, RandomStream& rng) {
-  ControllerOutput out;
   const Vec2& p = in.pose.position;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   if (heading_.squaredNorm() == 0.0) {
@@ -275,14 +277,7 @@ ControllerOutput BcController::roam_step(const ControllerInput& in, RandomStream
   const Vec2 next = p + heading_ * in.max_speed;
   if (next.x() < 0.0 || next.x() > f.width) heading_.x() = -heading_.x();
   if (next.y() < 0.0 || next.y() > f.height) heading_.y() = -heading_.y();
-  Vec2 velocity = heading_ * in.max_speed + params_.a * repulsion_with_tumble(in.neighbour_offsets, rng);
-  velocity = limited(velocity, in);
-  last_position_ = p;
-  last_step_length_ = velocity.norm();
-  travel_goal_.reset();
-  lane_end_.reset();
-  out.command.velocity = velocity;
-  return out;
+  return free_move(heading_ * in.max_speed + params_.a * repulsion_with_tumble(in.neighbour_offsets, rng), in);
 }
 
 ControllerOutput BcController::step(const ControllerInput& in, RandomStream& rng) {

@@ -48,6 +48,9 @@ class BcController final : public Controller {
   /// Run and tumble, the bacterium's own search: straight on at full speed, mirrored at
   /// the field's edges, a Gaussian turn (Eq. 5) now and then.
   ControllerOutput roam_step(const ControllerInput& in, RandomStream& rng);
+  /// A move that follows no goal cell (trapping, roaming): the limits applied, the goals
+  /// of the search dropped.
+  ControllerOutput free_move(const Vec2& velocity, const ControllerInput& in);
   /// apply_limits with the robot's sensing range.
   Vec2 limited(Vec2 velocity, const ControllerInput& in) const;
   /// Eq. 4 plus, for a neighbour at the robot's very position (no direction to push

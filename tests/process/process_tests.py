@@ -107,9 +107,10 @@ def comparable(summary):
     return {k: v for k, v in summary.items() if k not in IGNORED_KEYS}
 
 
-def run_multi_and_inproc(r, args, watch_domain=None):
+def run_multi_and_inproc(r, args, watch_domain=None, agents=None):
     """Runs `args` as processes and --inproc; fails unless both succeed with equal
-    summaries. Returns (log of the multi-process run, its summary, PIDs seen)."""
+    summaries (and, with `agents`, unless that many swarm_agent processes were seen).
+    Returns (log of the multi-process run, its summary, PIDs seen)."""
     rc1, log1, multi, seen = r.run(args, watch_domain=watch_domain)
     rc2, log2, inproc, _ = r.run(args + ["--inproc"])
     if rc1 != 0 or rc2 != 0 or multi is None or inproc is None:
@@ -119,6 +120,8 @@ def run_multi_and_inproc(r, args, watch_domain=None):
         fail("multi-process and in-process differ: " + str({k: (a[k], b[k]) for k in a if a[k] != b.get(k)}))
     if multi["driver"] != "lockstep-dds" or inproc["driver"] != "inproc":
         fail("drivers not as expected")
+    if agents is not None and len([p for p, exe in seen.items() if exe == "swarm_agent"]) != agents:
+        fail(f"expected {agents} swarm_agent processes, saw {seen}")
     return log1, multi, seen
 
 
@@ -271,10 +274,7 @@ def trapping_8_agents(r):
     domain = 58
     shm = shm_files()
     args = ["--scenario", r.scenario("trap_8.pbtxt"), "--domain", str(domain)]
-    log1, multi, seen = run_multi_and_inproc(r, args, watch_domain=domain)
-    agents = {pid for pid, exe in seen.items() if exe == "swarm_agent"}
-    if len(agents) != 8:
-        fail(f"expected 8 swarm_agent processes, saw {seen}")
+    _, multi, _ = run_multi_and_inproc(r, args, watch_domain=domain, agents=8)
     if multi["time_to_trap"] is None:
         fail(f"not trapped: {multi}")
     for target, counts in multi["robots_per_target"].items():
@@ -294,10 +294,7 @@ def obstacles_6_agents(r):
     domain = 60
     shm = shm_files()
     args = ["--scenario", r.scenario("obstacles_6.pbtxt"), "--domain", str(domain)]
-    log1, multi, seen = run_multi_and_inproc(r, args, watch_domain=domain)
-    agents = {pid for pid, exe in seen.items() if exe == "swarm_agent"}
-    if len(agents) != 6:
-        fail(f"expected 6 swarm_agent processes, saw {seen}")
+    _, multi, _ = run_multi_and_inproc(r, args, watch_domain=domain, agents=6)
     if not multi["full_coverage"] or multi["collisions"] != 0:
         fail(f"full coverage {multi['full_coverage']}, collisions {multi['collisions']}")
     if multi["free_cells"] >= 18 * 18:
@@ -312,11 +309,9 @@ def kill_during_trapping(r):
     domain = 59
     shm = shm_files()
     args = ["--scenario", r.scenario("paper_e7.pbtxt"), "--domain", str(domain)]
-    log1, multi, seen = run_multi_and_inproc(r, args, watch_domain=domain)
+    log1, multi, _ = run_multi_and_inproc(r, args, watch_domain=domain, agents=16)
     if "killed swarm_agent 5" not in log1:
         fail("the launcher did not kill agent 5")
-    if len([p for p, exe in seen.items() if exe == "swarm_agent"]) != 16:
-        fail(f"expected 16 agent processes, saw {seen}")
     f = multi["failures"]
     if len(f) != 1 or f[0]["robot"] != 5 or f[0]["step"] != 400 or f[0]["respace_steps"] is None:
         fail(f"failure not recorded or never re-spaced: {f}")

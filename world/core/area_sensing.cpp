@@ -17,8 +17,19 @@ AreaSensing::AreaSensing(const FieldSpec& field, double spacing, double radius) 
 
 // An excluded point is stored as sensed (2) so that sweeps skip it; it is in neither count.
 void AreaSensing::exclude(const Shape& shape) {
-  for (int j = 0; j < rows_; ++j) {
-    for (int i = 0; i < cols_; ++i) {
+  // Only the raster points of the shape's bounding box can lie inside it.
+  Vec2 lo = shape.centre - Vec2(shape.radius, shape.radius);
+  Vec2 hi = shape.centre + Vec2(shape.radius, shape.radius);
+  for (const Vec2& v : shape.vertices) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  const int i0 = std::max(0, static_cast<int>(std::ceil(lo.x() / spacing_ - 0.5)));
+  const int i1 = std::min(cols_ - 1, static_cast<int>(std::floor(hi.x() / spacing_ - 0.5)));
+  const int j0 = std::max(0, static_cast<int>(std::ceil(lo.y() / spacing_ - 0.5)));
+  const int j1 = std::min(rows_ - 1, static_cast<int>(std::floor(hi.y() / spacing_ - 0.5)));
+  for (int j = j0; j <= j1; ++j) {
+    for (int i = i0; i <= i1; ++i) {
       std::uint8_t& point = sensed_[static_cast<std::size_t>(j) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(i)];
       if (point == 2 || !contains(shape, Vec2((i + 0.5) * spacing_, (j + 0.5) * spacing_))) continue;
       if (point == 1) --sensed_count_;
