@@ -41,11 +41,11 @@ struct BcParams {
   /// times the trip (1: any gain). Larger values mean fewer, shorter trips over covered
   /// ground: fewer re-covered cells, a few more steps (work_sharing.hpp).
   double help_min_work_per_travel = 1.0;
-  /// Sweep horizontal lanes this many R high (agent/core/lanes.hpp): up to 2 the sensing
-  /// strips of neighbouring lanes meet, so the whole area is sensed with about
-  /// lane_width_r / sqrt(2) cells per step instead of one. 0 = the paper's rule: steer to
-  /// cell centres.
-  double lane_width_r = 0.0;
+  /// Sweep horizontal lanes 4L/3 apart (agent/core/lanes.hpp): the sensing strips of
+  /// neighbouring lanes meet, so the whole area is sensed with 4/3 cells per step instead
+  /// of one, and no cell centre is within R of two lane lines. false = the paper's rule:
+  /// steer to cell centres.
+  bool sweep_lanes = false;
 };
 
 /// Parameters of the GRN entrapping baseline (agent/core/grn_controller.hpp).

@@ -43,7 +43,7 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
       exchange_period_(std::max(1, mission.exchange_period())),
       controller_(make_controller(mission.controller, grid_)),
       localization_(std::make_unique<MissionFrameLocalization>()), rng_(make_stream(mission.seed, self)),
-      lanes_(grid_, mission.controller.bc.lane_width_r, mission.sensing_range),
+      lanes_(grid_, mission.controller.bc.sweep_lanes, mission.sensing_range),
       sweep_(grid_, lanes_, mission.sensing_range), coverage_(mission.robots.count, grid_.cell_count()) {
   const double body = mission.robots.body_radius;
   robot_clearance_ = 3.0 * body;  // two bodies and a body's margin

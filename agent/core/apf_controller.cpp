@@ -5,7 +5,7 @@
 namespace swarm {
 
 ApfController::ApfController(const BcParams& params, const Grid& grid)
-    : params_(params), grid_(&grid), centres_(grid, 0.0, grid.sensing_range()), trap_(params, grid) {}
+    : params_(params), grid_(&grid), centres_(grid, false, grid.sensing_range()), trap_(params, grid) {}
 
 ControllerOutput ApfController::step(const ControllerInput& in, RandomStream& rng) {
   if (in.trap) return trap_.step(in, rng);

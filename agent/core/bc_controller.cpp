@@ -118,7 +118,7 @@ std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, c
 }
 
 BcController::BcController(const BcParams& params, const Grid& grid)
-    : params_(params), grid_(&grid), lanes_(grid, params.lane_width_r, grid.sensing_range()) {}
+    : params_(params), grid_(&grid), lanes_(grid, params.sweep_lanes, grid.sensing_range()) {}
 
 Vec2 BcController::aim_for(CellIndex goal, const Vec2& p, const ControllerInput& in) const {
   const Vec2 aim = lanes_.aim(goal);
@@ -133,8 +133,14 @@ Vec2 BcController::aim_for(CellIndex goal, const Vec2& p, const ControllerInput&
     }
     return false;
   };
-  auto edge = [&](int side) {  // the goal column's edge on that side, on the lane line
-    return Vec2(std::clamp(aim.x() + 0.5 * side * l, 0.0, grid_->field().width), aim.y());
+  auto edge = [&](int side) {  // where the sweep of the goal column ends on that side
+    // At the field's edge: the edge itself. Inside: short of the column's edge by
+    // Lanes::end_inset, so the disk there stays off the next column's centre while the
+    // strip sensed still meets that of a sweep from the other side.
+    if (!grid_->contains(col + side, grid_->row_of(goal))) {
+      return Vec2(side > 0 ? grid_->field().width : 0.0, aim.y());
+    }
+    return Vec2(aim.x() + side * (0.5 * l - lanes_.end_inset()), aim.y());
   };
   const int onward = heading_.x() >= 0.0 ? 1 : -1;
   if (!lanes_.near_line(p, goal, 0.25 * l)) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -9,22 +10,59 @@
 
 namespace swarm {
 
-Lanes::Lanes(const Grid& grid, double width_r, double range) : grid_(&grid) {
-  if (!(width_r >= 0.0) || width_r > 2.0) {
-    throw std::invalid_argument("lanes: lane_width_r must be in [0, 2], got " + std::to_string(width_r));
+Lanes::Lanes(const Grid& grid, bool enabled, double range) : grid_(&grid) {
+  if (!enabled) return;
+  const double l = grid.cell_length();
+  if (std::abs(l - std::numbers::sqrt2 * range) > 1e-9 * l) {
+    throw std::invalid_argument("lanes: need grid cells of sqrt(2) R, got L = " + std::to_string(l) +
+                                " for R = " + std::to_string(range));
   }
-  if (width_r == 0.0) return;
-  const double h = grid.field().height;
-  count_ = std::max(1, static_cast<int>(std::ceil(h / (width_r * range))));
-  height_ = h / count_;
+  height_ = 4.0 * l / 3.0;
+  const int rows = grid.rows();
+  // Row r's centre (r + 1/2) L lies in the band [k h, (k + 1) h) of lane k.
+  for (int row = 0; row < rows; ++row) {
+    const int lane = static_cast<int>(std::floor((row + 0.5) * l / height_));
+    if (lane >= static_cast<int>(spans_.size())) {  // h > L: every band holds a row
+      spans_.push_back({row, row, (lane + 0.5) * height_});
+    } else {
+      spans_.back().last_row = row;
+    }
+  }
+  // The top strip must reach the field's top edge H, which lies within L above the top
+  // row's centre. Where the pattern's last line is too low, its last lanes become one-row
+  // lanes on their rows' centres (L apart, each farther than R from the other rows),
+  // the top one raised to H - R (at most 0.3 L above its centre). The repair starts
+  // after a one-row lane of the pattern, whose line is within 1.2 L of the next centre,
+  // and goes back as far as needed for every step between lines to stay within h.
+  const double top = grid.field().height;
+  // A top lane of one row whose pair lies beyond the edge: its line may not leave the
+  // field (the row's centre is below H, so the line stays within L/2 of it).
+  spans_.back().line = std::min(spans_.back().line, top);
+  if (spans_.back().line + range < top) {
+    const auto centre = [&](int row) { return (row + 0.5) * l; };
+    for (std::size_t keep = spans_.size() - 1; keep > 0; --keep) {
+      if (spans_[keep - 1].first_row != spans_[keep - 1].last_row) continue;
+      std::vector<Span> repaired(spans_.begin(), spans_.begin() + static_cast<std::ptrdiff_t>(keep));
+      for (int row = spans_[keep].first_row; row < rows; ++row) repaired.push_back({row, row, centre(row)});
+      repaired.back().line = std::max(repaired.back().line, top - range);
+      bool meet = true;
+      for (std::size_t k = keep; k < repaired.size(); ++k) meet = meet && repaired[k].line - repaired[k - 1].line <= height_;
+      if (meet) {
+        spans_ = std::move(repaired);
+        break;
+      }
+    }
+  }
+  count_ = static_cast<int>(spans_.size());
+  lane_of_row_.assign(rows, 0);
+  for (int lane = 0; lane < count_; ++lane) {
+    for (int row = spans_[lane].first_row; row <= spans_[lane].last_row; ++row) lane_of_row_[row] = lane;
+  }
   tolerance_ = std::max(0.0, range - 0.5 * height_);
+  end_inset_ = 0.5 * ((range - 0.5 * l) + std::sqrt(range * range - 0.25 * height_ * height_));
 }
 
-int Lanes::lane_of(CellIndex cell) const {
-  if (!enabled()) return 0;
-  const int lane = static_cast<int>(std::floor(grid_->centre(cell).y() / height_));
-  return std::clamp(lane, 0, count_ - 1);
-}
+int Lanes::lane_of(CellIndex cell) const { return enabled() ? lane_of_row_[grid_->row_of(cell)] : 0; }
 
 Vec2 Lanes::aim(CellIndex cell) const {
   const Vec2 c = grid_->centre(cell);
@@ -38,15 +76,6 @@ bool Lanes::on_lane(const Vec2& p, CellIndex cell) const {
 
 bool Lanes::near_line(const Vec2& p, CellIndex cell, double distance) const {
   return !enabled() || std::abs(p.y() - line(lane_of(cell))) <= distance;
-}
-
-std::pair<int, int> Lanes::rows(int lane) const {
-  const double l = grid_->cell_length();
-  // Row r's centre (r + 1/2) L lies in [lane h, (lane + 1) h).
-  const int first = std::max(0, static_cast<int>(std::ceil(lane * height_ / l - 0.5)));
-  int last = std::min(grid_->rows() - 1, static_cast<int>(std::ceil((lane + 1) * height_ / l - 0.5)) - 1);
-  if (lane == count_ - 1) last = grid_->rows() - 1;
-  return {first, last};
 }
 
 const std::vector<CellIndex>& LaneSweep::place(const Vec2& p) {

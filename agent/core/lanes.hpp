@@ -3,13 +3,21 @@
 /// unsensed.
 ///
 /// Steering from cell centre to cell centre gains at most one cell per step of L. The
-/// field is instead cut into K horizontal lanes of equal height h = H / K <= w R
-/// (w = BcParams::lane_width_r <= 2), with centre lines at y_k = (k + 1/2) h. A robot
-/// that drives along a lane line senses a strip 2R >= h high, so the strips of all lanes
-/// tile the field; a step of L along a line reaches the centres of about w / sqrt(2)
-/// cells instead of one. Each cell belongs to the lane whose band holds its centre, and
-/// the robot aims at the cell's column on that lane's line (within R of the centre, since
-/// h / 2 < R).
+/// field is instead cut into horizontal lanes of height h = 4L/3 (= 1.886 R with
+/// L = sqrt(2) R), with centre lines at y_k = (k + 1/2) h. A robot that drives along a
+/// lane line senses a strip 2R > h high, so the strips of all lanes tile the field; a
+/// step of L along a line reaches 4/3 cell centres on average instead of one. Each cell
+/// belongs to the lane whose band holds its centre, and the robot aims at the cell's
+/// column on that lane's line.
+///
+/// The height is fixed by the grid, not free: with h = 4L/3 and this phase the rows fall
+/// into lanes in the pattern 1, 2, 1 (rows 4j | 4j+1, 4j+2 | 4j+3), every row centre lies
+/// within 0.71 R of its own lane's line and at least 1.18 R from every other line. So no
+/// centre is within R of two lane lines: strips overlap only between rows, and the
+/// overlap makes no cell visited twice (a uniform lane height of about 1.9 R drifts
+/// against the rows and puts whole rows into the overlap of two strips). At the top
+/// edge the last lane is split into one-row lanes if needed, the top one raised so that
+/// its strip reaches the edge.
 ///
 /// A cell centre that comes within R of a robot off its own lane line (on a neighbouring
 /// lane, or while travelling) has not had its lane's strip sensed around it, so the agent
@@ -25,10 +33,11 @@ namespace swarm {
 
 class Lanes {
  public:
-  /// @param width_r lane height as a multiple of R (0: no lanes, steer to cell centres)
+  /// @param enabled false: no lanes, steer to cell centres (the paper's rule)
   /// @param range sensing range R (m)
-  /// @throws std::invalid_argument if width_r is negative or above 2 (strips would not meet)
-  Lanes(const Grid& grid, double width_r, double range);
+  /// @throws std::invalid_argument if the grid's cell length is not sqrt(2) R, for which
+  ///         the lane height is made (SPEC.md)
+  Lanes(const Grid& grid, bool enabled, double range);
 
   bool enabled() const { return count_ > 0; }
   int count() const { return count_; }
@@ -37,7 +46,7 @@ class Lanes {
   /// Lane whose band holds the cell's centre.
   int lane_of(CellIndex cell) const;
   /// y (m) of a lane's centre line.
-  double line(int lane) const { return (lane + 0.5) * height_; }
+  double line(int lane) const { return spans_[lane].line; }
   /// Where a robot steers to cover `cell`: its column on its lane's line, or its centre
   /// without lanes.
   Vec2 aim(CellIndex cell) const;
@@ -46,15 +55,30 @@ class Lanes {
   bool on_lane(const Vec2& p, CellIndex cell) const;
   /// True when a robot at `p` is within `distance` (m) of the line of `cell`'s lane.
   bool near_line(const Vec2& p, CellIndex cell, double distance) const;
+  /// How far (m) short of a column's edge a sweep along a lane line ends (and starts) when
+  /// another column of the lane lies beyond: s with R - L/2 < s <= sqrt(R^2 - h^2/4), the
+  /// middle of that interval. The disk at the end does not reach the centre of the column
+  /// beyond (at L/2 + s > R), and the lane's band of height h is still sensed up to
+  /// sqrt(R^2 - h^2/4) - s >= 0 past the edge, so it meets the strip of a sweep that
+  /// ends there from the other side without a cell visited twice.
+  double end_inset() const { return end_inset_; }
   /// Rows (inclusive) whose centres lie in a lane's band; empty range if first > last.
-  std::pair<int, int> rows(int lane) const;
+  std::pair<int, int> rows(int lane) const { return {spans_[lane].first_row, spans_[lane].last_row}; }
 
  private:
+  struct Span {
+    int first_row;
+    int last_row;
+    double line;  ///< y (m)
+  };
   const Grid* grid_;
+  std::vector<Span> spans_;
+  std::vector<int> lane_of_row_;
   int count_ = 0;
   double height_ = 0.0;
   /// Off-line distance (m) that still counts as on the lane: the strips' overlap.
   double tolerance_ = 0.0;
+  double end_inset_ = 0.0;
 };
 
 /// Like DiskSweep (common/disk_sweep.hpp), but a cell counts only while the robot is on

@@ -226,8 +226,7 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
   v.range(at_grn("r"), grn.r(), 0.0, 100.0);
   m.controller.bc.help_min_work_per_travel = bc.help_min_work_per_travel();
   v.range(at("help_min_work_per_travel"), bc.help_min_work_per_travel(), 1.0, 1000.0);
-  m.controller.bc.lane_width_r = bc.lane_width_r();
-  v.range(at("lane_width_r"), bc.lane_width_r(), 0.0, 2.0);
+  m.controller.bc.sweep_lanes = bc.sweep_lanes();
 
   std::set<int> ids;
   for (int i = 0; i < s.target_size(); ++i) {

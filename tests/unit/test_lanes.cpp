@@ -18,77 +18,93 @@ namespace {
 constexpr double kR = 0.8;
 const double kL = kR * std::numbers::sqrt2;
 
-TEST(Lanes, TileTheFieldAndEveryAimIsWithinRangeOfItsCentre) {
-  const Grid grid(FieldSpec{20.0, 17.0}, kL);
-  const Lanes lanes(grid, 1.9, kR);
-  ASSERT_TRUE(lanes.enabled());
-  EXPECT_EQ(lanes.count(), static_cast<int>(std::ceil(17.0 / (1.9 * kR))));
-  EXPECT_LE(lanes.height(), 1.9 * kR + 1e-12);
-  EXPECT_NEAR(lanes.height() * lanes.count(), 17.0, 1e-9);
-  int next_row = 0;
-  for (int lane = 0; lane < lanes.count(); ++lane) {
-    const auto [first, last] = lanes.rows(lane);
-    EXPECT_EQ(first, next_row) << "lane " << lane;  // consecutive, no row twice or skipped
-    for (int row = first; row <= last; ++row) {
-      for (int col = 0; col < grid.cols(); ++col) {
-        const CellIndex c = grid.index(col, row);
+TEST(Lanes, RowsFallIntoLanesWithNoCentreInReachOfTwoLines) {
+  // Field heights around every phase of the top row against the 1, 2, 1 pattern.
+  for (double height : {17.0, 20.0, 300.0, 10.3 * kL, 10.6 * kL, 11.1 * kL, 11.45 * kL, 12.2 * kL, 13.49 * kL}) {
+    const Grid grid(FieldSpec{10.0, height}, kL);
+    const Lanes lanes(grid, true, kR);
+    ASSERT_TRUE(lanes.enabled());
+    EXPECT_NEAR(lanes.height(), 4.0 * kL / 3.0, 1e-12);
+    int next_row = 0;
+    for (int lane = 0; lane < lanes.count(); ++lane) {
+      const auto [first, last] = lanes.rows(lane);
+      EXPECT_EQ(first, next_row) << "H " << height << " lane " << lane;  // no row twice or skipped
+      EXPECT_LE(last - first, 1);
+      for (int row = first; row <= last; ++row) {
+        const CellIndex c = grid.index(3, row);
         EXPECT_EQ(lanes.lane_of(c), lane);
-        EXPECT_LT((lanes.aim(c) - grid.centre(c)).norm(), kR);
         EXPECT_DOUBLE_EQ(lanes.aim(c).x(), grid.centre(c).x());
+        // Its own line sees the centre with room to spare, every other line misses it.
+        EXPECT_LE(std::abs(lanes.line(lane) - grid.centre(c).y()), 0.75 * kR) << "H " << height << " row " << row;
+        for (int other = 0; other < lanes.count(); ++other) {
+          if (other != lane) {
+            EXPECT_GE(std::abs(lanes.line(other) - grid.centre(c).y()), 1.15 * kR);
+          }
+        }
+      }
+      EXPECT_LE(lanes.line(lane), height);  // on the field
+      next_row = last + 1;
+      // The strips meet: neighbouring lines at most h apart, each strip 2R high.
+      if (lane > 0) {
+        EXPECT_LE(lanes.line(lane) - lanes.line(lane - 1), lanes.height() + 1e-12);
       }
     }
-    next_row = std::max(next_row, last + 1);
+    EXPECT_EQ(next_row, grid.rows());
+    EXPECT_LE(lanes.line(0) - kR, 0.0);
+    EXPECT_GE(lanes.line(lanes.count() - 1) + kR, height) << "H " << height;
   }
-  EXPECT_EQ(next_row, grid.rows());
 }
 
-TEST(Lanes, ZeroWidthMeansCellCentresAndTooWideIsRejected) {
+TEST(Lanes, DisabledMeansCellCentresAndOtherGridsAreRejected) {
   const Grid grid(FieldSpec{10.0, 10.0}, kL);
-  const Lanes none(grid, 0.0, kR);
+  const Lanes none(grid, false, kR);
   EXPECT_FALSE(none.enabled());
   EXPECT_EQ(none.aim(grid.index(3, 4)), grid.centre(grid.index(3, 4)));
-  EXPECT_THROW(Lanes(grid, 2.1, kR), std::invalid_argument);
-  EXPECT_THROW(Lanes(grid, -0.5, kR), std::invalid_argument);
+  EXPECT_THROW(Lanes(grid, true, 1.2 * kR), std::invalid_argument);
 }
 
-TEST(LaneSweep, CountsOnlyTheCellsOfTheLaneItDrives) {
-  const Grid grid(FieldSpec{20.0, 300.0}, kL);
-  const Lanes lanes(grid, 1.9, kR);
-  LaneSweep sweep(grid, lanes, kR);
-  // A lane whose line reaches a centre of a neighbouring lane.
-  int lane = -1;
-  for (int k = 0; k < lanes.count() && lane < 0; ++k) {
-    std::vector<CellIndex> in_range;
-    cells_in_disk(grid, {8.5 * kL, lanes.line(k)}, kR, in_range);
-    for (CellIndex c : in_range) {
-      if (lanes.lane_of(c) != k) lane = k;
-    }
-  }
-  ASSERT_GE(lane, 0);
-  const double y = lanes.line(lane);
-  std::vector<CellIndex> counted;
-  // From column centre to column centre, as the controller steers (a centre near the
-  // disk's rim may fall between the samples of a longer move, for the world as well).
-  counted = sweep.place({0.5 * kL, y});
-  for (int col = 0; col + 1 < 16; ++col) {
-    const auto& v = sweep.move({(col + 0.5) * kL, y}, {(col + 1.5) * kL, y});
-    counted.insert(counted.end(), v.begin(), v.end());
-  }
-  ASSERT_FALSE(counted.empty());
-  // The neighbouring lane's centres that came within R are not counted; every cell of
-  // the lane driven is, in every column driven.
-  for (CellIndex c : counted) EXPECT_EQ(lanes.lane_of(c), lane);
-  const auto [first, last] = lanes.rows(lane);
-  for (int row = first; row <= last; ++row) {
+TEST(Lanes, SweepEndsShortOfTheNextColumnButItsStripMeetsTheNextSweep) {
+  const Grid grid(FieldSpec{10.0, 10.0}, kL);
+  const Lanes lanes(grid, true, kR);
+  const double s = lanes.end_inset();
+  EXPECT_GT(0.5 * kL + s, kR);  // the centre beyond the edge stays out of the disk
+  // At s from the edge the disk still covers the band's height, h / 2 from the line, at
+  // the edge itself: sweeps ending there from both sides leave no gap.
+  EXPECT_GE(std::sqrt(kR * kR - s * s), 0.5 * lanes.height());
+}
+
+TEST(LaneSweep, DrivingALaneVisitsItsRowsAndNoOthers) {
+  const Grid grid(FieldSpec{20.0, 40.0}, kL);
+  const Lanes lanes(grid, true, kR);
+  for (int lane = 0; lane < lanes.count(); ++lane) {
+    const double y = lanes.line(lane);
+    LaneSweep sweep(grid, lanes, kR);
+    DiskSweep world(grid, kR);  // what the world counts on the same path
+    std::vector<CellIndex> counted = sweep.place({0.0, y});
+    std::vector<CellIndex> visited = world.place({0.0, y});
+    // From column centre to column centre, as the controller steers (a centre near the
+    // disk's rim may fall between the samples of a longer move, for the world as well).
     for (int col = 0; col < 16; ++col) {
-      EXPECT_NE(std::find(counted.begin(), counted.end(), grid.index(col, row)), counted.end()) << col << "," << row;
+      const Vec2 from(col == 0 ? 0.0 : (col - 0.5) * kL, y);
+      const Vec2 to((col + 0.5) * kL, y);
+      const auto& v = sweep.move(from, to);
+      counted.insert(counted.end(), v.begin(), v.end());
+      const auto& w = world.move(from, to);
+      visited.insert(visited.end(), w.begin(), w.end());
+    }
+    for (CellIndex c : visited) EXPECT_EQ(lanes.lane_of(c), lane) << "lane " << lane << " reached another lane's cell";
+    const auto [first, last] = lanes.rows(lane);
+    for (int row = first; row <= last; ++row) {
+      for (int col = 0; col < 16; ++col) {
+        EXPECT_NE(std::find(counted.begin(), counted.end(), grid.index(col, row)), counted.end()) << col << "," << row;
+      }
     }
   }
 }
 
 TEST(LaneSweep, WithoutLanesCountsWhatTheDiskSweepCounts) {
   const Grid grid(FieldSpec{15.0, 15.0}, kL);
-  const Lanes none(grid, 0.0, kR);
+  const Lanes none(grid, false, kR);
   LaneSweep lanes_sweep(grid, none, kR);
   DiskSweep disk(grid, kR);
   std::mt19937_64 rng(4);
@@ -102,24 +118,24 @@ TEST(LaneSweep, WithoutLanesCountsWhatTheDiskSweepCounts) {
   }
 }
 
-MissionConfig lane_mission(int robots, double lane_width_r) {
+MissionConfig lane_mission(int robots, bool sweep_lanes) {
   MissionConfig m = default_scenario();
   m.field = FieldSpec{20.0, 20.0};
   m.robots.count = robots;
   m.seed = 3;
   m.termination.max_steps = 5000;
-  m.controller.bc.lane_width_r = lane_width_r;
+  m.controller.bc.sweep_lanes = sweep_lanes;
   return m;
 }
 
 TEST(LanesClosedLoop, OneRobotSensesMoreThanOneCellPerStepAndTheWholeArea) {
-  const RunSummary cells = run_inproc(lane_mission(1, 0.0));
-  const RunSummary lanes = run_inproc(lane_mission(1, 1.9));
+  const RunSummary cells = run_inproc(lane_mission(1, false));
+  const RunSummary lanes = run_inproc(lane_mission(1, true));
   ASSERT_TRUE(cells.full_coverage);
   ASSERT_TRUE(lanes.full_coverage);
   // Centre to centre: one cell per step at best (plus the few cells of the start disk).
   EXPECT_LE(*cells.efficiency, 1.02);
-  EXPECT_GT(*lanes.efficiency, 1.05);  // strips of 1.9 R: more than one cell per step
+  EXPECT_GT(*lanes.efficiency, 1.05);  // 4/3 rows per lane: more than one cell per step
   EXPECT_GE(lanes.area_sensed_pct, 99.9);     // and no area left out to get there
 }
 
@@ -127,7 +143,7 @@ TEST(LanesClosedLoop, FourRobotsOnLanesCoverEveryCentre) {
   // Robots sweeping one lane from both ends meet head-on and must get past each other
   // (a robot held back by the clearance counts as stuck and turns).
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
-    MissionConfig m = lane_mission(4, 1.9);
+    MissionConfig m = lane_mission(4, true);
     m.seed = seed;
     const RunSummary s = run_inproc(m);
     EXPECT_TRUE(s.full_coverage) << "seed " << seed;

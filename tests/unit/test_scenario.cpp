@@ -33,10 +33,10 @@ TEST(Scenario, OutOfRangeValueNamesFileLineAndField) {
   const auto e = error_of("name: 'x'\nrobots {\n  count: 0\n}\n");
   EXPECT_NE(e.find("bad.pbtxt:3"), std::string::npos) << e;
   EXPECT_NE(e.find("robots.count"), std::string::npos) << e;
-  // Lanes wider than 2 R would leave strips unsensed between them.
-  const auto lanes = error_of("controller {\n  bc { lane_width_r: 2.5 }\n}\n");
-  EXPECT_NE(lanes.find("bad.pbtxt:2"), std::string::npos) << lanes;
-  EXPECT_NE(lanes.find("controller.bc.lane_width_r"), std::string::npos) << lanes;
+  // A helper that would join for less work than its trip.
+  const auto help = error_of("controller {\n  bc { help_min_work_per_travel: 0.5 }\n}\n");
+  EXPECT_NE(help.find("bad.pbtxt:2"), std::string::npos) << help;
+  EXPECT_NE(help.find("controller.bc.help_min_work_per_travel"), std::string::npos) << help;
 }
 
 TEST(Scenario, UnknownFieldIsAnError) {
