@@ -79,11 +79,15 @@
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
       </qos>
-      <!-- A lost sample is repaired within 200 ms (the default heartbeat is 3 s). -->
+      <!-- A lost sample is repaired within 1 s (the default heartbeat is 3 s). Each
+           periodic heartbeat goes to every matched reader and is answered by an
+           acknowledgement; at 200 ms they cost about 15-40 % of the lockstep speed at
+           30 robots on 2 cores (README, "Lockstep speed"), and on shared memory nothing
+           is lost. -->
       <times>
         <heartbeatPeriod>
-          <sec>0</sec>
-          <nanosec>200000000</nanosec>
+          <sec>1</sec>
+          <nanosec>0</nanosec>
         </heartbeatPeriod>
       </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -122,11 +126,15 @@
           </lease_duration>
         </liveliness>
       </qos>
-      <!-- A lost sample is repaired within 200 ms (the default heartbeat is 3 s). -->
+      <!-- A lost sample is repaired within 1 s (the default heartbeat is 3 s). Each
+           periodic heartbeat goes to every matched reader and is answered by an
+           acknowledgement; at 200 ms they cost about 15-40 % of the lockstep speed at
+           30 robots on 2 cores (README, "Lockstep speed"), and on shared memory nothing
+           is lost. -->
       <times>
         <heartbeatPeriod>
-          <sec>0</sec>
-          <nanosec>200000000</nanosec>
+          <sec>1</sec>
+          <nanosec>0</nanosec>
         </heartbeatPeriod>
       </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
