@@ -57,18 +57,45 @@ Vec2 obstacle_repulsion(const std::vector<Vec2>& hits, double range, double clea
 }
 
 Vec2 keep_clearance(Vec2 velocity, const std::vector<Vec2>& offsets, double clearance) {
-  if (clearance <= 0.0) return velocity;
-  for (int pass = 0; pass < 3; ++pass) {  // a correction for one obstacle may break another
-    for (const Vec2& o : offsets) {
+  return keep_clearance(velocity, std::vector<ClearanceSet>{{&offsets, clearance}});
+}
+
+Vec2 keep_clearance(Vec2 velocity, const std::vector<ClearanceSet>& sets) {
+  struct HalfPlane {
+    Vec2 toward;     ///< unit vector to the thing
+    double allowed;  ///< largest step (m) toward it
+  };
+  std::vector<HalfPlane> planes;
+  for (const auto& set : sets) {
+    if (set.clearance <= 0.0) continue;
+    for (const Vec2& o : *set.offsets) {
       const double d = o.norm();
-      if (d < 1e-12) continue;
-      const Vec2 u = o / d;
-      const double allowed = 0.5 * (d - clearance);
-      const double toward = velocity.dot(u);
-      if (toward > allowed) velocity -= (toward - allowed) * u;
+      if (d >= 1e-12) planes.push_back({o / d, 0.5 * (d - set.clearance)});
     }
   }
-  return velocity;
+  constexpr double kSlack = 1e-12;
+  auto broken = [&](const Vec2& v) {
+    for (const auto& h : planes) {
+      if (v.dot(h.toward) > h.allowed + kSlack) return true;
+    }
+    return false;
+  };
+  // A correction for one half-plane may break another: project in rounds.
+  for (int round = 0; round < 8 && broken(velocity); ++round) {
+    for (const auto& h : planes) {
+      const double toward = velocity.dot(h.toward);
+      if (toward > h.allowed) velocity -= (toward - h.allowed) * h.toward;
+    }
+  }
+  if (!broken(velocity)) return velocity;
+  // Not settled: every half-plane with allowed >= 0 holds 0, so some fraction of the
+  // velocity satisfies them all.
+  double scale = 1.0;
+  for (const auto& h : planes) {
+    const double toward = velocity.dot(h.toward);
+    if (h.allowed >= 0.0 && toward > h.allowed) scale = std::min(scale, h.allowed / toward);
+  }
+  return velocity * scale;
 }
 
 std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, const CoverageReplica& coverage,
@@ -239,6 +266,18 @@ ControllerOutput BcController::trap_step(const ControllerInput& in, RandomStream
     const Vec2 tangent(-radial.y() / radial.norm(), radial.x() / radial.norm());
     velocity += params_.a * repulsion(offsets).dot(tangent) * tangent;
   }
+  // On the ring the other robots of the target crowd in, and one just beyond R is not
+  // sensed. A step that ends within R/2 beyond the ring (where a ring robot could be
+  // touched) is at most (R - clearance) / 2 relative to the target, so two robots that
+  // do this cannot meet within it before they see each other; the approach from farther
+  // out keeps full speed.
+  const double range = grid_->sensing_range();
+  const double approach_cap = 0.5 * (range - in.robot_clearance);
+  Vec2 relative = velocity - goal.target_velocity;
+  if ((p + velocity - goal.target).norm() < goal.ring_radius + 0.5 * range && relative.norm() > approach_cap) {
+    relative *= approach_cap / relative.norm();
+    velocity = goal.target_velocity + relative;
+  }
   heading_ = direction.squaredNorm() > 0.0 ? direction : heading_;
   return free_move(velocity, in);
 }
@@ -258,9 +297,9 @@ Vec2 apply_limits(Vec2 velocity, const ControllerInput& in, double range) {
   velocity += obstacle_repulsion(in.obstacle_offsets, 0.5 * range, in.obstacle_clearance, in.max_speed);
   const double speed = velocity.norm();
   if (speed > in.max_speed) velocity *= in.max_speed / speed;
-  velocity = keep_clearance(velocity, in.neighbour_offsets, in.robot_clearance);
-  velocity = keep_clearance(velocity, in.obstacle_offsets, in.obstacle_clearance);
-  return keep_clearance(velocity, in.target_offsets, in.target_clearance);
+  return keep_clearance(velocity, {{&in.neighbour_offsets, in.robot_clearance},
+                                   {&in.obstacle_offsets, in.obstacle_clearance},
+                                   {&in.target_offsets, in.target_clearance}});
 }
 
 Vec2 BcController::limited(Vec2 velocity, const ControllerInput& in) const {

@@ -17,6 +17,20 @@ Vec2 repulsion(const std::vector<Vec2>& offsets);
 /// step. Motion away from or past an obstacle is left as it is.
 Vec2 keep_clearance(Vec2 velocity, const std::vector<Vec2>& offsets, double clearance);
 
+/// Things to keep clear of: their offsets (m, from the robot) and the centre distance to
+/// keep from each.
+struct ClearanceSet {
+  const std::vector<Vec2>* offsets;
+  double clearance;
+};
+
+/// keep_clearance for several sets at once, so that the correction for one set does not
+/// break another: cyclic projection onto every half-plane "at most half the gap toward
+/// it", and if that has not settled after a few rounds (many neighbours in a crowd), the
+/// velocity scaled down until every constraint that holds at rest holds. A constraint
+/// already broken at rest (closer than its clearance) only ever pushes away.
+Vec2 keep_clearance(Vec2 velocity, const std::vector<ClearanceSet>& sets);
+
 /// Nearest uncovered cells of the search area: every cell whose aim point (Lanes::aim:
 /// the centre, or its column on its lane line) is within `tolerance` (m) of the minimum
 /// distance to `from`. Empty when the area has no uncovered cell.

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <set>
 
 #include "agent/core/bc_controller.hpp"
@@ -40,6 +41,42 @@ TEST(Repulsion, SumOfUnitVectorsAwayFromNeighbours) {
   EXPECT_NEAR(d.y(), -1.0, 1e-12);
   EXPECT_NEAR(repulsion({Vec2(1.0, 0.0), Vec2(-3.0, 0.0)}).norm(), 0.0, 1e-12);  // symmetric pair cancels
   EXPECT_EQ(repulsion({Vec2(0.0, 0.0)}), Vec2(0.0, 0.0));                         // coincident skipped
+}
+
+TEST(KeepClearance, EveryConstraintHoldsInACrowd) {
+  // Random crowds of up to 8 neighbours and 2 targets around a robot that wants a full
+  // step: after the correction the step closes at most half the gap beyond the clearance
+  // toward each of them (one pass per set in turn used to leave some broken).
+  std::mt19937 gen(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::vector<Vec2> neighbours;
+    std::vector<Vec2> targets;
+    const int n = 1 + trial % 8;
+    while (static_cast<int>(neighbours.size()) < n) {
+      const Vec2 o(0.8 * u(gen), 0.8 * u(gen));
+      if (o.norm() > 0.15) neighbours.push_back(o);
+    }
+    for (int t = 0; t < trial % 3; ++t) {
+      const Vec2 o(0.8 * u(gen), 0.8 * u(gen));
+      if (o.norm() > 0.2) targets.push_back(o);
+    }
+    const Vec2 wanted = Vec2(u(gen), u(gen)).normalized() * 1.13;
+    const Vec2 v = keep_clearance(wanted, {{&neighbours, 0.15}, {&targets, 0.2}});
+    for (const Vec2& o : neighbours) {
+      EXPECT_LE(v.dot(o.normalized()), 0.5 * (o.norm() - 0.15) + 1e-9) << "trial " << trial;
+    }
+    for (const Vec2& o : targets) EXPECT_LE(v.dot(o.normalized()), 0.5 * (o.norm() - 0.2) + 1e-9) << "trial " << trial;
+    EXPECT_LE(v.norm(), wanted.norm() + 1e-9);
+  }
+}
+
+TEST(KeepClearance, MotionAwayOrPastIsLeftAsItIs) {
+  const std::vector<Vec2> ahead{Vec2(0.5, 0.0)};
+  EXPECT_EQ(keep_clearance(Vec2(-1.0, 0.3), ahead, 0.15), Vec2(-1.0, 0.3));
+  EXPECT_EQ(keep_clearance(Vec2(0.0, 1.0), ahead, 0.15), Vec2(0.0, 1.0));
+  // Straight at it: half the gap beyond the clearance.
+  EXPECT_NEAR(keep_clearance(Vec2(1.0, 0.0), ahead, 0.15).x(), 0.175, 1e-12);
 }
 
 TEST(BcController, MovesTowardTheNearestUncoveredCell) {

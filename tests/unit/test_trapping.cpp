@@ -102,12 +102,14 @@ namespace {
 struct RingResult {
   double uniformity = 0.0;
   double ratio = 0.0;
-  double min_separation = 1e9;
+  double min_separation = 1e9;        ///< over the second half of the run
+  double min_separation_ever = 1e9;   ///< over every step, the approach included
 };
 
 /// k robots trapping one target at the origin, closed loop without a world: each robot
 /// senses the others within `range` and moves as its controller says.
-RingResult trap_closed_loop(int k, double ring_radius, int steps, std::uint64_t seed, const std::string& name = "bc") {
+RingResult trap_closed_loop(int k, double ring_radius, int steps, std::uint64_t seed, const std::string& name = "bc",
+                            double robot_clearance = 0.0) {
   const double range = 0.8;
   const Grid grid(FieldSpec{20.0, 20.0}, range * std::sqrt(2.0));
   std::mt19937 gen(static_cast<unsigned>(seed));
@@ -132,6 +134,7 @@ RingResult trap_closed_loop(int k, double ring_radius, int steps, std::uint64_t 
       in.coverage = &coverage;
       in.max_speed = grid.cell_length();
       in.trap = TrapGoal{0, target, Vec2(0.0, 0.0), ring_radius, {}};
+      in.robot_clearance = robot_clearance;
       for (int j = 0; j < k; ++j) {
         if (j == i) continue;
         if ((pos[j] - pos[i]).norm() <= range) {
@@ -143,6 +146,9 @@ RingResult trap_closed_loop(int k, double ring_radius, int steps, std::uint64_t 
       next[i] = pos[i] + bc[i]->step(in, rng).command.velocity;
     }
     pos = next;
+    for (int i = 0; i < k; ++i) {
+      for (int j = i + 1; j < k; ++j) r.min_separation_ever = std::min(r.min_separation_ever, (pos[i] - pos[j]).norm());
+    }
     if (step > steps / 2) {
       for (int i = 0; i < k; ++i) {
         for (int j = i + 1; j < k; ++j) r.min_separation = std::min(r.min_separation, (pos[i] - pos[j]).norm());
@@ -178,6 +184,17 @@ TEST(TrapClosedLoop, RobotsSpreadEvenlyOnTheRingJustOutsideTheSetRadius) {
       EXPECT_LT(r.ratio, 1.1) << "k " << k << " seed " << seed;
       EXPECT_GT(r.min_separation, 0.1) << "bodies of 0.05 m touch";
     }
+  }
+}
+
+TEST(TrapClosedLoop, RobotsArrivingFromAllSidesNeverTouch) {
+  // 16 robots rush in from up to 3 m at V = L = 1.13 m per step, farther than they sense
+  // (R = 0.8): the clearance (3 body radii, as the agent keeps) and the slow last step
+  // onto the ring keep every pair apart, on the way in as well.
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
+    const RingResult r = trap_closed_loop(16, 0.7, 300, seed, "bc", 0.15);
+    EXPECT_GT(r.min_separation_ever, 0.1) << "seed " << seed << ": bodies of 0.05 m touched";
+    EXPECT_GT(r.uniformity, 0.9) << "seed " << seed;
   }
 }
 
