@@ -297,9 +297,19 @@ Vec2 apply_limits(Vec2 velocity, const ControllerInput& in, double range) {
   velocity += obstacle_repulsion(in.obstacle_offsets, 0.5 * range, in.obstacle_clearance, in.max_speed);
   const double speed = velocity.norm();
   if (speed > in.max_speed) velocity *= in.max_speed / speed;
-  return keep_clearance(velocity, {{&in.neighbour_offsets, in.robot_clearance},
-                                   {&in.obstacle_offsets, in.obstacle_clearance},
-                                   {&in.target_offsets, in.target_clearance}});
+  if (!in.trap || in.trap->target_velocity.squaredNorm() == 0.0) {
+    return keep_clearance(velocity, {{&in.neighbour_offsets, in.robot_clearance},
+                                     {&in.obstacle_offsets, in.obstacle_clearance},
+                                     {&in.target_offsets, in.target_clearance}});
+  }
+  // Trapping a moving target: the robots around it move with it, so the half-gap rule
+  // holds in its moving frame (in the field frame it would hold back every robot that
+  // follows a ring-mate, and the ring would bunch up behind the target). Obstacles stay
+  // where they are.
+  const Vec2 frame = in.trap->target_velocity;
+  velocity = frame + keep_clearance(Vec2(velocity - frame), {{&in.neighbour_offsets, in.robot_clearance},
+                                                             {&in.target_offsets, in.target_clearance}});
+  return keep_clearance(velocity, in.obstacle_offsets, in.obstacle_clearance);
 }
 
 Vec2 BcController::limited(Vec2 velocity, const ControllerInput& in) const {

@@ -45,7 +45,8 @@ Vec2 obstacle_repulsion(const std::vector<Vec2>& hits, double range, double clea
 
 /// The limits every controller applies to its velocity (m per step): the obstacles'
 /// repulsion (reach: half the sensing range `range`), the speed limit, then the
-/// clearance from sensed neighbours, obstacles and targets.
+/// clearance from sensed neighbours, obstacles and targets (from neighbours and targets
+/// in the target's moving frame while trapping a moving target).
 Vec2 apply_limits(Vec2 velocity, const ControllerInput& in, double range);
 
 class BcController final : public Controller {
