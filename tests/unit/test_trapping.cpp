@@ -109,12 +109,12 @@ struct RingResult {
 /// k robots trapping one target at the origin, closed loop without a world: each robot
 /// senses the others within `range` and moves as its controller says.
 RingResult trap_closed_loop(int k, double ring_radius, int steps, std::uint64_t seed, const std::string& name = "bc",
-                            double robot_clearance = 0.0) {
+                            double robot_clearance = 0.0, const Vec2& target_velocity = Vec2(0.0, 0.0)) {
   const double range = 0.8;
   const Grid grid(FieldSpec{20.0, 20.0}, range * std::sqrt(2.0));
   std::mt19937 gen(static_cast<unsigned>(seed));
   std::uniform_real_distribution<double> u(-3.0, 3.0);
-  const Vec2 target(10.0, 10.0);
+  Vec2 target(10.0, 10.0);
   std::vector<Vec2> pos;
   std::vector<std::unique_ptr<Controller>> bc;
   ControllerSpec spec;
@@ -133,7 +133,7 @@ RingResult trap_closed_loop(int k, double ring_radius, int steps, std::uint64_t 
       in.pose.position = pos[i];
       in.coverage = &coverage;
       in.max_speed = grid.cell_length();
-      in.trap = TrapGoal{0, target, Vec2(0.0, 0.0), ring_radius, {}};
+      in.trap = TrapGoal{0, target, target_velocity, ring_radius, {}};
       in.robot_clearance = robot_clearance;
       for (int j = 0; j < k; ++j) {
         if (j == i) continue;
@@ -146,6 +146,7 @@ RingResult trap_closed_loop(int k, double ring_radius, int steps, std::uint64_t 
       next[i] = pos[i] + bc[i]->step(in, rng).command.velocity;
     }
     pos = next;
+    target += target_velocity;
     for (int i = 0; i < k; ++i) {
       for (int j = i + 1; j < k; ++j) r.min_separation_ever = std::min(r.min_separation_ever, (pos[i] - pos[j]).norm());
     }
@@ -195,6 +196,18 @@ TEST(TrapClosedLoop, RobotsArrivingFromAllSidesNeverTouch) {
     const RingResult r = trap_closed_loop(16, 0.7, 300, seed, "bc", 0.15);
     EXPECT_GT(r.min_separation_ever, 0.1) << "seed " << seed << ": bodies of 0.05 m touched";
     EXPECT_GT(r.uniformity, 0.9) << "seed " << seed;
+  }
+}
+
+TEST(TrapClosedLoop, TheRingOfAFastTargetStaysEven) {
+  // 12 robots on a target that moves 0.2 m per step (E5's fastest), with the clearance
+  // the agent keeps: kept in the target's moving frame, it does not hold back the robots
+  // that follow a ring-mate (in the field frame the ring bunched up to about 0.7).
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const RingResult r = trap_closed_loop(12, 0.7, 400, seed, "bc", 0.15, Vec2(0.2, 0.0));
+    EXPECT_GT(r.uniformity, 0.9) << "seed " << seed;
+    EXPECT_LT(std::abs(r.ratio - 1.0), 0.1) << "seed " << seed;
+    EXPECT_GT(r.min_separation_ever, 0.1) << "seed " << seed;
   }
 }
 
