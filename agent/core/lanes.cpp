@@ -10,6 +10,46 @@
 
 namespace swarm {
 
+/// Row r's centre (r + 1/2) L lies in the band [k h, (k + 1) h) of lane k; h > L, so every
+/// band holds one or two rows.
+std::vector<Lanes::Span> Lanes::pattern(int rows, double l, double h) {
+  std::vector<Span> spans;
+  for (int row = 0; row < rows; ++row) {
+    const int lane = static_cast<int>(std::floor((row + 0.5) * l / h));
+    if (lane >= static_cast<int>(spans.size())) {
+      spans.push_back({row, row, (lane + 0.5) * h});
+    } else {
+      spans.back().last_row = row;
+    }
+  }
+  return spans;
+}
+
+/// The top strip must reach the field's top edge H, which lies within L above the top
+/// row's centre. Where the pattern's last line is too low, its last lanes become one-row
+/// lanes on their rows' centres (L apart, each farther than R from the other rows), the
+/// top one raised to H - R (at most 0.3 L above its centre). The repair starts after a
+/// one-row lane of the pattern, whose line is within 1.2 L of the next centre, and goes
+/// back as far as needed for every step between lines to stay within h.
+void Lanes::reach_top(std::vector<Span>& spans, int rows, double l, double h, double top, double range) {
+  // A top lane of one row whose pair lies beyond the edge: its line may not leave the
+  // field (the row's centre is below H, so the line stays within L/2 of it).
+  spans.back().line = std::min(spans.back().line, top);
+  if (spans.back().line + range >= top) return;
+  for (std::size_t keep = spans.size() - 1; keep > 0; --keep) {
+    if (spans[keep - 1].first_row != spans[keep - 1].last_row) continue;
+    std::vector<Span> repaired(spans.begin(), spans.begin() + static_cast<std::ptrdiff_t>(keep));
+    for (int row = spans[keep].first_row; row < rows; ++row) repaired.push_back({row, row, (row + 0.5) * l});
+    repaired.back().line = std::max(repaired.back().line, top - range);
+    bool meet = true;
+    for (std::size_t k = keep; k < repaired.size(); ++k) meet = meet && repaired[k].line - repaired[k - 1].line <= h;
+    if (meet) {
+      spans = std::move(repaired);
+      return;
+    }
+  }
+}
+
 Lanes::Lanes(const Grid& grid, bool enabled, double range) : grid_(&grid) {
   if (!enabled) return;
   const double l = grid.cell_length();
@@ -19,40 +59,8 @@ Lanes::Lanes(const Grid& grid, bool enabled, double range) : grid_(&grid) {
   }
   height_ = 4.0 * l / 3.0;
   const int rows = grid.rows();
-  // Row r's centre (r + 1/2) L lies in the band [k h, (k + 1) h) of lane k.
-  for (int row = 0; row < rows; ++row) {
-    const int lane = static_cast<int>(std::floor((row + 0.5) * l / height_));
-    if (lane >= static_cast<int>(spans_.size())) {  // h > L: every band holds a row
-      spans_.push_back({row, row, (lane + 0.5) * height_});
-    } else {
-      spans_.back().last_row = row;
-    }
-  }
-  // The top strip must reach the field's top edge H, which lies within L above the top
-  // row's centre. Where the pattern's last line is too low, its last lanes become one-row
-  // lanes on their rows' centres (L apart, each farther than R from the other rows),
-  // the top one raised to H - R (at most 0.3 L above its centre). The repair starts
-  // after a one-row lane of the pattern, whose line is within 1.2 L of the next centre,
-  // and goes back as far as needed for every step between lines to stay within h.
-  const double top = grid.field().height;
-  // A top lane of one row whose pair lies beyond the edge: its line may not leave the
-  // field (the row's centre is below H, so the line stays within L/2 of it).
-  spans_.back().line = std::min(spans_.back().line, top);
-  if (spans_.back().line + range < top) {
-    const auto centre = [&](int row) { return (row + 0.5) * l; };
-    for (std::size_t keep = spans_.size() - 1; keep > 0; --keep) {
-      if (spans_[keep - 1].first_row != spans_[keep - 1].last_row) continue;
-      std::vector<Span> repaired(spans_.begin(), spans_.begin() + static_cast<std::ptrdiff_t>(keep));
-      for (int row = spans_[keep].first_row; row < rows; ++row) repaired.push_back({row, row, centre(row)});
-      repaired.back().line = std::max(repaired.back().line, top - range);
-      bool meet = true;
-      for (std::size_t k = keep; k < repaired.size(); ++k) meet = meet && repaired[k].line - repaired[k - 1].line <= height_;
-      if (meet) {
-        spans_ = std::move(repaired);
-        break;
-      }
-    }
-  }
+  spans_ = pattern(rows, l, height_);
+  reach_top(spans_, rows, l, height_, grid.field().height, range);
   count_ = static_cast<int>(spans_.size());
   lane_of_row_.assign(rows, 0);
   for (int lane = 0; lane < count_; ++lane) {

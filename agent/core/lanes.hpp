@@ -71,6 +71,9 @@ class Lanes {
     int last_row;
     double line;  ///< y (m)
   };
+  static std::vector<Span> pattern(int rows, double l, double h);
+  static void reach_top(std::vector<Span>& spans, int rows, double l, double h, double top, double range);
+
   const Grid* grid_;
   std::vector<Span> spans_;
   std::vector<int> lane_of_row_;
