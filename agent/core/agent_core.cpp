@@ -11,6 +11,11 @@ namespace {
 
 /// Steps a target's last shared sighting is extrapolated at most (see predicted_target).
 constexpr Step kMaxPredictionSteps = 100;
+/// A target nobody has reported for this many steps (3 exchanges at K = 10) is lost for
+/// the robots that reach its predicted position without seeing it: they search for it.
+constexpr Step kLostAfterSteps = 30;
+/// Smallest search radius (m) around a lost target's last sighting.
+constexpr double kMinSearchRadius = 5.0;
 
 }  // namespace
 
@@ -364,7 +369,7 @@ int AgentCore::trap_target() const {
   return trap_assignment_.target_of[self_];
 }
 
-std::optional<TrapGoal> AgentCore::trap_goal() const {
+std::optional<TrapGoal> AgentCore::trap_goal() {
   const int target = trap_target();
   if (target < 0) return std::nullopt;
   TrapGoal goal;
@@ -373,6 +378,21 @@ std::optional<TrapGoal> AgentCore::trap_goal() const {
   const auto seen = seen_now_.find(target);
   goal.target = seen != seen_now_.end() ? seen->second : predicted_target(target, last_->step);
   goal.target_velocity = target_velocity(target);
+  if (seen == seen_now_.end()) {
+    const TargetReport& last_seen = shared_targets_.at(target).rbegin()->second;
+    const Step unseen_for = last_->step > last_seen.step ? last_->step - last_seen.step : 0;
+    const double arrived = goal.ring_radius + mission_.sensing_range;
+    const auto searching = searching_since_.find(target);
+    const bool still_lost = searching != searching_since_.end() && searching->second == last_seen.step;
+    if (still_lost || (unseen_for > kLostAfterSteps && (pose_.position - goal.target).norm() < arrived)) {
+      searching_since_[target] = last_seen.step;
+      // Wherever it went since, it is within its speed times those steps of where it was
+      // seen (growing for as long as the prediction ran).
+      const Step steps = std::min(unseen_for, kMaxPredictionSteps);
+      goal.search_centre = last_seen.position;
+      goal.search_radius = std::max(kMinSearchRadius, shared_velocity(target).norm() * static_cast<double>(steps));
+    }
+  }
   std::vector<bool> sensed(trap_assignment_.target_of.size(), false);
   for (const auto& n : last_->neighbours) {
     if (n.id >= 0 && static_cast<std::size_t>(n.id) < sensed.size()) sensed[n.id] = true;

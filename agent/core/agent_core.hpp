@@ -81,7 +81,7 @@ class AgentCore {
   void reassign_targets();
   /// Velocity (m per step) from the two latest shared sightings of a target, or zero.
   Vec2 shared_velocity(int target) const;
-  std::optional<TrapGoal> trap_goal() const;
+  std::optional<TrapGoal> trap_goal();
   /// The mission expects more targets than the swarm knows (trapping.expected_targets).
   bool targets_missing() const;
   /// Shared position of a target extrapolated to `step` at the velocity of its last two
@@ -99,6 +99,9 @@ class AgentCore {
   std::unique_ptr<Controller> controller_;
   std::unique_ptr<Localization> localization_;
   RandomStream rng_;
+  /// Per target: the step of the sighting after which this robot began to search for it
+  /// (it was lost); it searches until a newer sighting arrives.
+  std::map<int, Step> searching_since_;
   Lanes lanes_;
   /// The robot's own visits (on lane lines only, with lanes).
   LaneSweep sweep_;

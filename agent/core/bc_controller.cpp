@@ -249,6 +249,7 @@ Vec2 BcController::repulsion_with_tumble(const std::vector<Vec2>& offsets, Rando
 ControllerOutput BcController::trap_step(const ControllerInput& in, RandomStream& rng) {
   const Vec2& p = in.pose.position;
   const TrapGoal& goal = *in.trap;
+  if (goal.search_radius) return roam_step(in, rng, std::make_pair(goal.search_centre, *goal.search_radius));
   const double off_ring = std::abs((p - goal.target).norm() - goal.ring_radius);
   const Vec2 direction = ring_gradient(p, goal.target, goal.ring_radius);
   const double b = params_.b > 0.0 ? params_.b : in.max_speed;
@@ -316,7 +317,8 @@ Vec2 BcController::limited(Vec2 velocity, const ControllerInput& in) const {
   return apply_limits(velocity, in, grid_->sensing_range());
 }
 
-ControllerOutput BcController::roam_step(const ControllerInput& in, RandomStream& rng) {
+ControllerOutput BcController::roam_step(const ControllerInput& in, RandomStream& rng,
+                                         const std::optional<std::pair<Vec2, double>>& area) {
   const Vec2& p = in.pose.position;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   if (heading_.squaredNorm() == 0.0) {
@@ -328,11 +330,20 @@ ControllerOutput BcController::roam_step(const ControllerInput& in, RandomStream
     std::normal_distribution<double> turn(0.0, 2.0 * params_.turn_sigma_rad);
     heading_ = rotated(heading_, turn(rng));
   }
+  double speed = in.max_speed;
+  if (area) {
+    speed = std::min(speed, 0.5 * (grid_->sensing_range() - in.robot_clearance));
+    const Vec2 out = p - area->first;
+    if (out.norm() > area->second && heading_.dot(out) > 0.0) {  // outside and going away: turn back
+      std::normal_distribution<double> turn(0.0, params_.turn_sigma_rad);
+      heading_ = rotated(Vec2(-out / out.norm()), turn(rng));
+    }
+  }
   const FieldSpec& f = grid_->field();
-  const Vec2 next = p + heading_ * in.max_speed;
+  const Vec2 next = p + heading_ * speed;
   if (next.x() < 0.0 || next.x() > f.width) heading_.x() = -heading_.x();
   if (next.y() < 0.0 || next.y() > f.height) heading_.y() = -heading_.y();
-  return free_move(heading_ * in.max_speed + params_.a * repulsion_with_tumble(in.neighbour_offsets, rng), in);
+  return free_move(heading_ * speed + params_.a * repulsion_with_tumble(in.neighbour_offsets, rng), in);
 }
 
 ControllerOutput BcController::step(const ControllerInput& in, RandomStream& rng) {

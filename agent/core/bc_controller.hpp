@@ -62,7 +62,11 @@ class BcController final : public Controller {
   ControllerOutput trap_step(const ControllerInput& in, RandomStream& rng);
   /// Run and tumble, the bacterium's own search: straight on at full speed, mirrored at
   /// the field's edges, a Gaussian turn (Eq. 5) now and then.
-  ControllerOutput roam_step(const ControllerInput& in, RandomStream& rng);
+  /// Run and tumble. With `area` (centre, radius in m): at most (R - clearance) / 2 per
+  /// step, so that robots searching together cannot meet unseen, and back toward the
+  /// centre once outside the radius.
+  ControllerOutput roam_step(const ControllerInput& in, RandomStream& rng,
+                             const std::optional<std::pair<Vec2, double>>& area = std::nullopt);
   /// A move that follows no goal cell (trapping, roaming): the limits applied, the goals
   /// of the search dropped.
   ControllerOutput free_move(const Vec2& velocity, const ControllerInput& in);

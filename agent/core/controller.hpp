@@ -43,6 +43,12 @@ struct TrapGoal {
   /// not sense now (m, swarm frame, from the exchanges): robots far apart on a ring
   /// still space out evenly, not only those within sensing range.
   std::vector<Vec2> unseen_mates;
+  /// Set when nobody has seen the target for a while and this robot has reached where it
+  /// was predicted to be: the robot then searches for it (run and tumble, slowly) within
+  /// `search_radius` (m) of where it was last seen, `search_centre` (m, swarm frame),
+  /// instead of ringing an empty point. A target on a loop comes back there.
+  std::optional<double> search_radius;
+  Vec2 search_centre{0.0, 0.0};
 };
 
 /// Everything a controller may use for one decision.

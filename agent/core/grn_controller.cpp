@@ -19,7 +19,7 @@ GrnController::GrnController(const GrnParams& grn, const BcParams& search, const
     : params_(grn), search_(search, grid), range_(grid.sensing_range()) {}
 
 ControllerOutput GrnController::step(const ControllerInput& in, RandomStream& rng) {
-  if (!in.trap) {
+  if (!in.trap || in.trap->search_radius) {  // searching, or looking for a lost target
     z_ = Vec2(0.0, 0.0);
     return search_.step(in, rng);
   }

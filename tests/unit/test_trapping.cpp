@@ -133,7 +133,7 @@ RingResult trap_closed_loop(int k, double ring_radius, int steps, std::uint64_t 
       in.pose.position = pos[i];
       in.coverage = &coverage;
       in.max_speed = grid.cell_length();
-      in.trap = TrapGoal{0, target, target_velocity, ring_radius, {}};
+      in.trap = TrapGoal{0, target, target_velocity, ring_radius, {}, std::nullopt, Vec2(0.0, 0.0)};
       in.robot_clearance = robot_clearance;
       for (int j = 0; j < k; ++j) {
         if (j == i) continue;
@@ -209,6 +209,34 @@ TEST(TrapClosedLoop, TheRingOfAFastTargetStaysEven) {
     EXPECT_LT(std::abs(r.ratio - 1.0), 0.1) << "seed " << seed;
     EXPECT_GT(r.min_separation_ever, 0.1) << "seed " << seed;
   }
+}
+
+TEST(TrapLostTarget, SearchesSlowlyAroundWhereItWasLastSeen) {
+  // Nobody sees the target any more: the robot runs and tumbles at (R - clearance) / 2
+  // per step and stays within the search radius of the last sighting (plus one step).
+  const double range = 0.8;
+  const Grid grid(FieldSpec{60.0, 60.0}, range * std::sqrt(2.0));
+  ControllerSpec spec;
+  auto bc = make_controller(spec, grid);
+  CoverageReplica coverage(1, grid.cell_count());
+  RandomStream rng = make_stream(3, 0);
+  const Vec2 last_seen(30.0, 30.0);
+  Vec2 p(36.0, 30.0);  // arrives outside the radius, at the predicted position
+  double farthest_late = 0.0;
+  for (int step = 0; step < 2000; ++step) {
+    ControllerInput in;
+    in.pose.position = p;
+    in.coverage = &coverage;
+    in.max_speed = grid.cell_length();
+    in.robot_clearance = 0.15;
+    in.trap = TrapGoal{0, Vec2(36.0, 30.0), Vec2(0.0, 0.0), 0.7, {}, 5.0, last_seen};
+    const Vec2 v = bc->step(in, rng).command.velocity;
+    EXPECT_LE(v.norm(), 0.5 * (range - 0.15) + 1e-9);
+    p += v;
+    if (step > 100) farthest_late = std::max(farthest_late, (p - last_seen).norm());
+  }
+  EXPECT_LE(farthest_late, 5.0 + 0.5 * (range - 0.15) + 1e-9);
+  EXPECT_GT(farthest_late, 2.5);  // it does search the area, it does not sit still
 }
 
 TEST(GrnController, TheMorphogenIsolineIsTheSetRing) {
