@@ -5,6 +5,7 @@ add_executable(swarm_unit_tests
   unit/test_coverage.cpp
   unit/test_area_sensing.cpp
   unit/test_lanes.cpp
+  unit/test_obstacle_map.cpp
   unit/test_obstacles.cpp
   unit/test_bc_controller.cpp
   unit/test_scenario.cpp

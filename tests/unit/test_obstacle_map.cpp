@@ -1,0 +1,118 @@
+// Blocked cells learned from proximity readings (agent/core/obstacle_map.hpp) against the
+// obstacles' true footprints.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "agent/core/obstacle_map.hpp"
+#include "common/grid.hpp"
+#include "common/obstacle_geometry.hpp"
+
+namespace swarm {
+namespace {
+
+constexpr double kR = 0.8;
+const double kL = kR * std::numbers::sqrt2;
+constexpr int kRays = 32;
+constexpr double kReach = 2.0 * kR;
+constexpr double kMargin = 0.2;
+
+/// A robot drives once around `shape` at `distance` beyond `radius` from `centre`,
+/// feeding the ring's readings to the map.
+ObstacleMap circle_around(const Grid& grid, const Shape& shape, const Vec2& centre, double radius) {
+  ObstacleMap map(grid, kRays, kReach, kMargin);
+  for (int k = 0; k < 400; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / 400.0;
+    const Pose2 pose{centre + radius * Vec2(std::cos(a), std::sin(a)), a + std::numbers::pi / 2.0};
+    map.observe(pose, ray_ring({shape}, pose, kRays, kReach));
+  }
+  return map;
+}
+
+/// Every blocked cell's centre lies inside the shape; every centre deeper than `deep`
+/// inside it is blocked.
+void expect_footprint(const Grid& grid, const ObstacleMap& map, const Shape& shape, double deep) {
+  int blocked = 0;
+  for (CellIndex c = 0; c < static_cast<CellIndex>(grid.cell_count()); ++c) {
+    const Vec2 p = grid.centre(c);
+    if (map.blocked(c)) {
+      ++blocked;
+      EXPECT_TRUE(contains(shape, p)) << "free centre (" << p.x() << ", " << p.y() << ") blocked";
+    } else if (contains(shape, p)) {
+      // Depth of the centre inside the shape: its distance to the boundary from inside.
+      double depth = 1e9;
+      for (int k = 0; k < 360; ++k) {
+        const Vec2 dir(std::cos(k * std::numbers::pi / 180.0), std::sin(k * std::numbers::pi / 180.0));
+        const auto hit = ray_hit(shape, p + 50.0 * dir, -dir);
+        if (hit) depth = std::min(depth, 50.0 - *hit);
+      }
+      EXPECT_LT(depth, deep) << "centre (" << p.x() << ", " << p.y() << ") " << depth << " m deep not blocked";
+    }
+  }
+  EXPECT_GT(blocked, 0);
+}
+
+TEST(ObstacleMap, LearnsACircleFromAllSides) {
+  const Grid grid(FieldSpec{20.0, 20.0}, kL);
+  const Shape disk = Shape::circle({10.0, 10.0}, 3.0);
+  const ObstacleMap map = circle_around(grid, disk, {10.0, 10.0}, 3.6);
+  // The hull of the hits is within a raster step of the boundary: every centre deeper
+  // than the margin plus that is blocked.
+  expect_footprint(grid, map, disk, kMargin + kL / 4.0);
+}
+
+TEST(ObstacleMap, LearnsAConvexPolygon) {
+  const Grid grid(FieldSpec{20.0, 20.0}, kL);
+  const Shape block = Shape::polygon({{12.5, 10.0}, {10.0, 12.5}, {7.5, 10.0}, {10.0, 7.5}});
+  const ObstacleMap map = circle_around(grid, block, {10.0, 10.0}, 2.7);  // 0.2 m off the corners
+  expect_footprint(grid, map, block, kMargin + kL);  // corners: the rays reach them at a slant
+}
+
+TEST(ObstacleMap, OneSideSeenBlocksOnlyWhatItsHitsEnclose) {
+  // A robot that passed one side of a big disk blocks part of it, never free ground.
+  const Grid grid(FieldSpec{30.0, 30.0}, kL);
+  const Shape disk = Shape::circle({15.0, 15.0}, 6.0);
+  ObstacleMap map(grid, kRays, kReach, kMargin);
+  for (double x = 9.0; x <= 21.0; x += 0.5) {
+    const Pose2 pose{{x, 15.0 - std::sqrt(std::max(0.0, 36.0 - (x - 15.0) * (x - 15.0))) - 0.6}, 0.0};
+    map.observe(pose, ray_ring({disk}, pose, kRays, kReach));
+  }
+  int blocked = 0;
+  for (CellIndex c = 0; c < static_cast<CellIndex>(grid.cell_count()); ++c) {
+    if (!map.blocked(c)) continue;
+    ++blocked;
+    EXPECT_TRUE(contains(disk, grid.centre(c)));
+    EXPECT_LT(grid.centre(c).y(), 15.0);  // only the near half
+  }
+  EXPECT_GT(blocked, 0);
+}
+
+TEST(ObstacleMap, AnObstacleThatMovedAwayLeavesNothingBlockedOnceSeenFree) {
+  // Learned from all sides, then the obstacle moves far away: on the next round the rays
+  // pass the probes behind the old hits, and the cells are free again.
+  const Grid grid(FieldSpec{30.0, 20.0}, kL);
+  ObstacleMap map(grid, kRays, kReach, kMargin);
+  auto orbit = [&](const Shape& shape) {
+    for (int k = 0; k < 400; ++k) {
+      const double a = 2.0 * std::numbers::pi * k / 400.0;
+      const Pose2 pose{Vec2(10.0, 10.0) + 3.6 * Vec2(std::cos(a), std::sin(a)), a + std::numbers::pi / 2.0};
+      map.observe(pose, ray_ring({shape}, pose, kRays, kReach));
+    }
+  };
+  orbit(Shape::circle({10.0, 10.0}, 3.0));
+  ASSERT_FALSE(map.blocked_cells().empty());
+  const Shape moved = Shape::circle({25.0, 10.0}, 3.0);  // out of the rays' reach
+  orbit(moved);
+  EXPECT_TRUE(map.blocked_cells().empty());
+}
+
+TEST(ObstacleMap, BadParametersAreRejected) {
+  const Grid grid(FieldSpec{5.0, 5.0}, kL);
+  EXPECT_THROW(ObstacleMap(grid, 0, kReach, kMargin), std::invalid_argument);
+  EXPECT_THROW(ObstacleMap(grid, kRays, 0.0, kMargin), std::invalid_argument);
+  EXPECT_THROW(ObstacleMap(grid, kRays, kReach, -1.0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace swarm
