@@ -179,12 +179,14 @@ def same_seed_same_summary(r):
 def multiprocess_equals_inproc(r):
     domain = 53
     shm = shm_files()
-    for robots, seed in ((5, 2), (7, 5)):
+    # The last case sweeps lanes (sweep_lanes), whose counting runs on the agents' own
+    # samples of the path.
+    for robots, seed, extra in ((5, 2, []), (7, 5, []), (5, 3, ["--set", "controller { bc { sweep_lanes: true } }"])):
         args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--robots", str(robots),
-                "--seed", str(seed)]
+                "--seed", str(seed)] + extra
         _, multi, _ = run_multi_and_inproc(r, args)
         a = comparable(multi)
-        print(f"ok: {robots} robots seed {seed}: identical summaries ({a['steps']} steps)")
+        print(f"ok: {robots} robots seed {seed} {' '.join(extra)}: identical summaries ({a['steps']} steps)")
     check_clean(domain, shm)
 
 
