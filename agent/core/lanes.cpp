@@ -61,9 +61,8 @@ Lanes::Lanes(const Grid& grid, bool enabled, double range) : grid_(&grid) {
   const int rows = grid.rows();
   spans_ = pattern(rows, l, height_);
   reach_top(spans_, rows, l, height_, grid.field().height, range);
-  count_ = static_cast<int>(spans_.size());
   lane_of_row_.assign(rows, 0);
-  for (int lane = 0; lane < count_; ++lane) {
+  for (int lane = 0; lane < count(); ++lane) {
     for (int row = spans_[lane].first_row; row <= spans_[lane].last_row; ++row) lane_of_row_[row] = lane;
   }
   tolerance_ = std::max(0.0, range - 0.5 * height_);

@@ -39,8 +39,8 @@ class Lanes {
   ///         the lane height is made (SPEC.md)
   Lanes(const Grid& grid, bool enabled, double range);
 
-  bool enabled() const { return count_ > 0; }
-  int count() const { return count_; }
+  bool enabled() const { return !spans_.empty(); }
+  int count() const { return static_cast<int>(spans_.size()); }
   /// Lane height h (m).
   double height() const { return height_; }
   /// Lane whose band holds the cell's centre.
@@ -77,7 +77,6 @@ class Lanes {
   const Grid* grid_;
   std::vector<Span> spans_;
   std::vector<int> lane_of_row_;
-  int count_ = 0;
   double height_ = 0.0;
   /// Off-line distance (m) that still counts as on the lane: the strips' overlap.
   double tolerance_ = 0.0;

@@ -106,10 +106,10 @@ bool ObstacleMap::observe(const Pose2& pose, const std::vector<ObstacleReading>&
     dirty_ = true;
   }
   if (!dirty_) return false;
-  const std::vector<CellIndex> before = blocked_cells();
+  const std::vector<std::uint8_t> before = blocked_;
   rebuild();
   dirty_ = false;
-  return blocked_cells() != before;
+  return blocked_ != before;
 }
 
 void ObstacleMap::rebuild() {
