@@ -24,12 +24,12 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
                                         &sensing_inbox_);
   auto* state_topic = participant_.topic<RobotStatePubSubType>(dds::kRobotStateTopic);
   auto* coverage_topic = participant_.topic<CoveragePubSubType>(dds::kCoverageTopic);
-  state_reader_ = participant_.reader(state_topic, "agent_reader", &state_inbox_);
+  state_reader_ = participant_.reader(state_topic, "agent_alive_reader", &state_inbox_);
   coverage_reader_ = participant_.reader(coverage_topic, "agent_reader", &coverage_inbox_);
   auto* targets_topic = participant_.topic<TargetReportPubSubType>(dds::kTargetsTopic);
   targets_reader_ = participant_.reader(targets_topic, "agent_reader", &targets_inbox_);
   targets_writer_ = participant_.writer(targets_topic, "agent_writer");
-  state_writer_ = participant_.writer(state_topic, "agent_writer");
+  state_writer_ = participant_.writer(state_topic, "agent_alive_writer");
   coverage_writer_ = participant_.writer(coverage_topic, "agent_writer");
   liveliness_thread_ = std::thread([this] { assert_liveliness_loop(); });
 }
@@ -40,19 +40,16 @@ AgentNode::~AgentNode() {
 }
 
 void AgentNode::assert_liveliness_loop() {
-  // MANUAL_BY_TOPIC: while the process lives, every writer that peers watch (coverage for
-  // the agents, command for the world) is asserted unless it wrote within the last
-  // 300 ms (a write asserts too); a killed or stopped process stops, and its peers see
-  // the 1 s lease expire. Asserting only idle writers keeps this traffic near zero
-  // during a fast lockstep run.
-  constexpr auto kIdle = std::chrono::milliseconds(300);
+  // The robot_state writer carries the robot's liveliness (MANUAL_BY_TOPIC, 1 s lease,
+  // profile agent_alive_writer): asserted every 400 ms while the process lives, so a
+  // killed or stopped process stops and its peers see the lease expire within 1 s.
+  // Each assertion reaches every peer (N^2 messages per period): 400 ms leaves 600 ms
+  // for a late wake-up of this thread. The data writers carry no lease: in Fast DDS
+  // 2.9.1 a lease costs timer work for every sample.
+  constexpr auto kAssertPeriod = std::chrono::milliseconds(400);
   while (liveliness_running_) {
-    const auto now = Clock::now().time_since_epoch().count();
-    if (auto* w = command_writer_.load(); w != nullptr && now - last_command_write_.load() > kIdle.count() * 1000000) {
-      w->assert_liveliness();
-    }
-    if (now - last_coverage_write_.load() > kIdle.count() * 1000000) coverage_writer_->assert_liveliness();
-    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    state_writer_->assert_liveliness();
+    std::this_thread::sleep_for(kAssertPeriod);
   }
 }
 
@@ -214,8 +211,7 @@ AgentNodeStats AgentNode::run() {
     if (core_.exchange_due(k)) {
       swarm_dds::Coverage delta = dds::to_sample(core_.take_delta());
       coverage_writer_->write(&delta);
-      last_coverage_write_ = Clock::now().time_since_epoch().count();
-      const bool complete = wait_peers([&] {
+        const bool complete = wait_peers([&] {
         return std::all_of(live.begin(), live.end(), [&](RobotId p) {
           if (p == self_) return true;
           auto it = peer_delta_step_.find(p);
@@ -230,8 +226,7 @@ AgentNodeStats AgentNode::run() {
 
     const ControllerOutput out = core_.decide();
     swarm_dds::Command command = dds::to_sample(self_, k, out.command);
-    command_writer_.load()->write(&command);
-    last_command_write_ = Clock::now().time_since_epoch().count();
+    command_writer_->write(&command);
   }
   return stats_;
 }

@@ -82,7 +82,7 @@ class AgentNode {
   eprosima::fastdds::dds::DataReader* coverage_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* targets_reader_ = nullptr;
   eprosima::fastdds::dds::DataWriter* targets_writer_ = nullptr;
-  std::atomic<eprosima::fastdds::dds::DataWriter*> command_writer_{nullptr};
+  eprosima::fastdds::dds::DataWriter* command_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* state_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* coverage_writer_ = nullptr;
   std::vector<swarm_dds::Sensing> pending_sensing_;
@@ -92,9 +92,6 @@ class AgentNode {
   AgentNodeStats stats_;
   std::atomic<bool> stop_requested_{false};
   std::atomic<bool> liveliness_running_{true};
-  /// steady_clock time (ns) of the last write on the writers peers watch.
-  std::atomic<std::int64_t> last_command_write_{0};
-  std::atomic<std::int64_t> last_coverage_write_{0};
   std::thread liveliness_thread_;
 };
 

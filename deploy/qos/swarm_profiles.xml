@@ -89,16 +89,76 @@
           <sec>1</sec>
           <nanosec>0</nanosec>
         </heartbeatPeriod>
+        <!-- The default of 0 re-arms a timer of the writer's event thread for every
+             sample sent to a reader, waking that thread once per delivery; 0.5 s
+             re-arms it at most twice a second. A NACK of a sample sent less than
+             0.5 s ago is ignored: a loss is still repaired within about 2 s. -->
+        <nackSupressionDuration>
+          <sec>0</sec>
+          <nanosec>500000000</nanosec>
+        </nackSupressionDuration>
       </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
 
     <!--
-      Every writer of an agent (command, robot_state, coverage). MANUAL_BY_TOPIC
-      liveliness with a 1 s lease: AUTOMATIC and MANUAL_BY_PARTICIPANT keep a killed
-      writer alive while other writers talk in 2.9.1 (upstream issue 4373).
+      The data writers of an agent (command, coverage, targets): no liveliness lease.
+      In 2.9.1 a MANUAL_BY_TOPIC lease re-arms a timer on both sides for every sample
+      (LivelinessManager cancels and restarts it, two wake-ups of the event thread per
+      sample and reader): at 30 robots that was about 70 of 376 context switches per
+      step. The lease rides on robot_state instead (agent_alive_writer below).
     -->
     <data_writer profile_name="agent_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>8</depth>
+        </historyQos>
+        <!-- Keyed by robot id: the default of 10 instances would drop robots 10 and up. -->
+        <resourceLimitsQos>
+          <max_samples>8192</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>8</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+      <!-- A lost sample is repaired within 1 s (the default heartbeat is 3 s). Each
+           periodic heartbeat goes to every matched reader and is answered by an
+           acknowledgement; at 200 ms they cost about 15-40 % of the lockstep speed at
+           30 robots on 2 cores (README, "Lockstep speed"), and on shared memory nothing
+           is lost. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>1</sec>
+          <nanosec>0</nanosec>
+        </heartbeatPeriod>
+        <!-- The default of 0 re-arms a timer of the writer's event thread for every
+             sample sent to a reader, waking that thread once per delivery; 0.5 s
+             re-arms it at most twice a second. A NACK of a sample sent less than
+             0.5 s ago is ignored: a loss is still repaired within about 2 s. -->
+        <nackSupressionDuration>
+          <sec>0</sec>
+          <nanosec>500000000</nanosec>
+        </nackSupressionDuration>
+      </times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+
+    <!--
+      The robot_state writer of an agent: its liveliness says the robot's process is
+      alive. MANUAL_BY_TOPIC with a 1 s lease, asserted by the agent every 400 ms:
+      AUTOMATIC and MANUAL_BY_PARTICIPANT keep a killed writer alive while other
+      writers talk in 2.9.1 (upstream issue 4373).
+    -->
+    <data_writer profile_name="agent_alive_writer">
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
@@ -136,6 +196,14 @@
           <sec>1</sec>
           <nanosec>0</nanosec>
         </heartbeatPeriod>
+        <!-- The default of 0 re-arms a timer of the writer's event thread for every
+             sample sent to a reader, waking that thread once per delivery; 0.5 s
+             re-arms it at most twice a second. A NACK of a sample sent less than
+             0.5 s ago is ignored: a loss is still repaired within about 2 s. -->
+        <nackSupressionDuration>
+          <sec>0</sec>
+          <nanosec>500000000</nanosec>
+        </nackSupressionDuration>
       </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
@@ -165,8 +233,35 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
-    <!-- Readers of agent data: same liveliness kind, same lease. -->
+    <!-- Readers of agent data (command, coverage, targets). -->
     <data_reader profile_name="agent_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>8</depth>
+        </historyQos>
+        <!-- Keyed by robot id: the default of 10 instances would drop robots 10 and up. -->
+        <resourceLimitsQos>
+          <max_samples>8192</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>8</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
+    <!-- Readers of robot_state: the same lease as agent_alive_writer; on_liveliness_changed
+         reports a dead peer. -->
+    <data_reader profile_name="agent_alive_reader">
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
