@@ -110,8 +110,8 @@ void AgentNode::drain_peers() {
   });
 }
 
-template <class Pred>
-bool AgentNode::wait_peers(Pred ready) {
+template <class Missing>
+bool AgentNode::wait_peers(Missing missing) {
   // Peers' samples are reliable and transient-local: wait for them as long as for the
   // world, so a slow peer delays the step instead of splitting the replicas.
   const auto deadline =
@@ -119,10 +119,12 @@ bool AgentNode::wait_peers(Pred ready) {
   while (!stop_requested_) {
     const auto seen = waker_.generation();
     drain_peers();
-    if (ready()) return true;
-    if (!waker_.wait_after(seen, deadline) && Clock::now() >= deadline) {
+    const std::size_t still_missing = missing();
+    if (still_missing == 0) return true;
+    // Each missing peer sends at least one sample: sleep until that many came.
+    if (!waker_.wait_after(seen, deadline, still_missing) && Clock::now() >= deadline) {
       drain_peers();
-      return ready();
+      return missing() == 0;
     }
   }
   return false;
@@ -189,7 +191,7 @@ AgentNodeStats AgentNode::run() {
       if (!state_writer_->write(&own)) spdlog::error("agent {}: robot_state write failed", self_);
       spdlog::debug("agent {}: wrote initial state", self_);
       const bool complete = wait_peers([&] {
-        return std::all_of(live.begin(), live.end(), [&](RobotId p) { return initial_states_.count(p) > 0; });
+        return std::count_if(live.begin(), live.end(), [&](RobotId p) { return initial_states_.count(p) == 0; });
       });
       if (stop_requested_) break;
       if (!complete) {
@@ -212,10 +214,10 @@ AgentNodeStats AgentNode::run() {
       swarm_dds::Coverage delta = dds::to_sample(core_.take_delta());
       coverage_writer_->write(&delta);
         const bool complete = wait_peers([&] {
-        return std::all_of(live.begin(), live.end(), [&](RobotId p) {
-          if (p == self_) return true;
+        return std::count_if(live.begin(), live.end(), [&](RobotId p) {
+          if (p == self_) return false;
           auto it = peer_delta_step_.find(p);
-          return it != peer_delta_step_.end() && it->second >= k;
+          return it == peer_delta_step_.end() || it->second < k;
         });
       });
       if (!complete && !stop_requested_) {

@@ -59,9 +59,10 @@ class AgentNode {
   void drain_valid(dds::Inbox<Sample>& inbox, const char* topic, Handle handle);
   /// Blocks until every peer endpoint is matched, then creates the command writer.
   void wait_for_peers_matched();
-  /// Waits until `ready()` holds, draining peer samples. @returns false on timeout.
-  template <class Pred>
-  bool wait_peers(Pred ready);
+  /// Waits until `missing()` (the number of live peers whose samples have not come yet)
+  /// is 0, draining peer samples. @returns false on timeout.
+  template <class Missing>
+  bool wait_peers(Missing missing);
   void assert_liveliness_loop();
 
   MissionConfig mission_;

@@ -65,9 +65,10 @@ int main(int argc, char** argv) {
       spdlog::error("the run was stopped at step {} before its end", summary.steps);
       return 130;
     }
-    if (mission.termination.require_full_coverage && !summary.full_coverage) return 3;
-    if (mission.trapping.enabled && mission.trapping.hold_steps > 0 && !summary.time_to_trap) return 3;
-    return 0;
+    int code = 0;
+    if (mission.termination.require_full_coverage && !summary.full_coverage) code = 3;
+    if (mission.trapping.enabled && mission.trapping.hold_steps > 0 && !summary.time_to_trap) code = 3;
+    swarm::dds::exit_without_teardown(code);
   } catch (const swarm::ScenarioError& e) {
     spdlog::error("{}", e.what());
     return 2;

@@ -93,7 +93,8 @@ std::vector<std::optional<VelocityCommand>> WorldNode::collect_commands(Step k, 
       commands[id] = command;
     }
     if (missing == 0 || stop_requested_) break;
-    if (!waker_.wait_after(seen, deadline) && Clock::now() >= deadline) {
+    // Each missing robot sends at least one sample: sleep until that many came.
+    if (!waker_.wait_after(seen, deadline, missing) && Clock::now() >= deadline) {
       for (RobotId i : live) {
         if (!commands[i]) spdlog::warn("world: robot {} sent no command for step {} in time; it holds still", i, k);
       }

@@ -1,7 +1,10 @@
 #include "idl/dds/dds_node.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+
+#include <spdlog/spdlog.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
@@ -29,6 +32,14 @@ void load_profiles(const std::string& path) {
 }
 
 void quiet_fastdds_log() { fdds::Log::SetVerbosity(fdds::Log::Kind::Error); }
+
+void exit_without_teardown(int code) {
+  spdlog::default_logger()->flush();
+  fdds::Log::Flush();
+  std::fflush(stdout);
+  std::fflush(stderr);
+  std::_Exit(code);
+}
 
 Participant::Participant(int domain_id, const std::string& name, int participant_id) {
   auto* factory = DomainParticipantFactory::get_instance();

@@ -37,33 +37,67 @@ void load_profiles(const std::string& path);
 /// Silences Fast DDS's own console log below errors.
 void quiet_fastdds_log();
 
-/// Wakes the node's step thread when any of its readers got data.
+/// Ends the process with `code` after a finished run without deleting its DDS entities:
+/// flushes stdout, stderr and the logs, then std::_Exit. In Fast DDS 2.9.1 a participant
+/// that processes the departure of a peer while that peer's lease check runs can abort
+/// (assertion in PDP::check_remote_participant_liveliness); at the end of a run all
+/// processes leave at once, and 2 of about 15 runs at 30 robots lost an agent that way.
+/// Peers that are still up drop this one by its lease; the launcher removes the shared
+/// memory files it leaves.
+[[noreturn]] void exit_without_teardown(int code);
+
+/// Wakes the node's step thread when its readers got data. The waiter says how many
+/// samples it needs at least, so a thread that waits for 29 peers is woken once, not
+/// 29 times: each wake-up is a context switch, and on this kind of machine those are
+/// most of the cost of a lockstep step.
 class Waker {
  public:
-  void notify() {
+  /// `samples` more arrived; wakes the waiter once it has as many as it asked for.
+  void notify(std::uint64_t samples = 1) {
+    bool wake = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      generation_ += samples;
+      wake = generation_ >= wake_at_;
+    }
+    if (wake) cv_.notify_all();
+  }
+  /// Wakes the waiter whatever it asked for (a status change, not a sample).
+  void notify_now() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       ++generation_;
+      forced_ = true;
     }
     cv_.notify_all();
   }
+  /// Samples counted so far (read before draining, pass to wait_after).
   std::uint64_t generation() {
     std::lock_guard<std::mutex> lock(mutex_);
     return generation_;
   }
-  /// Blocks until notify() was called after `seen`, `deadline` passed, or 100 ms went
-  /// by (so that callers notice a stop request from a signal handler).
-  /// @returns false if nothing was notified.
-  bool wait_after(std::uint64_t seen, std::chrono::steady_clock::time_point deadline) {
+  /// Blocks until at least `samples` arrived after `seen` (or notify_now() was called),
+  /// `deadline` passed, or 100 ms went by (so that callers notice a stop request from
+  /// a signal handler). Ask only for samples that must come: a waiter that asks for
+  /// more than will arrive sleeps until the 100 ms slice ends.
+  /// @returns false if fewer arrived.
+  bool wait_after(std::uint64_t seen, std::chrono::steady_clock::time_point deadline, std::uint64_t samples = 1) {
     std::unique_lock<std::mutex> lock(mutex_);
     const auto slice = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
-    return cv_.wait_until(lock, std::min(deadline, slice), [&] { return generation_ != seen; });
+    wake_at_ = seen + std::max<std::uint64_t>(samples, 1);
+    const bool woken = cv_.wait_until(lock, std::min(deadline, slice), [&] { return forced_ || generation_ >= wake_at_; });
+    wake_at_ = 0;
+    forced_ = false;
+    return woken;
   }
 
  private:
   std::mutex mutex_;
   std::condition_variable cv_;
   std::uint64_t generation_ = 0;
+  /// generation_ at which the waiter wants to wake (0: no waiter, wake at once).
+  std::uint64_t wake_at_ = 0;
+  bool forced_ = false;
 };
 
 /// A reader's listener that takes every valid sample into a queue (T: generated type).
@@ -75,19 +109,19 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
-    bool got = false;
+    std::uint64_t got = 0;
     while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       std::lock_guard<std::mutex> lock(mutex_);
       queue_.push_back(sample);
-      got = true;
+      ++got;
     }
-    if (got) waker_.notify();
+    if (got > 0) waker_.notify(got);
   }
 
   void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                              const eprosima::fastdds::dds::LivelinessChangedStatus&) override {
-    waker_.notify();
+    waker_.notify_now();
   }
 
   /// Everything received since the last drain, in arrival order.
