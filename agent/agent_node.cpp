@@ -173,6 +173,10 @@ AgentNodeStats AgentNode::run() {
     if (sample->phase() != static_cast<uint8_t>(dds::Phase::kRunning)) {
       stats_.world_finished = sample->phase() == static_cast<uint8_t>(dds::Phase::kFinished);
       stats_.run_ended = true;
+      // Tells the world this agent read the end of the run (a command for the final
+      // step, with no motion), so that the world need not wait for acknowledgements.
+      swarm_dds::Command goodbye = dds::to_sample(self_, k, VelocityCommand{});
+      command_writer_->write(&goodbye);
       break;
     }
     const auto& [frame, live] = *checked.value;

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <thread>
@@ -66,12 +67,13 @@ void WorldNode::publish_step(dds::Phase phase) {
   tick_writer_->write(&tick);
 }
 
-std::vector<std::optional<VelocityCommand>> WorldNode::collect_commands(Step k, const std::vector<RobotId>& live) {
+std::vector<std::optional<VelocityCommand>> WorldNode::collect_commands(Step k, const std::vector<RobotId>& live,
+                                                                        Clock::duration timeout) {
   std::vector<std::optional<VelocityCommand>> commands(static_cast<std::size_t>(mission_.robots.count));
   std::vector<bool> expected(commands.size(), false);
   for (RobotId i : live) expected[i] = true;
   std::size_t missing = live.size();
-  const auto deadline = Clock::now() + std::chrono::milliseconds(mission_.lockstep.command_timeout_ms);
+  const auto deadline = Clock::now() + timeout;
   while (missing > 0) {
     const auto seen = waker_.generation();
     for (const auto& sample : commands_inbox_.drain()) {
@@ -94,12 +96,7 @@ std::vector<std::optional<VelocityCommand>> WorldNode::collect_commands(Step k, 
     }
     if (missing == 0 || stop_requested_) break;
     // Each missing robot sends at least one sample: sleep until that many came.
-    if (!waker_.wait_after(seen, deadline, missing) && Clock::now() >= deadline) {
-      for (RobotId i : live) {
-        if (!commands[i]) spdlog::warn("world: robot {} sent no command for step {} in time; it holds still", i, k);
-      }
-      break;
-    }
+    if (!waker_.wait_after(seen, deadline, missing) && Clock::now() >= deadline) break;
   }
   return commands;
 }
@@ -111,7 +108,11 @@ RunSummary WorldNode::run() {
   while (!sim_.done() && !stop_requested_) {
     const Step k = sim_.step();
     publish_step(dds::Phase::kRunning);
-    const auto commands = collect_commands(k, sim_.live_robots());
+    const auto live = sim_.live_robots();
+    const auto commands = collect_commands(k, live, std::chrono::milliseconds(mission_.lockstep.command_timeout_ms));
+    for (RobotId i : live) {
+      if (!commands[i]) spdlog::warn("world: robot {} sent no command for step {} in time; it holds still", i, k);
+    }
     sim_.advance(commands);
     if (options_.progress) {
       options_.progress(sim_.step(), 100.0 * sim_.coverage().covered_cells() / std::max(1, sim_.coverage().free_cells()),
@@ -120,14 +121,13 @@ RunSummary WorldNode::run() {
   }
   const auto t_end = Clock::now();
   publish_step(stop_requested_ ? dds::Phase::kAborted : dds::Phase::kFinished);
-  // Let the agents read the end of the run before the participant goes away.
-  // One budget of 2 s for all writers: agents that are already gone never acknowledge.
-  const auto ack_deadline = Clock::now() + std::chrono::seconds(2);
-  for (auto* w : sensing_writers_) {
-    const auto left = std::chrono::duration<double>(ack_deadline - Clock::now()).count();
-    if (left <= 0.0) break;
-    w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(left));
-  }
+  // Let the agents read the end of the run before this process goes away: each answers
+  // the final frame with one more command for its step, then exits. One budget of 2 s
+  // for all; within it, a lost final frame is still repaired by the 1 s heartbeat.
+  const auto goodbyes = collect_commands(sim_.step(), sim_.live_robots(), std::chrono::seconds(2));
+  spdlog::debug("world: {} of {} agents acknowledged the end of the run",
+                std::count_if(goodbyes.begin(), goodbyes.end(), [](const auto& c) { return c.has_value(); }),
+                sim_.live_robots().size());
 
   RunSummary s = sim_.summary();
   s.driver = "lockstep-dds";

@@ -41,7 +41,10 @@ class WorldNode {
  private:
   void wait_for_agents();
   void publish_step(dds::Phase phase);
-  std::vector<std::optional<VelocityCommand>> collect_commands(Step k, const std::vector<RobotId>& live);
+  /// The commands for step `k` of the robots in `live` (indexed by robot id), waiting at
+  /// most `timeout`; a robot that sent none in time has no value.
+  std::vector<std::optional<VelocityCommand>> collect_commands(Step k, const std::vector<RobotId>& live,
+                                                               std::chrono::steady_clock::duration timeout);
 
   MissionConfig mission_;
   WorldNodeOptions options_;

@@ -78,6 +78,11 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
+        <!-- No heartbeat after each sample. In 2.9.1 a KEEP_LAST writer whose oldest samples
+             leave the history before they were acknowledged (every writer here, at 100
+             steps per second and a 1 s heartbeat) sends one with every sample, and each
+             reader answers with an ACKNACK: two more messages per sample. -->
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
       <!-- A lost sample is repaired within 1 s (the default heartbeat is 3 s). Each
            periodic heartbeat goes to every matched reader and is answered by an
@@ -129,6 +134,7 @@
         <durability>
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
       <!-- A lost sample is repaired within 1 s (the default heartbeat is 3 s). Each
            periodic heartbeat goes to every matched reader and is answered by an
@@ -185,6 +191,7 @@
             <sec>1</sec>
           </lease_duration>
         </liveliness>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
       <!-- A lost sample is repaired within 1 s (the default heartbeat is 3 s). Each
            periodic heartbeat goes to every matched reader and is answered by an
