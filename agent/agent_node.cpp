@@ -41,12 +41,13 @@ AgentNode::~AgentNode() {
 
 void AgentNode::assert_liveliness_loop() {
   // The robot_state writer carries the robot's liveliness (MANUAL_BY_TOPIC, 1 s lease,
-  // profile agent_alive_writer): asserted every 400 ms while the process lives, so a
+  // profile agent_alive_writer): asserted every 500 ms while the process lives, so a
   // killed or stopped process stops and its peers see the lease expire within 1 s.
-  // Each assertion reaches every peer (N^2 messages per period): 400 ms leaves 600 ms
-  // for a late wake-up of this thread. The data writers carry no lease: in Fast DDS
-  // 2.9.1 a lease costs timer work for every sample.
-  constexpr auto kAssertPeriod = std::chrono::milliseconds(400);
+  // Each assertion reaches every peer (N^2 messages per period, at 30 robots about a
+  // sixth of all wake-ups per step at 400 ms); 500 ms still leaves 500 ms for a late
+  // wake-up of this thread. The data writers carry no lease: in Fast DDS 2.9.1 a lease
+  // costs timer work for every sample.
+  constexpr auto kAssertPeriod = std::chrono::milliseconds(500);
   while (liveliness_running_) {
     state_writer_->assert_liveliness();
     std::this_thread::sleep_for(kAssertPeriod);

@@ -39,3 +39,8 @@ foreach(experiment E1 E7 E9 E10)
                    --out ${CMAKE_CURRENT_BINARY_DIR}/bench_${experiment}_one_seed.json)
   set_tests_properties(bench.${experiment}_one_seed PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 endforeach()
+# The speed benchmark too, on a tiny run (its numbers come from `scripts/bench speed`).
+add_test(NAME bench.speed_tiny
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/bench speed --robots 4 --steps 100 --repeat 1
+                 --bin-dir $<TARGET_FILE_DIR:swarm_launch> --out ${CMAKE_CURRENT_BINARY_DIR}/bench_speed_tiny.json)
+set_tests_properties(bench.speed_tiny PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)

@@ -95,12 +95,13 @@
           <nanosec>0</nanosec>
         </heartbeatPeriod>
         <!-- The default of 0 re-arms a timer of the writer's event thread for every
-             sample sent to a reader, waking that thread once per delivery; 0.5 s
-             re-arms it at most twice a second. A NACK of a sample sent less than
-             0.5 s ago is ignored: a loss is still repaired within about 2 s. -->
+             sample sent to a reader, waking that thread once per delivery; 1 s (the
+             heartbeat period) re-arms it at most once a second per reader. A NACK of a
+             sample sent less than 1 s ago is ignored: a loss is still repaired within
+             about 2 s. -->
         <nackSupressionDuration>
-          <sec>0</sec>
-          <nanosec>500000000</nanosec>
+          <sec>1</sec>
+          <nanosec>0</nanosec>
         </nackSupressionDuration>
       </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -147,12 +148,13 @@
           <nanosec>0</nanosec>
         </heartbeatPeriod>
         <!-- The default of 0 re-arms a timer of the writer's event thread for every
-             sample sent to a reader, waking that thread once per delivery; 0.5 s
-             re-arms it at most twice a second. A NACK of a sample sent less than
-             0.5 s ago is ignored: a loss is still repaired within about 2 s. -->
+             sample sent to a reader, waking that thread once per delivery; 1 s (the
+             heartbeat period) re-arms it at most once a second per reader. A NACK of a
+             sample sent less than 1 s ago is ignored: a loss is still repaired within
+             about 2 s. -->
         <nackSupressionDuration>
-          <sec>0</sec>
-          <nanosec>500000000</nanosec>
+          <sec>1</sec>
+          <nanosec>0</nanosec>
         </nackSupressionDuration>
       </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
@@ -160,7 +162,7 @@
 
     <!--
       The robot_state writer of an agent: its liveliness says the robot's process is
-      alive. MANUAL_BY_TOPIC with a 1 s lease, asserted by the agent every 400 ms:
+      alive. MANUAL_BY_TOPIC with a 1 s lease, asserted by the agent every 500 ms:
       AUTOMATIC and MANUAL_BY_PARTICIPANT keep a killed writer alive while other
       writers talk in 2.9.1 (upstream issue 4373).
     -->
@@ -204,12 +206,13 @@
           <nanosec>0</nanosec>
         </heartbeatPeriod>
         <!-- The default of 0 re-arms a timer of the writer's event thread for every
-             sample sent to a reader, waking that thread once per delivery; 0.5 s
-             re-arms it at most twice a second. A NACK of a sample sent less than
-             0.5 s ago is ignored: a loss is still repaired within about 2 s. -->
+             sample sent to a reader, waking that thread once per delivery; 1 s (the
+             heartbeat period) re-arms it at most once a second per reader. A NACK of a
+             sample sent less than 1 s ago is ignored: a loss is still repaired within
+             about 2 s. -->
         <nackSupressionDuration>
-          <sec>0</sec>
-          <nanosec>500000000</nanosec>
+          <sec>1</sec>
+          <nanosec>0</nanosec>
         </nackSupressionDuration>
       </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
