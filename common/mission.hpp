@@ -183,11 +183,11 @@ struct MissionConfig {
 
   /// Grid length L = R * sqrt(2) (m), SPEC.md.
   double grid_length() const { return sensing_range * std::sqrt(2.0); }
-  /// Steps between coverage exchanges after resolving "auto" (0): max(10, ceil(2N / 3))
-  /// for N robots, so the N (N - 1) deltas of an exchange cost about 1.5 N deliveries per
-  /// step, linear in N instead of quadratic (README, "Lockstep speed").
+  /// Steps between coverage exchanges after resolving "auto" (0): max(10, ceil(N / 2))
+  /// for N robots, so the N (N - 1) deltas of an exchange cost at most about 2 N
+  /// deliveries per step, linear in N instead of quadratic (README, "Lockstep speed").
   int exchange_period() const {
-    return lockstep.exchange_period > 0 ? lockstep.exchange_period : std::max(10, (2 * robots.count + 2) / 3);
+    return lockstep.exchange_period > 0 ? lockstep.exchange_period : std::max(10, (robots.count + 1) / 2);
   }
   /// Reach (m) of the obstacle rays after resolving the default (0).
   double obstacle_range() const { return obstacle_sensing.range > 0.0 ? obstacle_sensing.range : 2.0 * sensing_range; }

@@ -90,11 +90,13 @@ namespace {
 
 TEST(Scenario, AutoExchangePeriodGrowsWithTheSwarm) {
   auto m = parse_scenario("robots { count: 30 } lockstep { exchange_period: 0 }", "x");
-  EXPECT_EQ(m.exchange_period(), 20);
-  m.robots.count = 20;
-  EXPECT_EQ(m.exchange_period(), 14);  // ceil(40 / 3)
+  EXPECT_EQ(m.exchange_period(), 15);
+  m.robots.count = 31;
+  EXPECT_EQ(m.exchange_period(), 16);  // ceil(31 / 2)
   m.robots.count = 48;
-  EXPECT_EQ(m.exchange_period(), 32);
+  EXPECT_EQ(m.exchange_period(), 24);
+  m.robots.count = 20;
+  EXPECT_EQ(m.exchange_period(), 10);
   m.robots.count = 4;
   EXPECT_EQ(m.exchange_period(), 10);
   EXPECT_EQ(parse_scenario("lockstep { exchange_period: 7 }", "x").exchange_period(), 7);
