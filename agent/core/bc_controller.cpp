@@ -100,6 +100,10 @@ Vec2 keep_clearance(Vec2 velocity, const std::vector<ClearanceSet>& sets) {
 
 std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, const CoverageReplica& coverage,
                                          const SearchArea& area, const Vec2& from, double tolerance) {
+  // Nothing can be wanted: skip the scan of the whole grid, which a robot that waits (or
+  // holds still at the end) would otherwise repeat every step.
+  const bool none_wanted = area.own_uncovered == 0 && !area.elsewhere_when_done;
+  if (none_wanted || coverage.covered_cells() >= static_cast<int>(grid.cell_count())) return {};
   const int c0 = grid.col_at(from.x());
   const int r0 = grid.row_at(from.y());
   const double l = grid.cell_length();
