@@ -218,7 +218,7 @@ AgentNodeStats AgentNode::run() {
     if (core_.exchange_due(k)) {
       swarm_dds::Coverage delta = dds::to_sample(core_.take_delta());
       coverage_writer_->write(&delta);
-        const bool complete = wait_peers([&] {
+      const bool complete = wait_peers([&] {
         return std::count_if(live.begin(), live.end(), [&](RobotId p) {
           if (p == self_) return false;
           auto it = peer_delta_step_.find(p);

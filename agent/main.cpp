@@ -47,9 +47,8 @@ int main(int argc, char** argv) {
     spdlog::info("agent {}: ended at step {}, {} rejected samples, {} peer wait timeouts", id, stats.last_step,
                  stats.rejected_samples, stats.peer_wait_timeouts);
     // 0 only when the world ended the run; stopped by a signal before that: 130.
-    const int code = stats.run_ended ? 0 : 130;
-    if (stats.run_ended) swarm::dds::exit_without_teardown(code);
-    return code;
+    if (!stats.run_ended) return 130;
+    swarm::dds::exit_without_teardown(0);
   } catch (const swarm::ScenarioError& e) {
     spdlog::error("{}", e.what());
     return 2;

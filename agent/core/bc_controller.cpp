@@ -19,6 +19,12 @@ bool wanted(CellIndex cell, const CoverageReplica& coverage, const SearchArea& a
   return (*area.own_cell)[cell] != 0;
 }
 
+/// False if wanted() is false for every cell, so no search is needed.
+bool any_wanted(const Grid& grid, const CoverageReplica& coverage, const SearchArea& area) {
+  if (area.own_uncovered == 0 && !area.elsewhere_when_done) return false;
+  return coverage.covered_cells() < static_cast<int>(grid.cell_count());
+}
+
 /// Unsigned angle (rad) between two non-zero vectors.
 double angle_between(const Vec2& u, const Vec2& v) {
   const double cross = u.x() * v.y() - u.y() * v.x();
@@ -100,10 +106,9 @@ Vec2 keep_clearance(Vec2 velocity, const std::vector<ClearanceSet>& sets) {
 
 std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, const CoverageReplica& coverage,
                                          const SearchArea& area, const Vec2& from, double tolerance) {
-  // Nothing can be wanted: skip the scan of the whole grid, which a robot that waits (or
-  // holds still at the end) would otherwise repeat every step.
-  const bool none_wanted = area.own_uncovered == 0 && !area.elsewhere_when_done;
-  if (none_wanted || coverage.covered_cells() >= static_cast<int>(grid.cell_count())) return {};
+  // Skips the scan of the whole grid, which a robot that waits (or holds still at the
+  // end) would otherwise repeat every step.
+  if (!any_wanted(grid, coverage, area)) return {};
   const int c0 = grid.col_at(from.x());
   const int r0 = grid.row_at(from.y());
   const double l = grid.cell_length();

@@ -162,7 +162,8 @@
 
     <!--
       The robot_state writer of an agent: its liveliness says the robot's process is
-      alive. MANUAL_BY_TOPIC with a 1 s lease, asserted by the agent every 500 ms:
+      alive. The same as agent_writer but for the lease (2.9 profiles cannot inherit).
+      MANUAL_BY_TOPIC with a 1 s lease, asserted by the agent every 500 ms:
       AUTOMATIC and MANUAL_BY_PARTICIPANT keep a killed writer alive while other
       writers talk in 2.9.1 (upstream issue 4373).
     -->

@@ -41,7 +41,7 @@ void quiet_fastdds_log();
 /// flushes stdout, stderr and the logs, then std::_Exit. In Fast DDS 2.9.1 a participant
 /// that processes the departure of a peer while that peer's lease check runs can abort
 /// (assertion in PDP::check_remote_participant_liveliness); at the end of a run all
-/// processes leave at once, and 2 of about 15 runs at 30 robots lost an agent that way.
+/// processes leave at once, and a 30-robot run here lost an agent that way.
 /// Peers that are still up drop this one by its lease; the launcher removes the shared
 /// memory files it leaves.
 [[noreturn]] void exit_without_teardown(int code);
