@@ -32,8 +32,16 @@ struct SensingFrame {
   Step step = 0;
   /// Odometry pose. Until the local coordinate system lands, this is in the mission frame.
   Pose2 odometry;
+  /// Every other live robot within the proximity range (MissionConfig::proximity_range(),
+  /// at least R): the robot's collision-avoidance sensor. Those within R are the
+  /// neighbours of the paper's Eqs. 3-4.
   std::vector<RangeBearing> neighbours;
+  /// Targets detected: within R at some point of the step (measured at its end).
   std::vector<RangeBearing> targets;
+  /// Every target body within the proximity range at the end of the step, for collision
+  /// avoidance only: the id serves to track a body between steps, a target counts as
+  /// detected only through `targets`.
+  std::vector<RangeBearing> target_bodies;
   /// The rays of the robot's proximity ring that hit an obstacle within their reach.
   std::vector<ObstacleReading> obstacles;
 };

@@ -78,6 +78,9 @@ struct RobotsSpec {
   double body_radius = 0.05;
   /// Speed limit (m per step); 0 means one grid length per step (SPEC.md).
   double max_speed = 0.0;
+  /// Range (m) of the collision-avoidance sensing of robots and target bodies; 0: auto
+  /// (MissionConfig::proximity_range()).
+  double proximity_range = 0.0;
 };
 
 /// How a target or an obstacle moves: not at all, at a constant velocity (reflected at
@@ -193,6 +196,16 @@ struct MissionConfig {
   double obstacle_range() const { return obstacle_sensing.range > 0.0 ? obstacle_sensing.range : 2.0 * sensing_range; }
   /// Effective speed limit (m per step).
   double max_speed() const { return robots.max_speed > 0.0 ? robots.max_speed : grid_length(); }
+  /// Centre distance (m) a robot keeps from another robot: two bodies and a body's margin.
+  double robot_clearance() const { return 3.0 * robots.body_radius; }
+  /// Range (m) of the collision-avoidance sensing after resolving auto (0): the smallest
+  /// at which no two robots can meet unseen, 2 max_speed + robot_clearance (two robots
+  /// farther apart end a step at least robot_clearance apart; closer ones see each other
+  /// and each takes at most half the gap), and at least R.
+  double proximity_range() const {
+    if (robots.proximity_range > 0.0) return robots.proximity_range;
+    return std::max(sensing_range, 2.0 * max_speed() + robot_clearance());
+  }
 };
 
 }  // namespace swarm

@@ -28,6 +28,8 @@ std::string to_json(const RunSummary& s, int indent) {
   }
   j["targets_detected"] = targets;
   j["collisions"] = s.collisions;
+  j["collisions_by_kind"] = {
+      {"robot_robot", s.robot_collisions}, {"robot_target", s.target_collisions}, {"robot_obstacle", s.obstacle_collisions}};
   j["time_to_trap"] = s.time_to_trap ? nlohmann::ordered_json(*s.time_to_trap) : nullptr;
   if (s.traps.empty()) {
     j["ring_radius_ratio"] = nullptr;
@@ -86,6 +88,10 @@ RunSummary summary_from_json(const std::string& text) {
       s.targets_detected.push_back(TargetDetection{std::stoi(id), t.at("step").get<std::int64_t>(), t.at("robot").get<int>()});
     }
     j.at("collisions").get_to(s.collisions);
+    const auto& kinds = j.at("collisions_by_kind");
+    kinds.at("robot_robot").get_to(s.robot_collisions);
+    kinds.at("robot_target").get_to(s.target_collisions);
+    kinds.at("robot_obstacle").get_to(s.obstacle_collisions);
     if (!j.at("time_to_trap").is_null()) s.time_to_trap = j.at("time_to_trap").get<std::int64_t>();
     if (!j.at("robots_per_target").is_null()) {
       for (const auto& [id, r] : j.at("robots_per_target").items()) {
@@ -136,7 +142,9 @@ std::string to_table(const RunSummary& s) {
   row("area_sensed_pct", num(s.area_sensed_pct, 3));
   row("one_cell_per_step_ref", std::to_string(s.one_cell_per_step_ref));
   row("efficiency", s.efficiency ? num(*s.efficiency, 4) : "-");
-  row("collisions", std::to_string(s.collisions));
+  row("collisions", std::to_string(s.collisions) + " (robot-robot " + std::to_string(s.robot_collisions) +
+                        ", robot-target " + std::to_string(s.target_collisions) + ", robot-obstacle " +
+                        std::to_string(s.obstacle_collisions) + ")");
   if (!s.traps.empty()) {
     row("time_to_trap", s.time_to_trap ? std::to_string(*s.time_to_trap) : "-");
     for (const auto& t : s.traps) {

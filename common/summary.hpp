@@ -56,8 +56,12 @@ struct RunSummary {
   /// one_cell_per_step_ref / steps_to_full_coverage; empty without full coverage.
   std::optional<double> efficiency;
   std::vector<TargetDetection> targets_detected;
-  /// Robot-robot and robot-target contacts, each counted when it begins.
+  /// Robot-robot, robot-target and robot-obstacle contacts, each counted when it begins
+  /// (the sum of the three counts below).
   int collisions = 0;
+  int robot_collisions = 0;
+  int target_collisions = 0;
+  int obstacle_collisions = 0;
   /// First step at whose end every target had its robots on the ring; empty if never.
   std::optional<std::int64_t> time_to_trap;
   /// Per target, at the end (trapping scenarios only).

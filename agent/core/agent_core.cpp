@@ -51,7 +51,7 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
       lanes_(grid_, mission.controller.bc.sweep_lanes, mission.sensing_range),
       sweep_(grid_, lanes_, mission.sensing_range), coverage_(mission.robots.count, grid_.cell_count()) {
   const double body = mission.robots.body_radius;
-  robot_clearance_ = 3.0 * body;  // two bodies and a body's margin
+  robot_clearance_ = mission.robot_clearance();
   double target_body = 0.0;
   for (const auto& t : mission.targets) target_body = std::max(target_body, t.body_radius);
   target_clearance_ = 2.0 * body + target_body;
@@ -94,6 +94,7 @@ void AgentCore::observe(const SensingFrame& sensing) {
   }
   pose_ = pose;
   last_ = sensing;
+  track_target_bodies();
   seen_before_.swap(seen_now_);
   seen_now_.clear();
   own_velocity_.clear();
@@ -110,6 +111,21 @@ void AgentCore::observe(const SensingFrame& sensing) {
       pending_reports_.push_back(seen);
       leading_ = true;
     }
+  }
+}
+
+void AgentCore::track_target_bodies() {
+  bodies_before_.swap(bodies_now_);
+  bodies_now_.clear();
+  target_bodies_.clear();
+  const auto offsets = localization_->offsets(last_->target_bodies, pose_);
+  for (std::size_t i = 0; i < offsets.size(); ++i) {
+    const int id = last_->target_bodies[i].id;
+    const Vec2 position = pose_.position + offsets[i];
+    MovingBody body{offsets[i], std::nullopt};
+    if (const auto before = bodies_before_.find(id); before != bodies_before_.end()) body.velocity = position - before->second;
+    bodies_now_[id] = position;
+    target_bodies_.push_back(body);
   }
 }
 
@@ -141,6 +157,9 @@ Vec2 AgentCore::shared_velocity(int target) const {
 
 Vec2 AgentCore::target_velocity(int target) const {
   if (const auto own = own_velocity_.find(target); own != own_velocity_.end()) return own->second;
+  const auto now = bodies_now_.find(target);
+  const auto before = bodies_before_.find(target);
+  if (now != bodies_now_.end() && before != bodies_before_.end()) return now->second - before->second;
   return shared_velocity(target);
 }
 
@@ -301,8 +320,7 @@ ControllerOutput AgentCore::decide() {
   ControllerInput in;
   in.step = last_->step;
   in.pose = pose_;
-  in.neighbour_offsets = localization_->offsets(last_->neighbours, pose_);
-  in.target_offsets = localization_->offsets(last_->targets, pose_);
+  in.target_bodies = target_bodies_;
   in.robot_clearance = robot_clearance_;
   in.target_clearance = target_clearance_;
   in.obstacle_offsets = localization_->offsets(last_->obstacles, pose_);
@@ -312,6 +330,15 @@ ControllerOutput AgentCore::decide() {
   if (exchange_step) rebalance();
   update_trapping(exchange_step);
   in.trap = trap_goal();
+  const auto robot_offsets = localization_->offsets(last_->neighbours, pose_);
+  const int target = trap_target();
+  for (std::size_t i = 0; i < robot_offsets.size(); ++i) {
+    const RangeBearing& n = last_->neighbours[i];
+    if (n.range <= mission_.sensing_range) in.neighbour_offsets.push_back(robot_offsets[i]);
+    const bool mate = target >= 0 && static_cast<std::size_t>(n.id) < trap_assignment_.target_of.size() &&
+                      trap_assignment_.target_of[n.id] == target;
+    in.robots.push_back(SensedRobot{robot_offsets[i], mate});
+  }
   in.area = SearchArea{&work_mask_, work_uncovered_, !mission_.controller.bc.share_work, targets_missing()};
   if (work_uncovered_ == 0 && works_in_ >= 0 && cell_mask_owner_ == works_in_ && cell_work_[works_in_].remaining > 0) {
     // Its share of a split cell is done before the next exchange: help with the rest.
@@ -394,8 +421,10 @@ std::optional<TrapGoal> AgentCore::trap_goal() {
     }
   }
   std::vector<bool> sensed(trap_assignment_.target_of.size(), false);
-  for (const auto& n : last_->neighbours) {
-    if (n.id >= 0 && static_cast<std::size_t>(n.id) < sensed.size()) sensed[n.id] = true;
+  for (const auto& n : last_->neighbours) {  // within R: the repulsion of Eq. 4 spaces them
+    if (n.range <= mission_.sensing_range && n.id >= 0 && static_cast<std::size_t>(n.id) < sensed.size()) {
+      sensed[n.id] = true;
+    }
   }
   for (std::size_t j = 0; j < trap_assignment_.target_of.size(); ++j) {
     if (j == self_ || sensed[j] || trap_assignment_.target_of[j] != target || !positions_[j]) continue;

@@ -87,10 +87,15 @@ class AgentCore {
   /// Shared position of a target extrapolated to `step` at the velocity of its last two
   /// shared sightings (constant-velocity model; the last position if there is one).
   Vec2 predicted_target(int target, Step step) const;
-  /// Velocity (m per step) of a target: from this robot's own sightings of the last two
-  /// steps if it has them, else from the two latest shared sightings, else zero.
+  /// Velocity (m per step) of a target: from this robot's own sightings (detections, else
+  /// target bodies within the proximity range) of the last two steps if it has them, else
+  /// from the two latest shared sightings, else zero. Robots on one ring then move in the
+  /// same frame, which their half-gap clearance needs.
   Vec2 target_velocity(int target) const;
   void set_work_area(int owner);
+  /// Target bodies of the last sensing, with their velocity where they were also sensed
+  /// at the step before (collision avoidance only).
+  void track_target_bodies();
 
   MissionConfig mission_;
   RobotId self_;
@@ -149,6 +154,11 @@ class AgentCore {
   /// Targets sensed at the previous step, and the velocity of those sensed at both.
   std::map<int, Vec2> seen_before_;
   std::map<int, Vec2> own_velocity_;
+  /// Target bodies (collision avoidance): positions (m, swarm frame) by id at this and at
+  /// the previous step, and the controller's view of them.
+  std::map<int, Vec2> bodies_now_;
+  std::map<int, Vec2> bodies_before_;
+  std::vector<MovingBody> target_bodies_;
   bool trapping_ = false;
   TrapAssignment trap_assignment_;
   /// Mask of the whole Voronoi cell worked in (owner cell_mask_owner_).

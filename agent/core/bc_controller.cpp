@@ -62,23 +62,34 @@ Vec2 obstacle_repulsion(const std::vector<Vec2>& hits, double range, double clea
   return n > 1e-12 ? Vec2(away / n * (strongest * max_speed)) : Vec2(0.0, 0.0);
 }
 
-Vec2 keep_clearance(Vec2 velocity, const std::vector<Vec2>& offsets, double clearance) {
-  return keep_clearance(velocity, std::vector<ClearanceSet>{{&offsets, clearance}});
+void add_half_gap_planes(std::vector<ClearancePlane>& planes, const std::vector<Vec2>& offsets, double clearance) {
+  if (clearance <= 0.0) return;
+  for (const Vec2& o : offsets) {
+    const double d = o.norm();
+    if (d >= 1e-12) planes.push_back({o / d, 0.5 * (d - clearance)});
+  }
 }
 
-Vec2 keep_clearance(Vec2 velocity, const std::vector<ClearanceSet>& sets) {
-  struct HalfPlane {
-    Vec2 toward;     ///< unit vector to the thing
-    double allowed;  ///< largest step (m) toward it
-  };
-  std::vector<HalfPlane> planes;
-  for (const auto& set : sets) {
-    if (set.clearance <= 0.0) continue;
-    for (const Vec2& o : *set.offsets) {
-      const double d = o.norm();
-      if (d >= 1e-12) planes.push_back({o / d, 0.5 * (d - set.clearance)});
-    }
+void add_moving_body_planes(std::vector<ClearancePlane>& planes, const std::vector<MovingBody>& bodies,
+                            double clearance) {
+  if (clearance <= 0.0) return;
+  for (const auto& body : bodies) {
+    const double d = body.offset.norm();
+    if (d < 1e-12) continue;
+    const Vec2 toward = body.offset / d;
+    // After the step the body is at offset + w - v: its distance along `toward` stays at
+    // least `clearance` while v . toward <= d - clearance + w . toward.
+    planes.push_back({toward, body.velocity ? d - clearance + body.velocity->dot(toward) : 0.5 * (d - clearance)});
   }
+}
+
+Vec2 keep_clearance(Vec2 velocity, const std::vector<Vec2>& offsets, double clearance) {
+  std::vector<ClearancePlane> planes;
+  add_half_gap_planes(planes, offsets, clearance);
+  return keep_clearance(velocity, planes);
+}
+
+Vec2 keep_clearance(Vec2 velocity, const std::vector<ClearancePlane>& planes) {
   constexpr double kSlack = 1e-12;
   auto broken = [&](const Vec2& v) {
     for (const auto& h : planes) {
@@ -307,19 +318,22 @@ Vec2 apply_limits(Vec2 velocity, const ControllerInput& in, double range) {
   velocity += obstacle_repulsion(in.obstacle_offsets, 0.5 * range, in.obstacle_clearance, in.max_speed);
   const double speed = velocity.norm();
   if (speed > in.max_speed) velocity *= in.max_speed / speed;
-  if (!in.trap || in.trap->target_velocity.squaredNorm() == 0.0) {
-    return keep_clearance(velocity, {{&in.neighbour_offsets, in.robot_clearance},
-                                     {&in.obstacle_offsets, in.obstacle_clearance},
-                                     {&in.target_offsets, in.target_clearance}});
-  }
   // Trapping a moving target: the robots around it move with it, so the half-gap rule
-  // holds in its moving frame (in the field frame it would hold back every robot that
-  // follows a ring-mate, and the ring would bunch up behind the target). Obstacles stay
-  // where they are.
-  const Vec2 frame = in.trap->target_velocity;
-  velocity = frame + keep_clearance(Vec2(velocity - frame), {{&in.neighbour_offsets, in.robot_clearance},
-                                                             {&in.target_offsets, in.target_clearance}});
-  return keep_clearance(velocity, in.obstacle_offsets, in.obstacle_clearance);
+  // between ring-mates holds in its moving frame (in the field frame it would hold back
+  // every robot that follows a ring-mate, and the ring would bunch up behind the target).
+  // Every other robot, obstacles and target bodies (which carry their own motion) are
+  // kept clear of in the field's frame. A plane for velocity v in a frame moving at f,
+  // (v - f) . u <= a, is the field-frame plane v . u <= a + f . u.
+  const Vec2 frame = in.trap ? in.trap->target_velocity : Vec2(0.0, 0.0);
+  std::vector<ClearancePlane> planes;
+  for (const auto& r : in.robots) {
+    const std::size_t first = planes.size();
+    add_half_gap_planes(planes, {r.offset}, in.robot_clearance);
+    if (r.ring_mate && planes.size() > first) planes.back().allowed += frame.dot(planes.back().toward);
+  }
+  add_half_gap_planes(planes, in.obstacle_offsets, in.obstacle_clearance);
+  add_moving_body_planes(planes, in.target_bodies, in.target_clearance);
+  return keep_clearance(velocity, planes);
 }
 
 Vec2 BcController::limited(Vec2 velocity, const ControllerInput& in) const {

@@ -11,25 +11,34 @@ namespace swarm {
 /// @param offsets neighbour positions relative to the robot (m). Coincident ones are skipped.
 Vec2 repulsion(const std::vector<Vec2>& offsets);
 
-/// Limits a velocity (m per step) so that the robot keeps `clearance` (m) from each
-/// listed obstacle, taking at most half of the free gap toward it: when a sensed
-/// neighbour does the same, the two centres stay at least `clearance` apart after the
-/// step. Motion away from or past an obstacle is left as it is.
-Vec2 keep_clearance(Vec2 velocity, const std::vector<Vec2>& offsets, double clearance);
-
-/// Things to keep clear of: their offsets (m, from the robot) and the centre distance to
-/// keep from each.
-struct ClearanceSet {
-  const std::vector<Vec2>* offsets;
-  double clearance;
+/// One constraint on a step (m per step): its component along `toward` (a unit vector
+/// to the thing kept clear of) at most `allowed` (m; negative: the robot must back off).
+struct ClearancePlane {
+  Vec2 toward{0.0, 0.0};
+  double allowed = 0.0;
 };
 
-/// keep_clearance for several sets at once, so that the correction for one set does not
-/// break another: cyclic projection onto every half-plane "at most half the gap toward
-/// it", and if that has not settled after a few rounds (many neighbours in a crowd), the
-/// velocity scaled down until every constraint that holds at rest holds. A constraint
-/// already broken at rest (closer than its clearance) only ever pushes away.
-Vec2 keep_clearance(Vec2 velocity, const std::vector<ClearanceSet>& sets);
+/// Planes that take at most half of the free gap toward each of `offsets` (m, from the
+/// robot) down to a centre distance `clearance` (m): for things that keep clear by the
+/// same rule (robots that sense each other: the two centres stay at least `clearance`
+/// apart after the step) or that stand still.
+void add_half_gap_planes(std::vector<ClearancePlane>& planes, const std::vector<Vec2>& offsets, double clearance);
+
+/// Planes for bodies that do not give way (targets): the whole free gap in the body's
+/// moving frame once its velocity is known, so the robot backs off a body coming at it;
+/// half the gap at a first reading, with no velocity yet (it was then sensed from at
+/// least the proximity range less both speeds away).
+void add_moving_body_planes(std::vector<ClearancePlane>& planes, const std::vector<MovingBody>& bodies,
+                            double clearance);
+
+/// The velocity closest to `velocity` that keeps every plane, by cyclic projection; if
+/// that has not settled after a few rounds (many neighbours in a crowd), the velocity
+/// scaled down until every plane that holds at rest holds. A plane already broken at rest
+/// only ever pushes away.
+Vec2 keep_clearance(Vec2 velocity, const std::vector<ClearancePlane>& planes);
+
+/// keep_clearance with the half-gap planes of `offsets`.
+Vec2 keep_clearance(Vec2 velocity, const std::vector<Vec2>& offsets, double clearance);
 
 /// Nearest uncovered cells of the search area: every cell whose aim point (Lanes::aim:
 /// the centre, or its column on its lane line) is within `tolerance` (m) of the minimum
@@ -45,8 +54,8 @@ Vec2 obstacle_repulsion(const std::vector<Vec2>& hits, double range, double clea
 
 /// The limits every controller applies to its velocity (m per step): the obstacles'
 /// repulsion (reach: half the sensing range `range`), the speed limit, then the
-/// clearance from sensed neighbours, obstacles and targets (from neighbours and targets
-/// in the target's moving frame while trapping a moving target).
+/// clearance from every robot sensed (within the proximity range; in the target's moving
+/// frame while trapping a moving target), from obstacles and from target bodies.
 Vec2 apply_limits(Vec2 velocity, const ControllerInput& in, double range);
 
 class BcController final : public Controller {

@@ -51,19 +51,42 @@ struct TrapGoal {
   Vec2 search_centre{0.0, 0.0};
 };
 
+/// A body the robot senses that does not give way (a target): where it is and, once it
+/// was sensed at two steps in a row, how it moves.
+struct MovingBody {
+  /// Position relative to the robot (m, swarm-frame axes).
+  Vec2 offset{0.0, 0.0};
+  /// Velocity (m per step) from its last two readings; empty at its first reading.
+  std::optional<Vec2> velocity;
+};
+
+/// A robot the collision-avoidance sensing reports.
+struct SensedRobot {
+  /// Position relative to this robot (m, swarm-frame axes).
+  Vec2 offset{0.0, 0.0};
+  /// It traps the same target as this robot: both keep clear of each other in the
+  /// target's moving frame (any other pair in the field's frame, so that the two halves
+  /// of a gap are taken in the same frame).
+  bool ring_mate = false;
+};
+
 /// Everything a controller may use for one decision.
 struct ControllerInput {
   Step step = 0;
   /// Own pose in the swarm frame.
   Pose2 pose;
-  /// Positions of sensed neighbours relative to this robot (m, swarm-frame axes).
+  /// Positions of the neighbours (robots sensed within R, the B_i of Eqs. 3-4) relative
+  /// to this robot (m, swarm-frame axes).
   std::vector<Vec2> neighbour_offsets;
+  /// Every other robot the collision-avoidance sensing reports (within the proximity
+  /// range, those within R included): kept clear of.
+  std::vector<SensedRobot> robots;
   const CoverageReplica* coverage = nullptr;
   SearchArea area;
   /// Speed limit (m per step).
   double max_speed = 0.0;
-  /// Positions of sensed targets relative to this robot (m, swarm-frame axes).
-  std::vector<Vec2> target_offsets;
+  /// Target bodies within the collision-avoidance range, to keep clear of.
+  std::vector<MovingBody> target_bodies;
   /// Centre distances (m) to keep from a neighbour and from a target (bodies + margin).
   double robot_clearance = 0.0;
   double target_clearance = 0.0;

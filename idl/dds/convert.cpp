@@ -49,6 +49,29 @@ std::string from_readings(const std::vector<swarm_dds::RangeBearing>& in, const 
   return {};
 }
 
+/// Ids of readings: robots of the mission other than the sensing one, targets of the
+/// scenario; ranges: neighbours and target bodies within the proximity range.
+std::string reading_ids_error(const SensingFrame& frame, int self, const SampleLimits& limits) {
+  for (const auto& n : frame.neighbours) {
+    if (auto e = robot_id_error(n.id, limits); !e.empty()) return "neighbours: " + e;
+    if (n.id == self) return "neighbours: the sensing robot itself";
+    if (n.range > limits.proximity_range * (1.0 + 1e-9)) {
+      return "neighbours: robot " + std::to_string(n.id) + " at " + std::to_string(n.range) + " m, beyond the proximity range";
+    }
+  }
+  for (const auto* list : {&frame.targets, &frame.target_bodies}) {
+    for (const auto& t : *list) {
+      if (auto e = target_id_error(t.id, limits); !e.empty()) return (list == &frame.targets ? "targets: " : "target_bodies: ") + e;
+    }
+  }
+  for (const auto& t : frame.target_bodies) {
+    if (t.range > limits.proximity_range * (1.0 + 1e-9)) {
+      return "target_bodies: target " + std::to_string(t.id) + " beyond the proximity range";
+    }
+  }
+  return {};
+}
+
 std::vector<swarm_dds::ObstacleReading> to_obstacle_readings(const std::vector<ObstacleReading>& in) {
   std::vector<swarm_dds::ObstacleReading> out;
   out.reserve(in.size());
@@ -88,6 +111,7 @@ swarm_dds::Sensing to_sample(const SensingFrame& frame, const std::vector<RobotI
   s.theta(frame.odometry.heading);
   s.neighbours(to_readings(frame.neighbours));
   s.targets(to_readings(frame.targets));
+  s.target_bodies(to_readings(frame.target_bodies));
   s.obstacles(to_obstacle_readings(frame.obstacles));
   s.live_robots(std::vector<uint16_t>(live_robots.begin(), live_robots.end()));
   return s;
@@ -108,6 +132,10 @@ Checked<std::pair<SensingFrame, std::vector<RobotId>>> from_sample(const swarm_d
   frame.odometry.heading = s.theta();
   if (out.error = from_readings(s.neighbours(), limits, "neighbours", frame.neighbours); !out.error.empty()) return out;
   if (out.error = from_readings(s.targets(), limits, "targets", frame.targets); !out.error.empty()) return out;
+  if (out.error = from_readings(s.target_bodies(), limits, "target_bodies", frame.target_bodies); !out.error.empty()) {
+    return out;
+  }
+  if (out.error = reading_ids_error(frame, s.robot_id(), limits); !out.error.empty()) return out;
   if (out.error = from_obstacle_readings(s.obstacles(), limits, frame.obstacles); !out.error.empty()) return out;
   if (s.live_robots().size() > static_cast<std::size_t>(limits.robot_count)) {
     out.error = "live_robots lists " + std::to_string(s.live_robots().size()) + " ids";
@@ -279,6 +307,7 @@ SampleLimits limits_of(const MissionConfig& mission, std::uint32_t cell_count) {
   for (const auto& t : mission.targets) l.target_ids.push_back(t.id);
   l.obstacle_rays = mission.obstacles.empty() ? 0 : static_cast<std::size_t>(mission.obstacle_sensing.rays);
   l.sensing_range = mission.obstacle_range();
+  l.proximity_range = mission.proximity_range();
   std::sort(l.target_ids.begin(), l.target_ids.end());
   return l;
 }

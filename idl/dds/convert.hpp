@@ -24,6 +24,8 @@ struct SampleLimits {
   /// their reach (m, the longest reading).
   std::size_t obstacle_rays = 0;
   double sensing_range = 0.0;
+  /// Reach (m) of the collision-avoidance sensing: the farthest neighbour or target body.
+  double proximity_range = 0.0;
 };
 
 /// The limits of a mission: its robots, grid cells and targets.

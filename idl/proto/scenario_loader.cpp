@@ -183,6 +183,12 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
   v.range({{"robots"}, {"body_radius"}}, m.robots.body_radius, 0.0, 0.5 * m.sensing_range);
   m.robots.max_speed = r.max_speed();
   v.range({{"robots"}, {"max_speed"}}, m.robots.max_speed, 0.0, 100.0 * m.grid_length());
+  m.robots.proximity_range = r.proximity_range();
+  v.range({{"robots"}, {"proximity_range"}}, m.robots.proximity_range, 0.0, std::min(m.field.width, m.field.height));
+  if (m.robots.proximity_range > 0.0 && m.robots.proximity_range < m.sensing_range) {
+    v.fail({{"robots"}, {"proximity_range"}}, "is below sensing_range (" + std::to_string(m.sensing_range) +
+                                                  "); use 0 for auto");
+  }
 
   const auto& c = s.controller();
   m.controller.name = c.name();

@@ -62,7 +62,10 @@ TEST(KeepClearance, EveryConstraintHoldsInACrowd) {
       if (o.norm() > 0.2) targets.push_back(o);
     }
     const Vec2 wanted = Vec2(u(gen), u(gen)).normalized() * 1.13;
-    const Vec2 v = keep_clearance(wanted, {{&neighbours, 0.15}, {&targets, 0.2}});
+    std::vector<ClearancePlane> planes;
+    add_half_gap_planes(planes, neighbours, 0.15);
+    add_half_gap_planes(planes, targets, 0.2);
+    const Vec2 v = keep_clearance(wanted, planes);
     for (const Vec2& o : neighbours) {
       EXPECT_LE(v.dot(o.normalized()), 0.5 * (o.norm() - 0.15) + 1e-9) << "trial " << trial;
     }
@@ -77,6 +80,52 @@ TEST(KeepClearance, MotionAwayOrPastIsLeftAsItIs) {
   EXPECT_EQ(keep_clearance(Vec2(0.0, 1.0), ahead, 0.15), Vec2(0.0, 1.0));
   // Straight at it: half the gap beyond the clearance.
   EXPECT_NEAR(keep_clearance(Vec2(1.0, 0.0), ahead, 0.15).x(), 0.175, 1e-12);
+}
+
+TEST(KeepClearance, BacksOffABodyComingAtTheRobot) {
+  // A target 0.3 m ahead coming at 0.2 m per step: the robot, which wanted to hold still,
+  // backs off so the centres stay 0.2 m apart after the step (0.3 - 0.2 - 0.2 = -0.1).
+  std::vector<ClearancePlane> planes;
+  add_moving_body_planes(planes, {MovingBody{Vec2(0.3, 0.0), Vec2(-0.2, 0.0)}}, 0.2);
+  const Vec2 v = keep_clearance(Vec2(0.0, 0.0), planes);
+  EXPECT_NEAR(v.x(), -0.1, 1e-12);
+  EXPECT_NEAR(v.y(), 0.0, 1e-12);
+  // Going away at 0.2 m per step, it may follow up to the whole gap plus its motion.
+  planes.clear();
+  add_moving_body_planes(planes, {MovingBody{Vec2(0.3, 0.0), Vec2(0.2, 0.0)}}, 0.2);
+  EXPECT_NEAR(keep_clearance(Vec2(1.0, 0.0), planes).x(), 0.3, 1e-12);
+  // First reading, motion unknown: half the gap, as for a robot.
+  planes.clear();
+  add_moving_body_planes(planes, {MovingBody{Vec2(1.2, 0.0), std::nullopt}}, 0.2);
+  EXPECT_NEAR(keep_clearance(Vec2(1.0, 0.0), planes).x(), 0.5, 1e-12);
+}
+
+TEST(KeepClearance, RobotsThatSenseEachOtherNeverMeetAtFullSpeed) {
+  // Any two robots within the auto proximity range 2 V + c that both head straight for
+  // the same point at full speed V end the step at least c apart (the half-gap rule),
+  // and two farther apart cannot get closer than c.
+  const double v_max = 1.13;
+  const double c = 0.15;
+  const double range = 2.0 * v_max + c;
+  std::mt19937 gen(5);
+  std::uniform_real_distribution<double> angle(-3.14159, 3.14159);
+  std::uniform_real_distribution<double> dist(0.2, range);
+  for (int trial = 0; trial < 5000; ++trial) {
+    const Vec2 meet(0.0, 0.0);
+    const double a = angle(gen);
+    const double b = angle(gen);
+    const Vec2 p = Vec2(std::cos(a), std::sin(a)) * dist(gen);
+    const Vec2 q = Vec2(std::cos(b), std::sin(b)) * dist(gen);
+    if ((p - q).norm() < c || (p - q).norm() > range) continue;
+    auto step = [&](const Vec2& self, const Vec2& other) {
+      const Vec2 to = meet - self;
+      const Vec2 wanted = to.norm() > v_max ? Vec2(to.normalized() * v_max) : to;
+      return self + keep_clearance(wanted, {Vec2(other - self)}, c);
+    };
+    const Vec2 p1 = step(p, q);
+    const Vec2 q1 = step(q, p);
+    EXPECT_GE((p1 - q1).norm(), c - 1e-9) << "trial " << trial;
+  }
 }
 
 TEST(BcController, MovesTowardTheNearestUncoveredCell) {
@@ -160,6 +209,7 @@ TEST(BcController, ARobotHeldBackByANeighbourInItsWayTurns) {
   auto in = f.input(Vec2(2.5, 5.5));
   in.robot_clearance = 0.15;
   in.neighbour_offsets = {Vec2(0.15, 0.0)};
+  in.robots = {SensedRobot{Vec2(0.15, 0.0), false}};
   const auto first = bc.step(in, f.rng);
   EXPECT_NEAR(first.command.velocity.x(), 0.0, 1e-12);  // held back
   EXPECT_FALSE(first.escaped);

@@ -107,6 +107,25 @@ MissionConfig obstacle_mission() {
   return m;
 }
 
+TEST(WorldSensing, RobotsAndTargetBodiesWithinTheProximityRangeTargetsOnlyWithinR) {
+  MissionConfig m = obstacle_mission();
+  m.obstacles.clear();
+  m.robots.count = 3;
+  m.robots.positions = {Vec2(1.0, 1.0), Vec2(3.0, 1.0), Vec2(1.0, 4.0)};  // 2 m and 3 m from robot 0
+  m.targets.push_back(TargetSpec{7, Vec2(1.0, 2.5), 0.1, MotionSpec{}});   // 1.5 m from robot 0
+  ASSERT_NEAR(m.proximity_range(), 2.41, 0.01);
+  WorldSim world(m);
+  const SensingFrame s = world.sense(0);
+  ASSERT_EQ(s.neighbours.size(), 1u);  // robot 1 only: robot 2 is beyond the proximity range
+  EXPECT_EQ(s.neighbours[0].id, 1);
+  EXPECT_NEAR(s.neighbours[0].range, 2.0, 1e-12);
+  EXPECT_TRUE(s.targets.empty());  // beyond R: not detected
+  ASSERT_EQ(s.target_bodies.size(), 1u);
+  EXPECT_EQ(s.target_bodies[0].id, 7);
+  EXPECT_NEAR(s.target_bodies[0].range, 1.5, 1e-12);
+  EXPECT_TRUE(world.summary().targets_detected.empty());
+}
+
 TEST(WorldObstacles, CellsWithTheirCentreInAStaticObstacleAreNotFree) {
   const MissionConfig m = obstacle_mission();
   WorldSim world(m);

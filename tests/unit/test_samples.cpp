@@ -9,7 +9,7 @@
 namespace swarm {
 namespace {
 
-const dds::SampleLimits kLimits{5, 100, 16, {4, 9}};
+const dds::SampleLimits kLimits{5, 100, 16, {4, 9}, 0, 0.0, 2.5};
 
 TEST(Samples, RoundTripOfACoverageDelta) {
   CoverageDelta d{2, 30, Vec2(0.5, 1.5), {{1, 1}, {5, 3}}, {TargetReport{4, 2, 27, Vec2(3.0, 4.0)}}};
@@ -71,6 +71,45 @@ TEST(Samples, RejectsOversizedOrBadSensing) {
   EXPECT_FALSE(dds::from_sample(dds::to_sample(f, {0, 9}), kLimits).value);  // live id out of range
   f.neighbours[0].range = -1.0;
   EXPECT_FALSE(dds::from_sample(dds::to_sample(f, {0, 1}), kLimits).value);
+}
+
+TEST(Samples, SensingWithUnknownIdsOrBeyondTheProximityRangeIsRejected) {
+  SensingFrame f;
+  f.robot = 1;
+  f.neighbours = {RangeBearing{0, 2.4, 0.0}};
+  f.targets = {RangeBearing{4, 0.5, 0.0}};
+  f.target_bodies = {RangeBearing{4, 0.5, 0.0}, RangeBearing{9, 2.5, 1.0}};
+  const auto ok = dds::from_sample(dds::to_sample(f, {0, 1}), kLimits);
+  ASSERT_TRUE(ok.value) << ok.error;
+  ASSERT_EQ(ok.value->first.target_bodies.size(), 2u);
+  EXPECT_EQ(ok.value->first.target_bodies[1].id, 9);
+  EXPECT_EQ(ok.value->first.target_bodies[1].range, 2.5);
+  auto rejected = [&](const SensingFrame& bad, const std::string& what) {
+    const auto r = dds::from_sample(dds::to_sample(bad, {0, 1}), kLimits);
+    EXPECT_FALSE(r.value) << what;
+    EXPECT_NE(r.error.find(what), std::string::npos) << r.error;
+  };
+  SensingFrame bad = f;
+  bad.neighbours[0].id = 5;  // robots 0..4
+  rejected(bad, "neighbours: robot_id 5");
+  bad = f;
+  bad.neighbours[0].id = 1;  // the sensing robot itself
+  rejected(bad, "neighbours: the sensing robot");
+  bad = f;
+  bad.neighbours[0].range = 2.6;
+  rejected(bad, "beyond the proximity range");
+  bad = f;
+  bad.targets[0].id = 5;
+  rejected(bad, "targets: target 5");
+  bad = f;
+  bad.target_bodies[1].id = 3;
+  rejected(bad, "target_bodies: target 3");
+  bad = f;
+  bad.target_bodies[1].range = 3.0;
+  rejected(bad, "target_bodies: target 9 beyond");
+  bad = f;
+  bad.target_bodies[0].bearing = std::nan("");
+  rejected(bad, "target_bodies: non-finite");
 }
 
 TEST(Samples, ObstacleReadingsRoundTripAndBadOnesAreRejected) {

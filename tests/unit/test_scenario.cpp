@@ -39,6 +39,18 @@ TEST(Scenario, OutOfRangeValueNamesFileLineAndField) {
   EXPECT_NE(help.find("controller.bc.help_min_work_per_travel"), std::string::npos) << help;
 }
 
+TEST(Scenario, ProximityRangeIsAutoOrAtLeastTheSensingRange) {
+  // Auto: 2 V + 3 body = 2 x 0.8 sqrt(2) + 0.15 with the defaults.
+  EXPECT_NEAR(default_scenario().proximity_range(), 2.0 * 0.8 * std::sqrt(2.0) + 0.15, 1e-12);
+  EXPECT_EQ(parse_scenario("robots { proximity_range: 3 }", "x").proximity_range(), 3.0);
+  // Slow robots: never below R.
+  EXPECT_EQ(parse_scenario("robots { max_speed: 0.1 }", "x").proximity_range(), 0.8);
+  const auto e = error_of("sensing_range: 1\nrobots {\n  proximity_range: 0.5\n}\n");
+  EXPECT_NE(e.find("bad.pbtxt:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("robots.proximity_range"), std::string::npos) << e;
+  EXPECT_NE(e.find("below sensing_range"), std::string::npos) << e;
+}
+
 TEST(Scenario, UnknownFieldIsAnError) {
   const auto e = error_of("name: 'x'\nrobotz { count: 3 }\n");
   EXPECT_NE(e.find("bad.pbtxt:2"), std::string::npos) << e;

@@ -137,6 +137,7 @@ RingResult trap_closed_loop(int k, double ring_radius, int steps, std::uint64_t 
       in.robot_clearance = robot_clearance;
       for (int j = 0; j < k; ++j) {
         if (j == i) continue;
+        in.robots.push_back(SensedRobot{pos[j] - pos[i], true});  // the proximity range holds the whole ring
         if ((pos[j] - pos[i]).norm() <= range) {
           in.neighbour_offsets.push_back(pos[j] - pos[i]);
         } else {

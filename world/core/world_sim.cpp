@@ -198,10 +198,11 @@ SensingFrame WorldSim::sense(RobotId id) const {
   s.robot = id;
   s.step = step_;
   s.odometry = me.pose;
-  const double r2 = mission_.sensing_range * mission_.sensing_range;
+  const double proximity = mission_.proximity_range();
+  const double p2 = proximity * proximity;
   for (const auto& other : robots_) {
     if (other.id == id || !other.alive) continue;
-    if ((other.pose.position - me.pose.position).squaredNorm() <= r2) {
+    if ((other.pose.position - me.pose.position).squaredNorm() <= p2) {
       s.neighbours.push_back(measure(me.pose, other.pose.position, other.id));
     }
   }
@@ -216,6 +217,9 @@ SensingFrame WorldSim::sense(RobotId id) const {
   for (std::size_t k = 0; k < targets_.size(); ++k) {
     if (closest_approach(id, k) <= mission_.sensing_range) {
       s.targets.push_back(measure(me.pose, targets_[k].position(), targets_[k].id));
+    }
+    if ((targets_[k].position() - me.pose.position).squaredNorm() <= p2) {
+      s.target_bodies.push_back(measure(me.pose, targets_[k].position(), targets_[k].id));
     }
   }
   return s;
@@ -387,7 +391,7 @@ void WorldSim::update_contacts() {
       if (!robots_[j].alive) continue;
       if ((robots_[i].pose.position - robots_[j].pose.position).squaredNorm() < d2) {
         const auto pair = std::make_pair(robots_[i].id, robots_[j].id);
-        if (!contacts_.count(pair)) ++collisions_;  // a contact counts once, when it begins
+        if (!contacts_.count(pair)) ++robot_collisions_;  // a contact counts once, when it begins
         now.insert(pair);
       }
     }
@@ -400,7 +404,7 @@ void WorldSim::update_contacts() {
     for (const auto& r : robots_) {
       if (!r.alive || (r.pose.position - targets_[k].position()).squaredNorm() >= reach * reach) continue;
       const auto pair = std::make_pair(r.id, targets_[k].id);
-      if (!target_contacts_.count(pair)) ++collisions_;
+      if (!target_contacts_.count(pair)) ++target_collisions_;
       touching.insert(pair);
     }
   }
@@ -412,7 +416,7 @@ void WorldSim::update_contacts() {
     for (const auto& r : robots_) {
       if (!r.alive || distance_to(obstacle_shapes_[k], r.pose.position) > mission_.robots.body_radius + 1e-9) continue;
       const auto pair = std::make_pair(r.id, obstacles_[k].id);
-      if (!obstacle_contacts_.count(pair)) ++collisions_;
+      if (!obstacle_contacts_.count(pair)) ++obstacle_collisions_;
       blocked.insert(pair);
     }
   }
@@ -460,7 +464,10 @@ RunSummary WorldSim::summary() const {
   }
   s.full_coverage = metrics_.full();
   s.targets_detected = detections_;
-  s.collisions = collisions_;
+  s.robot_collisions = robot_collisions_;
+  s.target_collisions = target_collisions_;
+  s.obstacle_collisions = obstacle_collisions_;
+  s.collisions = robot_collisions_ + target_collisions_ + obstacle_collisions_;
   s.steps = step_;
   s.silent_robot_steps = silent_robot_steps_;
   s.rejected_samples = rejected_commands_;

@@ -120,7 +120,9 @@ class WorldSim {
   std::optional<double> area_sensed_at_full_pct_;
   Step step_ = 0;
   std::set<std::pair<RobotId, RobotId>> contacts_;
-  int collisions_ = 0;
+  int robot_collisions_ = 0;
+  int target_collisions_ = 0;
+  int obstacle_collisions_ = 0;
   std::int64_t silent_robot_steps_ = 0;
   std::int64_t rejected_commands_ = 0;
   std::vector<TargetDetection> detections_;
