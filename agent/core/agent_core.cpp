@@ -53,7 +53,11 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
   const double body = mission.robots.body_radius;
   robot_clearance_ = mission.robot_clearance();
   double target_body = 0.0;
-  for (const auto& t : mission.targets) target_body = std::max(target_body, t.body_radius);
+  for (const auto& t : mission.targets) {
+    target_body = std::max(target_body, t.body_radius);
+    const double speed = t.motion.waypoints.empty() ? t.motion.velocity.norm() : t.motion.speed;
+    target_speed_limit_ = std::max(target_speed_limit_, speed);
+  }
   target_clearance_ = 2.0 * body + target_body;
   obstacle_clearance_ = 2.0 * body;  // a body and a body's margin
   if (self >= mission.robots.count) {
@@ -321,6 +325,7 @@ ControllerOutput AgentCore::decide() {
   in.step = last_->step;
   in.pose = pose_;
   in.target_bodies = target_bodies_;
+  in.target_speed_limit = target_speed_limit_;
   in.robot_clearance = robot_clearance_;
   in.target_clearance = target_clearance_;
   in.obstacle_offsets = localization_->offsets(last_->obstacles, pose_);

@@ -132,6 +132,8 @@ class AgentCore {
   double robot_clearance_ = 0.0;
   double target_clearance_ = 0.0;
   double obstacle_clearance_ = 0.0;
+  /// The fastest target of the mission (m per step), for collision avoidance.
+  double target_speed_limit_ = 0.0;
   HelpAssignment assignment_;
   /// Uncovered cells per Voronoi cell (by owner) and the sum of their centres, kept
   /// up to date as cells get covered.

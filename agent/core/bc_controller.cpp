@@ -71,15 +71,17 @@ void add_half_gap_planes(std::vector<ClearancePlane>& planes, const std::vector<
 }
 
 void add_moving_body_planes(std::vector<ClearancePlane>& planes, const std::vector<MovingBody>& bodies,
-                            double clearance) {
+                            double clearance, double speed_limit) {
   if (clearance <= 0.0) return;
   for (const auto& body : bodies) {
     const double d = body.offset.norm();
     if (d < 1e-12) continue;
     const Vec2 toward = body.offset / d;
     // After the step the body is at offset + w - v: its distance along `toward` stays at
-    // least `clearance` while v . toward <= d - clearance + w . toward.
-    planes.push_back({toward, body.velocity ? d - clearance + body.velocity->dot(toward) : 0.5 * (d - clearance)});
+    // least `clearance` while v . toward <= d - clearance + w . toward, and w . toward is
+    // at least -speed_limit whatever w is.
+    const double closing = body.velocity ? -body.velocity->dot(toward) : speed_limit;
+    planes.push_back({toward, d - clearance - closing});
   }
 }
 
@@ -332,7 +334,7 @@ Vec2 apply_limits(Vec2 velocity, const ControllerInput& in, double range) {
     if (r.ring_mate && planes.size() > first) planes.back().allowed += frame.dot(planes.back().toward);
   }
   add_half_gap_planes(planes, in.obstacle_offsets, in.obstacle_clearance);
-  add_moving_body_planes(planes, in.target_bodies, in.target_clearance);
+  add_moving_body_planes(planes, in.target_bodies, in.target_clearance, in.target_speed_limit);
   return keep_clearance(velocity, planes);
 }
 

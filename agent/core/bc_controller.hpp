@@ -26,10 +26,10 @@ void add_half_gap_planes(std::vector<ClearancePlane>& planes, const std::vector<
 
 /// Planes for bodies that do not give way (targets): the whole free gap in the body's
 /// moving frame once its velocity is known, so the robot backs off a body coming at it;
-/// half the gap at a first reading, with no velocity yet (it was then sensed from at
-/// least the proximity range less both speeds away).
+/// at a first reading, with no velocity yet, the gap less the most such a body can close
+/// in a step, `speed_limit` (m per step).
 void add_moving_body_planes(std::vector<ClearancePlane>& planes, const std::vector<MovingBody>& bodies,
-                            double clearance);
+                            double clearance, double speed_limit);
 
 /// The velocity closest to `velocity` that keeps every plane, by cyclic projection; if
 /// that has not settled after a few rounds (many neighbours in a crowd), the velocity

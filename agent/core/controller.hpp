@@ -87,6 +87,9 @@ struct ControllerInput {
   double max_speed = 0.0;
   /// Target bodies within the collision-avoidance range, to keep clear of.
   std::vector<MovingBody> target_bodies;
+  /// The fastest a target of the mission moves (m per step, from the scenario): assumed
+  /// of a target body at its first reading, before its own motion is known.
+  double target_speed_limit = 0.0;
   /// Centre distances (m) to keep from a neighbour and from a target (bodies + margin).
   double robot_clearance = 0.0;
   double target_clearance = 0.0;

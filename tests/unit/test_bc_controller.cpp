@@ -86,18 +86,18 @@ TEST(KeepClearance, BacksOffABodyComingAtTheRobot) {
   // A target 0.3 m ahead coming at 0.2 m per step: the robot, which wanted to hold still,
   // backs off so the centres stay 0.2 m apart after the step (0.3 - 0.2 - 0.2 = -0.1).
   std::vector<ClearancePlane> planes;
-  add_moving_body_planes(planes, {MovingBody{Vec2(0.3, 0.0), Vec2(-0.2, 0.0)}}, 0.2);
+  add_moving_body_planes(planes, {MovingBody{Vec2(0.3, 0.0), Vec2(-0.2, 0.0)}}, 0.2, 0.25);
   const Vec2 v = keep_clearance(Vec2(0.0, 0.0), planes);
   EXPECT_NEAR(v.x(), -0.1, 1e-12);
   EXPECT_NEAR(v.y(), 0.0, 1e-12);
   // Going away at 0.2 m per step, it may follow up to the whole gap plus its motion.
   planes.clear();
-  add_moving_body_planes(planes, {MovingBody{Vec2(0.3, 0.0), Vec2(0.2, 0.0)}}, 0.2);
+  add_moving_body_planes(planes, {MovingBody{Vec2(0.3, 0.0), Vec2(0.2, 0.0)}}, 0.2, 0.25);
   EXPECT_NEAR(keep_clearance(Vec2(1.0, 0.0), planes).x(), 0.3, 1e-12);
-  // First reading, motion unknown: half the gap, as for a robot.
+  // First reading, motion unknown: the gap less what the fastest target closes in a step.
   planes.clear();
-  add_moving_body_planes(planes, {MovingBody{Vec2(1.2, 0.0), std::nullopt}}, 0.2);
-  EXPECT_NEAR(keep_clearance(Vec2(1.0, 0.0), planes).x(), 0.5, 1e-12);
+  add_moving_body_planes(planes, {MovingBody{Vec2(1.2, 0.0), std::nullopt}}, 0.2, 0.25);
+  EXPECT_NEAR(keep_clearance(Vec2(1.0, 0.0), planes).x(), 0.75, 1e-12);
 }
 
 TEST(KeepClearance, RobotsThatSenseEachOtherNeverMeetAtFullSpeed) {

@@ -126,6 +126,32 @@ TEST(WorldSensing, RobotsAndTargetBodiesWithinTheProximityRangeTargetsOnlyWithin
   EXPECT_TRUE(world.summary().targets_detected.empty());
 }
 
+TEST(WorldPlacement, RandomStartsKeepClearOfEachOtherAndOfTargetsExplicitOnesMayNotTouch) {
+  MissionConfig m = obstacle_mission();
+  m.field = FieldSpec{2.0, 2.0};  // crowded: 40 robots and a target on 4 m^2
+  m.robots.count = 40;
+  m.robots.positions.clear();
+  m.targets.push_back(TargetSpec{3, Vec2(1.0, 1.0), 0.3, MotionSpec{}});
+  m.obstacles.clear();
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    m.seed = seed;
+    const auto starts = initial_positions(m);
+    for (std::size_t i = 0; i < starts.size(); ++i) {
+      EXPECT_GE((starts[i] - Vec2(1.0, 1.0)).norm(), 0.05 + 0.3 + 0.05) << "seed " << seed << " robot " << i;
+      for (std::size_t j = 0; j < i; ++j) EXPECT_GE((starts[i] - starts[j]).norm(), 0.15) << "seed " << seed;
+    }
+    EXPECT_EQ(WorldSim(m).summary().collisions, 0);
+  }
+  m.robots.count = 2;
+  m.robots.positions = {Vec2(0.2, 0.2), Vec2(0.25, 0.2)};
+  try {
+    initial_positions(m);
+    ADD_FAILURE() << "touching starts accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("robot 1 starts touching robot 0"), std::string::npos) << e.what();
+  }
+}
+
 TEST(WorldObstacles, CellsWithTheirCentreInAStaticObstacleAreNotFree) {
   const MissionConfig m = obstacle_mission();
   WorldSim world(m);

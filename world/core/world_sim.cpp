@@ -120,6 +120,18 @@ std::vector<Vec2> initial_positions(const MissionConfig& mission) {
     }
     return nullptr;
   };
+  // What a start at p would touch of the robots placed before it and of the targets (an
+  // empty string: nothing). Random starts keep the clearance the agents keep.
+  auto crowded = [&](const Vec2& p, const std::vector<Vec2>& placed, double margin) -> std::string {
+    const double body = mission.robots.body_radius;
+    for (std::size_t j = 0; j < placed.size(); ++j) {
+      if ((placed[j] - p).norm() < 2.0 * body + margin) return "robot " + std::to_string(j);
+    }
+    for (const auto& t : mission.targets) {
+      if ((t.position - p).norm() < body + t.body_radius + margin) return "target " + std::to_string(t.id);
+    }
+    return {};
+  };
   if (!mission.robots.positions.empty()) {
     for (std::size_t i = 0; i < mission.robots.positions.size(); ++i) {
       const Vec2& p = mission.robots.positions[i];
@@ -128,6 +140,10 @@ std::vector<Vec2> initial_positions(const MissionConfig& mission) {
       }
       if (const ObstacleSpec* o = blocked(p)) {
         throw std::invalid_argument("robot " + std::to_string(i) + " starts on obstacle " + std::to_string(o->id));
+      }
+      const std::vector<Vec2> before(mission.robots.positions.begin(), mission.robots.positions.begin() + static_cast<std::ptrdiff_t>(i));
+      if (const std::string other = crowded(p, before, 0.0); !other.empty()) {
+        throw std::invalid_argument("robot " + std::to_string(i) + " starts touching " + other);
       }
     }
     return mission.robots.positions;
@@ -139,12 +155,15 @@ std::vector<Vec2> initial_positions(const MissionConfig& mission) {
   std::vector<Vec2> out;
   out.reserve(static_cast<std::size_t>(mission.robots.count));
   for (int i = 0; i < mission.robots.count; ++i) {
-    // Drawn again while on an obstacle (the same stream, so the same starts for a seed).
+    // Drawn again while on an obstacle or within a body's margin of a robot or target (the
+    // same stream, so the same starts for a seed).
     for (int attempt = 0;; ++attempt) {
-      if (attempt == 10000) throw std::invalid_argument("no free start for robot " + std::to_string(i) + " off the obstacles");
+      if (attempt == 10000) {
+        throw std::invalid_argument("no free start for robot " + std::to_string(i) + " off the obstacles, robots and targets");
+      }
       const double x = ux(rng);
       const double y = uy(rng);
-      if (blocked(Vec2(x, y))) continue;
+      if (blocked(Vec2(x, y)) || !crowded(Vec2(x, y), out, mission.robots.body_radius).empty()) continue;
       out.emplace_back(x, y);
       break;
     }
