@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -64,6 +65,10 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
     throw std::invalid_argument("agent: robot id " + std::to_string(self) + " out of range (robots: " +
                                 std::to_string(mission.robots.count) + ")");
   }
+  claims_.resize(static_cast<std::size_t>(mission.robots.count));
+  claim_steps_.assign(claims_.size(), 0);
+  claim_count_.assign(grid_.cell_count(), 0);
+  blocked_.assign(grid_.cell_count(), 0);
 }
 
 void AgentCore::count_newly_covered(CellIndex c) {
@@ -76,11 +81,52 @@ void AgentCore::count_newly_covered(CellIndex c) {
   if (!work_mask_.empty() && work_mask_[c]) --work_uncovered_;
 }
 
+void AgentCore::count_newly_open(CellIndex c) {
+  if (!owner_.empty()) {
+    CellWork& w = cell_work_[owner_[c]];
+    ++w.remaining;
+    uncovered_sum_[owner_[c]] += grid_.centre(c);
+  }
+  if (!own_cell_.empty() && own_cell_[c]) ++own_uncovered_;
+  if (!work_mask_.empty() && work_mask_[c]) ++work_uncovered_;
+}
+
 void AgentCore::record_visits(const std::vector<CellIndex>& cells) {
   for (CellIndex c : cells) {
     const bool was_uncovered = !coverage_.covered(c);
     coverage_.add_visit(self_, c);
-    if (was_uncovered) count_newly_covered(c);
+    if (!was_uncovered) continue;
+    if (blocked_[c]) {
+      --blocked_uncovered_;  // it counted as done already
+    } else {
+      count_newly_covered(c);
+    }
+  }
+}
+
+void AgentCore::set_claim(RobotId robot, const std::vector<CellIndex>& cells, Step step) {
+  if (robot >= claims_.size() || step < claim_steps_[robot]) return;
+  if (!cells.empty() && cells.back() >= claim_count_.size()) throw std::out_of_range("agent: blocked cell out of range");
+  claim_steps_[robot] = step;
+  std::vector<CellIndex>& held = claims_[robot];
+  if (held == cells) return;
+  std::vector<CellIndex> gone, added;
+  std::set_difference(held.begin(), held.end(), cells.begin(), cells.end(), std::back_inserter(gone));
+  std::set_difference(cells.begin(), cells.end(), held.begin(), held.end(), std::back_inserter(added));
+  held = cells;
+  for (CellIndex c : added) {
+    if (claim_count_[c]++ > 0) continue;
+    blocked_[c] = 1;
+    if (coverage_.covered(c)) continue;
+    ++blocked_uncovered_;
+    count_newly_covered(c);
+  }
+  for (CellIndex c : gone) {
+    if (--claim_count_[c] > 0) continue;
+    blocked_[c] = 0;
+    if (coverage_.covered(c)) continue;
+    --blocked_uncovered_;
+    count_newly_open(c);
   }
 }
 
@@ -98,6 +144,14 @@ void AgentCore::observe(const SensingFrame& sensing) {
   }
   pose_ = pose;
   last_ = sensing;
+  if (!obstacle_map_ && !sensing.obstacles.empty()) {
+    // The margin exceeds the range noise, so noisy hits block no free centre.
+    const double margin = std::max(0.2, 3.0 * mission_.obstacle_sensing.range_noise);
+    obstacle_map_.emplace(grid_, mission_.obstacle_sensing.rays, mission_.obstacle_range(), margin);
+  }
+  if (obstacle_map_ && obstacle_map_->observe(pose_, sensing.obstacles)) {
+    set_claim(self_, obstacle_map_->blocked_cells(), sensing.step);
+  }
   track_target_bodies();
   seen_before_.swap(seen_now_);
   seen_now_.clear();
@@ -204,24 +258,24 @@ void AgentCore::partition(const std::vector<PeerState>& initial_states) {
   cell_polygon_ = bounded_voronoi_cells(sites, mission_.field)[self_];
   owner_ = nearest_site_of_cells(grid_, sites);
   own_cell_.assign(owner_.size(), 0);
-  own_uncovered_ = 0;
-  for (std::size_t c = 0; c < owner_.size(); ++c) {
-    if (owner_[c] == self_) {
-      own_cell_[c] = 1;
-      if (!coverage_.covered(static_cast<CellIndex>(c))) ++own_uncovered_;
-    }
-  }
-  cell_work_.assign(n, CellWork{});
-  uncovered_sum_.assign(n, Vec2(0.0, 0.0));
-  for (std::size_t c = 0; c < owner_.size(); ++c) {
-    if (coverage_.covered(static_cast<CellIndex>(c))) continue;
-    ++cell_work_[owner_[c]].remaining;
-    uncovered_sum_[owner_[c]] += grid_.centre(static_cast<CellIndex>(c));
-  }
+  for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
+  count_work();
   positions_.assign(n, std::nullopt);
   position_steps_.assign(n, 0);
   for (const auto& st : initial_states) positions_[st.robot] = st.pose.position;
   set_work_area(self_);
+}
+
+void AgentCore::count_work() {
+  own_uncovered_ = 0;
+  cell_work_.assign(static_cast<std::size_t>(mission_.robots.count), CellWork{});
+  uncovered_sum_.assign(cell_work_.size(), Vec2(0.0, 0.0));
+  for (std::size_t c = 0; c < owner_.size(); ++c) {
+    if (done(static_cast<CellIndex>(c))) continue;
+    if (own_cell_[c]) ++own_uncovered_;
+    ++cell_work_[owner_[c]].remaining;
+    uncovered_sum_[owner_[c]] += grid_.centre(static_cast<CellIndex>(c));
+  }
 }
 
 void AgentCore::set_work_area(int owner) {
@@ -246,7 +300,7 @@ void AgentCore::set_work_area(int owner) {
     if (assignment_.works_in[i] == owner && positions_[i]) workers.emplace_back(static_cast<RobotId>(i), *positions_[i]);
   }
   for (std::size_t c = 0; c < owner_.size(); ++c) {
-    if (owner_[c] != owner || coverage_.covered(static_cast<CellIndex>(c))) continue;
+    if (owner_[c] != owner || done(static_cast<CellIndex>(c))) continue;
     const Vec2 centre = grid_.centre(static_cast<CellIndex>(c));
     RobotId nearest = self_;
     double best = std::numeric_limits<double>::infinity();
@@ -293,7 +347,14 @@ int AgentCore::merge(const CoverageDelta& delta) {
   newly_covered_.clear();
   const int raised = coverage_.merge(delta, &newly_covered_);
   for (const auto& sighting : delta.sightings) merge_sighting(sighting);
-  for (CellIndex c : newly_covered_) count_newly_covered(c);
+  for (CellIndex c : newly_covered_) {
+    if (blocked_[c]) {
+      --blocked_uncovered_;
+    } else {
+      count_newly_covered(c);
+    }
+  }
+  set_claim(delta.robot, delta.blocked, delta.step);
   if (delta.robot < positions_.size() && delta.step >= position_steps_[delta.robot]) {
     positions_[delta.robot] = delta.position;
     position_steps_[delta.robot] = delta.step;
@@ -304,6 +365,7 @@ int AgentCore::merge(const CoverageDelta& delta) {
 CoverageDelta AgentCore::take_delta() {
   CoverageDelta d = coverage_.take_delta(self_, last_ ? last_->step : 0);
   d.position = pose_.position;
+  d.blocked = claims_[self_];
   for (const auto& [id, first_last] : unsent_sightings_) {
     if (first_last.first.step != first_last.second.step) d.sightings.push_back(first_last.first);
     d.sightings.push_back(first_last.second);
@@ -315,7 +377,7 @@ CoverageDelta AgentCore::take_delta() {
 
 AgentMode AgentCore::mode() const {
   if (trap_target() >= 0) return AgentMode::kTrapping;
-  if (coverage_.covered_cells() == coverage_.cell_count()) return AgentMode::kFinished;
+  if (field_done()) return AgentMode::kFinished;
   return leading_ ? AgentMode::kLeading : AgentMode::kSearching;
 }
 
@@ -344,10 +406,12 @@ ControllerOutput AgentCore::decide() {
                       trap_assignment_.target_of[n.id] == target;
     in.robots.push_back(SensedRobot{robot_offsets[i], mate});
   }
-  in.area = SearchArea{&work_mask_, work_uncovered_, !mission_.controller.bc.share_work, targets_missing()};
+  in.area = SearchArea{&work_mask_, work_uncovered_, !mission_.controller.bc.share_work, targets_missing(), &blocked_,
+                       blocked_uncovered_};
   if (work_uncovered_ == 0 && works_in_ >= 0 && cell_mask_owner_ == works_in_ && cell_work_[works_in_].remaining > 0) {
     // Its share of a split cell is done before the next exchange: help with the rest.
-    in.area = SearchArea{&cell_mask_, cell_work_[works_in_].remaining, false, targets_missing()};
+    in.area = SearchArea{&cell_mask_, cell_work_[works_in_].remaining, false, targets_missing(), &blocked_,
+                         blocked_uncovered_};
   }
   in.max_speed = mission_.max_speed();
   // A robot without a target keeps searching (it holds still once the field is covered).
@@ -384,8 +448,7 @@ void AgentCore::reassign_targets() {
 void AgentCore::update_trapping(bool exchange_step) {
   const auto& spec = mission_.trapping;
   if (!spec.enabled || shared_targets_.empty()) return;
-  const bool covered = coverage_.covered_cells() == coverage_.cell_count();
-  const bool entering = !trapping_ && (spec.start_when_known || covered);
+  const bool entering = !trapping_ && (spec.start_when_known || field_done());
   if (!entering && !(trapping_ && exchange_step)) return;
   trapping_ = true;
   reassign_targets();

@@ -17,6 +17,7 @@
 #include "agent/core/voronoi.hpp"
 #include "agent/core/work_sharing.hpp"
 #include "agent/core/lanes.hpp"
+#include "agent/core/obstacle_map.hpp"
 #include "common/grid.hpp"
 #include "common/messages.hpp"
 #include "common/mission.hpp"
@@ -63,6 +64,11 @@ class AgentCore {
   AgentMode mode() const;
   bool partitioned() const { return !own_cell_.empty(); }
   const CoverageReplica& coverage() const { return coverage_; }
+  /// Cells some robot's obstacle map holds blocked (inside an obstacle): they need no
+  /// visit. 1 per blocked cell.
+  const std::vector<std::uint8_t>& blocked() const { return blocked_; }
+  /// Every cell is covered or blocked.
+  bool field_done() const { return coverage_.covered_cells() + blocked_uncovered_ == coverage_.cell_count(); }
   const VoronoiCell& voronoi_cell() const { return cell_polygon_; }
   int own_uncovered() const { return own_uncovered_; }
   /// Owner id of the cell this robot works in now (itself, a robot it helps, or -1).
@@ -70,7 +76,16 @@ class AgentCore {
 
  private:
   void record_visits(const std::vector<CellIndex>& cells);
+  /// A cell needs no visit any more (covered, or blocked): the work counts go down.
   void count_newly_covered(CellIndex cell);
+  /// The reverse: a cell no longer blocked and not covered needs a visit again.
+  void count_newly_open(CellIndex cell);
+  bool done(CellIndex cell) const { return coverage_.covered(cell) || blocked_[cell] != 0; }
+  /// Uncovered cells per Voronoi cell and in the own cell, from the replica and the claims.
+  void count_work();
+  /// Replaces robot `robot`'s claim of blocked cells (cells increasing) stamped `step`;
+  /// an older claim than the one held is ignored.
+  void set_claim(RobotId robot, const std::vector<CellIndex>& cells, Step step);
   /// Recomputes the work-sharing assignment (at exchange steps, when replicas agree).
   void rebalance();
   /// Keeps the sightings of a target's two latest steps (per step: lowest reporter id).
@@ -111,6 +126,16 @@ class AgentCore {
   /// The robot's own visits (on lane lines only, with lanes).
   LaneSweep sweep_;
   CoverageReplica coverage_;
+  /// Learned from this robot's obstacle readings; created at its first reading.
+  std::optional<ObstacleMap> obstacle_map_;
+  /// Per robot its latest claim of blocked cells (from its deltas; own: its map) and the
+  /// step of that claim; per cell how many robots claim it, and the union as a mask.
+  std::vector<std::vector<CellIndex>> claims_;
+  std::vector<Step> claim_steps_;
+  std::vector<std::uint16_t> claim_count_;
+  std::vector<std::uint8_t> blocked_;
+  /// Blocked cells not covered (they count as done).
+  int blocked_uncovered_ = 0;
   std::optional<SensingFrame> last_;
   Pose2 pose_;
   std::vector<std::uint8_t> own_cell_;

@@ -14,7 +14,7 @@ namespace {
 constexpr double kLaneChangeCost = 2.0;
 
 bool wanted(CellIndex cell, const CoverageReplica& coverage, const SearchArea& area) {
-  if (coverage.covered(cell)) return false;
+  if (coverage.covered(cell) || (area.blocked && (*area.blocked)[cell])) return false;
   if (area.own_uncovered == 0) return area.elsewhere_when_done;
   return (*area.own_cell)[cell] != 0;
 }
@@ -22,7 +22,7 @@ bool wanted(CellIndex cell, const CoverageReplica& coverage, const SearchArea& a
 /// False if wanted() is false for every cell, so no search is needed.
 bool any_wanted(const Grid& grid, const CoverageReplica& coverage, const SearchArea& area) {
   if (area.own_uncovered == 0 && !area.elsewhere_when_done) return false;
-  return coverage.covered_cells() < static_cast<int>(grid.cell_count());
+  return coverage.covered_cells() + area.blocked_uncovered < static_cast<int>(grid.cell_count());
 }
 
 /// Unsigned angle (rad) between two non-zero vectors.

@@ -27,6 +27,10 @@ struct SearchArea {
   /// With nothing left to cover: roam (run and tumble) instead of holding still, to meet
   /// targets that moved through covered ground.
   bool roam_when_done = false;
+  /// 1 for cells known to lie inside an obstacle (no visit needed), or none.
+  const std::vector<std::uint8_t>* blocked = nullptr;
+  /// How many of those are not covered.
+  int blocked_uncovered = 0;
 };
 
 /// Trapping (Algorithm 2): the target this robot is assigned to and the set ring radius.

@@ -53,7 +53,7 @@ int CoverageReplica::merge(const CoverageDelta& delta, std::vector<CellIndex>* n
 }
 
 CoverageDelta CoverageReplica::take_delta(RobotId robot, Step step) {
-  CoverageDelta d{robot, step, Vec2(0.0, 0.0), {}, {}};
+  CoverageDelta d{robot, step, Vec2(0.0, 0.0), {}, {}, {}};
   auto& dirty = dirty_.at(robot);
   std::sort(dirty.begin(), dirty.end());
   dirty.erase(std::unique(dirty.begin(), dirty.end()), dirty.end());
@@ -65,7 +65,7 @@ CoverageDelta CoverageReplica::take_delta(RobotId robot, Step step) {
 }
 
 CoverageDelta CoverageReplica::snapshot(RobotId robot, Step step) const {
-  CoverageDelta d{robot, step, Vec2(0.0, 0.0), {}, {}};
+  CoverageDelta d{robot, step, Vec2(0.0, 0.0), {}, {}, {}};
   const auto& c = per_robot_.at(robot);
   for (std::size_t cell = 0; cell < c.size(); ++cell) {
     if (c[cell] > 0) d.counts.emplace_back(static_cast<CellIndex>(cell), c[cell]);

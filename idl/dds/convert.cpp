@@ -225,6 +225,7 @@ swarm_dds::Coverage to_sample(const CoverageDelta& delta) {
     ts.y(t.position.y());
     c.sightings().push_back(ts);
   }
+  c.blocked(std::vector<uint32_t>(delta.blocked.begin(), delta.blocked.end()));
   return c;
 }
 
@@ -273,6 +274,22 @@ Checked<CoverageDelta> from_sample(const swarm_dds::Coverage& c, const SampleLim
       return out;
     }
     d.sightings.push_back(TargetReport{ts.target_id(), d.robot, ts.step(), Vec2(ts.x(), ts.y())});
+  }
+  if (c.blocked().size() > limits.cell_count) {
+    out.error = "coverage delta claims " + std::to_string(c.blocked().size()) + " blocked cells, the grid has " +
+                std::to_string(limits.cell_count);
+    return out;
+  }
+  for (const auto cell : c.blocked()) {
+    if (cell >= limits.cell_count) {
+      out.error = "blocked cell " + std::to_string(cell) + " out of range [0, " + std::to_string(limits.cell_count) + ")";
+      return out;
+    }
+    if (!d.blocked.empty() && cell <= d.blocked.back()) {
+      out.error = "blocked cells not strictly increasing at " + std::to_string(cell);
+      return out;
+    }
+    d.blocked.push_back(cell);
   }
   out.value = std::move(d);
   return out;

@@ -1,10 +1,12 @@
 // Obstacle geometry and the proximity ring against analytic answers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "common/obstacle_geometry.hpp"
+#include "agent/core/agent_core.hpp"
 #include "agent/core/apf_controller.hpp"
 #include "agent/core/bc_controller.hpp"
 #include "agent/core/coverage_replica.hpp"
@@ -292,6 +294,74 @@ TEST(ObstaclesClosedLoop, StaticObstaclesAreNeverTouchedAndTheFreeCellsGetCovere
     EXPECT_TRUE(s.full_coverage) << "seed " << seed;
     EXPECT_EQ(s.collisions, 0) << "seed " << seed;
   }
+}
+
+TEST(ObstaclesClosedLoop, CellsDeepInsideLargeObstaclesAreLearnedBlockedAndSkipped) {
+  // Centres up to 2.5 m inside: no robot can come within R of them, so without the
+  // learned (and shared) blocked cells the swarm would never finish.
+  ObstacleSpec disk;
+  disk.id = 1;
+  disk.centre = Vec2(8.0, 12.0);
+  disk.radius = 3.0;
+  ObstacleSpec block;
+  block.id = 2;
+  block.vertices = {Vec2(12.0, 2.0), Vec2(19.0, 3.0), Vec2(18.0, 8.0), Vec2(13.0, 7.0)};
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    MissionConfig m = field_with({disk, block}, seed);
+    m.field = FieldSpec{20.0, 20.0};
+    m.robots.count = 4;
+    const RunSummary s = run_inproc(m);
+    EXPECT_TRUE(s.full_coverage) << "seed " << seed;
+    EXPECT_EQ(s.collisions, 0) << "seed " << seed;
+  }
+}
+
+TEST(AgentCoreObstacles, BlockedCellsAreLearnedSharedAndCountAsDone) {
+  MissionConfig m = default_scenario();
+  m.field = FieldSpec{20.0, 20.0};
+  m.robots.count = 2;
+  ObstacleSpec disk;
+  disk.id = 1;
+  disk.centre = Vec2(10.0, 10.0);
+  disk.radius = 3.0;
+  m.obstacles = {disk};
+  const Grid grid(m.field, m.grid_length());
+  const Shape shape = shape_of(disk);
+  AgentCore a(m, 0), b(m, 1);
+  // Robot 0 drives once around the disk, 0.6 m off it; robot 1 stays in a corner.
+  SensingFrame far;
+  far.robot = 1;
+  far.odometry.position = Vec2(1.0, 1.0);
+  b.observe(far);
+  for (int k = 0; k <= 200; ++k) {
+    const double angle = 2.0 * std::numbers::pi * k / 200.0;
+    SensingFrame f;
+    f.robot = 0;
+    f.step = static_cast<Step>(k);
+    f.odometry = Pose2{disk.centre + 3.6 * Vec2(std::cos(angle), std::sin(angle)), angle + std::numbers::pi / 2.0};
+    f.obstacles = ray_ring({shape}, f.odometry, m.obstacle_sensing.rays, m.obstacle_range());
+    a.observe(f);
+  }
+  int blocked = 0;
+  for (CellIndex c = 0; c < static_cast<CellIndex>(grid.cell_count()); ++c) {
+    if (!a.blocked()[c]) continue;
+    ++blocked;
+    EXPECT_TRUE(contains(shape, grid.centre(c))) << "free cell " << c << " blocked";
+  }
+  EXPECT_GT(blocked, 12);  // most of the 22 centres inside
+  const CoverageDelta d = a.take_delta();
+  ASSERT_EQ(static_cast<int>(d.blocked.size()), blocked);
+  b.merge(d);
+  EXPECT_EQ(b.blocked(), a.blocked());
+  // An older claim does not undo a newer one; a newer, empty one does.
+  CoverageDelta stale = d;
+  stale.step = 100;
+  stale.blocked.clear();
+  b.merge(stale);
+  EXPECT_EQ(b.blocked(), a.blocked());
+  stale.step = 300;
+  b.merge(stale);
+  EXPECT_EQ(std::count(b.blocked().begin(), b.blocked().end(), 1), 0);
 }
 
 TEST(ObstaclesClosedLoop, ARobotBacksOffASlowObstacleComingAtIt) {

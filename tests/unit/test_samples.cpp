@@ -12,7 +12,7 @@ namespace {
 const dds::SampleLimits kLimits{5, 100, 16, {4, 9}, 0, 0.0, 2.5};
 
 TEST(Samples, RoundTripOfACoverageDelta) {
-  CoverageDelta d{2, 30, Vec2(0.5, 1.5), {{1, 1}, {5, 3}}, {TargetReport{4, 2, 27, Vec2(3.0, 4.0)}}};
+  CoverageDelta d{2, 30, Vec2(0.5, 1.5), {{1, 1}, {5, 3}}, {TargetReport{4, 2, 27, Vec2(3.0, 4.0)}}, {}};
   const auto back = dds::from_sample(dds::to_sample(d), kLimits);
   ASSERT_TRUE(back.value) << back.error;
   EXPECT_EQ(back.value->robot, 2);
@@ -26,9 +26,23 @@ TEST(Samples, RoundTripOfACoverageDelta) {
   EXPECT_EQ(back.value->sightings[0].position, Vec2(3.0, 4.0));
 }
 
+TEST(Samples, BlockedCellsRoundTripAndBadOnesAreRejected) {
+  CoverageDelta d{2, 30, Vec2(0.5, 1.5), {}, {}, {3, 7, 99}};
+  const auto back = dds::from_sample(dds::to_sample(d), kLimits);
+  ASSERT_TRUE(back.value) << back.error;
+  EXPECT_EQ(back.value->blocked, d.blocked);
+  for (const std::vector<CellIndex>& bad : {std::vector<CellIndex>{3, 100}, std::vector<CellIndex>{7, 3},
+                                           std::vector<CellIndex>{5, 5}}) {
+    d.blocked = bad;
+    const auto r = dds::from_sample(dds::to_sample(d), kLimits);
+    EXPECT_FALSE(r.value);
+    EXPECT_NE(r.error.find("blocked cell"), std::string::npos) << r.error;
+  }
+}
+
 TEST(Samples, RejectsBadSightings) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  CoverageDelta d{2, 30, Vec2(0.5, 1.5), {}, {TargetReport{4, 2, 30, Vec2(nan, 4.0)}}};
+  CoverageDelta d{2, 30, Vec2(0.5, 1.5), {}, {TargetReport{4, 2, 30, Vec2(nan, 4.0)}}, {}};
   EXPECT_FALSE(dds::from_sample(dds::to_sample(d), kLimits).value);
   d.sightings.assign(17, TargetReport{4, 2, 30, Vec2(1.0, 1.0)});  // above max_readings
   EXPECT_FALSE(dds::from_sample(dds::to_sample(d), kLimits).value);
@@ -43,9 +57,9 @@ TEST(Samples, RejectsBadSightings) {
 }
 
 TEST(Samples, RejectsBadCoverage) {
-  EXPECT_FALSE(dds::from_sample(dds::to_sample(CoverageDelta{7, 0, Vec2(0.5, 1.5), {}, {}}), kLimits).value);       // robot id
-  EXPECT_FALSE(dds::from_sample(dds::to_sample(CoverageDelta{1, 0, Vec2(0.5, 1.5), {{100, 1}}, {}}), kLimits).value);  // cell
-  EXPECT_FALSE(dds::from_sample(dds::to_sample(CoverageDelta{1, 0, Vec2(0.5, 1.5), {{5, 1}, {5, 2}}, {}}), kLimits).value);
+  EXPECT_FALSE(dds::from_sample(dds::to_sample(CoverageDelta{7, 0, Vec2(0.5, 1.5), {}, {}, {}}), kLimits).value);       // robot id
+  EXPECT_FALSE(dds::from_sample(dds::to_sample(CoverageDelta{1, 0, Vec2(0.5, 1.5), {{100, 1}}, {}, {}}), kLimits).value);  // cell
+  EXPECT_FALSE(dds::from_sample(dds::to_sample(CoverageDelta{1, 0, Vec2(0.5, 1.5), {{5, 1}, {5, 2}}, {}, {}}), kLimits).value);
 }
 
 TEST(Samples, RejectsNonFiniteCommandsAndPoses) {
