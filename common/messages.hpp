@@ -79,9 +79,9 @@ struct CoverageDelta {
   /// Targets the sender senses at `step` (reporter = robot), so that every agent holds
   /// the same, fresh target positions after each exchange (moving targets, Algorithm 2).
   std::vector<TargetReport> sightings;
-  /// Cells the sender's obstacle map holds blocked at `step`, increasing: its whole
-  /// claim, which replaces the one of an earlier delta.
-  std::vector<CellIndex> blocked;
+  /// The sender's obstacle hits at `step` (ObstacleMap::Key raster points, increasing):
+  /// all of them, replacing those of an earlier delta.
+  std::vector<std::int64_t> hits;
 };
 
 }  // namespace swarm

@@ -50,7 +50,10 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
       controller_(make_controller(mission.controller, grid_)),
       localization_(std::make_unique<MissionFrameLocalization>()), rng_(make_stream(mission.seed, self)),
       lanes_(grid_, mission.controller.bc.sweep_lanes, mission.sensing_range),
-      sweep_(grid_, lanes_, mission.sensing_range), coverage_(mission.robots.count, grid_.cell_count()) {
+      sweep_(grid_, lanes_, mission.sensing_range), coverage_(mission.robots.count, grid_.cell_count()),
+      // The margin exceeds the range noise, so noisy hits block no free centre.
+      obstacle_map_(grid_, std::max(1, mission.obstacle_sensing.rays), mission.obstacle_range(),
+                    std::max(0.2, 3.0 * mission.obstacle_sensing.range_noise)) {
   const double body = mission.robots.body_radius;
   robot_clearance_ = mission.robot_clearance();
   double target_body = 0.0;
@@ -65,9 +68,7 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
     throw std::invalid_argument("agent: robot id " + std::to_string(self) + " out of range (robots: " +
                                 std::to_string(mission.robots.count) + ")");
   }
-  claims_.resize(static_cast<std::size_t>(mission.robots.count));
-  claim_steps_.assign(claims_.size(), 0);
-  claim_count_.assign(grid_.cell_count(), 0);
+  peer_hit_steps_.assign(static_cast<std::size_t>(mission.robots.count), 0);
   blocked_.assign(grid_.cell_count(), 0);
 }
 
@@ -104,25 +105,18 @@ void AgentCore::record_visits(const std::vector<CellIndex>& cells) {
   }
 }
 
-void AgentCore::set_claim(RobotId robot, const std::vector<CellIndex>& cells, Step step) {
-  if (robot >= claims_.size() || step < claim_steps_[robot]) return;
-  if (!cells.empty() && cells.back() >= claim_count_.size()) throw std::out_of_range("agent: blocked cell out of range");
-  claim_steps_[robot] = step;
-  std::vector<CellIndex>& held = claims_[robot];
-  if (held == cells) return;
+void AgentCore::set_blocked(const std::vector<CellIndex>& cells) {
   std::vector<CellIndex> gone, added;
-  std::set_difference(held.begin(), held.end(), cells.begin(), cells.end(), std::back_inserter(gone));
-  std::set_difference(cells.begin(), cells.end(), held.begin(), held.end(), std::back_inserter(added));
-  held = cells;
+  std::set_difference(blocked_cells_.begin(), blocked_cells_.end(), cells.begin(), cells.end(), std::back_inserter(gone));
+  std::set_difference(cells.begin(), cells.end(), blocked_cells_.begin(), blocked_cells_.end(), std::back_inserter(added));
+  blocked_cells_ = cells;
   for (CellIndex c : added) {
-    if (claim_count_[c]++ > 0) continue;
     blocked_[c] = 1;
     if (coverage_.covered(c)) continue;
     ++blocked_uncovered_;
     count_newly_covered(c);
   }
   for (CellIndex c : gone) {
-    if (--claim_count_[c] > 0) continue;
     blocked_[c] = 0;
     if (coverage_.covered(c)) continue;
     --blocked_uncovered_;
@@ -144,13 +138,11 @@ void AgentCore::observe(const SensingFrame& sensing) {
   }
   pose_ = pose;
   last_ = sensing;
-  if (!obstacle_map_ && !sensing.obstacles.empty()) {
-    // The margin exceeds the range noise, so noisy hits block no free centre.
-    const double margin = std::max(0.2, 3.0 * mission_.obstacle_sensing.range_noise);
-    obstacle_map_.emplace(grid_, mission_.obstacle_sensing.rays, mission_.obstacle_range(), margin);
-  }
-  if (obstacle_map_ && obstacle_map_->observe(pose_, sensing.obstacles)) {
-    set_claim(self_, obstacle_map_->blocked_cells(), sensing.step);
+  // Free rays only matter while the robot holds hits (they drop those of obstacles that
+  // moved away); an open field costs nothing.
+  if (!sensing.obstacles.empty() || own_hits_) {
+    obstacle_map_.observe(pose_, sensing.obstacles);
+    own_hits_ = true;
   }
   track_target_bodies();
   seen_before_.swap(seen_now_);
@@ -354,7 +346,10 @@ int AgentCore::merge(const CoverageDelta& delta) {
       count_newly_covered(c);
     }
   }
-  set_claim(delta.robot, delta.blocked, delta.step);
+  if (delta.robot < peer_hit_steps_.size() && delta.robot != self_ && delta.step >= peer_hit_steps_[delta.robot]) {
+    peer_hit_steps_[delta.robot] = delta.step;
+    obstacle_map_.set_peer_hits(static_cast<int>(delta.robot), delta.hits);
+  }
   if (delta.robot < positions_.size() && delta.step >= position_steps_[delta.robot]) {
     positions_[delta.robot] = delta.position;
     position_steps_[delta.robot] = delta.step;
@@ -365,7 +360,7 @@ int AgentCore::merge(const CoverageDelta& delta) {
 CoverageDelta AgentCore::take_delta() {
   CoverageDelta d = coverage_.take_delta(self_, last_ ? last_->step : 0);
   d.position = pose_.position;
-  d.blocked = claims_[self_];
+  if (own_hits_) d.hits = obstacle_map_.hits();
   for (const auto& [id, first_last] : unsent_sightings_) {
     if (first_last.first.step != first_last.second.step) d.sightings.push_back(first_last.first);
     d.sightings.push_back(first_last.second);
@@ -394,6 +389,8 @@ ControllerOutput AgentCore::decide() {
   in.obstacle_clearance = obstacle_clearance_;
   in.coverage = &coverage_;
   const bool exchange_step = exchange_due(last_->step);
+  // After the exchange every agent holds the same hits: the same blocked cells.
+  if (exchange_step && obstacle_map_.update()) set_blocked(obstacle_map_.blocked_cells());
   if (exchange_step) rebalance();
   update_trapping(exchange_step);
   in.trap = trap_goal();

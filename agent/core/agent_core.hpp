@@ -64,8 +64,8 @@ class AgentCore {
   AgentMode mode() const;
   bool partitioned() const { return !own_cell_.empty(); }
   const CoverageReplica& coverage() const { return coverage_; }
-  /// Cells some robot's obstacle map holds blocked (inside an obstacle): they need no
-  /// visit. 1 per blocked cell.
+  /// Cells the obstacle map, from the hits of all robots as of the last exchange, holds
+  /// inside an obstacle: they need no visit. 1 per blocked cell.
   const std::vector<std::uint8_t>& blocked() const { return blocked_; }
   /// Every cell is covered or blocked.
   bool field_done() const { return coverage_.covered_cells() + blocked_uncovered_ == coverage_.cell_count(); }
@@ -83,9 +83,8 @@ class AgentCore {
   bool done(CellIndex cell) const { return coverage_.covered(cell) || blocked_[cell] != 0; }
   /// Uncovered cells per Voronoi cell and in the own cell, from the replica and the claims.
   void count_work();
-  /// Replaces robot `robot`'s claim of blocked cells (cells increasing) stamped `step`;
-  /// an older claim than the one held is ignored.
-  void set_claim(RobotId robot, const std::vector<CellIndex>& cells, Step step);
+  /// Makes `cells` (increasing) the blocked cells, adjusting the work counts.
+  void set_blocked(const std::vector<CellIndex>& cells);
   /// Recomputes the work-sharing assignment (at exchange steps, when replicas agree).
   void rebalance();
   /// Keeps the sightings of a target's two latest steps (per step: lowest reporter id).
@@ -126,14 +125,15 @@ class AgentCore {
   /// The robot's own visits (on lane lines only, with lanes).
   LaneSweep sweep_;
   CoverageReplica coverage_;
-  /// Learned from this robot's obstacle readings; created at its first reading.
-  std::optional<ObstacleMap> obstacle_map_;
-  /// Per robot its latest claim of blocked cells (from its deltas; own: its map) and the
-  /// step of that claim; per cell how many robots claim it, and the union as a mask.
-  std::vector<std::vector<CellIndex>> claims_;
-  std::vector<Step> claim_steps_;
-  std::vector<std::uint16_t> claim_count_;
+  /// Learned from this robot's obstacle readings and its peers' hits (from their deltas,
+  /// the latest by step per peer in peer_hit_steps_); rebuilt at exchange steps, so every
+  /// agent holds the same blocked cells when it shares work.
+  ObstacleMap obstacle_map_;
+  std::vector<Step> peer_hit_steps_;
+  std::vector<CellIndex> blocked_cells_;
   std::vector<std::uint8_t> blocked_;
+  /// The robot has had an obstacle reading (so it holds or held hits of its own).
+  bool own_hits_ = false;
   /// Blocked cells not covered (they count as done).
   int blocked_uncovered_ = 0;
   std::optional<SensingFrame> last_;

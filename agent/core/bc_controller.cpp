@@ -12,6 +12,11 @@ namespace {
 
 /// How much more a metre across lanes counts than one along them (nearest_uncovered).
 constexpr double kLaneChangeCost = 2.0;
+/// A goal the robot got stuck on this often (Algorithm 1's random turn did not free it:
+/// a large obstacle lies between) is set aside for kSetAsideSteps, so the robot covers
+/// the rest first and comes back from another side.
+constexpr int kGiveUpAfterStuck = 10;
+constexpr Step kSetAsideSteps = 300;
 
 bool wanted(CellIndex cell, const CoverageReplica& coverage, const SearchArea& area) {
   if (coverage.covered(cell) || (area.blocked && (*area.blocked)[cell])) return false;
@@ -118,7 +123,8 @@ Vec2 keep_clearance(Vec2 velocity, const std::vector<ClearancePlane>& planes) {
 }
 
 std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, const CoverageReplica& coverage,
-                                         const SearchArea& area, const Vec2& from, double tolerance) {
+                                         const SearchArea& area, const Vec2& from, double tolerance,
+                                         const std::vector<CellIndex>* skip) {
   // Skips the scan of the whole grid, which a robot that waits (or holds still at the
   // end) would otherwise repeat every step.
   if (!any_wanted(grid, coverage, area)) return {};
@@ -132,6 +138,7 @@ std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, c
     if (!grid.contains(col, row)) return;
     const CellIndex cell = grid.index(col, row);
     if (!wanted(cell, coverage, area)) return;
+    if (skip && std::binary_search(skip->begin(), skip->end(), cell)) return;
     const Vec2 offset = lanes.aim(cell) - from;
     // On lanes a change of lane costs more than a step along one, so a robot finishes
     // its lane before it takes the next.
@@ -371,6 +378,27 @@ ControllerOutput BcController::roam_step(const ControllerInput& in, RandomStream
   return free_move(heading_ * speed + params_.a * repulsion_with_tumble(in.neighbour_offsets, rng), in);
 }
 
+void BcController::note_stuck(const std::optional<CellIndex>& goal, bool stuck, Step step) {
+  for (std::size_t i = 0; i < set_aside_.size();) {
+    if (set_aside_until_[i] > step) {
+      ++i;
+      continue;
+    }
+    set_aside_.erase(set_aside_.begin() + static_cast<std::ptrdiff_t>(i));
+    set_aside_until_.erase(set_aside_until_.begin() + static_cast<std::ptrdiff_t>(i));
+  }
+  if (goal != pursued_) {
+    pursued_ = goal;
+    stuck_on_pursued_ = 0;
+  }
+  if (!goal || !stuck || ++stuck_on_pursued_ < kGiveUpAfterStuck) return;
+  const auto at = std::upper_bound(set_aside_.begin(), set_aside_.end(), *goal);
+  set_aside_until_.insert(set_aside_until_.begin() + (at - set_aside_.begin()), step + kSetAsideSteps);
+  set_aside_.insert(at, *goal);
+  pursued_.reset();
+  travel_goal_.reset();
+}
+
 ControllerOutput BcController::step(const ControllerInput& in, RandomStream& rng) {
   if (in.trap) return trap_step(in, rng);
   ControllerOutput out;
@@ -391,7 +419,7 @@ ControllerOutput BcController::step(const ControllerInput& in, RandomStream& rng
       goal = travel_goal_;
     } else {
       travel_goal_.reset();
-      const auto candidates = nearest_uncovered(*grid_, lanes_, *in.coverage, in.area, p, 1e-6 * l);
+      const auto candidates = nearest_uncovered(*grid_, lanes_, *in.coverage, in.area, p, 1e-6 * l, &set_aside_);
       if (!candidates.empty()) {
         goal = choose(candidates, in, rng, out);
         if ((lanes_.aim(*goal) - p).norm() > 3.0 * l) travel_goal_ = goal;
@@ -404,6 +432,7 @@ ControllerOutput BcController::step(const ControllerInput& in, RandomStream& rng
       return out;
     }
     out.goal = goal;
+    note_stuck(goal, stuck, in.step);
     aim = aim_for(*goal, p, in);
     if ((aim - lanes_.aim(*goal)).squaredNorm() > 0.0) lane_end_ = aim;
   }

@@ -43,8 +43,10 @@ Vec2 keep_clearance(Vec2 velocity, const std::vector<Vec2>& offsets, double clea
 /// Nearest uncovered cells of the search area: every cell whose aim point (Lanes::aim:
 /// the centre, or its column on its lane line) is within `tolerance` (m) of the minimum
 /// distance to `from`. Empty when the area has no uncovered cell.
+/// @param skip cells to leave out (increasing), or none
 std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, const CoverageReplica& coverage,
-                                         const SearchArea& area, const Vec2& from, double tolerance);
+                                         const SearchArea& area, const Vec2& from, double tolerance,
+                                         const std::vector<CellIndex>* skip = nullptr);
 
 /// Artificial repulsion from obstacle readings (Table II), a velocity (m per step) added
 /// to Eq. 2: away from the hit points, zero at the sensing range `range` and `max_speed`
@@ -104,6 +106,16 @@ class BcController final : public Controller {
   std::optional<CellIndex> travel_goal_;
   /// A lane end the robot drives to although the cells there are counted (aim_for).
   std::optional<Vec2> lane_end_;
+  /// Giving up on a goal behind an obstacle: the goal pursued now and how often the robot
+  /// was stuck since it chose it; goals set aside (increasing) and the step until which
+  /// each stays aside (same order).
+  std::optional<CellIndex> pursued_;
+  int stuck_on_pursued_ = 0;
+  std::vector<CellIndex> set_aside_;
+  std::vector<Step> set_aside_until_;
+  /// Sets the goal aside once the robot got stuck kGiveUpAfterStuck times on it; drops
+  /// expired entries.
+  void note_stuck(const std::optional<CellIndex>& goal, bool stuck, Step step);
 };
 
 }  // namespace swarm

@@ -9,9 +9,7 @@
 namespace swarm {
 namespace {
 
-/// Keys pack two raster indices in [-2^19, 2^19) (fields up to about 70 km at L/8 =
-/// 0.14 m), with room to spare in 64 bits.
-constexpr std::int64_t kSpan = std::int64_t{1} << 20;
+constexpr std::int64_t kSpan = HitRaster::kSpan;
 
 double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
@@ -52,23 +50,11 @@ double depth_inside(const std::vector<Vec2>& hull, const Vec2& p) {
 }  // namespace
 
 ObstacleMap::ObstacleMap(const Grid& grid, int rays, double range, double margin)
-    : grid_(&grid), rays_(rays), range_(range), margin_(margin), quantum_(grid.cell_length() / 8.0),
+    : grid_(&grid), raster_(raster_of(grid)), rays_(rays), range_(range), margin_(margin), quantum_(raster_.quantum()),
       blocked_(static_cast<std::size_t>(grid.cell_count()), 0) {
   if (rays < 1 || !(range > 0.0) || !(margin >= 0.0)) {
     throw std::invalid_argument("obstacle map: need rays >= 1, range > 0 and margin >= 0");
   }
-}
-
-ObstacleMap::Key ObstacleMap::key_of(const Vec2& p) const {
-  const auto ix = static_cast<std::int64_t>(std::floor(p.x() / quantum_));
-  const auto iy = static_cast<std::int64_t>(std::floor(p.y() / quantum_));
-  return (ix + kSpan / 2) * kSpan + (iy + kSpan / 2);
-}
-
-Vec2 ObstacleMap::point_of(Key k) const {
-  const double ix = static_cast<double>(k / kSpan - kSpan / 2);
-  const double iy = static_cast<double>(k % kSpan - kSpan / 2);
-  return {(ix + 0.5) * quantum_, (iy + 0.5) * quantum_};
 }
 
 void ObstacleMap::mark_free(const Vec2& from, const Vec2& dir, double length) {
@@ -105,6 +91,26 @@ bool ObstacleMap::observe(const Pose2& pose, const std::vector<ObstacleReading>&
     probes_.emplace(probe, key);
     dirty_ = true;
   }
+  return dirty_;
+}
+
+std::vector<ObstacleMap::Key> ObstacleMap::hits() const {
+  std::vector<Key> out;
+  out.reserve(hits_.size());
+  for (const auto& [hit, probe] : hits_) out.push_back(hit);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void ObstacleMap::set_peer_hits(int peer, std::vector<Key> keys) {
+  auto& held = peer_hits_[peer];
+  if (held == keys) return;
+  held = std::move(keys);
+  dirty_ = true;
+}
+
+
+bool ObstacleMap::update() {
   if (!dirty_) return false;
   const std::vector<std::uint8_t> before = blocked_;
   rebuild();
@@ -118,6 +124,7 @@ void ObstacleMap::rebuild() {
   constexpr int kLink = 4;
   std::unordered_set<Key> left;
   for (const auto& [hit, probe] : hits_) left.insert(hit);
+  for (const auto& [peer, keys] : peer_hits_) left.insert(keys.begin(), keys.end());
   while (!left.empty()) {
     std::vector<Key> group{*left.begin()};
     left.erase(left.begin());

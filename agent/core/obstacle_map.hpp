@@ -16,12 +16,19 @@
 /// dropped, so the swept ground is not blocked once a robot has seen it free. Hits whose
 /// probe lies beyond the rays' reach are left out until the robot is nearer. (The probe,
 /// not the hit itself: rays that graze a static obstacle pass right by its boundary.)
+///
+/// One robot sees a large obstacle from its own side only, and the hull of that arc is a
+/// thin sliver: centres deeper inside stay unblocked and can never be covered. So the
+/// robots share their hits (the coverage deltas carry them) and each map groups the hits
+/// of all robots: the whole boundary, and the whole footprint. A peer's hits are its own
+/// business: it drops those whose probes it sees free.
 #include <cstdint>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
 
 #include "common/grid.hpp"
+#include "common/hit_raster.hpp"
 #include "common/messages.hpp"
 #include "common/types.hpp"
 
@@ -36,22 +43,38 @@ class ObstacleMap {
   /// @throws std::invalid_argument if rays < 1, range <= 0 or margin < 0
   ObstacleMap(const Grid& grid, int rays, double range, double margin);
 
-  /// Takes one frame of readings at `pose` (swarm frame).
-  /// @returns true if the blocked cells changed
+  /// A hit's raster point (HitRaster with step L/8).
+  using Key = HitRaster::Key;
+  /// The raster of hits for a grid: step L/8 over its field.
+  static HitRaster raster_of(const Grid& grid) {
+    return HitRaster(grid.cell_length() / 8.0, grid.field().width, grid.field().height);
+  }
+
+  /// Takes one frame of readings at `pose` (swarm frame); blocked() changes at update().
+  /// @returns true if the own hits changed
   bool observe(const Pose2& pose, const std::vector<ObstacleReading>& readings);
+  /// The own hits, increasing.
+  std::vector<Key> hits() const;
+  /// Replaces the hits peer `peer` reported (keys increasing, each valid_key()).
+  void set_peer_hits(int peer, std::vector<Key> keys);
+  /// Recomputes the blocked cells from the own and the peers' hits if any changed.
+  /// @returns true if the blocked cells changed
+  bool update();
+  /// The key names a raster point of the field (or within a raster step of its edges).
+  bool valid_key(Key key) const { return raster_.valid(key); }
 
   bool blocked(CellIndex cell) const { return blocked_[cell] != 0; }
   /// Blocked cells, increasing.
   std::vector<CellIndex> blocked_cells() const;
 
  private:
-  using Key = std::int64_t;
-  Key key_of(const Vec2& p) const;
-  Vec2 point_of(Key k) const;
+  Key key_of(const Vec2& p) const { return raster_.key_of(p); }
+  Vec2 point_of(Key k) const { return raster_.point_of(k); }
   void mark_free(const Vec2& from, const Vec2& dir, double length);
   void rebuild();
 
   const Grid* grid_;
+  HitRaster raster_;
   int rays_;
   double range_;
   double margin_;
@@ -61,6 +84,7 @@ class ObstacleMap {
   /// Probe raster point -> hits that hold it.
   std::unordered_multimap<Key, Key> probes_;
   std::unordered_set<Key> free_;
+  std::unordered_map<int, std::vector<Key>> peer_hits_;
   bool dirty_ = false;
   std::vector<std::uint8_t> blocked_;
 };

@@ -225,7 +225,7 @@ swarm_dds::Coverage to_sample(const CoverageDelta& delta) {
     ts.y(t.position.y());
     c.sightings().push_back(ts);
   }
-  c.blocked(std::vector<uint32_t>(delta.blocked.begin(), delta.blocked.end()));
+  c.hits(std::vector<int64_t>(delta.hits.begin(), delta.hits.end()));
   return c;
 }
 
@@ -275,21 +275,21 @@ Checked<CoverageDelta> from_sample(const swarm_dds::Coverage& c, const SampleLim
     }
     d.sightings.push_back(TargetReport{ts.target_id(), d.robot, ts.step(), Vec2(ts.x(), ts.y())});
   }
-  if (c.blocked().size() > limits.cell_count) {
-    out.error = "coverage delta claims " + std::to_string(c.blocked().size()) + " blocked cells, the grid has " +
-                std::to_string(limits.cell_count);
+  if (c.hits().size() > limits.max_hits) {
+    out.error = "coverage delta with " + std::to_string(c.hits().size()) + " obstacle hits (limit " +
+                std::to_string(limits.max_hits) + ")";
     return out;
   }
-  for (const auto cell : c.blocked()) {
-    if (cell >= limits.cell_count) {
-      out.error = "blocked cell " + std::to_string(cell) + " out of range [0, " + std::to_string(limits.cell_count) + ")";
+  for (const auto key : c.hits()) {
+    if (!limits.hit_raster.valid(key)) {
+      out.error = "obstacle hit " + std::to_string(key) + " is no raster point of the field";
       return out;
     }
-    if (!d.blocked.empty() && cell <= d.blocked.back()) {
-      out.error = "blocked cells not strictly increasing at " + std::to_string(cell);
+    if (!d.hits.empty() && key <= d.hits.back()) {
+      out.error = "obstacle hits not strictly increasing at " + std::to_string(key);
       return out;
     }
-    d.blocked.push_back(cell);
+    d.hits.push_back(key);
   }
   out.value = std::move(d);
   return out;
@@ -325,6 +325,8 @@ SampleLimits limits_of(const MissionConfig& mission, std::uint32_t cell_count) {
   l.obstacle_rays = mission.obstacles.empty() ? 0 : static_cast<std::size_t>(mission.obstacle_sensing.rays);
   l.sensing_range = mission.obstacle_range();
   l.proximity_range = mission.proximity_range();
+  l.hit_raster = HitRaster(mission.grid_length() / 8.0, mission.field.width, mission.field.height);
+  l.max_hits = 16U * cell_count;
   std::sort(l.target_ids.begin(), l.target_ids.end());
   return l;
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "common/messages.hpp"
+#include "common/hit_raster.hpp"
 #include "common/mission.hpp"
 #include "swarm.h"
 
@@ -26,6 +27,9 @@ struct SampleLimits {
   double sensing_range = 0.0;
   /// Reach (m) of the collision-avoidance sensing: the farthest neighbour or target body.
   double proximity_range = 0.0;
+  /// The raster of shared obstacle hits (ObstacleMap), and the most hits a delta may carry.
+  HitRaster hit_raster{1.0, 0.0, 0.0};
+  std::size_t max_hits = 0;
 };
 
 /// The limits of a mission: its robots, grid cells and targets.

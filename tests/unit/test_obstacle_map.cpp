@@ -27,6 +27,7 @@ ObstacleMap circle_around(const Grid& grid, const Shape& shape, const Vec2& cent
     const Pose2 pose{centre + radius * Vec2(std::cos(a), std::sin(a)), a + std::numbers::pi / 2.0};
     map.observe(pose, ray_ring({shape}, pose, kRays, kReach));
   }
+  map.update();
   return map;
 }
 
@@ -78,6 +79,7 @@ TEST(ObstacleMap, OneSideSeenBlocksOnlyWhatItsHitsEnclose) {
     const Pose2 pose{{x, 15.0 - std::sqrt(std::max(0.0, 36.0 - (x - 15.0) * (x - 15.0))) - 0.6}, 0.0};
     map.observe(pose, ray_ring({disk}, pose, kRays, kReach));
   }
+  map.update();
   int blocked = 0;
   for (CellIndex c = 0; c < static_cast<CellIndex>(grid.cell_count()); ++c) {
     if (!map.blocked(c)) continue;
@@ -99,12 +101,40 @@ TEST(ObstacleMap, AnObstacleThatMovedAwayLeavesNothingBlockedOnceSeenFree) {
       const Pose2 pose{Vec2(10.0, 10.0) + 3.6 * Vec2(std::cos(a), std::sin(a)), a + std::numbers::pi / 2.0};
       map.observe(pose, ray_ring({shape}, pose, kRays, kReach));
     }
+    map.update();
   };
   orbit(Shape::circle({10.0, 10.0}, 3.0));
   ASSERT_FALSE(map.blocked_cells().empty());
   const Shape moved = Shape::circle({25.0, 10.0}, 3.0);  // out of the rays' reach
   orbit(moved);
   EXPECT_TRUE(map.blocked_cells().empty());
+}
+
+TEST(ObstacleMap, HitsSharedByTheRobotsOfEachSideBlockTheWholeFootprint) {
+  // Two robots each pass one half of a big disk: alone, each blocks a sliver of its own
+  // half; with the other's hits, each map blocks the disk's whole inside.
+  const Grid grid(FieldSpec{30.0, 30.0}, kL);
+  const Shape disk = Shape::circle({15.0, 15.0}, 6.0);
+  ObstacleMap south(grid, kRays, kReach, kMargin), north(grid, kRays, kReach, kMargin);
+  for (int k = 0; k <= 200; ++k) {
+    const double a = std::numbers::pi * k / 200.0;
+    const Pose2 top{Vec2(15.0, 15.0) + 6.6 * Vec2(std::cos(a), std::sin(a)), a + std::numbers::pi / 2.0};
+    const Pose2 bottom{Vec2(15.0, 15.0) + 6.6 * Vec2(std::cos(-a), std::sin(-a)), -a - std::numbers::pi / 2.0};
+    north.observe(top, ray_ring({disk}, top, kRays, kReach));
+    south.observe(bottom, ray_ring({disk}, bottom, kRays, kReach));
+  }
+  south.update();
+  const std::size_t alone = south.blocked_cells().size();
+  for (ObstacleMap::Key k : south.hits()) EXPECT_TRUE(north.valid_key(k));
+  north.set_peer_hits(0, south.hits());
+  south.set_peer_hits(1, north.hits());
+  EXPECT_TRUE(south.update());
+  north.update();
+  EXPECT_EQ(north.blocked_cells(), south.blocked_cells());
+  EXPECT_GT(2 * south.blocked_cells().size(), 3 * alone);  // the far half too
+  expect_footprint(grid, south, disk, kMargin + kL / 4.0);
+  EXPECT_FALSE(south.valid_key(-5));
+  EXPECT_FALSE(south.valid_key((std::int64_t{1} << 40) - 1));
 }
 
 TEST(ObstacleMap, BadParametersAreRejected) {

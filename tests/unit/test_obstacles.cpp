@@ -316,52 +316,55 @@ TEST(ObstaclesClosedLoop, CellsDeepInsideLargeObstaclesAreLearnedBlockedAndSkipp
   }
 }
 
-TEST(AgentCoreObstacles, BlockedCellsAreLearnedSharedAndCountAsDone) {
+TEST(AgentCoreObstacles, HitsAreSharedAndEveryAgentBlocksTheSameCells) {
   MissionConfig m = default_scenario();
   m.field = FieldSpec{20.0, 20.0};
   m.robots.count = 2;
+  m.lockstep.exchange_period = 10;
   ObstacleSpec disk;
   disk.id = 1;
   disk.centre = Vec2(10.0, 10.0);
-  disk.radius = 3.0;
+  disk.radius = 4.0;
   m.obstacles = {disk};
   const Grid grid(m.field, m.grid_length());
   const Shape shape = shape_of(disk);
-  AgentCore a(m, 0), b(m, 1);
-  // Robot 0 drives once around the disk, 0.6 m off it; robot 1 stays in a corner.
-  SensingFrame far;
-  far.robot = 1;
-  far.odometry.position = Vec2(1.0, 1.0);
-  b.observe(far);
-  for (int k = 0; k <= 200; ++k) {
-    const double angle = 2.0 * std::numbers::pi * k / 200.0;
+  // Robot 0 drives round the north half of the disk, robot 1 round the south half, 0.6 m
+  // off it; a third core like robot 0 gets no peer hits.
+  AgentCore a(m, 0), b(m, 1), alone(m, 0);
+  auto frame = [&](RobotId robot, Step step, double angle) {
     SensingFrame f;
-    f.robot = 0;
-    f.step = static_cast<Step>(k);
-    f.odometry = Pose2{disk.centre + 3.6 * Vec2(std::cos(angle), std::sin(angle)), angle + std::numbers::pi / 2.0};
+    f.robot = robot;
+    f.step = step;
+    f.odometry = Pose2{disk.centre + 4.6 * Vec2(std::cos(angle), std::sin(angle)), angle + std::numbers::pi / 2.0};
     f.obstacles = ray_ring({shape}, f.odometry, m.obstacle_sensing.rays, m.obstacle_range());
-    a.observe(f);
+    return f;
+  };
+  for (AgentCore* core : {&a, &alone}) core->observe(frame(0, 0, 0.0));
+  b.observe(frame(1, 0, 0.0));
+  const std::vector<PeerState> starts{a.state(), b.state()};
+  for (AgentCore* core : {&a, &b, &alone}) core->partition(starts);
+  for (Step k = 1; k <= 200; ++k) {
+    const double angle = std::numbers::pi * static_cast<double>(k) / 200.0;
+    for (AgentCore* core : {&a, &alone}) core->observe(frame(0, k, angle));
+    b.observe(frame(1, k, -angle));
   }
-  int blocked = 0;
+  ASSERT_TRUE(a.exchange_due(200));
+  const CoverageDelta da = a.take_delta(), db = b.take_delta();
+  EXPECT_FALSE(da.hits.empty());
+  a.merge(db);
+  b.merge(da);
+  (void)alone.take_delta();
+  for (AgentCore* core : {&a, &b, &alone}) (void)core->decide();
+  EXPECT_EQ(a.blocked(), b.blocked());
+  int shared = 0, own_only = 0;
   for (CellIndex c = 0; c < static_cast<CellIndex>(grid.cell_count()); ++c) {
+    own_only += alone.blocked()[c];
     if (!a.blocked()[c]) continue;
-    ++blocked;
+    ++shared;
     EXPECT_TRUE(contains(shape, grid.centre(c))) << "free cell " << c << " blocked";
   }
-  EXPECT_GT(blocked, 12);  // most of the 22 centres inside
-  const CoverageDelta d = a.take_delta();
-  ASSERT_EQ(static_cast<int>(d.blocked.size()), blocked);
-  b.merge(d);
-  EXPECT_EQ(b.blocked(), a.blocked());
-  // An older claim does not undo a newer one; a newer, empty one does.
-  CoverageDelta stale = d;
-  stale.step = 100;
-  stale.blocked.clear();
-  b.merge(stale);
-  EXPECT_EQ(b.blocked(), a.blocked());
-  stale.step = 300;
-  b.merge(stale);
-  EXPECT_EQ(std::count(b.blocked().begin(), b.blocked().end(), 1), 0);
+  EXPECT_GT(shared, 30);          // of the 39 centres inside
+  EXPECT_GT(2 * shared, 3 * own_only);  // one half alone blocks about half
 }
 
 TEST(ObstaclesClosedLoop, ARobotBacksOffASlowObstacleComingAtIt) {

@@ -26,17 +26,23 @@ TEST(Samples, RoundTripOfACoverageDelta) {
   EXPECT_EQ(back.value->sightings[0].position, Vec2(3.0, 4.0));
 }
 
-TEST(Samples, BlockedCellsRoundTripAndBadOnesAreRejected) {
-  CoverageDelta d{2, 30, Vec2(0.5, 1.5), {}, {}, {3, 7, 99}};
-  const auto back = dds::from_sample(dds::to_sample(d), kLimits);
+TEST(Samples, ObstacleHitsRoundTripAndBadOnesAreRejected) {
+  dds::SampleLimits limits = kLimits;
+  limits.hit_raster = HitRaster(0.1, 10.0, 10.0);
+  limits.max_hits = 3;
+  const HitRaster& r = limits.hit_raster;
+  CoverageDelta d{2, 30, Vec2(0.5, 1.5), {}, {}, {r.key_of(Vec2(1.0, 1.0)), r.key_of(Vec2(2.0, 5.0))}};
+  const auto back = dds::from_sample(dds::to_sample(d), limits);
   ASSERT_TRUE(back.value) << back.error;
-  EXPECT_EQ(back.value->blocked, d.blocked);
-  for (const std::vector<CellIndex>& bad : {std::vector<CellIndex>{3, 100}, std::vector<CellIndex>{7, 3},
-                                           std::vector<CellIndex>{5, 5}}) {
-    d.blocked = bad;
-    const auto r = dds::from_sample(dds::to_sample(d), kLimits);
-    EXPECT_FALSE(r.value);
-    EXPECT_NE(r.error.find("blocked cell"), std::string::npos) << r.error;
+  EXPECT_EQ(back.value->hits, d.hits);
+  const auto inside = r.key_of(Vec2(3.0, 3.0));
+  for (const std::vector<std::int64_t>& bad :
+       {std::vector<std::int64_t>{inside, r.key_of(Vec2(12.0, 3.0))}, std::vector<std::int64_t>{inside, -1},
+        std::vector<std::int64_t>{inside, inside}, std::vector<std::int64_t>{1, 2, 3, 4}}) {
+    d.hits = bad;
+    const auto rejected = dds::from_sample(dds::to_sample(d), limits);
+    EXPECT_FALSE(rejected.value);
+    EXPECT_NE(rejected.error.find("obstacle hit"), std::string::npos) << rejected.error;
   }
 }
 
