@@ -30,6 +30,8 @@ std::string to_json(const RunSummary& s, int indent) {
   j["collisions"] = s.collisions;
   j["collisions_by_kind"] = {
       {"robot_robot", s.robot_collisions}, {"robot_target", s.target_collisions}, {"robot_obstacle", s.obstacle_collisions}};
+  j["min_obstacle_clearance_m"] =
+      s.min_obstacle_clearance ? nlohmann::ordered_json(*s.min_obstacle_clearance) : nullptr;
   j["time_to_trap"] = s.time_to_trap ? nlohmann::ordered_json(*s.time_to_trap) : nullptr;
   if (s.traps.empty()) {
     j["ring_radius_ratio"] = nullptr;
@@ -92,6 +94,7 @@ RunSummary summary_from_json(const std::string& text) {
     kinds.at("robot_robot").get_to(s.robot_collisions);
     kinds.at("robot_target").get_to(s.target_collisions);
     kinds.at("robot_obstacle").get_to(s.obstacle_collisions);
+    if (!j.at("min_obstacle_clearance_m").is_null()) s.min_obstacle_clearance = j.at("min_obstacle_clearance_m").get<double>();
     if (!j.at("time_to_trap").is_null()) s.time_to_trap = j.at("time_to_trap").get<std::int64_t>();
     if (!j.at("robots_per_target").is_null()) {
       for (const auto& [id, r] : j.at("robots_per_target").items()) {
@@ -145,6 +148,7 @@ std::string to_table(const RunSummary& s) {
   row("collisions", std::to_string(s.collisions) + " (robot-robot " + std::to_string(s.robot_collisions) +
                         ", robot-target " + std::to_string(s.target_collisions) + ", robot-obstacle " +
                         std::to_string(s.obstacle_collisions) + ")");
+  if (s.min_obstacle_clearance) row("min_obstacle_clearance_m", num(*s.min_obstacle_clearance, 3));
   if (!s.traps.empty()) {
     row("time_to_trap", s.time_to_trap ? std::to_string(*s.time_to_trap) : "-");
     for (const auto& t : s.traps) {

@@ -62,6 +62,9 @@ struct RunSummary {
   int robot_collisions = 0;
   int target_collisions = 0;
   int obstacle_collisions = 0;
+  /// Smallest gap (m) between a robot's body and an obstacle at the end of any step
+  /// (negative: overlap); empty without obstacles.
+  std::optional<double> min_obstacle_clearance;
   /// First step at whose end every target had its robots on the ring; empty if never.
   std::optional<std::int64_t> time_to_trap;
   /// Per target, at the end (trapping scenarios only).

@@ -62,6 +62,10 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
     const double speed = t.motion.waypoints.empty() ? t.motion.velocity.norm() : t.motion.speed;
     target_speed_limit_ = std::max(target_speed_limit_, speed);
   }
+  for (const auto& o : mission.obstacles) {
+    const double speed = o.motion.waypoints.empty() ? o.motion.velocity.norm() : o.motion.speed;
+    obstacle_speed_limit_ = std::max(obstacle_speed_limit_, speed);
+  }
   target_clearance_ = 2.0 * body + target_body;
   obstacle_clearance_ = 2.0 * body;  // a body and a body's margin
   if (self >= mission.robots.count) {
@@ -383,6 +387,7 @@ ControllerOutput AgentCore::decide() {
   in.pose = pose_;
   in.target_bodies = target_bodies_;
   in.target_speed_limit = target_speed_limit_;
+  in.obstacle_speed_limit = obstacle_speed_limit_;
   in.robot_clearance = robot_clearance_;
   in.target_clearance = target_clearance_;
   in.obstacle_offsets = localization_->offsets(last_->obstacles, pose_);

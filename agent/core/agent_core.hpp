@@ -159,6 +159,7 @@ class AgentCore {
   double obstacle_clearance_ = 0.0;
   /// The fastest target of the mission (m per step), for collision avoidance.
   double target_speed_limit_ = 0.0;
+  double obstacle_speed_limit_ = 0.0;
   HelpAssignment assignment_;
   /// Uncovered cells per Voronoi cell (by owner) and the sum of their centres, kept
   /// up to date as cells get covered.

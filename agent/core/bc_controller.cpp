@@ -340,7 +340,14 @@ Vec2 apply_limits(Vec2 velocity, const ControllerInput& in, double range) {
     add_half_gap_planes(planes, {r.offset}, in.robot_clearance);
     if (r.ring_mate && planes.size() > first) planes.back().allowed += frame.dot(planes.back().toward);
   }
+  // Obstacle hits carry no identity to track: half the gap, or if less, the whole gap
+  // less what the fastest obstacle of the mission closes in a step.
+  const std::size_t first_obstacle = planes.size();
   add_half_gap_planes(planes, in.obstacle_offsets, in.obstacle_clearance);
+  for (std::size_t i = first_obstacle; i < planes.size(); ++i) {
+    const double gap = 2.0 * planes[i].allowed;  // d - clearance
+    planes[i].allowed = std::min(planes[i].allowed, gap - in.obstacle_speed_limit);
+  }
   add_moving_body_planes(planes, in.target_bodies, in.target_clearance, in.target_speed_limit);
   return keep_clearance(velocity, planes);
 }
@@ -378,7 +385,7 @@ ControllerOutput BcController::roam_step(const ControllerInput& in, RandomStream
   return free_move(heading_ * speed + params_.a * repulsion_with_tumble(in.neighbour_offsets, rng), in);
 }
 
-void BcController::note_stuck(const std::optional<CellIndex>& goal, bool stuck, Step step) {
+void BcController::expire_set_aside(Step step) {
   for (std::size_t i = 0; i < set_aside_.size();) {
     if (set_aside_until_[i] > step) {
       ++i;
@@ -387,6 +394,9 @@ void BcController::note_stuck(const std::optional<CellIndex>& goal, bool stuck, 
     set_aside_.erase(set_aside_.begin() + static_cast<std::ptrdiff_t>(i));
     set_aside_until_.erase(set_aside_until_.begin() + static_cast<std::ptrdiff_t>(i));
   }
+}
+
+void BcController::note_stuck(const std::optional<CellIndex>& goal, bool stuck, Step step) {
   if (goal != pursued_) {
     pursued_ = goal;
     stuck_on_pursued_ = 0;
@@ -401,6 +411,7 @@ void BcController::note_stuck(const std::optional<CellIndex>& goal, bool stuck, 
 
 ControllerOutput BcController::step(const ControllerInput& in, RandomStream& rng) {
   if (in.trap) return trap_step(in, rng);
+  expire_set_aside(in.step);
   ControllerOutput out;
   const Vec2& p = in.pose.position;
   const double l = grid_->cell_length();

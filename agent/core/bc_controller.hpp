@@ -113,9 +113,10 @@ class BcController final : public Controller {
   int stuck_on_pursued_ = 0;
   std::vector<CellIndex> set_aside_;
   std::vector<Step> set_aside_until_;
-  /// Sets the goal aside once the robot got stuck kGiveUpAfterStuck times on it; drops
-  /// expired entries.
+  /// Sets the goal aside once the robot got stuck kGiveUpAfterStuck times on it.
   void note_stuck(const std::optional<CellIndex>& goal, bool stuck, Step step);
+  /// Takes back the goals set aside until `step` or earlier.
+  void expire_set_aside(Step step);
 };
 
 }  // namespace swarm

@@ -101,6 +101,9 @@ struct ControllerInput {
   std::vector<Vec2> obstacle_offsets;
   /// Distance (m) to keep between the robot's centre and an obstacle (body + margin).
   double obstacle_clearance = 0.0;
+  /// The fastest an obstacle of the mission moves (m per step, from the scenario; 0 when
+  /// all stand still).
+  double obstacle_speed_limit = 0.0;
   /// Set when the robot is trapping: the controller then ignores the search area.
   std::optional<TrapGoal> trap;
 };

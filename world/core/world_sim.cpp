@@ -433,7 +433,10 @@ void WorldSim::update_contacts() {
   std::set<std::pair<RobotId, int>> blocked;
   for (std::size_t k = 0; k < obstacles_.size(); ++k) {
     for (const auto& r : robots_) {
-      if (!r.alive || distance_to(obstacle_shapes_[k], r.pose.position) > mission_.robots.body_radius + 1e-9) continue;
+      if (!r.alive) continue;
+      const double gap = distance_to(obstacle_shapes_[k], r.pose.position) - mission_.robots.body_radius;
+      if (!min_obstacle_clearance_ || gap < *min_obstacle_clearance_) min_obstacle_clearance_ = gap;
+      if (gap > 1e-9) continue;
       const auto pair = std::make_pair(r.id, obstacles_[k].id);
       if (!obstacle_contacts_.count(pair)) ++obstacle_collisions_;
       blocked.insert(pair);
@@ -487,6 +490,7 @@ RunSummary WorldSim::summary() const {
   s.target_collisions = target_collisions_;
   s.obstacle_collisions = obstacle_collisions_;
   s.collisions = robot_collisions_ + target_collisions_ + obstacle_collisions_;
+  s.min_obstacle_clearance = min_obstacle_clearance_;
   s.steps = step_;
   s.silent_robot_steps = silent_robot_steps_;
   s.rejected_samples = rejected_commands_;

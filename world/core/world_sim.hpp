@@ -123,6 +123,8 @@ class WorldSim {
   int robot_collisions_ = 0;
   int target_collisions_ = 0;
   int obstacle_collisions_ = 0;
+  /// Smallest gap (m) seen between a robot's body and an obstacle, at the end of a step.
+  std::optional<double> min_obstacle_clearance_;
   std::int64_t silent_robot_steps_ = 0;
   std::int64_t rejected_commands_ = 0;
   std::vector<TargetDetection> detections_;
