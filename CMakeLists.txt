@@ -12,6 +12,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 # Warnings as errors for the project's own code (generated code gets its own flags).
 set(SWARM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Werror)
+# GCC 12 at -O3 (Release) reports std::string concatenation in libstdc++ itself under
+# -Wrestrict (GCC bug 105329, a false positive): kept as a warning, not an error there.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  list(APPEND SWARM_WARNINGS -Wno-error=restrict)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)

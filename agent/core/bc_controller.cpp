@@ -437,7 +437,9 @@ ControllerOutput BcController::step(const ControllerInput& in, RandomStream& rng
       }
     }
     if (!goal) {  // nothing left to cover: hold still (out of an obstacle's way), or roam
-      if (in.area.roam_when_done) return roam_step(in, rng);
+      // Only goals set aside are left: roam meanwhile, so that the robot tries them
+      // again from elsewhere.
+      if (in.area.roam_when_done || !set_aside_.empty()) return roam_step(in, rng);
       last_step_length_ = 0.0;
       out.command.velocity = limited(Vec2(0.0, 0.0), in);
       return out;
