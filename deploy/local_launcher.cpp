@@ -116,10 +116,29 @@ void parse_progress(std::string& buffer, const ProgressFn& progress) {
 
 }  // namespace
 
+namespace {
+
+bool any_segment_file() {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator("/dev/shm", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("fastrtps_", 0) == 0 && name.rfind("fastrtps_port", 0) != 0) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 void clean_dead_shared_memory(int domain) {
   // Segments (and their locks) of dead participants: Fast DDS's own tool (fastdds-tools).
-  if (std::system("fastdds shm clean > /dev/null 2>&1") != 0) {
-    spdlog::debug("'fastdds shm clean' failed");
+  // Once (in ctest, not reproduced since) a segment of a just-stopped child was left
+  // behind, so a second pass follows when segment files remain.
+  for (int pass = 0; pass < 2; ++pass) {
+    if (pass > 0) {
+      if (!any_segment_file()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    if (std::system("fastdds shm clean > /dev/null 2>&1") != 0) spdlog::debug("'fastdds shm clean' failed");
   }
   // Port files of this domain that no live process holds: a port is in use while some
   // process holds the flock of its "_el" file (Fast DDS's RobustExclusiveLock). The tool
