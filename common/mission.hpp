@@ -92,7 +92,9 @@ struct MotionSpec {
   std::vector<Vec2> waypoints;
   double speed = 0.0;
 
-  bool moving() const { return !waypoints.empty() ? speed > 0.0 : velocity.squaredNorm() > 0.0; }
+  bool moving() const { return top_speed() > 0.0; }
+  /// Speed (m per step) of the motion: `speed` on waypoints, else |velocity|.
+  double top_speed() const { return !waypoints.empty() ? speed : velocity.norm(); }
 };
 
 struct TargetSpec {

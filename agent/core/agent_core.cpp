@@ -59,13 +59,9 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
   double target_body = 0.0;
   for (const auto& t : mission.targets) {
     target_body = std::max(target_body, t.body_radius);
-    const double speed = t.motion.waypoints.empty() ? t.motion.velocity.norm() : t.motion.speed;
-    target_speed_limit_ = std::max(target_speed_limit_, speed);
+    target_speed_limit_ = std::max(target_speed_limit_, t.motion.top_speed());
   }
-  for (const auto& o : mission.obstacles) {
-    const double speed = o.motion.waypoints.empty() ? o.motion.velocity.norm() : o.motion.speed;
-    obstacle_speed_limit_ = std::max(obstacle_speed_limit_, speed);
-  }
+  for (const auto& o : mission.obstacles) obstacle_speed_limit_ = std::max(obstacle_speed_limit_, o.motion.top_speed());
   target_clearance_ = 2.0 * body + target_body;
   obstacle_clearance_ = 2.0 * body;  // a body and a body's margin
   if (self >= mission.robots.count) {
@@ -100,12 +96,15 @@ void AgentCore::record_visits(const std::vector<CellIndex>& cells) {
   for (CellIndex c : cells) {
     const bool was_uncovered = !coverage_.covered(c);
     coverage_.add_visit(self_, c);
-    if (!was_uncovered) continue;
-    if (blocked_[c]) {
-      --blocked_uncovered_;  // it counted as done already
-    } else {
-      count_newly_covered(c);
-    }
+    if (was_uncovered) note_covered(c);
+  }
+}
+
+void AgentCore::note_covered(CellIndex c) {
+  if (blocked_[c]) {
+    --blocked_uncovered_;  // it counted as done already
+  } else {
+    count_newly_covered(c);
   }
 }
 
@@ -343,13 +342,7 @@ int AgentCore::merge(const CoverageDelta& delta) {
   newly_covered_.clear();
   const int raised = coverage_.merge(delta, &newly_covered_);
   for (const auto& sighting : delta.sightings) merge_sighting(sighting);
-  for (CellIndex c : newly_covered_) {
-    if (blocked_[c]) {
-      --blocked_uncovered_;
-    } else {
-      count_newly_covered(c);
-    }
-  }
+  for (CellIndex c : newly_covered_) note_covered(c);
   if (delta.robot < peer_hit_steps_.size() && delta.robot != self_ && delta.step >= peer_hit_steps_[delta.robot]) {
     peer_hit_steps_[delta.robot] = delta.step;
     obstacle_map_.set_peer_hits(static_cast<int>(delta.robot), delta.hits);

@@ -78,6 +78,8 @@ class AgentCore {
   void record_visits(const std::vector<CellIndex>& cells);
   /// A cell needs no visit any more (covered, or blocked): the work counts go down.
   void count_newly_covered(CellIndex cell);
+  /// A cell got its first visit: the work counts go down unless it was blocked already.
+  void note_covered(CellIndex cell);
   /// The reverse: a cell no longer blocked and not covered needs a visit again.
   void count_newly_open(CellIndex cell);
   bool done(CellIndex cell) const { return coverage_.covered(cell) || blocked_[cell] != 0; }

@@ -67,12 +67,20 @@ Vec2 obstacle_repulsion(const std::vector<Vec2>& hits, double range, double clea
   return n > 1e-12 ? Vec2(away / n * (strongest * max_speed)) : Vec2(0.0, 0.0);
 }
 
+namespace {
+
+/// The half-gap plane of one offset; none for a coincident one or without clearance.
+ClearancePlane* add_half_gap_plane(std::vector<ClearancePlane>& planes, const Vec2& offset, double clearance) {
+  const double d = offset.norm();
+  if (clearance <= 0.0 || d < 1e-12) return nullptr;
+  planes.push_back({offset / d, 0.5 * (d - clearance)});
+  return &planes.back();
+}
+
+}  // namespace
+
 void add_half_gap_planes(std::vector<ClearancePlane>& planes, const std::vector<Vec2>& offsets, double clearance) {
-  if (clearance <= 0.0) return;
-  for (const Vec2& o : offsets) {
-    const double d = o.norm();
-    if (d >= 1e-12) planes.push_back({o / d, 0.5 * (d - clearance)});
-  }
+  for (const Vec2& o : offsets) add_half_gap_plane(planes, o, clearance);
 }
 
 void add_moving_body_planes(std::vector<ClearancePlane>& planes, const std::vector<MovingBody>& bodies,
@@ -336,9 +344,8 @@ Vec2 apply_limits(Vec2 velocity, const ControllerInput& in, double range) {
   const Vec2 frame = in.trap ? in.trap->target_velocity : Vec2(0.0, 0.0);
   std::vector<ClearancePlane> planes;
   for (const auto& r : in.robots) {
-    const std::size_t first = planes.size();
-    add_half_gap_planes(planes, {r.offset}, in.robot_clearance);
-    if (r.ring_mate && planes.size() > first) planes.back().allowed += frame.dot(planes.back().toward);
+    ClearancePlane* plane = add_half_gap_plane(planes, r.offset, in.robot_clearance);
+    if (plane && r.ring_mate) plane->allowed += frame.dot(plane->toward);
   }
   // Obstacle hits carry no identity to track: half the gap, or if less, the whole gap
   // less what the fastest obstacle of the mission closes in a step.

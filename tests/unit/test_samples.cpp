@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "idl/dds/convert.hpp"
@@ -104,32 +105,22 @@ TEST(Samples, SensingWithUnknownIdsOrBeyondTheProximityRangeIsRejected) {
   ASSERT_EQ(ok.value->first.target_bodies.size(), 2u);
   EXPECT_EQ(ok.value->first.target_bodies[1].id, 9);
   EXPECT_EQ(ok.value->first.target_bodies[1].range, 2.5);
-  auto rejected = [&](const SensingFrame& bad, const std::string& what) {
+  // Each change of the good frame makes it rejected, naming what is wrong.
+  const std::vector<std::pair<std::function<void(SensingFrame&)>, std::string>> cases{
+      {[](SensingFrame& b) { b.neighbours[0].id = 5; }, "neighbours: robot_id 5"},  // robots 0..4
+      {[](SensingFrame& b) { b.neighbours[0].id = 1; }, "neighbours: the sensing robot"},
+      {[](SensingFrame& b) { b.neighbours[0].range = 2.6; }, "beyond the proximity range"},
+      {[](SensingFrame& b) { b.targets[0].id = 5; }, "targets: target 5"},
+      {[](SensingFrame& b) { b.target_bodies[1].id = 3; }, "target_bodies: target 3"},
+      {[](SensingFrame& b) { b.target_bodies[1].range = 3.0; }, "target_bodies: target 9 beyond"},
+      {[](SensingFrame& b) { b.target_bodies[0].bearing = std::nan(""); }, "target_bodies: non-finite"}};
+  for (const auto& [change, what] : cases) {
+    SensingFrame bad = f;
+    change(bad);
     const auto r = dds::from_sample(dds::to_sample(bad, {0, 1}), kLimits);
     EXPECT_FALSE(r.value) << what;
     EXPECT_NE(r.error.find(what), std::string::npos) << r.error;
-  };
-  SensingFrame bad = f;
-  bad.neighbours[0].id = 5;  // robots 0..4
-  rejected(bad, "neighbours: robot_id 5");
-  bad = f;
-  bad.neighbours[0].id = 1;  // the sensing robot itself
-  rejected(bad, "neighbours: the sensing robot");
-  bad = f;
-  bad.neighbours[0].range = 2.6;
-  rejected(bad, "beyond the proximity range");
-  bad = f;
-  bad.targets[0].id = 5;
-  rejected(bad, "targets: target 5");
-  bad = f;
-  bad.target_bodies[1].id = 3;
-  rejected(bad, "target_bodies: target 3");
-  bad = f;
-  bad.target_bodies[1].range = 3.0;
-  rejected(bad, "target_bodies: target 9 beyond");
-  bad = f;
-  bad.target_bodies[0].bearing = std::nan("");
-  rejected(bad, "target_bodies: non-finite");
+  }
 }
 
 TEST(Samples, ObstacleReadingsRoundTripAndBadOnesAreRejected) {
