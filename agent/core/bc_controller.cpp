@@ -17,6 +17,11 @@ constexpr double kLaneChangeCost = 2.0;
 /// the rest first and comes back from another side.
 constexpr int kGiveUpAfterStuck = 10;
 constexpr Step kSetAsideSteps = 300;
+/// Following a boundary: at most this many steps per goal, and turning about after this
+/// many steps stuck (a robot in the way, the field's edge), at most twice.
+constexpr Step kFollowSteps = 1500;
+constexpr int kFollowStuckTurnabout = 5;
+constexpr int kFollowTurnabouts = 2;
 
 bool wanted(CellIndex cell, const CoverageReplica& coverage, const SearchArea& area) {
   if (coverage.covered(cell) || (area.blocked && (*area.blocked)[cell])) return false;
@@ -65,6 +70,30 @@ Vec2 obstacle_repulsion(const std::vector<Vec2>& hits, double range, double clea
   }
   const double n = away.norm();
   return n > 1e-12 ? Vec2(away / n * (strongest * max_speed)) : Vec2(0.0, 0.0);
+}
+
+bool obstacle_ahead(const std::vector<Vec2>& hits, const Vec2& direction, double reach, double half_width) {
+  for (const Vec2& h : hits) {
+    const double along = h.dot(direction);
+    const double across = std::abs(direction.x() * h.y() - direction.y() * h.x());
+    if (along > 0.0 && along < reach && across < half_width) return true;
+  }
+  return false;
+}
+
+Vec2 boundary_direction(const std::vector<Vec2>& hits, int side, double keep) {
+  const Vec2* nearest = nullptr;
+  for (const Vec2& h : hits) {
+    if (h.norm() > 1e-12 && (!nearest || h.norm() < nearest->norm())) nearest = &h;
+  }
+  if (!nearest) return Vec2(0.0, 0.0);
+  const double d = nearest->norm();
+  const Vec2 toward = *nearest / d;
+  const Vec2 tangent = side > 0 ? Vec2(-toward.y(), toward.x()) : Vec2(toward.y(), -toward.x());
+  // Toward the obstacle when farther than `keep`, away when nearer, at most 45 degrees.
+  const double steer = std::clamp((d - keep) / std::max(keep, 1e-12), -1.0, 1.0);
+  const Vec2 direction = tangent + steer * toward;
+  return direction / direction.norm();
 }
 
 namespace {
@@ -409,11 +438,75 @@ void BcController::note_stuck(const std::optional<CellIndex>& goal, bool stuck, 
     stuck_on_pursued_ = 0;
   }
   if (!goal || !stuck || ++stuck_on_pursued_ < kGiveUpAfterStuck) return;
-  const auto at = std::upper_bound(set_aside_.begin(), set_aside_.end(), *goal);
+  set_aside(*goal, step);
+}
+
+void BcController::set_aside(CellIndex goal, Step step) {
+  const auto at = std::upper_bound(set_aside_.begin(), set_aside_.end(), goal);
+  if (at != set_aside_.begin() && *(at - 1) == goal) return;
   set_aside_until_.insert(set_aside_until_.begin() + (at - set_aside_.begin()), step + kSetAsideSteps);
-  set_aside_.insert(at, *goal);
+  set_aside_.insert(at, goal);
   pursued_.reset();
   travel_goal_.reset();
+  follow_.reset();
+}
+
+void BcController::maybe_start_follow(CellIndex goal, const Vec2& aim, bool stuck, const ControllerInput& in) {
+  const Vec2 to_goal = aim - in.pose.position;
+  const double distance = to_goal.norm();
+  const double range = grid_->sensing_range();
+  if (follow_ || !stuck || distance < 1e-9) return;
+  const Vec2 direction = to_goal / distance;
+  if (!obstacle_ahead(in.obstacle_offsets, direction, std::min(distance, range), 0.5 * range)) return;
+  // The way round that starts closer to the goal's direction.
+  const Vec2 left = boundary_direction(in.obstacle_offsets, 1, 0.5 * range);
+  const Vec2 right = boundary_direction(in.obstacle_offsets, -1, 0.5 * range);
+  follow_ = BoundaryFollow{goal, left.dot(direction) >= right.dot(direction) ? 1 : -1, distance,
+                           in.step + kFollowSteps};
+}
+
+std::optional<ControllerOutput> BcController::follow_step(const Vec2& aim, bool stuck, const ControllerInput& in) {
+  BoundaryFollow& f = *follow_;
+  const Vec2& p = in.pose.position;
+  const double range = grid_->sensing_range();
+  const Vec2 to_goal = aim - p;
+  const double distance = to_goal.norm();
+  if (distance < 1e-9 || in.step >= f.until) {
+    if (distance >= 1e-9) set_aside(f.goal, in.step);
+    follow_.reset();
+    return std::nullopt;
+  }
+  const Vec2 direction = to_goal / distance;
+  if (distance < f.start_distance - grid_->cell_length() &&
+      !obstacle_ahead(in.obstacle_offsets, direction, std::min(distance, range), 0.5 * range)) {
+    follow_.reset();  // round it: on to the goal
+    return std::nullopt;
+  }
+  if (stuck && ++f.stuck >= kFollowStuckTurnabout) {
+    f.stuck = 0;
+    if (++f.turnabouts > kFollowTurnabouts) {
+      set_aside(f.goal, in.step);
+      return std::nullopt;
+    }
+    f.side = -f.side;
+  }
+  Vec2 along = boundary_direction(in.obstacle_offsets, f.side, 0.5 * range);
+  // Lost sight of the boundary (past a corner): turn toward the side it was on.
+  if (along.squaredNorm() == 0.0) {
+    along = heading_.squaredNorm() > 0.0 ? rotated(heading_, -f.side * 0.25 * std::numbers::pi) : direction;
+  }
+  // At most half the sensing range a step, so that the rays keep the boundary in sight
+  // round a polygon's corner.
+  const double speed = std::min(in.max_speed, 0.5 * range);
+  ControllerOutput out;
+  out.goal = f.goal;
+  const Vec2 velocity = along * speed;
+  last_step_length_ = velocity.norm();
+  out.command.velocity = limited(velocity, in);
+  heading_ = along;
+  travel_goal_.reset();
+  lane_end_.reset();
+  return out;
 }
 
 ControllerOutput BcController::step(const ControllerInput& in, RandomStream& rng) {
@@ -432,6 +525,10 @@ ControllerOutput BcController::step(const ControllerInput& in, RandomStream& rng
   } else {
     lane_end_.reset();
     std::optional<CellIndex> goal;
+    if (follow_ && !wanted(follow_->goal, *in.coverage, in.area)) follow_.reset();
+    if (follow_) {
+      if (auto out_follow = follow_step(lanes_.aim(follow_->goal), stuck, in)) return *out_follow;
+    }
     if (travel_goal_ && !stuck && wanted(*travel_goal_, *in.coverage, in.area) &&
         (lanes_.aim(*travel_goal_) - p).norm() > 3.0 * l) {
       goal = travel_goal_;
@@ -454,6 +551,10 @@ ControllerOutput BcController::step(const ControllerInput& in, RandomStream& rng
     out.goal = goal;
     note_stuck(goal, stuck, in.step);
     aim = aim_for(*goal, p, in);
+    maybe_start_follow(*goal, aim, stuck, in);
+    if (follow_) {
+      if (auto out_follow = follow_step(aim, stuck, in)) return *out_follow;
+    }
     if ((aim - lanes_.aim(*goal)).squaredNorm() > 0.0) lane_end_ = aim;
   }
   const Vec2 to_goal = aim - p;

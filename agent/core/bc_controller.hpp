@@ -54,6 +54,16 @@ std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, c
 /// @param hits obstacle hit points relative to the robot (m)
 Vec2 obstacle_repulsion(const std::vector<Vec2>& hits, double range, double clearance, double max_speed);
 
+/// Whether an obstacle hit lies in the corridor ahead of the robot along the unit vector
+/// `direction`: nearer than `reach` (m) along it and within `half_width` (m) of its line.
+bool obstacle_ahead(const std::vector<Vec2>& hits, const Vec2& direction, double reach, double half_width);
+
+/// The direction (unit vector) that follows an obstacle's boundary: along the tangent at
+/// the nearest hit, with the obstacle on the right for `side` = +1 (counter-clockwise
+/// around it) or on the left for `side` = -1, and steered toward the distance `keep` (m)
+/// from it. Zero when there is no hit.
+Vec2 boundary_direction(const std::vector<Vec2>& hits, int side, double keep);
+
 /// The limits every controller applies to its velocity (m per step): the obstacles'
 /// repulsion (reach: half the sensing range `range`), the speed limit, then the
 /// clearance from every robot sensed (within the proximity range; in the target's moving
@@ -113,6 +123,26 @@ class BcController final : public Controller {
   int stuck_on_pursued_ = 0;
   std::vector<CellIndex> set_aside_;
   std::vector<Step> set_aside_until_;
+  /// Going around an obstacle between the robot and its goal (a bug algorithm): Algorithm
+  /// 1's random turn frees a robot from a local minimum of the field, not from behind an
+  /// obstacle many cells long. The robot follows the boundary from where it got stuck,
+  /// and leaves it once the way to the goal is clear and it is nearer to the goal than
+  /// where it started.
+  struct BoundaryFollow {
+    CellIndex goal = 0;
+    int side = 1;  ///< +1: the obstacle on the right; -1: on the left
+    double start_distance = 0.0;  ///< to the goal when the robot started following (m)
+    Step until = 0;  ///< gives up (sets the goal aside) at this step
+    int stuck = 0;  ///< steps stuck while following since the last turn-about
+    int turnabouts = 0;
+  };
+  std::optional<BoundaryFollow> follow_;
+  /// Starts following if the robot is stuck with an obstacle ahead on the way to `aim`.
+  void maybe_start_follow(CellIndex goal, const Vec2& aim, bool stuck, const ControllerInput& in);
+  /// One step along the boundary, or none once the robot leaves it (or gives up).
+  std::optional<ControllerOutput> follow_step(const Vec2& aim, bool stuck, const ControllerInput& in);
+  /// Sets `goal` aside for kSetAsideSteps.
+  void set_aside(CellIndex goal, Step step);
   /// Sets the goal aside once the robot got stuck kGiveUpAfterStuck times on it.
   void note_stuck(const std::optional<CellIndex>& goal, bool stuck, Step step);
   /// Takes back the goals set aside until `step` or earlier.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "common/obstacle_geometry.hpp"
 #include "agent/core/agent_core.hpp"
@@ -386,21 +387,38 @@ TEST(ObstaclesClosedLoop, ARobotBacksOffASlowObstacleComingAtIt) {
 namespace swarm {
 namespace {
 
-/// Fig. 9: a robot with an obstacle between it and the only cell left to cover, exactly
-/// in line. Runs `controller` in the world for `steps` steps. @returns whether the
-/// world counted a visit of that cell.
-bool reaches_the_cell_behind(Controller& controller, int steps, bool with_obstacle = true) {
-  MissionConfig m = default_scenario();
-  m.field = FieldSpec{12.0, 12.0};
-  m.robots.count = 1;
-  const Grid grid(m.field, m.grid_length());
-  const CellIndex goal = grid.index(7, 5);  // centre (8.49, 6.22)
+/// A robot with an obstacle between it and the only cell left to cover, exactly in line.
+struct CellBehind {
+  FieldSpec field{12.0, 12.0};
+  int goal_col = 7;  ///< the goal cell, in the row of the start
+  int goal_row = 5;
+  double start_x = 4.0;
+  std::optional<ObstacleSpec> obstacle;
+};
+
+/// Fig. 9: the disk of radius 1 m at x = 6.8 between a start at x = 4 and the cell
+/// centred at (8.49, 6.22), all exactly in line.
+CellBehind fig9_layout(bool with_obstacle = true) {
+  CellBehind layout;
+  const Grid grid(layout.field, default_scenario().grid_length());
   ObstacleSpec wall;
   wall.id = 1;
-  wall.centre = Vec2(6.8, grid.centre(goal).y());
+  wall.centre = Vec2(6.8, grid.centre(layout.goal_col, layout.goal_row).y());
   wall.radius = 1.0;
-  if (with_obstacle) m.obstacles = {wall};
-  m.robots.positions = {Vec2(4.0, grid.centre(goal).y())};
+  if (with_obstacle) layout.obstacle = wall;
+  return layout;
+}
+
+/// Runs `controller` in the world of `layout` for `steps` steps. @returns whether the
+/// world counted a visit of the goal cell, and collisions in `collisions`.
+bool reaches_the_cell_behind(Controller& controller, int steps, const CellBehind& layout, int* collisions = nullptr) {
+  MissionConfig m = default_scenario();
+  m.field = layout.field;
+  m.robots.count = 1;
+  const Grid grid(m.field, m.grid_length());
+  const CellIndex goal = grid.index(layout.goal_col, layout.goal_row);
+  if (layout.obstacle) m.obstacles = {*layout.obstacle};
+  m.robots.positions = {Vec2(layout.start_x, grid.centre(goal).y())};
   m.termination.stop_on_full_coverage = false;
   WorldSim world(m);
   CoverageReplica coverage(1, grid.cell_count());
@@ -410,10 +428,10 @@ bool reaches_the_cell_behind(Controller& controller, int steps, bool with_obstac
   std::vector<std::uint8_t> all(static_cast<std::size_t>(grid.cell_count()), 1);
   RandomStream rng = make_stream(5, 0);
   MissionFrameLocalization localization;
-  for (int k = 0; k < steps; ++k) {
-    if (world.coverage().visits(goal) > 0) return true;
+  for (int k = 0; k < steps && world.coverage().visits(goal) == 0; ++k) {
     const SensingFrame s = world.sense(0);
     ControllerInput in;
+    in.step = k;
     in.pose = s.odometry;
     in.coverage = &coverage;
     in.area.own_cell = &all;
@@ -423,6 +441,7 @@ bool reaches_the_cell_behind(Controller& controller, int steps, bool with_obstac
     in.obstacle_clearance = 2.0 * m.robots.body_radius;
     world.advance({controller.step(in, rng).command});
   }
+  if (collisions) *collisions = world.summary().collisions;
   return world.coverage().visits(goal) > 0;
 }
 
@@ -432,9 +451,49 @@ TEST(LocalMinimum, ApfStaysStuckBehindTheObstacleAndBcLeaves) {
   ApfController apf(m.controller.bc, grid);
   BcController bc(m.controller.bc, grid);
   ApfController apf_free(m.controller.bc, grid);
-  EXPECT_TRUE(reaches_the_cell_behind(apf_free, 500, false));  // without the obstacle it gets there
-  EXPECT_FALSE(reaches_the_cell_behind(apf, 500));
-  EXPECT_TRUE(reaches_the_cell_behind(bc, 500));
+  EXPECT_TRUE(reaches_the_cell_behind(apf_free, 500, fig9_layout(false)));  // without the obstacle it gets there
+  EXPECT_FALSE(reaches_the_cell_behind(apf, 500, fig9_layout()));
+  EXPECT_TRUE(reaches_the_cell_behind(bc, 500, fig9_layout()));
+}
+
+TEST(BoundaryFollow, CorridorAheadAndTangentAgainstAnalyticAnswers) {
+  const Vec2 east(1.0, 0.0);
+  EXPECT_TRUE(obstacle_ahead({Vec2(0.5, 0.1)}, east, 0.8, 0.4));
+  EXPECT_FALSE(obstacle_ahead({Vec2(0.5, 0.5)}, east, 0.8, 0.4));  // beside the corridor
+  EXPECT_FALSE(obstacle_ahead({Vec2(-0.5, 0.0)}, east, 0.8, 0.4));  // behind
+  EXPECT_FALSE(obstacle_ahead({Vec2(0.9, 0.0)}, east, 0.8, 0.4));  // beyond reach
+  // A wall 0.4 m to the east, the distance kept: north with it on the right, south on the left.
+  EXPECT_NEAR((boundary_direction({Vec2(0.4, 0.0), Vec2(0.5, 0.3)}, 1, 0.4) - Vec2(0.0, 1.0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((boundary_direction({Vec2(0.4, 0.0)}, -1, 0.4) - Vec2(0.0, -1.0)).norm(), 0.0, 1e-12);
+  // Twice as far: 45 degrees toward it; at half the distance 26.6 degrees away.
+  const Vec2 far = boundary_direction({Vec2(0.8, 0.0)}, 1, 0.4);
+  EXPECT_NEAR(far.x(), std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(far.y(), std::sqrt(0.5), 1e-12);
+  const Vec2 near = boundary_direction({Vec2(0.2, 0.0)}, 1, 0.4);
+  EXPECT_NEAR(std::atan2(near.x(), near.y()), -std::atan(0.5), 1e-12);
+  EXPECT_EQ(boundary_direction({}, 1, 0.4), Vec2(0.0, 0.0));
+}
+
+TEST(BoundaryFollow, BcGoesRoundABarManyCellsLongAndApfStaysStuck) {
+  // A bar 10 m long across the way to the one cell left: the random turn of Algorithm 1
+  // alone does not get round it in 600 steps (it had set the goal aside and roamed).
+  CellBehind layout;
+  layout.field = FieldSpec{20.0, 14.0};
+  layout.goal_col = 12;
+  layout.goal_row = 6;
+  layout.start_x = 3.0;
+  ObstacleSpec bar;
+  bar.id = 1;
+  bar.vertices = {Vec2(7.0, 2.0), Vec2(8.5, 2.0), Vec2(8.5, 12.0), Vec2(7.0, 12.0)};
+  layout.obstacle = bar;
+  const MissionConfig m = default_scenario();
+  const Grid grid(layout.field, m.grid_length());
+  BcController bc(m.controller.bc, grid);
+  ApfController apf(m.controller.bc, grid);
+  int collisions = -1;
+  EXPECT_TRUE(reaches_the_cell_behind(bc, 600, layout, &collisions));
+  EXPECT_EQ(collisions, 0);
+  EXPECT_FALSE(reaches_the_cell_behind(apf, 600, layout));
 }
 
 TEST(LocalMinimum, ApfIsChosenByName) {
