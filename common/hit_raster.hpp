@@ -1,8 +1,10 @@
 #pragma once
 /// Raster points of obstacle hits as robots share them (agent/core/obstacle_map.hpp):
-/// an L/8 raster over the field's frame, a point named by one 64-bit key.
+/// an L/8 raster over the field's frame, a point named by one 64-bit key, and a hit by
+/// its point and the sector of the direction back to the robot that saw it.
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 
 #include "common/types.hpp"
 
@@ -37,6 +39,23 @@ class HitRaster {
   }
   /// Offset of the key one raster step along x.
   static constexpr Key kSpan = Key{1} << 20;
+
+  /// A hit: point key * kSectors + the sector (of kSectors, counter-clockwise from the
+  /// x axis) of `facing`, the direction (rad) from the hit back to the robot.
+  static constexpr int kSectors = 16;
+  static Key hit_key(Key point, double facing) {
+    const double turns = facing / (2.0 * std::numbers::pi);
+    const auto sector = static_cast<std::int64_t>(std::lround((turns - std::floor(turns)) * kSectors)) % kSectors;
+    return point * kSectors + sector;
+  }
+  static Key point_of_hit(Key hit) { return hit / kSectors; }
+  /// The unit vector of the hit's sector.
+  static Vec2 facing_of(Key hit) {
+    const double angle = 2.0 * std::numbers::pi * static_cast<double>(hit % kSectors) / kSectors;
+    return {std::cos(angle), std::sin(angle)};
+  }
+  /// The key names a hit at a valid() point.
+  bool valid_hit(Key hit) const { return hit >= 0 && valid(point_of_hit(hit)); }
 
  private:
   double quantum_;

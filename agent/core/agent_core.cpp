@@ -17,6 +17,10 @@ constexpr Step kMaxPredictionSteps = 100;
 constexpr Step kLostAfterSteps = 30;
 /// Smallest search radius (m) around a lost target's last sighting.
 constexpr double kMinSearchRadius = 5.0;
+/// In missions with moving obstacles, own obstacle hits not seen again for this many
+/// steps are dropped (ObstacleMap::set_hit_lifetime): long enough that a robot going
+/// round a static obstacle keeps the hits of its far side.
+constexpr Step kMovingObstacleHitLifetime = 150;
 
 }  // namespace
 
@@ -62,6 +66,7 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
     target_speed_limit_ = std::max(target_speed_limit_, t.motion.top_speed());
   }
   for (const auto& o : mission.obstacles) obstacle_speed_limit_ = std::max(obstacle_speed_limit_, o.motion.top_speed());
+  if (obstacle_speed_limit_ > 0.0) obstacle_map_.set_hit_lifetime(kMovingObstacleHitLifetime);
   target_clearance_ = 2.0 * body + target_body;
   obstacle_clearance_ = 2.0 * body;  // a body and a body's margin
   if (self >= mission.robots.count) {
@@ -144,7 +149,7 @@ void AgentCore::observe(const SensingFrame& sensing) {
   // Free rays only matter while the robot holds hits (they drop those of obstacles that
   // moved away); an open field costs nothing.
   if (!sensing.obstacles.empty() || own_hits_) {
-    obstacle_map_.observe(pose_, sensing.obstacles);
+    obstacle_map_.observe(pose_, sensing.obstacles, sensing.step);
     own_hits_ = true;
   }
   track_target_bodies();

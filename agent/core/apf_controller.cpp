@@ -22,7 +22,7 @@ ControllerOutput ApfController::step(const ControllerInput& in, RandomStream& rn
     velocity = params_.a * repulsion(in.neighbour_offsets);
     if (distance > 1e-12) velocity += to_goal / distance * std::min(b, distance);  // attraction
   }
-  out.command.velocity = apply_limits(velocity, in, grid_->sensing_range());
+  out.command.velocity = apply_limits(velocity, in, *grid_);
   return out;
 }
 

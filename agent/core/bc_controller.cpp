@@ -359,9 +359,23 @@ ControllerOutput BcController::free_move(const Vec2& velocity, const ControllerI
   return out;
 }
 
-Vec2 apply_limits(Vec2 velocity, const ControllerInput& in, double range) {
+Vec2 obstacle_push(const std::vector<Vec2>& hits, const Vec2& position, const FieldSpec& field, double range,
+                   double clearance, double max_speed) {
+  Vec2 push = obstacle_repulsion(hits, range, clearance, max_speed);
+  const double speed = push.norm();
+  if (speed < 1e-12) return push;
+  const Vec2 next = position + push;
+  bool slid = false;
+  if ((next.x() < 0.0 && push.x() < 0.0) || (next.x() > field.width && push.x() > 0.0)) push.x() = 0.0, slid = true;
+  if ((next.y() < 0.0 && push.y() < 0.0) || (next.y() > field.height && push.y() > 0.0)) push.y() = 0.0, slid = true;
+  if (slid && push.norm() > 1e-12) push *= speed / push.norm();
+  return push;
+}
+
+Vec2 apply_limits(Vec2 velocity, const ControllerInput& in, const Grid& grid) {
   // Obstacles push from half the sensing range in (cells beside them stay reachable).
-  velocity += obstacle_repulsion(in.obstacle_offsets, 0.5 * range, in.obstacle_clearance, in.max_speed);
+  velocity += obstacle_push(in.obstacle_offsets, in.pose.position, grid.field(), 0.5 * grid.sensing_range(),
+                            in.obstacle_clearance, in.max_speed);
   const double speed = velocity.norm();
   if (speed > in.max_speed) velocity *= in.max_speed / speed;
   // Trapping a moving target: the robots around it move with it, so the half-gap rule
@@ -389,7 +403,7 @@ Vec2 apply_limits(Vec2 velocity, const ControllerInput& in, double range) {
 }
 
 Vec2 BcController::limited(Vec2 velocity, const ControllerInput& in) const {
-  return apply_limits(velocity, in, grid_->sensing_range());
+  return apply_limits(velocity, in, *grid_);
 }
 
 ControllerOutput BcController::roam_step(const ControllerInput& in, RandomStream& rng,

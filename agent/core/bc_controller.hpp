@@ -64,11 +64,18 @@ bool obstacle_ahead(const std::vector<Vec2>& hits, const Vec2& direction, double
 /// from it. Zero when there is no hit.
 Vec2 boundary_direction(const std::vector<Vec2>& hits, int side, double keep);
 
+/// The obstacles' repulsion (obstacle_repulsion) for a robot at `position` in `field`:
+/// where it would push the robot out of the field, slid along the edge (at the same
+/// speed), so a robot that an obstacle pushes against the edge escapes sideways instead
+/// of being pinned.
+Vec2 obstacle_push(const std::vector<Vec2>& hits, const Vec2& position, const FieldSpec& field, double range,
+                   double clearance, double max_speed);
+
 /// The limits every controller applies to its velocity (m per step): the obstacles'
-/// repulsion (reach: half the sensing range `range`), the speed limit, then the
+/// push (obstacle_push, reach: half the grid's sensing range), the speed limit, then the
 /// clearance from every robot sensed (within the proximity range; in the target's moving
 /// frame while trapping a moving target), from obstacles and from target bodies.
-Vec2 apply_limits(Vec2 velocity, const ControllerInput& in, double range);
+Vec2 apply_limits(Vec2 velocity, const ControllerInput& in, const Grid& grid);
 
 class BcController final : public Controller {
  public:

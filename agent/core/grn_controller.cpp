@@ -16,7 +16,7 @@ double grn_morphogen(const Vec2& x, const Vec2& target, double spread) {
 double grn_spread(double ring_radius, double theta) { return ring_radius / std::sqrt(-2.0 * std::log(theta)); }
 
 GrnController::GrnController(const GrnParams& grn, const BcParams& search, const Grid& grid)
-    : params_(grn), search_(search, grid), range_(grid.sensing_range()) {}
+    : params_(grn), search_(search, grid), grid_(&grid) {}
 
 ControllerOutput GrnController::step(const ControllerInput& in, RandomStream& rng) {
   if (!in.trap || in.trap->search_radius) {  // searching, or looking for a lost target
@@ -36,7 +36,7 @@ ControllerOutput GrnController::step(const ControllerInput& in, RandomStream& rn
   const Vec2 regulation(sigmoid(d.x()), sigmoid(d.y()));
   z_ += -params_.c * z_ + params_.b * pull + params_.r * regulation;
   Vec2 velocity = z_ + goal.target_velocity;
-  velocity = apply_limits(velocity, in, range_);  // the same limits as every controller
+  velocity = apply_limits(velocity, in, *grid_);  // the same limits as every controller
   z_ = velocity - goal.target_velocity;  // what the robot could actually do
   ControllerOutput out;
   out.command.velocity = velocity;

@@ -33,7 +33,7 @@ class GrnController final : public Controller {
  private:
   GrnParams params_;
   BcController search_;
-  double range_;  ///< sensing range R (m), for the limits
+  const Grid* grid_;  ///< for the limits
   /// Internal protein z (m per step).
   Vec2 z_{0.0, 0.0};
 };

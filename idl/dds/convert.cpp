@@ -281,7 +281,7 @@ Checked<CoverageDelta> from_sample(const swarm_dds::Coverage& c, const SampleLim
     return out;
   }
   for (const auto key : c.hits()) {
-    if (!limits.hit_raster.valid(key)) {
+    if (!limits.hit_raster.valid_hit(key)) {
       out.error = "obstacle hit " + std::to_string(key) + " is no raster point of the field";
       return out;
     }

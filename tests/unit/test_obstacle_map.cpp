@@ -137,6 +137,76 @@ TEST(ObstacleMap, HitsSharedByTheRobotsOfEachSideBlockTheWholeFootprint) {
   EXPECT_FALSE(south.valid_key((std::int64_t{1} << 40) - 1));
 }
 
+/// Feeds the readings along a polyline path (sampled every 0.25 m) to the map.
+void drive(ObstacleMap& map, const std::vector<Shape>& shapes, const std::vector<Vec2>& path) {
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Vec2 d = path[i + 1] - path[i];
+    const double heading = std::atan2(d.y(), d.x());
+    for (double t = 0.0; t < d.norm(); t += 0.25) {
+      const Pose2 pose{path[i] + t / d.norm() * d, heading};
+      map.observe(pose, ray_ring(shapes, pose, kRays, kReach));
+    }
+  }
+  map.update();
+}
+
+TEST(ObstacleMap, APocketOfTouchingBarsIsFreeOnceRobotsLookedIn) {
+  // A U of three touching convex bars, open to the north: one group of hits whose convex
+  // hull covers the pocket. The pocket's centres lie in front of the inner walls.
+  const Grid grid(FieldSpec{30.0, 30.0}, kL);
+  const std::vector<Shape> u = {Shape::polygon({{10.0, 10.0}, {11.0, 10.0}, {11.0, 20.0}, {10.0, 20.0}}),
+                                Shape::polygon({{19.0, 10.0}, {20.0, 10.0}, {20.0, 20.0}, {19.0, 20.0}}),
+                                Shape::polygon({{10.0, 8.5}, {20.0, 8.5}, {20.0, 10.0}, {10.0, 10.0}})};
+  auto in_u = [&](const Vec2& p) { return contains(u[0], p) || contains(u[1], p) || contains(u[2], p); };
+  auto in_pocket = [](const Vec2& p) { return p.x() > 11.0 && p.x() < 19.0 && p.y() > 10.0 && p.y() < 20.0; };
+  ObstacleMap map(grid, kRays, kReach, kMargin);
+  // Round the outside, in at the mouth, a sweep of the pocket and out.
+  std::vector<Vec2> path = {{11.6, 20.6}, {9.4, 20.6}, {9.4, 7.9}, {20.6, 7.9}, {20.6, 20.6}, {18.4, 20.6}};
+  for (int row = 0; row <= 8; ++row) {  // y from 19.4 down to 10.6
+    const double y = 19.4 - 1.1 * row;
+    path.push_back({row % 2 ? 11.6 : 18.4, y});
+    path.push_back({row % 2 ? 18.4 : 11.6, y});
+  }
+  drive(map, u, path);
+  int blocked = 0, pocket = 0;
+  for (CellIndex c = 0; c < static_cast<CellIndex>(grid.cell_count()); ++c) {
+    const Vec2 p = grid.centre(c);
+    if (in_pocket(p)) ++pocket;
+    if (!map.blocked(c)) continue;
+    ++blocked;
+    EXPECT_TRUE(in_u(p)) << "free centre (" << p.x() << ", " << p.y() << ") blocked";
+  }
+  EXPECT_GT(pocket, 50);
+  // The bottom bar (1.5 m thick) has centres deeper than the margin.
+  EXPECT_GT(blocked, 0);
+}
+
+TEST(ObstacleMap, WithALifetimeHitsNotSeenAgainExpire) {
+  // A robot that saw an obstacle and drove off beyond its rays: without a lifetime the
+  // hits (and blocked cells) stay; with one they go once not seen for that long.
+  const Grid grid(FieldSpec{30.0, 20.0}, kL);
+  const Shape disk = Shape::circle({10.0, 10.0}, 3.0);
+  for (const Step lifetime : {Step{0}, Step{50}}) {
+    ObstacleMap map(grid, kRays, kReach, kMargin);
+    map.set_hit_lifetime(lifetime);
+    for (int k = 0; k < 400; ++k) {
+      const double a = 2.0 * std::numbers::pi * k / 400.0;
+      const Pose2 pose{Vec2(10.0, 10.0) + 3.6 * Vec2(std::cos(a), std::sin(a)), a + std::numbers::pi / 2.0};
+      map.observe(pose, ray_ring({disk}, pose, kRays, kReach), static_cast<Step>(k / 10));  // steps 0..39
+    }
+    map.update();
+    ASSERT_FALSE(map.blocked_cells().empty());
+    const Pose2 away{Vec2(25.0, 10.0), 0.0};
+    map.observe(away, ray_ring({disk}, away, kRays, kReach), 60);
+    map.update();
+    EXPECT_FALSE(map.blocked_cells().empty()) << "within the lifetime of the last hits seen";
+    map.observe(away, ray_ring({disk}, away, kRays, kReach), 100);
+    map.update();
+    EXPECT_EQ(map.blocked_cells().empty(), lifetime > 0) << "lifetime " << lifetime;
+    EXPECT_EQ(map.hits().empty(), lifetime > 0);
+  }
+}
+
 TEST(ObstacleMap, BadParametersAreRejected) {
   const Grid grid(FieldSpec{5.0, 5.0}, kL);
   EXPECT_THROW(ObstacleMap(grid, 0, kReach, kMargin), std::invalid_argument);

@@ -32,13 +32,15 @@ TEST(Samples, ObstacleHitsRoundTripAndBadOnesAreRejected) {
   limits.hit_raster = HitRaster(0.1, 10.0, 10.0);
   limits.max_hits = 3;
   const HitRaster& r = limits.hit_raster;
-  CoverageDelta d{2, 30, Vec2(0.5, 1.5), {}, {}, {r.key_of(Vec2(1.0, 1.0)), r.key_of(Vec2(2.0, 5.0))}};
+  CoverageDelta d{2, 30, Vec2(0.5, 1.5), {}, {},
+                  {HitRaster::hit_key(r.key_of(Vec2(1.0, 1.0)), 0.3), HitRaster::hit_key(r.key_of(Vec2(2.0, 5.0)), -2.0)}};
   const auto back = dds::from_sample(dds::to_sample(d), limits);
   ASSERT_TRUE(back.value) << back.error;
   EXPECT_EQ(back.value->hits, d.hits);
-  const auto inside = r.key_of(Vec2(3.0, 3.0));
+  const auto inside = HitRaster::hit_key(r.key_of(Vec2(3.0, 3.0)), 1.0);
   for (const std::vector<std::int64_t>& bad :
-       {std::vector<std::int64_t>{inside, r.key_of(Vec2(12.0, 3.0))}, std::vector<std::int64_t>{inside, -1},
+       {std::vector<std::int64_t>{inside, HitRaster::hit_key(r.key_of(Vec2(12.0, 3.0)), 1.0)},
+        std::vector<std::int64_t>{inside, -1},
         std::vector<std::int64_t>{inside, inside}, std::vector<std::int64_t>{1, 2, 3, 4}}) {
     d.hits = bad;
     const auto rejected = dds::from_sample(dds::to_sample(d), limits);
