@@ -377,7 +377,8 @@ TEST(ObstaclesClosedLoop, ARobotBacksOffASlowObstacleComingAtIt) {
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const RunSummary s = run_inproc(field_with({mover}, seed));
     EXPECT_TRUE(s.full_coverage) << "seed " << seed;
-    EXPECT_EQ(s.collisions, 0) << "seed " << seed << " rr " << s.robot_collisions << " ro " << s.obstacle_collisions << " step " << s.steps;
+    EXPECT_EQ(s.collisions, 0) << "seed " << seed << " (robot-robot " << s.robot_collisions << ", robot-obstacle "
+                               << s.obstacle_collisions << ")";
   }
 }
 
