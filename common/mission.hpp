@@ -46,6 +46,11 @@ struct BcParams {
   /// of one, and no cell centre is within R of two lane lines. false = the paper's rule:
   /// steer to cell centres.
   bool sweep_lanes = false;
+  /// When a robot dies, its Voronoi cell's grid cells go to the live robot whose start
+  /// is nearest, so they are searched at once as part of a live robot's own cell. false
+  /// = the paper's way: they keep their high concentration and draw robots once those
+  /// have covered their own.
+  bool repartition_on_failure = true;
 };
 
 /// Parameters of the GRN entrapping baseline (agent/core/grn_controller.hpp).
@@ -170,6 +175,13 @@ struct FailureSpec {
   int step = 1;
 };
 
+/// K robots that die at steps drawn from the scenario seed (expand_random_failures).
+struct RandomFailuresSpec {
+  int count = 0;
+  int first_step = 1;
+  int last_step = 1000;
+};
+
 struct MissionConfig {
   std::string name = "default";
   std::uint64_t seed = 1;
@@ -185,6 +197,8 @@ struct MissionConfig {
   TerminationSpec termination;
   LockstepSpec lockstep;
   std::vector<FailureSpec> failures;
+  /// Drawn into `failures` once the seed and robot count are final (mission options).
+  RandomFailuresSpec random_failures;
 
   /// Grid length L = R * sqrt(2) (m), SPEC.md.
   double grid_length() const { return sensing_range * std::sqrt(2.0); }

@@ -20,6 +20,9 @@ using RandomStream = std::mt19937_64;
 /// Stream id of the world's own randomness (placement, noise).
 inline constexpr std::uint64_t kWorldStream = 0xFFFF'0000'0000'0001ULL;
 
+/// Stream id of the draw of random failures (expand_random_failures).
+inline constexpr std::uint64_t kFailureStream = 0xFFFF'0000'0000'0002ULL;
+
 /// Independent stream for (seed, stream_id); stream_id is a robot id or kWorldStream.
 inline RandomStream make_stream(std::uint64_t seed, std::uint64_t stream_id) {
   return RandomStream(splitmix64(splitmix64(seed) ^ splitmix64(stream_id + 0x5157ULL)));

@@ -49,14 +49,21 @@ std::string to_json(const RunSummary& s, int indent) {
     j["angular_uniformity"] = uniformity;
     j["robots_per_target"] = robots;
   }
-  j["takeover_steps"] = nullptr;
+  // The run's takeover: the longest of its failures, once every one is taken over.
+  std::optional<std::int64_t> takeover;
+  bool all_taken_over = !s.failures.empty();
   nlohmann::ordered_json failures = nlohmann::ordered_json::array();
   for (const auto& f : s.failures) {
     failures.push_back({{"robot", f.robot},
                         {"step", f.step},
                         {"uniformity_before", f.uniformity_before ? nlohmann::ordered_json(*f.uniformity_before) : nullptr},
-                        {"respace_steps", f.respace_steps ? nlohmann::ordered_json(*f.respace_steps) : nullptr}});
+                        {"respace_steps", f.respace_steps ? nlohmann::ordered_json(*f.respace_steps) : nullptr},
+                        {"cells_left", f.cells_left},
+                        {"takeover_steps", f.takeover_steps ? nlohmann::ordered_json(*f.takeover_steps) : nullptr}});
+    all_taken_over = all_taken_over && f.takeover_steps.has_value();
+    if (f.takeover_steps) takeover = std::max(takeover.value_or(0), *f.takeover_steps);
   }
+  j["takeover_steps"] = all_taken_over ? nlohmann::ordered_json(*takeover) : nullptr;
   j["failures"] = failures;
   j["steps"] = s.steps;
   j["silent_robot_steps"] = s.silent_robot_steps;
@@ -104,9 +111,13 @@ RunSummary summary_from_json(const std::string& text) {
       }
     }
     for (const auto& f : j.at("failures")) {
-      RobotFailure rf{f.at("robot").get<int>(), f.at("step").get<std::int64_t>(), std::nullopt, std::nullopt};
+      RobotFailure rf;
+      rf.robot = f.at("robot").get<int>();
+      rf.step = f.at("step").get<std::int64_t>();
       if (!f.at("uniformity_before").is_null()) rf.uniformity_before = f.at("uniformity_before").get<double>();
       if (!f.at("respace_steps").is_null()) rf.respace_steps = f.at("respace_steps").get<std::int64_t>();
+      rf.cells_left = f.at("cells_left").get<int>();
+      if (!f.at("takeover_steps").is_null()) rf.takeover_steps = f.at("takeover_steps").get<std::int64_t>();
       s.failures.push_back(rf);
     }
     j.at("steps").get_to(s.steps);
@@ -162,6 +173,8 @@ std::string to_table(const RunSummary& s) {
     std::string text = "at step " + std::to_string(f.step);
     if (f.uniformity_before) text += ", uniformity before " + num(*f.uniformity_before, 3);
     if (f.uniformity_before) text += ", re-spaced after " + (f.respace_steps ? std::to_string(*f.respace_steps) + " steps" : std::string("-"));
+    text += ", " + std::to_string(f.cells_left) + " cells of its own left, taken over after " +
+            (f.takeover_steps ? std::to_string(*f.takeover_steps) + " steps" : std::string("-"));
     row(name.c_str(), text);
   }
   row("silent_robot_steps", std::to_string(s.silent_robot_steps));

@@ -34,6 +34,12 @@ struct RobotFailure {
   /// Trapping: steps from the failure until every target again had its (new) quota on
   /// the ring with angular_uniformity >= 0.9; empty if that never happened.
   std::optional<std::int64_t> respace_steps;
+  /// Search: free cells of the robot's Voronoi cell (among the start positions, the
+  /// partition the agents search by) still uncovered at the failure.
+  int cells_left = 0;
+  /// Search: takeover_steps of SPEC.md, steps from the failure until every one of those
+  /// cells is covered; empty if that never happened.
+  std::optional<std::int64_t> takeover_steps;
 };
 
 struct RunSummary {

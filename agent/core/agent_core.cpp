@@ -257,6 +257,7 @@ void AgentCore::partition(const std::vector<PeerState>& initial_states) {
   }
   cell_polygon_ = bounded_voronoi_cells(sites, mission_.field)[self_];
   owner_ = nearest_site_of_cells(grid_, sites);
+  sites_ = sites;
   own_cell_.assign(owner_.size(), 0);
   for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
   count_work();
@@ -433,7 +434,31 @@ void AgentCore::set_live(const std::vector<RobotId>& live) {
     if (j < positions_.size()) positions_[j].reset();
     // Reassign now, as every agent does at this same step, so nobody waits for the dead.
     if (trapping_ && last_) reassign_targets();
+    if (mission_.controller.bc.repartition_on_failure && !owner_.empty()) repartition_cells_of(static_cast<RobotId>(j));
   }
+}
+
+void AgentCore::repartition_cells_of(RobotId dead) {
+  // Every agent holds the same sites and the same dead robots at this step: the same
+  // new owners. Ties go to the lowest id, as in nearest_site_of_cells.
+  bool changed = false;
+  for (std::size_t c = 0; c < owner_.size(); ++c) {
+    if (owner_[c] != dead) continue;
+    const Vec2 p = grid_.centre(static_cast<CellIndex>(c));
+    std::optional<RobotId> best;
+    for (std::size_t i = 0; i < sites_.size(); ++i) {
+      if (dead_[i]) continue;
+      if (!best || (sites_[i] - p).squaredNorm() < (sites_[*best] - p).squaredNorm()) best = static_cast<RobotId>(i);
+    }
+    if (!best) return;  // nobody left
+    owner_[c] = *best;
+    own_cell_[c] = *best == self_ ? 1 : 0;
+    changed = true;
+  }
+  if (!changed) return;
+  count_work();
+  cell_mask_owner_ = -2;  // rebuild the mask of the cell worked in
+  set_work_area(works_in_ == static_cast<int>(dead) ? self_ : works_in_);
 }
 
 void AgentCore::reassign_targets() {

@@ -147,8 +147,13 @@ class AgentCore {
   std::map<int, TargetReport> known_targets_;
   std::vector<TargetReport> pending_reports_;
   bool leading_ = false;
-  /// Voronoi owner of every grid cell.
+  /// Voronoi owner of every grid cell (a dead robot's cells go to live robots when
+  /// repartition_on_failure).
   std::vector<RobotId> owner_;
+  /// The robots' start positions: the Voronoi sites.
+  std::vector<Vec2> sites_;
+  /// Hands the cells of the dead robot `dead` to the live robot with the nearest start.
+  void repartition_cells_of(RobotId dead);
   /// Last known position of every robot (from its coverage deltas; own pose for self).
   std::vector<std::optional<Vec2>> positions_;
   std::vector<Step> position_steps_;

@@ -35,6 +35,8 @@ struct MissionOptions {
   std::vector<std::string> set;
   /// Scheduled failures "ID@STEP" (SIGKILL of that agent, the world drops the robot).
   std::vector<std::string> kills;
+  /// K robots die at seeded random steps (random_failures { count: K }).
+  int random_kills = -1;
 
   void add_to(CLI::App& app) {
     app.add_option("--scenario", scenario, "scenario file (.pbtxt); default: the built-in default mission")
@@ -51,6 +53,10 @@ struct MissionOptions {
     app.add_option("--kill", kills, "robot ID dies at the start of step STEP (ID@STEP, repeatable): its agent "
                                     "process gets SIGKILL, the swarm takes over")
         ->take_all();
+    app.add_option("--random-kills", random_kills,
+                   "K robots (none of those of --kill) die at steps drawn from the seed, uniform in the "
+                   "scenario's random_failures window (default steps 1..1000)")
+        ->check(CLI::Range(0, 100000));
   }
 
   /// The arguments that reproduce these options in a child process.
@@ -64,6 +70,7 @@ struct MissionOptions {
     if (domain >= 0) a.insert(a.end(), {"--domain", std::to_string(domain)});
     for (const auto& snippet : set) a.insert(a.end(), {"--set", snippet});
     for (const auto& k : kills) a.insert(a.end(), {"--kill", k});
+    if (random_kills >= 0) a.insert(a.end(), {"--random-kills", std::to_string(random_kills)});
     return a;
   }
 
@@ -72,6 +79,7 @@ struct MissionOptions {
   MissionConfig load() const {
     std::vector<std::string> overrides = set;
     for (const auto& k : kills) overrides.push_back(kill_override(k));
+    if (random_kills >= 0) overrides.push_back("random_failures { count: " + std::to_string(random_kills) + " }");
     MissionConfig m = scenario.empty() ? default_scenario(overrides) : load_scenario_file(scenario, overrides);
     if (robots > 0) {
       if (!m.robots.positions.empty() && static_cast<int>(m.robots.positions.size()) != robots) {
@@ -84,6 +92,7 @@ struct MissionOptions {
     if (!controller.empty()) m.controller.name = controller;
     if (max_steps > 0) m.termination.max_steps = max_steps;
     if (domain >= 0) m.lockstep.domain_id = domain;
+    expand_random_failures(m);
     validate_mission(m);
     return m;
   }

@@ -3,14 +3,17 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <random>
 #include <set>
 #include <sstream>
 #include <vector>
 
 #include "agent/core/controller.hpp"
+#include "common/rng.hpp"
 #include "common/obstacle_geometry.hpp"
 #include "scenario.pb.h"
 
@@ -233,6 +236,7 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
   m.controller.bc.help_min_work_per_travel = bc.help_min_work_per_travel();
   v.range(at("help_min_work_per_travel"), bc.help_min_work_per_travel(), 1.0, 1000.0);
   m.controller.bc.sweep_lanes = bc.sweep_lanes();
+  m.controller.bc.repartition_on_failure = bc.repartition_on_failure();
 
   std::set<int> ids;
   for (int i = 0; i < s.target_size(); ++i) {
@@ -268,6 +272,11 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
     if (!failing.insert(f.robot()).second) v.fail({{"failure", i}, {"robot"}}, "robot fails twice");
     m.failures.push_back(FailureSpec{f.robot(), f.step()});
   }
+  const auto& rf = s.random_failures();
+  v.range({{"random_failures"}, {"count"}}, rf.count(), 0, 100000);
+  v.range({{"random_failures"}, {"first_step"}}, rf.first_step(), 1, 1e7);
+  v.range({{"random_failures"}, {"last_step"}}, rf.last_step(), rf.first_step(), 1e7);
+  m.random_failures = RandomFailuresSpec{rf.count(), rf.first_step(), rf.last_step()};
 
   const auto& tr = s.trapping();
   m.trapping.enabled = tr.enabled();
@@ -349,6 +358,27 @@ MissionConfig default_scenario(const std::vector<std::string>& overrides) {
     lockstep { domain_id: 0 exchange_period: 10 }
   )pb";
   return parse_scenario(kDefault, "<built-in default scenario>", overrides);
+}
+
+void expand_random_failures(MissionConfig& mission) {
+  auto& spec = mission.random_failures;
+  if (spec.count == 0) return;
+  std::vector<int> candidates;
+  for (int r = 0; r < mission.robots.count; ++r) {
+    const bool listed = std::any_of(mission.failures.begin(), mission.failures.end(),
+                                    [r](const FailureSpec& f) { return f.robot == r; });
+    if (!listed) candidates.push_back(r);
+  }
+  if (spec.count > static_cast<int>(candidates.size())) {
+    throw ScenarioError("random_failures.count (--random-kills) " + std::to_string(spec.count) + ": only " +
+                        std::to_string(candidates.size()) + " of the " + std::to_string(mission.robots.count) +
+                        " robots have no failure scheduled");
+  }
+  RandomStream rng = make_stream(mission.seed, kFailureStream);
+  std::shuffle(candidates.begin(), candidates.end(), rng);
+  std::uniform_int_distribution<int> step(spec.first_step, spec.last_step);
+  for (int k = 0; k < spec.count; ++k) mission.failures.push_back(FailureSpec{candidates[static_cast<std::size_t>(k)], step(rng)});
+  spec.count = 0;
 }
 
 void validate_mission(const MissionConfig& mission) {

@@ -22,6 +22,11 @@ MissionConfig parse_scenario(const std::string& text, const std::string& source,
                              const std::vector<std::string>& overrides = {});
 /// @throws ScenarioError if the file cannot be read or is invalid.
 MissionConfig load_scenario_file(const std::string& path, const std::vector<std::string>& overrides = {});
+/// Draws the random failures (random_failures, from the mission's seed stream
+/// kFailureStream) into `failures` and clears the count, so a second call changes
+/// nothing. Call once the seed and the robot count are final.
+/// @throws ScenarioError if more robots should fail than have no failure scheduled.
+void expand_random_failures(MissionConfig& mission);
 /// Checks a mission after command-line overrides (controller name known).
 /// @throws ScenarioError naming the offending option.
 void validate_mission(const MissionConfig& mission);

@@ -28,6 +28,8 @@ class CoverageMetrics {
   bool full() const { return covered_cells_ == free_cells_; }
   std::optional<Step> steps_to_full_coverage() const { return full_step_; }
   std::uint32_t visits(CellIndex c) const { return visits_[c]; }
+  /// The cell needs a visit (its centre lies in no static obstacle).
+  bool free(CellIndex c) const { return free_[c] != 0; }
   /// Free cells with two or more visits, in % of free cells.
   double recovered_rate_pct() const;
   /// (all visits - free cells) / free cells.

@@ -187,6 +187,14 @@ WorldSim::WorldSim(const MissionConfig& mission)
     area_.exclude(start);
   }
   const auto starts = initial_positions(mission_);
+  starts_ = starts;
+  owner_.assign(static_cast<std::size_t>(grid_.cell_count()), 0);
+  for (CellIndex c = 0; c < static_cast<CellIndex>(grid_.cell_count()); ++c) {
+    const Vec2 p = grid_.centre(c);
+    for (std::size_t j = 1; j < starts_.size(); ++j) {
+      if ((starts_[j] - p).squaredNorm() < (starts_[owner_[c]] - p).squaredNorm()) owner_[c] = static_cast<RobotId>(j);
+    }
+  }
   robots_.reserve(starts.size());
   sweeps_.reserve(starts.size());
   for (std::size_t i = 0; i < starts.size(); ++i) {
@@ -284,20 +292,58 @@ void WorldSim::advance(const std::vector<std::optional<VelocityCommand>>& comman
   update_contacts();
   update_detections();
   update_traps();
+  update_takeovers();
   apply_failures();
+}
+
+std::vector<CellIndex> WorldSim::uncovered_cells_of(RobotId robot) const {
+  std::vector<CellIndex> out;
+  for (CellIndex c = 0; c < static_cast<CellIndex>(grid_.cell_count()); ++c) {
+    if (owner_[c] == robot && metrics_.free(c) && metrics_.visits(c) == 0) out.push_back(c);
+  }
+  return out;
+}
+
+void WorldSim::hand_over_cells_of(RobotId dead) {
+  for (CellIndex c = 0; c < static_cast<CellIndex>(grid_.cell_count()); ++c) {
+    if (owner_[c] != dead) continue;
+    const Vec2 p = grid_.centre(c);
+    std::optional<RobotId> best;
+    for (const auto& r : robots_) {
+      if (!r.alive) continue;
+      if (!best || (starts_[r.id] - p).squaredNorm() < (starts_[*best] - p).squaredNorm()) best = r.id;
+    }
+    if (!best) return;
+    owner_[c] = *best;
+  }
+}
+
+void WorldSim::update_takeovers() {
+  for (std::size_t i = 0; i < failures_.size(); ++i) {
+    auto& left = takeover_left_[i];
+    if (failures_[i].takeover_steps) continue;
+    std::erase_if(left, [&](CellIndex c) { return metrics_.visits(c) > 0; });
+    if (left.empty()) failures_[i].takeover_steps = static_cast<std::int64_t>(step_) - failures_[i].step;
+  }
 }
 
 void WorldSim::apply_failures() {
   bool any = false;
   for (const auto& f : mission_.failures) {
     if (static_cast<Step>(f.step) != step_ || !robots_[f.robot].alive) continue;
-    RobotFailure rf{f.robot, static_cast<std::int64_t>(step_), std::nullopt, std::nullopt};
+    RobotFailure rf;
+    rf.robot = f.robot;
+    rf.step = static_cast<std::int64_t>(step_);
     if (!traps_.empty()) {
       double lowest = 1.0;
       for (const auto& t : traps_) lowest = std::min(lowest, t.angular_uniformity);
       rf.uniformity_before = lowest;
     }
     robots_[f.robot].alive = false;
+    takeover_left_.push_back(uncovered_cells_of(static_cast<RobotId>(f.robot)));
+    rf.cells_left = static_cast<int>(takeover_left_.back().size());
+    if (takeover_left_.back().empty()) rf.takeover_steps = 0;
+    if (mission_.controller.bc.repartition_on_failure) hand_over_cells_of(static_cast<RobotId>(f.robot));
     failures_.push_back(rf);
     any = true;
   }

@@ -109,10 +109,24 @@ class WorldSim {
   void update_traps();
   /// Drops the robots whose scheduled failure is at the current step.
   void apply_failures();
+  /// Free cells of `robot`'s Voronoi cell still uncovered: the partition the agents
+  /// search by (owner_).
+  std::vector<CellIndex> uncovered_cells_of(RobotId robot) const;
+  /// repartition_on_failure: the cells of `dead` go to the live robot with the nearest start.
+  void hand_over_cells_of(RobotId dead);
+  /// Records takeover_steps of the failures whose cells are all covered now.
+  void update_takeovers();
 
   MissionConfig mission_;
   Grid grid_;
   std::vector<RobotTruth> robots_;
+  std::vector<Vec2> starts_;
+  /// The Voronoi owner of every grid cell: the robot whose start is nearest (ties: the
+  /// lower id); with repartition_on_failure a dead robot's cells go to the live robot
+  /// with the nearest start, as the agents do.
+  std::vector<RobotId> owner_;
+  /// Per entry of failures_: its cells not yet covered again (uncovered_cells_of).
+  std::vector<std::vector<CellIndex>> takeover_left_;
   std::vector<DiskSweep> sweeps_;
   CoverageMetrics metrics_;
   /// Area within R of the robots' paths, and its share at full coverage.
