@@ -326,6 +326,28 @@ def kill_during_trapping(r):
           f"uniformity {multi['angular_uniformity']['1']:.3f}")
 
 
+def kill_during_search(r):
+    """5 agent processes search; agent 2 gets SIGKILL at step 10 (--kill 2@10): the 4
+    others take over its cells (handed over), coverage completes, and the run equals the
+    in-process one."""
+    domain = 61
+    shm = shm_files()
+    args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--kill", "2@10"]
+    log1, multi, _ = run_multi_and_inproc(r, args, watch_domain=domain, agents=5)
+    if "killed swarm_agent 2" not in log1:
+        fail("the launcher did not kill agent 2")
+    f = multi["failures"]
+    if len(f) != 1 or f[0]["robot"] != 2 or f[0]["step"] != 10:
+        fail(f"failure not recorded: {f}")
+    if f[0]["cells_left"] <= 0 or f[0]["takeover_steps"] is None:
+        fail(f"nothing to take over, or never taken over: {f}")
+    if not multi["full_coverage"] or multi["live_robots"] != 4:
+        fail(f"coverage {multi['coverage_pct']} %, live robots {multi['live_robots']}")
+    check_clean(domain, shm)
+    print(f"ok: agent 2 killed at step 10 with {f[0]['cells_left']} cells of its own left, taken over after "
+          f"{f[0]['takeover_steps']} steps; full coverage in {multi['steps_to_full_coverage']} steps")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("test")
@@ -335,7 +357,7 @@ def main():
     tests = {f.__name__: f for f in (five_agents_full_coverage, same_seed_same_summary, multiprocess_equals_inproc,
                                      malformed_scenario, ctrl_c_cleans_up, crashed_agent_fails_the_run,
                                      timeout_fails_the_run, busy_domain_is_refused, trapping_8_agents,
-                                     kill_during_trapping, obstacles_6_agents)}
+                                     kill_during_trapping, obstacles_6_agents, kill_during_search)}
     if a.test not in tests:
         fail(f"unknown test {a.test}; known: {', '.join(tests)}")
     tests[a.test](Runner(a.bin_dir, a.scenarios))
