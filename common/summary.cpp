@@ -73,6 +73,11 @@ std::string to_json(const RunSummary& s, int indent) {
   j["driver"] = s.driver;
   j["wall_s"] = s.wall_s;
   j["steps_per_s"] = s.steps_per_s;
+  nlohmann::ordered_json lost = nlohmann::ordered_json::object(), latency = nlohmann::ordered_json::object();
+  for (const auto& [robot, t] : s.liveliness_lost_at_s) lost[std::to_string(robot)] = t;
+  for (const auto& [robot, t] : s.detection_latency_s) latency[std::to_string(robot)] = t;
+  j["liveliness_lost_at_s"] = lost;
+  j["detection_latency_s"] = latency;
   return j.dump(indent);
 }
 
@@ -128,6 +133,8 @@ RunSummary summary_from_json(const std::string& text) {
     j.at("driver").get_to(s.driver);
     j.at("wall_s").get_to(s.wall_s);
     j.at("steps_per_s").get_to(s.steps_per_s);
+    for (const auto& [robot, t] : j.at("liveliness_lost_at_s").items()) s.liveliness_lost_at_s[std::stoi(robot)] = t.get<double>();
+    for (const auto& [robot, t] : j.at("detection_latency_s").items()) s.detection_latency_s[std::stoi(robot)] = t.get<double>();
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(std::string("summary JSON: ") + e.what());
   }
@@ -180,6 +187,10 @@ std::string to_table(const RunSummary& s) {
   row("silent_robot_steps", std::to_string(s.silent_robot_steps));
   row("rejected_samples", std::to_string(s.rejected_samples));
   row("live_robots", std::to_string(s.live_robots));
+  for (const auto& [robot, t] : s.detection_latency_s) {
+    const std::string name = "detection of robot " + std::to_string(robot);
+    row(name.c_str(), num(t, 3) + " s after its SIGKILL (liveliness lease)");
+  }
   row("wall_s", num(s.wall_s, 2));
   row("steps_per_s", num(s.steps_per_s, 1));
   return out.str();

@@ -1,6 +1,7 @@
 #pragma once
 /// The summary of one run, with the metric names of SPEC.md.
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -89,6 +90,12 @@ struct RunSummary {
   std::string driver;
   double wall_s = 0.0;
   double steps_per_s = 0.0;
+  /// Multi-process runs (wall time, not a metric of the mission): robot -> when the
+  /// world saw its agent's liveliness lease expire, on the steady clock all processes of
+  /// the host share (s since its epoch).
+  std::map<int, double> liveliness_lost_at_s;
+  /// Robot -> seconds from the launcher's SIGKILL of its agent to that lease expiring.
+  std::map<int, double> detection_latency_s;
 };
 
 /// JSON text of a summary (keys of SPEC.md; not-applicable metrics are null).

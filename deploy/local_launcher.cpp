@@ -270,7 +270,11 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
       Child& c = children[static_cast<std::size_t>(f.robot) + 1];
       if (world_step >= static_cast<Step>(f.step) && !c.killed_on_schedule) {
         c.killed_on_schedule = true;
-        if (c.running) kill(c.pid, SIGKILL);
+        if (c.running) {
+          kill(c.pid, SIGKILL);
+          result.killed_at_s[f.robot] =
+              std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+        }
         spdlog::info("killed {} (pid {}) at step {} as scheduled", c.name, c.pid, world_step);
       }
     }

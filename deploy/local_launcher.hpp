@@ -6,6 +6,7 @@
 #include <sys/types.h>
 
 #include <atomic>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +43,8 @@ struct LocalLaunchResult {
   int world_exit_code = -1;
   pid_t world_pid = -1;
   std::vector<pid_t> agent_pids;
+  /// Robot -> when its agent got SIGKILL (s on the steady clock every process shares).
+  std::map<int, double> killed_at_s;
 };
 
 /// Runs the plan to its end. `interrupt` may be set from a signal handler.

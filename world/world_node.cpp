@@ -17,6 +17,7 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
       sim_(mission),
       limits_(dds::limits_of(mission, static_cast<std::uint32_t>(sim_.grid().cell_count()))),
       commands_inbox_(waker_),
+      liveliness_watch_(mission.robots.count),
       participant_(mission.lockstep.domain_id, "swarm_world", dds::world_participant_id()) {
   for (int i = 0; i < mission_.robots.count; ++i) {
     auto* topic = participant_.topic<swarm_dds::SensingPubSubType>(dds::sensing_topic(i));
@@ -25,6 +26,8 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
   tick_writer_ = participant_.writer(participant_.topic<swarm_dds::TickPubSubType>(dds::kTickTopic), "world_writer");
   command_reader_ = participant_.reader(participant_.topic<swarm_dds::CommandPubSubType>(dds::kCommandTopic),
                                         "agent_reader", &commands_inbox_);
+  state_reader_ = participant_.reader(participant_.topic<swarm_dds::RobotStatePubSubType>(dds::kRobotStateTopic),
+                                      "agent_alive_reader", &liveliness_watch_);
 }
 
 void WorldNode::wait_for_agents() {
@@ -130,6 +133,15 @@ RunSummary WorldNode::run() {
                 sim_.live_robots().size());
 
   RunSummary s = sim_.summary();
+  // The leases of agents that died late in the run may still be running: wait for them
+  // (at most 3 s, a lease being 1 s), so every failure gets its detection time.
+  const auto lease_deadline = Clock::now() + std::chrono::seconds(3);
+  auto all_seen = [&] {
+    s.liveliness_lost_at_s = liveliness_watch_.lost_at_s();
+    return std::all_of(s.failures.begin(), s.failures.end(),
+                       [&](const RobotFailure& f) { return s.liveliness_lost_at_s.count(f.robot) > 0; });
+  };
+  while (!all_seen() && Clock::now() < lease_deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   s.driver = "lockstep-dds";
   s.rejected_samples += rejected_samples_;
   s.wall_s = std::chrono::duration<double>(t_end - t_start).count();

@@ -53,10 +53,13 @@ class WorldNode {
   // The listener outlives the participant (see AgentNode).
   dds::Waker waker_;
   dds::Inbox<swarm_dds::Command> commands_inbox_;
+  /// The agents' robot_state writers carry their liveliness: when each lease expired.
+  dds::LivelinessWatch liveliness_watch_;
   dds::Participant participant_;
   std::vector<eprosima::fastdds::dds::DataWriter*> sensing_writers_;
   eprosima::fastdds::dds::DataWriter* tick_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* command_reader_ = nullptr;
+  eprosima::fastdds::dds::DataReader* state_reader_ = nullptr;
   std::atomic<bool> stop_requested_{false};
   std::int64_t rejected_samples_ = 0;
 };

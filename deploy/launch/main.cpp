@@ -100,7 +100,12 @@ int main(int argc, char** argv) {
         return result.interrupted ? kInterrupted : kRunFailed;
       }
       summary = swarm::summary_from_json(*result.summary_json);
-      json_text = *result.summary_json;
+      // Detection latency: from our SIGKILL to the world seeing the agent's lease expire.
+      for (const auto& [robot, killed] : result.killed_at_s) {
+        const auto lost = summary.liveliness_lost_at_s.find(robot);
+        if (lost != summary.liveliness_lost_at_s.end()) summary.detection_latency_s[robot] = lost->second - killed;
+      }
+      json_text = swarm::to_json(summary) + "\n";
       if (!processes_json.empty()) {
         std::ofstream out(processes_json);
         out << nlohmann::json{{"world_pid", result.world_pid}, {"agent_pids", result.agent_pids}}.dump() << '\n';

@@ -1,5 +1,7 @@
 #include "idl/dds/dds_node.hpp"
 
+#include "swarm.h"
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -107,6 +109,33 @@ int matched_writers(fdds::DataReader* reader) {
   fdds::SubscriptionMatchedStatus status;
   reader->get_subscription_matched_status(status);
   return status.current_count;
+}
+
+void LivelinessWatch::on_data_available(fdds::DataReader* reader) {
+  swarm_dds::RobotState sample;
+  fdds::SampleInfo info;
+  while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data || sample.robot_id() >= robots_) continue;
+    std::lock_guard<std::mutex> lock(mutex_);
+    robot_of_writer_[info.publication_handle] = sample.robot_id();
+  }
+}
+
+void LivelinessWatch::on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) {
+  if (status.not_alive_count_change <= 0) return;
+  const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  std::lock_guard<std::mutex> lock(mutex_);
+  expired_.emplace_back(status.last_publication_handle, now);
+}
+
+std::map<int, double> LivelinessWatch::lost_at_s() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::map<int, double> out;
+  for (const auto& [writer, t] : expired_) {
+    const auto it = robot_of_writer_.find(writer);
+    if (it != robot_of_writer_.end()) out.emplace(it->second, t);  // the first expiry counts
+  }
+  return out;
 }
 
 }  // namespace swarm::dds

@@ -100,6 +100,25 @@ class Waker {
   bool forced_ = false;
 };
 
+/// A robot_state reader's listener for observers: which writer is which robot (from its
+/// samples) and when each writer's liveliness lease expired (steady clock). It only
+/// copies data out; ids are checked against `robots`.
+class LivelinessWatch : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  explicit LivelinessWatch(int robots) : robots_(robots) {}
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
+  void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
+  /// Robot -> the first time its writer's lease expired (s on the steady clock).
+  std::map<int, double> lost_at_s() const;
+
+ private:
+  int robots_;
+  mutable std::mutex mutex_;
+  std::map<eprosima::fastrtps::rtps::InstanceHandle_t, int> robot_of_writer_;
+  std::vector<std::pair<eprosima::fastrtps::rtps::InstanceHandle_t, double>> expired_;
+};
+
 /// A reader's listener that takes every valid sample into a queue (T: generated type).
 template <class T>
 class Inbox : public eprosima::fastdds::dds::DataReaderListener {

@@ -14,7 +14,7 @@ import sys
 import tempfile
 import time
 
-IGNORED_KEYS = {"wall_s", "steps_per_s", "driver"}
+IGNORED_KEYS = {"wall_s", "steps_per_s", "driver", "liveliness_lost_at_s", "detection_latency_s"}
 
 
 def fail(msg):
@@ -343,9 +343,15 @@ def kill_during_search(r):
         fail(f"nothing to take over, or never taken over: {f}")
     if not multi["full_coverage"] or multi["live_robots"] != 4:
         fail(f"coverage {multi['coverage_pct']} %, live robots {multi['live_robots']}")
+    # The world saw agent 2's liveliness lease expire after the SIGKILL (how soon is a
+    # measurement: scripts/bench reliability).
+    latency = multi["detection_latency_s"].get("2")
+    if latency is None or latency <= 0.0:
+        fail(f"the lease expiry of agent 2 was not seen after its SIGKILL: {multi['detection_latency_s']}")
     check_clean(domain, shm)
     print(f"ok: agent 2 killed at step 10 with {f[0]['cells_left']} cells of its own left, taken over after "
-          f"{f[0]['takeover_steps']} steps; full coverage in {multi['steps_to_full_coverage']} steps")
+          f"{f[0]['takeover_steps']} steps; full coverage in {multi['steps_to_full_coverage']} steps; lease expiry seen "
+          f"{latency:.3f} s after the SIGKILL")
 
 
 def main():
