@@ -59,7 +59,13 @@ std::optional<swarm_dds::Sensing> AgentNode::wait_sensing(std::optional<Step> af
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
   while (!stop_requested_) {
     const auto seen = waker_.generation();
-    for (auto& s : sensing_inbox_.drain()) pending_sensing_.push_back(std::move(s));
+    for (auto& s : sensing_inbox_.drain()) {
+      if (const std::string why = sensing_binding_.claim(s.writer, self_); !why.empty()) {
+        reject("sensing", "not from the world's writer: " + why);
+        continue;
+      }
+      pending_sensing_.push_back(std::move(s.sample));
+    }
     drain_peers();
     // Oldest frame newer than the last one handled.
     auto best = pending_sensing_.end();
@@ -81,13 +87,38 @@ std::optional<swarm_dds::Sensing> AgentNode::wait_sensing(std::optional<Step> af
   return std::nullopt;
 }
 
+namespace {
+
+/// The robot a sample speaks for, and its step.
+std::pair<int, Step> origin(const PeerState& s) { return {static_cast<int>(s.robot), s.step}; }
+std::pair<int, Step> origin(const CoverageDelta& d) { return {static_cast<int>(d.robot), d.step}; }
+std::pair<int, Step> origin(const TargetReport& r) { return {static_cast<int>(r.reporter), r.step}; }
+
+}  // namespace
+
+void AgentNode::reject(const char* topic, const std::string& why) {
+  ++stats_.rejected_samples;
+  spdlog::warn("agent {}: rejected a {} sample: {}", self_, topic, why);
+}
+
 template <class Sample, class Handle>
-void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, const char* topic, Handle handle) {
-  for (const auto& sample : inbox.drain()) {
-    auto checked = dds::from_sample(sample, limits_);
+void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, dds::WriterBinding& binding, const char* topic, Handle handle) {
+  // In lockstep a peer is at most one step ahead; two exchanges ahead is a forged step.
+  const Step horizon = stats_.last_step + 2 * static_cast<Step>(mission_.exchange_period()) + 1;
+  for (const auto& received : inbox.drain()) {
+    auto checked = dds::from_sample(received.sample, limits_);
     if (!checked.value) {
-      ++stats_.rejected_samples;
-      spdlog::warn("agent {}: rejected a {} sample: {}", self_, topic, checked.error);
+      reject(topic, checked.error);
+      continue;
+    }
+    const auto [robot, step] = origin(*checked.value);
+    if (const std::string why = binding.claim(received.writer, robot); !why.empty()) {
+      reject(topic, why);
+      continue;
+    }
+    if (step > horizon) {
+      reject(topic, "step " + std::to_string(step) + " of robot " + std::to_string(robot) + " lies beyond step " +
+                        std::to_string(horizon));
       continue;
     }
     handle(*checked.value);
@@ -95,15 +126,15 @@ void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, const char* topic, Handle
 }
 
 void AgentNode::drain_peers() {
-  drain_valid(state_inbox_, "robot_state", [&](const PeerState& state) {
+  drain_valid(state_inbox_, state_binding_, "robot_state", [&](const PeerState& state) {
     if (state.step == 0) initial_states_[state.robot] = state;
   });
-  drain_valid(targets_inbox_, "targets", [&](const TargetReport& report) {
+  drain_valid(targets_inbox_, targets_binding_, "targets", [&](const TargetReport& report) {
     if (core_.merge_target(report)) {
       spdlog::debug("agent {}: target {} reported by robot {}", self_, report.target, report.reporter);
     }
   });
-  drain_valid(coverage_inbox_, "coverage", [&](const CoverageDelta& delta) {
+  drain_valid(coverage_inbox_, coverage_binding_, "coverage", [&](const CoverageDelta& delta) {
     if (delta.robot == self_) return;  // our own delta, already counted
     core_.merge(delta);
     Step& latest = peer_delta_step_[delta.robot];
@@ -163,9 +194,7 @@ AgentNodeStats AgentNode::run() {
     if (!sample) break;
     auto checked = dds::from_sample(*sample, limits_);
     if (!checked.value || sample->robot_id() != self_) {
-      ++stats_.rejected_samples;
-      spdlog::warn("agent {}: rejected a sensing sample: {}", self_,
-                   checked.value ? "it is for robot " + std::to_string(sample->robot_id()) : checked.error);
+      reject("sensing", checked.value ? "it is for robot " + std::to_string(sample->robot_id()) : checked.error);
       continue;
     }
     const Step k = sample->step();
@@ -177,6 +206,7 @@ AgentNodeStats AgentNode::run() {
       // Tells the world this agent read the end of the run (a command for the final
       // step, with no motion), so that the world need not wait for acknowledgements.
       swarm_dds::Command goodbye = dds::to_sample(self_, k, VelocityCommand{});
+      goodbye.rejected_samples(static_cast<std::uint64_t>(stats_.rejected_samples));
       command_writer_->write(&goodbye);
       break;
     }
@@ -233,6 +263,7 @@ AgentNodeStats AgentNode::run() {
 
     const ControllerOutput out = core_.decide();
     swarm_dds::Command command = dds::to_sample(self_, k, out.command);
+    command.rejected_samples(static_cast<std::uint64_t>(stats_.rejected_samples));
     command_writer_->write(&command);
   }
   return stats_;

@@ -53,10 +53,13 @@ class AgentNode {
   /// The next sensing frame after `after` (or of step 0 first).
   std::optional<swarm_dds::Sensing> wait_sensing(std::optional<Step> after);
   void drain_peers();
-  /// Validates every queued sample of `inbox`; counts and logs the bad ones, hands the
-  /// good ones (as core structs) to `handle`.
+  /// Validates every queued sample of `inbox`; counts and logs the bad ones (invalid, of
+  /// a robot from a writer not its own (`binding`), or from more than two exchanges in
+  /// the future), hands the good ones (as core structs) to `handle`.
   template <class Sample, class Handle>
-  void drain_valid(dds::Inbox<Sample>& inbox, const char* topic, Handle handle);
+  void drain_valid(dds::Inbox<Sample>& inbox, dds::WriterBinding& binding, const char* topic, Handle handle);
+  /// Counts and logs a rejected sample.
+  void reject(const char* topic, const std::string& why);
   /// Blocks until every peer endpoint is matched, then creates the command writer.
   void wait_for_peers_matched();
   /// Waits until `missing()` (the number of live peers whose samples have not come yet)
@@ -86,6 +89,8 @@ class AgentNode {
   eprosima::fastdds::dds::DataWriter* command_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* state_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* coverage_writer_ = nullptr;
+  /// Which writer speaks for which robot, per topic (sensing: the world's, for self).
+  dds::WriterBinding sensing_binding_, state_binding_, coverage_binding_, targets_binding_;
   std::vector<swarm_dds::Sensing> pending_sensing_;
   std::map<RobotId, PeerState> initial_states_;
   /// Step of the latest coverage delta merged from each peer.

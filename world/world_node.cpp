@@ -79,7 +79,8 @@ std::vector<std::optional<VelocityCommand>> WorldNode::collect_commands(Step k, 
   const auto deadline = Clock::now() + timeout;
   while (missing > 0) {
     const auto seen = waker_.generation();
-    for (const auto& sample : commands_inbox_.drain()) {
+    for (const auto& received : commands_inbox_.drain()) {
+      const auto& sample = received.sample;
       auto checked = dds::from_sample(sample, limits_);
       if (!checked.value) {
         ++rejected_samples_;
@@ -88,6 +89,12 @@ std::vector<std::optional<VelocityCommand>> WorldNode::collect_commands(Step k, 
       }
       const auto& [step, command] = *checked.value;
       const RobotId id = sample.robot_id();
+      if (const std::string why = command_binding_.claim(received.writer, static_cast<int>(id)); !why.empty()) {
+        ++rejected_samples_;
+        spdlog::warn("world: rejected a command sample: {}", why);
+        continue;
+      }
+      agent_rejected_[id] = std::max(agent_rejected_[id], static_cast<std::int64_t>(sample.rejected_samples()));
       if (step < k) continue;  // late duplicate of an earlier step
       if (step > k || !expected[id]) {
         ++rejected_samples_;
@@ -144,6 +151,7 @@ RunSummary WorldNode::run() {
   while (!all_seen() && Clock::now() < lease_deadline) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   s.driver = "lockstep-dds";
   s.rejected_samples += rejected_samples_;
+  for (const auto& [robot, n] : agent_rejected_) s.rejected_samples += n;
   s.wall_s = std::chrono::duration<double>(t_end - t_start).count();
   s.steps_per_s = s.wall_s > 0.0 ? static_cast<double>(s.steps) / s.wall_s : 0.0;
   spdlog::debug("world: discovery took {:.2f} s", std::chrono::duration<double>(t_start - t0).count());

@@ -4,6 +4,7 @@
 /// timeout), integrates one step, and publishes a tick for observers.
 #include <atomic>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -62,6 +63,10 @@ class WorldNode {
   eprosima::fastdds::dds::DataReader* state_reader_ = nullptr;
   std::atomic<bool> stop_requested_{false};
   std::int64_t rejected_samples_ = 0;
+  /// Which writer speaks for which robot on the command topic.
+  dds::WriterBinding command_binding_;
+  /// Samples each agent rejected so far (from its latest command).
+  std::map<RobotId, std::int64_t> agent_rejected_;
 };
 
 }  // namespace swarm

@@ -138,4 +138,16 @@ std::map<int, double> LivelinessWatch::lost_at_s() const {
   return out;
 }
 
+std::string WriterBinding::claim(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, int robot) {
+  const auto by_writer = robot_of_writer_.find(writer);
+  if (by_writer != robot_of_writer_.end()) {
+    if (by_writer->second == robot) return {};
+    return "the writer of robot " + std::to_string(by_writer->second) + " sent a sample of robot " + std::to_string(robot);
+  }
+  if (writer_of_robot_.count(robot) > 0) return "robot " + std::to_string(robot) + " sent from a second writer";
+  robot_of_writer_.emplace(writer, robot);
+  writer_of_robot_.emplace(robot, writer);
+  return {};
+}
+
 }  // namespace swarm::dds

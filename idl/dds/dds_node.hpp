@@ -119,6 +119,27 @@ class LivelinessWatch : public eprosima::fastdds::dds::DataReaderListener {
   std::vector<std::pair<eprosima::fastrtps::rtps::InstanceHandle_t, double>> expired_;
 };
 
+/// A sample as received, with the writer that sent it.
+template <class T>
+struct Received {
+  T sample;
+  eprosima::fastrtps::rtps::InstanceHandle_t writer;
+};
+
+/// Which writer speaks for which robot, on one topic: the first writer a robot's id
+/// comes from owns it (trust on first use: without DDS Security no sender can be proven),
+/// and a sample of that id from another writer, or of another id from that writer, is
+/// refused. Not thread-safe: used from the node's own thread.
+class WriterBinding {
+ public:
+  /// @returns empty if `writer` may speak for `robot` (binding both on first use), else why not
+  std::string claim(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, int robot);
+
+ private:
+  std::map<eprosima::fastrtps::rtps::InstanceHandle_t, int> robot_of_writer_;
+  std::map<int, eprosima::fastrtps::rtps::InstanceHandle_t> writer_of_robot_;
+};
+
 /// A reader's listener that takes every valid sample into a queue (T: generated type).
 template <class T>
 class Inbox : public eprosima::fastdds::dds::DataReaderListener {
@@ -132,7 +153,7 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
     while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       std::lock_guard<std::mutex> lock(mutex_);
-      queue_.push_back(sample);
+      queue_.push_back(Received<T>{sample, info.publication_handle});
       ++got;
     }
     if (got > 0) waker_.notify(got);
@@ -144,9 +165,9 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
   }
 
   /// Everything received since the last drain, in arrival order.
-  std::vector<T> drain() {
+  std::vector<Received<T>> drain() {
     std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<T> out;
+    std::vector<Received<T>> out;
     out.swap(queue_);
     return out;
   }
@@ -154,7 +175,7 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
  private:
   Waker& waker_;
   std::mutex mutex_;
-  std::vector<T> queue_;
+  std::vector<Received<T>> queue_;
 };
 
 /// A participant with one publisher and one subscriber; owns every entity it creates
