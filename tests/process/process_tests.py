@@ -12,6 +12,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 IGNORED_KEYS = {"wall_s", "steps_per_s", "driver", "liveliness_lost_at_s", "detection_latency_s"}
@@ -354,6 +355,51 @@ def kill_during_search(r):
           f"{latency:.3f} s after the SIGKILL")
 
 
+def hostile_samples_are_rejected(r):
+    """While 5 agent processes search, swarm_hostile publishes broken and forged samples
+    on every topic: each is rejected and counted (the summary's rejected_samples equals
+    what the tool expects), nothing crashes, and the run equals the in-process one."""
+    domain = 62
+    shm = shm_files()
+    args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--set",
+            "termination { stop_on_full_coverage: false require_full_coverage: false max_steps: 20000 }"]
+    result = {}
+    worker = threading.Thread(target=lambda: result.update(run=r.run(args, watch_domain=domain)))
+    worker.start()
+    deadline = time.monotonic() + 30
+    while len(processes_on_domain(domain)) < 6:
+        if time.monotonic() > deadline or not worker.is_alive():
+            worker.join()
+            fail(f"the mission did not start: {result}")
+        time.sleep(0.05)
+    hostile = subprocess.run([os.path.join(os.path.dirname(r.launch), "swarm_hostile"), "--scenario",
+                              r.scenario("small_5.pbtxt"), "--domain", str(domain), "--wait", "20"],
+                             capture_output=True, text=True, timeout=60)
+    # The tool must be gone before the mission ends: the launcher's clean-up then removes
+    # the shared-memory files it left.
+    still_running = worker.is_alive()
+    worker.join()
+    if not still_running:
+        fail("the mission ended before swarm_hostile did: make it longer")
+    rc, log, multi, _ = result["run"]
+    if hostile.returncode != 0:
+        fail(f"swarm_hostile failed: {hostile.stderr}")
+    if rc != 0 or multi is None:
+        fail(f"the mission failed under hostile samples: exit code {rc}\n{log}")
+    sent = json.loads(hostile.stdout)
+    if multi["rejected_samples"] != sent["expected_rejections"]:
+        fail(f"rejected {multi['rejected_samples']} samples, expected {sent['expected_rejections']} ({sent['sent']})")
+    rc2, log2, inproc, _ = r.run(args + ["--inproc"])
+    a = {k: v for k, v in comparable(multi).items() if k != "rejected_samples"}
+    b = {k: v for k, v in comparable(inproc).items() if k != "rejected_samples"}
+    if rc2 != 0 or a != b:
+        fail("the run under hostile samples differs from the in-process one: "
+             + str({k: (a[k], b.get(k)) for k in a if a[k] != b.get(k)}))
+    check_clean(domain, shm)
+    print(f"ok: {sum(sent['sent'].values())} hostile samples sent ({sent['sent']}), all "
+          f"{multi['rejected_samples']} deliveries rejected, the run equals the in-process one")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("test")
@@ -363,7 +409,8 @@ def main():
     tests = {f.__name__: f for f in (five_agents_full_coverage, same_seed_same_summary, multiprocess_equals_inproc,
                                      malformed_scenario, ctrl_c_cleans_up, crashed_agent_fails_the_run,
                                      timeout_fails_the_run, busy_domain_is_refused, trapping_8_agents,
-                                     kill_during_trapping, obstacles_6_agents, kill_during_search)}
+                                     kill_during_trapping, obstacles_6_agents, kill_during_search,
+                                     hostile_samples_are_rejected)}
     if a.test not in tests:
         fail(f"unknown test {a.test}; known: {', '.join(tests)}")
     tests[a.test](Runner(a.bin_dir, a.scenarios))

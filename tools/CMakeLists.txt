@@ -1,0 +1,4 @@
+# Test tools: swarm_hostile publishes broken and forged samples into a running mission.
+add_executable(swarm_hostile hostile/main.cpp)
+target_link_libraries(swarm_hostile PRIVATE swarm_idl swarm_scenario_io CLI11::CLI11 spdlog::spdlog)
+target_compile_options(swarm_hostile PRIVATE ${SWARM_WARNINGS})

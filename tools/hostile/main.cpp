@@ -1,0 +1,174 @@
+// swarm_hostile: a test tool that joins a running mission's DDS domain and publishes
+// broken and forged samples on every topic the agents and the world read (non-finite
+// numbers, ids out of range, oversized sequences, a robot's id from a writer not its own,
+// steps from the future). Every one must be rejected and counted, none trusted: the
+// summary's rejected_samples then equals `expected_rejections` printed here as JSON.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <thread>
+
+#include "common/grid.hpp"
+#include "idl/dds/dds_node.hpp"
+#include "idl/proto/mission_options.hpp"
+#include "swarmPubSubTypes.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Broken or forged coverage deltas: each reaches every agent.
+std::vector<swarm_dds::Coverage> coverage_samples(int robots, std::uint32_t cells) {
+  auto delta = [](int robot, std::uint32_t step) {
+    swarm_dds::Coverage c;
+    c.robot_id(static_cast<std::uint16_t>(robot));
+    c.step(step);
+    c.x(1.0);
+    c.y(1.0);
+    return c;
+  };
+  auto count = [](std::uint32_t cell) {
+    swarm_dds::CellCount cc;
+    cc.cell(cell);
+    cc.count(1);
+    return cc;
+  };
+  std::vector<swarm_dds::Coverage> out;
+  out.push_back(delta(robots + 3, 20));  // id out of range
+  out.push_back(delta(0, 20));
+  out.back().x(kNaN);
+  out.push_back(delta(0, 20));
+  out.back().y(kInf);
+  out.push_back(delta(0, 20));
+  out.back().counts().push_back(count(cells + 5));  // cell out of range
+  out.push_back(delta(0, 20));
+  out.back().counts() = {count(3), count(2)};  // not increasing
+  out.push_back(delta(0, 20));
+  for (std::uint32_t c = 0; c <= cells; ++c) out.back().counts().push_back(count(c));  // oversized
+  out.push_back(delta(0, 20));
+  out.back().counts().push_back(count(0));  // well formed, but robot 0's id from this writer
+  out.push_back(delta(1, 1000000000));  // from the future (and not robot 1's writer)
+  return out;
+}
+
+std::vector<swarm_dds::TargetReport> target_samples(int robots) {
+  auto report = [](int reporter, int target) {
+    swarm_dds::TargetReport r;
+    r.reporter(static_cast<std::uint16_t>(reporter));
+    r.target_id(static_cast<std::uint16_t>(target));
+    r.step(20);
+    r.x(1.0);
+    r.y(1.0);
+    return r;
+  };
+  std::vector<swarm_dds::TargetReport> out;
+  out.push_back(report(robots + 3, 7));  // reporter out of range
+  out.push_back(report(0, 4242));        // no such target
+  out.push_back(report(0, 7));
+  out.back().x(kNaN);
+  return out;
+}
+
+std::vector<swarm_dds::RobotState> state_samples(int robots) {
+  auto state = [](int robot) {
+    swarm_dds::RobotState s;
+    s.robot_id(static_cast<std::uint16_t>(robot));
+    s.step(0);
+    s.x(1.0);
+    s.y(1.0);
+    return s;
+  };
+  std::vector<swarm_dds::RobotState> out;
+  out.push_back(state(robots + 3));
+  out.push_back(state(0));
+  out.back().theta(kInf);
+  out.push_back(state(0));
+  out.back().mode(250);  // unknown mode
+  out.push_back(state(0));  // a forged initial state of robot 0
+  return out;
+}
+
+std::vector<swarm_dds::Command> command_samples(int robots) {
+  auto command = [](int robot) {
+    swarm_dds::Command c;
+    c.robot_id(static_cast<std::uint16_t>(robot));
+    c.step(20);
+    return c;
+  };
+  std::vector<swarm_dds::Command> out;
+  out.push_back(command(robots + 3));
+  out.push_back(command(0));
+  out.back().vx(kNaN);
+  out.push_back(command(0));  // robot 0's id from this writer
+  return out;
+}
+
+template <class T>
+void send_all(eprosima::fastdds::dds::DataWriter* writer, std::vector<T> samples) {
+  for (auto& s : samples) {
+    writer->write(&s);
+    // Spaced out, so that no reader's keep-last history drops one before it is taken.
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"swarm_hostile: publish broken and forged samples into a running mission (a test tool)"};
+  swarm::MissionOptions mission_options;
+  mission_options.add_to(app);
+  double wait_s = 30.0;
+  app.add_option("--wait", wait_s, "seconds to wait for the mission's readers")->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_default_logger(spdlog::stderr_color_mt("hostile"));
+  try {
+    const swarm::MissionConfig mission = mission_options.load();
+    const int robots = mission.robots.count;
+    const auto cells = static_cast<std::uint32_t>(swarm::Grid(mission.field, mission.grid_length()).cell_count());
+    swarm::dds::quiet_fastdds_log();
+    swarm::dds::load_profiles(swarm::dds::profiles_path());
+    swarm::dds::Participant participant(mission.lockstep.domain_id, "swarm_hostile");
+    using namespace swarm_dds;
+    auto* coverage = participant.writer(participant.topic<CoveragePubSubType>(swarm::dds::kCoverageTopic), "agent_writer");
+    auto* targets = participant.writer(participant.topic<TargetReportPubSubType>(swarm::dds::kTargetsTopic), "agent_writer");
+    auto* states = participant.writer(participant.topic<RobotStatePubSubType>(swarm::dds::kRobotStateTopic),
+                                      "agent_alive_writer");
+    auto* commands = participant.writer(participant.topic<CommandPubSubType>(swarm::dds::kCommandTopic), "agent_writer");
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
+    while (swarm::dds::matched_readers(coverage) < robots || swarm::dds::matched_readers(targets) < robots ||
+           swarm::dds::matched_readers(states) < robots + 1 || swarm::dds::matched_readers(commands) < 1) {
+      if (Clock::now() > deadline) {
+        spdlog::error("the mission's readers did not all match within {} s", wait_s);
+        return 1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    // Let the agents bind their own writers first (their first deltas and states).
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    const auto c = coverage_samples(robots, cells);
+    const auto t = target_samples(robots);
+    const auto s = state_samples(robots);
+    const auto k = command_samples(robots);
+    send_all(coverage, c);
+    send_all(targets, t);
+    send_all(states, s);
+    send_all(commands, k);
+    const std::size_t expected = (c.size() + t.size() + s.size()) * static_cast<std::size_t>(robots) + k.size();
+    std::cout << "{\"sent\": {\"coverage\": " << c.size() << ", \"targets\": " << t.size() << ", \"robot_state\": "
+              << s.size() << ", \"command\": " << k.size() << "}, \"expected_rejections\": " << expected << "}"
+              << std::endl;
+    return 0;  // the participant goes with its shared-memory segment
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}
