@@ -18,6 +18,17 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
   list(APPEND SWARM_WARNINGS -Wno-error=restrict)
 endif()
 
+# libFuzzer builds (scripts/fuzz): every library instrumented, address and undefined
+# behaviour sanitizers on; only with clang.
+option(SWARM_FUZZ "build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(SWARM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SWARM_FUZZ needs clang (CMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(fastcdr REQUIRED)

@@ -96,6 +96,10 @@ std::pair<int, Step> origin(const TargetReport& r) { return {static_cast<int>(r.
 
 }  // namespace
 
+std::uint64_t AgentNode::rejected_so_far() const {
+  return static_cast<std::uint64_t>(stats_.rejected_samples) + dds::undecodable_payloads().load();
+}
+
 void AgentNode::reject(const char* topic, const std::string& why) {
   ++stats_.rejected_samples;
   spdlog::warn("agent {}: rejected a {} sample: {}", self_, topic, why);
@@ -206,7 +210,7 @@ AgentNodeStats AgentNode::run() {
       // Tells the world this agent read the end of the run (a command for the final
       // step, with no motion), so that the world need not wait for acknowledgements.
       swarm_dds::Command goodbye = dds::to_sample(self_, k, VelocityCommand{});
-      goodbye.rejected_samples(static_cast<std::uint64_t>(stats_.rejected_samples));
+      goodbye.rejected_samples(rejected_so_far());
       command_writer_->write(&goodbye);
       break;
     }
@@ -263,7 +267,7 @@ AgentNodeStats AgentNode::run() {
 
     const ControllerOutput out = core_.decide();
     swarm_dds::Command command = dds::to_sample(self_, k, out.command);
-    command.rejected_samples(static_cast<std::uint64_t>(stats_.rejected_samples));
+    command.rejected_samples(rejected_so_far());
     command_writer_->write(&command);
   }
   return stats_;

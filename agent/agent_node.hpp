@@ -58,6 +58,8 @@ class AgentNode {
   /// the future), hands the good ones (as core structs) to `handle`.
   template <class Sample, class Handle>
   void drain_valid(dds::Inbox<Sample>& inbox, dds::WriterBinding& binding, const char* topic, Handle handle);
+  /// Samples rejected so far, the undecodable payloads included.
+  std::uint64_t rejected_so_far() const;
   /// Counts and logs a rejected sample.
   void reject(const char* topic, const std::string& why);
   /// Blocks until every peer endpoint is matched, then creates the command writer.

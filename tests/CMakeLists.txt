@@ -45,3 +45,18 @@ add_test(NAME bench.speed_tiny
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/bench speed --robots 4 --steps 100 --repeat 1
                  --bin-dir $<TARGET_FILE_DIR:swarm_launch> --out ${CMAKE_CURRENT_BINARY_DIR}/bench_speed_tiny.json)
 set_tests_properties(bench.speed_tiny PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+
+# libFuzzer targets (configure with clang and -DSWARM_FUZZ=ON: scripts/fuzz does this in
+# build-fuzz/). In the regular build, ctest runs scripts/fuzz --quick, a short bounded run.
+if(SWARM_FUZZ)
+  foreach(target fuzz_scenario fuzz_samples)
+    add_executable(${target} fuzz/${target}.cpp)
+    target_compile_options(${target} PRIVATE ${SWARM_WARNINGS})
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+  target_link_libraries(fuzz_scenario PRIVATE swarm_scenario_io)
+  target_link_libraries(fuzz_samples PRIVATE swarm_idl)
+else()
+  add_test(NAME fuzz.quick COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz --quick)
+  set_tests_properties(fuzz.quick PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+endif()

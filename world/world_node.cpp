@@ -152,6 +152,7 @@ RunSummary WorldNode::run() {
   s.driver = "lockstep-dds";
   s.rejected_samples += rejected_samples_;
   for (const auto& [robot, n] : agent_rejected_) s.rejected_samples += n;
+  s.rejected_samples += static_cast<std::int64_t>(dds::undecodable_payloads().load());
   s.wall_s = std::chrono::duration<double>(t_end - t_start).count();
   s.steps_per_s = s.wall_s > 0.0 ? static_cast<double>(s.steps) / s.wall_s : 0.0;
   spdlog::debug("world: discovery took {:.2f} s", std::chrono::duration<double>(t_start - t0).count());

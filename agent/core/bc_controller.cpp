@@ -218,7 +218,9 @@ Vec2 BcController::aim_for(CellIndex goal, const Vec2& p, const ControllerInput&
   const double l = grid_->cell_length();
   if (!lanes_.enabled() || (aim - p).norm() > 2.0 * l) return aim;  // no lanes, or a trip
   const int col = grid_->col_of(goal);
-  const auto [first, last] = lanes_.rows(lanes_.lane_of(goal));
+  const auto rows = lanes_.rows(lanes_.lane_of(goal));
+  const int first = rows.first;  // plain ints: clang 14 cannot capture structured bindings
+  const int last = rows.second;
   auto open = [&](int c) {  // the lane still has work in column c
     if (c < 0 || c >= grid_->cols()) return false;
     for (int row = first; row <= last; ++row) {

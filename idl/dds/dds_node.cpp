@@ -150,4 +150,9 @@ std::string WriterBinding::claim(const eprosima::fastrtps::rtps::InstanceHandle_
   return {};
 }
 
+std::atomic<std::uint64_t>& undecodable_payloads() {
+  static std::atomic<std::uint64_t> count{0};
+  return count;
+}
+
 }  // namespace swarm::dds

@@ -3,6 +3,7 @@
 /// a participant that owns its entities, and an inbox reader whose listener only copies
 /// samples out. The step logic of a node runs on its own thread and waits on a Waker.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include <fastcdr/exceptions/Exception.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -180,6 +182,27 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
 
 /// A participant with one publisher and one subscriber; owns every entity it creates
 /// and deletes them in its destructor.
+/// Payloads that could not be decoded (GuardedPubSubType), in this process.
+std::atomic<std::uint64_t>& undecodable_payloads();
+
+/// The generated type support with a deserialize() that turns every Fast CDR exception
+/// into an undecodable payload (dropped and counted). fastddsgen 2.3.0's code catches
+/// only NotEnoughMemoryException: a payload with a bad encapsulation byte threw
+/// BadParamException out of the reader's take and ended the process (found by
+/// tests/fuzz/fuzz_samples).
+template <class PubSub>
+class GuardedPubSubType : public PubSub {
+ public:
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
+    try {
+      if (PubSub::deserialize(payload, data)) return true;
+    } catch (const eprosima::fastcdr::exception::Exception&) {
+    }
+    ++undecodable_payloads();
+    return false;
+  }
+};
+
 class Participant {
  public:
   /// @param participant_id fixes the RTPS participant id (and so its ports); processes
@@ -195,7 +218,7 @@ class Participant {
   /// @throws std::runtime_error on failure.
   template <class PubSubType>
   eprosima::fastdds::dds::Topic* topic(const std::string& name) {
-    eprosima::fastdds::dds::TypeSupport type(new PubSubType());
+    eprosima::fastdds::dds::TypeSupport type(new GuardedPubSubType<PubSubType>());
     return make_topic(name, type);
   }
 
