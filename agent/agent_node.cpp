@@ -204,6 +204,14 @@ AgentNodeStats AgentNode::run() {
     const Step k = sample->step();
     if (k == 0 || !last) spdlog::debug("agent {}: first sensing, step {}", self_, k);
     last = k;
+    if (sample->phase() == static_cast<uint8_t>(dds::Phase::kDeclaredDead)) {
+      // Stopped on schedule and declared dead meanwhile: this incarnation is over, and
+      // nothing of it may reach the others any more.
+      spdlog::info("agent {}: the world declared robot {} dead; this agent ends", self_, self_);
+      stats_.run_ended = true;
+      stats_.declared_dead = true;
+      break;
+    }
     if (sample->phase() != static_cast<uint8_t>(dds::Phase::kRunning)) {
       stats_.world_finished = sample->phase() == static_cast<uint8_t>(dds::Phase::kFinished);
       stats_.run_ended = true;

@@ -27,6 +27,8 @@ struct AgentNodeOptions {
 struct AgentNodeStats {
   Step last_step = 0;
   std::int64_t rejected_samples = 0;
+  /// The world declared this robot dead (a scheduled stop) before the run ended.
+  bool declared_dead = false;
   std::int64_t peer_wait_timeouts = 0;
   bool world_finished = false;
   /// The world ended the run (finished or aborted) before this agent stopped.

@@ -168,11 +168,16 @@ struct LockstepSpec {
   int command_timeout_ms = 3000;
 };
 
-/// A scheduled failure: robot `robot` dies at the start of step `step` (the world drops
-/// it from then on; the launcher kills its agent process with SIGKILL).
+/// A scheduled failure: robot `robot` fails at the start of step `step` (the world drops
+/// it from then on). kKill: the launcher kills its agent process with SIGKILL; kStop: it
+/// stops it (SIGSTOP) and lets it go on (SIGCONT) `stop_steps` steps later, when the agent
+/// reads that it was declared dead.
 struct FailureSpec {
+  enum class Kind { kKill, kStop };
   int robot = 0;
   int step = 1;
+  Kind kind = Kind::kKill;
+  int stop_steps = 0;
 };
 
 /// K robots that die at steps drawn from the scenario seed (expand_random_failures).

@@ -39,7 +39,18 @@ struct Child {
   int status = 0;
   /// Killed on schedule (--kill): its end is expected.
   bool killed_on_schedule = false;
+  /// Stopped on schedule (--stop), and let go on since.
+  bool stopped = false;
+  bool continued = false;
 };
+
+/// SIGCONT for a child stopped on schedule.
+void go_on(Child& c, Step world_step) {
+  if (!c.stopped || c.continued) return;
+  c.continued = true;
+  if (c.running) kill(c.pid, SIGCONT);
+  spdlog::info("let {} (pid {}) go on at step {}", c.name, c.pid, world_step);
+}
 
 /// Starts `argv` with stdout to `stdout_fd` (-1: inherited). @throws std::runtime_error.
 pid_t spawn(const std::vector<std::string>& argv, int stdout_fd) {
@@ -85,7 +96,9 @@ bool any_running(const std::vector<Child>& children) {
 /// SIGTERM, then SIGKILL after `grace`, and reap.
 void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
   for (auto& c : children) {
-    if (c.running) kill(c.pid, SIGTERM);
+    if (!c.running) continue;
+    kill(c.pid, SIGTERM);
+    kill(c.pid, SIGCONT);  // a child stopped on schedule acts on SIGTERM only once it goes on
   }
   const auto deadline = Clock::now() + grace;
   while (any_running(children) && Clock::now() < deadline) {
@@ -268,6 +281,15 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
     }
     for (const auto& f : plan.kills) {
       Child& c = children[static_cast<std::size_t>(f.robot) + 1];
+      if (f.kind == FailureSpec::Kind::kStop) {
+        if (world_step >= static_cast<Step>(f.step) && !c.stopped) {
+          c.stopped = true;
+          if (c.running) kill(c.pid, SIGSTOP);
+          spdlog::info("stopped {} (pid {}) at step {} as scheduled", c.name, c.pid, world_step);
+        }
+        if (world_step >= static_cast<Step>(f.step + f.stop_steps)) go_on(c, world_step);
+        continue;
+      }
       if (world_step >= static_cast<Step>(f.step) && !c.killed_on_schedule) {
         c.killed_on_schedule = true;
         if (c.running) {
@@ -303,7 +325,9 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
     if (result.failure.empty() && !(result.world_exit_code == 0 || result.world_exit_code == 3)) {
       result.failure = "swarm_world ended with " + describe_status(status);
     }
-    // The agents end on their own once they read the end of the run.
+    // The agents end on their own once they read the end of the run (a stopped one, once
+    // it goes on and reads that it was declared dead).
+    for (auto& c : children) go_on(c, world_step);
     const auto agents_deadline = Clock::now() + std::chrono::seconds(5);
     while (any_running(children) && Clock::now() < agents_deadline) {
       reap(children);

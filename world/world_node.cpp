@@ -24,6 +24,9 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
     sensing_writers_.push_back(participant_.writer(topic, "world_writer"));
   }
   tick_writer_ = participant_.writer(participant_.topic<swarm_dds::TickPubSubType>(dds::kTickTopic), "world_writer");
+  for (const auto& f : mission_.failures) {
+    if (f.kind == FailureSpec::Kind::kStop) dead_notices_.emplace_back(f.robot, f.step + f.stop_steps);
+  }
   command_reader_ = participant_.reader(participant_.topic<swarm_dds::CommandPubSubType>(dds::kCommandTopic),
                                         "agent_reader", &commands_inbox_);
   state_reader_ = participant_.reader(participant_.topic<swarm_dds::RobotStatePubSubType>(dds::kRobotStateTopic),
@@ -53,6 +56,21 @@ void WorldNode::wait_for_agents() {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   spdlog::debug("world: all {} agents matched", n);
+}
+
+void WorldNode::notify_declared_dead(std::optional<Step> now) {
+  for (auto it = dead_notices_.begin(); it != dead_notices_.end();) {
+    if (now && it->second > *now) {
+      ++it;
+      continue;
+    }
+    swarm_dds::Sensing s;
+    s.robot_id(static_cast<std::uint16_t>(it->first));
+    s.step(static_cast<std::uint32_t>(sim_.step()));
+    s.phase(static_cast<uint8_t>(dds::Phase::kDeclaredDead));
+    sensing_writers_[it->first]->write(&s);
+    it = dead_notices_.erase(it);
+  }
 }
 
 void WorldNode::publish_step(dds::Phase phase) {
@@ -124,6 +142,7 @@ RunSummary WorldNode::run() {
       if (!commands[i]) spdlog::warn("world: robot {} sent no command for step {} in time; it holds still", i, k);
     }
     sim_.advance(commands);
+    notify_declared_dead(sim_.step());
     if (options_.progress) {
       options_.progress(sim_.step(), 100.0 * sim_.coverage().covered_cells() / std::max(1, sim_.coverage().free_cells()),
                         static_cast<int>(sim_.live_robots().size()));
@@ -131,6 +150,7 @@ RunSummary WorldNode::run() {
   }
   const auto t_end = Clock::now();
   publish_step(stop_requested_ ? dds::Phase::kAborted : dds::Phase::kFinished);
+  notify_declared_dead(std::nullopt);
   // Let the agents read the end of the run before this process goes away: each answers
   // the final frame with one more command for its step, then exits. One budget of 2 s
   // for all; within it, a lost final frame is still repaired by the 1 s heartbeat.

@@ -6,6 +6,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,9 @@ class WorldNode {
  private:
   void wait_for_agents();
   void publish_step(dds::Phase phase);
+  /// Tells the stopped robots whose notice is due by step `now` (all of them if none
+  /// given) that they were declared dead: one frame of phase kDeclaredDead each.
+  void notify_declared_dead(std::optional<Step> now);
   /// The commands for step `k` of the robots in `live` (indexed by robot id), waiting at
   /// most `timeout`; a robot that sent none in time has no value.
   std::vector<std::optional<VelocityCommand>> collect_commands(Step k, const std::vector<RobotId>& live,
@@ -63,6 +67,8 @@ class WorldNode {
   eprosima::fastdds::dds::DataReader* state_reader_ = nullptr;
   std::atomic<bool> stop_requested_{false};
   std::int64_t rejected_samples_ = 0;
+  /// Robots stopped on schedule and the step at which they go on (SIGCONT) and get told.
+  std::vector<std::pair<RobotId, Step>> dead_notices_;
   /// Which writer speaks for which robot on the command topic.
   dds::WriterBinding command_binding_;
   /// Samples each agent rejected so far (from its latest command).

@@ -256,6 +256,8 @@ inline constexpr const char* kTargetsTopic = "swarm/targets";
 inline constexpr const char* kEventsTopic = "swarm/events";
 
 /// Run phase carried by tick and sensing.
-enum class Phase : std::uint8_t { kRunning = 0, kFinished = 1, kAborted = 2 };
+/// kDeclaredDead: the last frame a robot gets once the world declared it dead (its
+/// scheduled failure); its agent ends.
+enum class Phase : std::uint8_t { kRunning = 0, kFinished = 1, kAborted = 2, kDeclaredDead = 3 };
 
 }  // namespace swarm::dds

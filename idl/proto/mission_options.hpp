@@ -24,6 +24,22 @@ inline std::string kill_override(const std::string& spec) {
   return "failure { robot: " + spec.substr(0, at) + " step: " + spec.substr(at + 1) + " }";
 }
 
+/// "ID@STEP:STEPS" as a scenario override (a STOP failure).
+/// @throws ScenarioError naming the option if it is not three integers so separated.
+inline std::string stop_override(const std::string& spec) {
+  const auto at = spec.find('@');
+  const auto colon = spec.find(':', at == std::string::npos ? 0 : at);
+  auto digits = [](const std::string& t) {
+    return !t.empty() && t.size() < 9 && std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  if (at == std::string::npos || colon == std::string::npos || !digits(spec.substr(0, at)) ||
+      !digits(spec.substr(at + 1, colon - at - 1)) || !digits(spec.substr(colon + 1))) {
+    throw ScenarioError("--stop '" + spec + "': expected ID@STEP:STEPS, e.g. --stop 3@500:200");
+  }
+  return "failure { robot: " + spec.substr(0, at) + " step: " + spec.substr(at + 1, colon - at - 1) +
+         " kind: STOP stop_steps: " + spec.substr(colon + 1) + " }";
+}
+
 struct MissionOptions {
   std::string scenario;
   int robots = 0;
@@ -35,6 +51,8 @@ struct MissionOptions {
   std::vector<std::string> set;
   /// Scheduled failures "ID@STEP" (SIGKILL of that agent, the world drops the robot).
   std::vector<std::string> kills;
+  /// Scheduled stops "ID@STEP:STEPS" (SIGSTOP, SIGCONT STEPS steps later).
+  std::vector<std::string> stops;
   /// K robots die at seeded random steps (random_failures { count: K }).
   int random_kills = -1;
 
@@ -53,6 +71,10 @@ struct MissionOptions {
     app.add_option("--kill", kills, "robot ID dies at the start of step STEP (ID@STEP, repeatable): its agent "
                                     "process gets SIGKILL, the swarm takes over")
         ->take_all();
+    app.add_option("--stop", stops, "robot ID's agent process is stopped (SIGSTOP) at step STEP and goes on "
+                                    "(SIGCONT) STEPS steps later (ID@STEP:STEPS, repeatable); the world declares the "
+                                    "robot dead at STEP, and the agent ends once it reads that")
+        ->take_all();
     app.add_option("--random-kills", random_kills,
                    "K robots (none of those of --kill) die at steps drawn from the seed, uniform in the "
                    "scenario's random_failures window (default steps 1..1000)")
@@ -70,6 +92,7 @@ struct MissionOptions {
     if (domain >= 0) a.insert(a.end(), {"--domain", std::to_string(domain)});
     for (const auto& snippet : set) a.insert(a.end(), {"--set", snippet});
     for (const auto& k : kills) a.insert(a.end(), {"--kill", k});
+    for (const auto& k : stops) a.insert(a.end(), {"--stop", k});
     if (random_kills >= 0) a.insert(a.end(), {"--random-kills", std::to_string(random_kills)});
     return a;
   }
@@ -79,6 +102,7 @@ struct MissionOptions {
   MissionConfig load() const {
     std::vector<std::string> overrides = set;
     for (const auto& k : kills) overrides.push_back(kill_override(k));
+    for (const auto& k : stops) overrides.push_back(stop_override(k));
     if (random_kills >= 0) overrides.push_back("random_failures { count: " + std::to_string(random_kills) + " }");
     MissionConfig m = scenario.empty() ? default_scenario(overrides) : load_scenario_file(scenario, overrides);
     if (robots > 0) {

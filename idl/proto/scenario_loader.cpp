@@ -270,7 +270,10 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
     v.range({{"failure", i}, {"robot"}}, f.robot(), 0, m.robots.count - 1);
     v.range({{"failure", i}, {"step"}}, f.step(), 1, 1e7);
     if (!failing.insert(f.robot()).second) v.fail({{"failure", i}, {"robot"}}, "robot fails twice");
-    m.failures.push_back(FailureSpec{f.robot(), f.step()});
+    if (f.kind() == scenario::Failure::STOP) v.range({{"failure", i}, {"stop_steps"}}, f.stop_steps(), 1, 1e7);
+    m.failures.push_back(FailureSpec{f.robot(), f.step(),
+                                     f.kind() == scenario::Failure::STOP ? FailureSpec::Kind::kStop : FailureSpec::Kind::kKill,
+                                     f.stop_steps()});
   }
   const auto& rf = s.random_failures();
   v.range({{"random_failures"}, {"count"}}, rf.count(), 0, 100000);
@@ -377,7 +380,8 @@ void expand_random_failures(MissionConfig& mission) {
   RandomStream rng = make_stream(mission.seed, kFailureStream);
   std::shuffle(candidates.begin(), candidates.end(), rng);
   std::uniform_int_distribution<int> step(spec.first_step, spec.last_step);
-  for (int k = 0; k < spec.count; ++k) mission.failures.push_back(FailureSpec{candidates[static_cast<std::size_t>(k)], step(rng)});
+  for (int k = 0; k < spec.count; ++k) mission.failures.push_back(
+        FailureSpec{candidates[static_cast<std::size_t>(k)], step(rng), FailureSpec::Kind::kKill, 0});
   spec.count = 0;
 }
 

@@ -355,6 +355,29 @@ def kill_during_search(r):
           f"{latency:.3f} s after the SIGKILL")
 
 
+def stop_during_search(r):
+    """Agent 2 is stopped (SIGSTOP) at step 10 and goes on (SIGCONT) at step 50
+    (--stop 2@10:40): the world declared it dead at step 10, so it reads that and ends
+    cleanly without sending anything of its old incarnation; the 4 others take over, and
+    the run equals the in-process one (where the stop is the same failure)."""
+    domain = 63
+    shm = shm_files()
+    args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--stop", "2@10:40",
+            "--log-level", "info"]
+    log1, multi, _ = run_multi_and_inproc(r, args, watch_domain=domain, agents=5)
+    for expected in ("stopped swarm_agent 2", "let swarm_agent 2", "agent 2: the world declared robot 2 dead"):
+        if expected not in log1:
+            fail(f"'{expected}' not in the log:\n{log1}")
+    f = multi["failures"]
+    if len(f) != 1 or f[0]["robot"] != 2 or f[0]["step"] != 10 or not multi["full_coverage"]:
+        fail(f"failure not recorded or coverage incomplete: {f}, {multi['coverage_pct']} %")
+    if multi["rejected_samples"] != 0:
+        fail(f"samples rejected: {multi['rejected_samples']} (the stopped agent sent something stale)")
+    check_clean(domain, shm)
+    print(f"ok: agent 2 stopped at step 10, declared dead, went on at step 50 and ended; full coverage in "
+          f"{multi['steps_to_full_coverage']} steps, no stale sample")
+
+
 def hostile_samples_are_rejected(r):
     """While 5 agent processes search, swarm_hostile publishes broken and forged samples
     on every topic: each is rejected and counted (the summary's rejected_samples equals
@@ -410,7 +433,7 @@ def main():
                                      malformed_scenario, ctrl_c_cleans_up, crashed_agent_fails_the_run,
                                      timeout_fails_the_run, busy_domain_is_refused, trapping_8_agents,
                                      kill_during_trapping, obstacles_6_agents, kill_during_search,
-                                     hostile_samples_are_rejected)}
+                                     hostile_samples_are_rejected, stop_during_search)}
     if a.test not in tests:
         fail(f"unknown test {a.test}; known: {', '.join(tests)}")
     tests[a.test](Runner(a.bin_dir, a.scenarios))

@@ -30,6 +30,27 @@ TEST(Inproc, ReachesFullCoverageAndCountsFromGroundTruth) {
   EXPECT_EQ(s.silent_robot_steps, 0);
 }
 
+TEST(InprocFailures, ARobotDyingDuringSearchIsTakenOverBothWays) {
+  // Robot 1 dies at step 5 with most of its Voronoi cell left: the paper's way (its
+  // cells keep their concentration) and handed over to the live robot with the nearest
+  // start, the field is covered and its cells get covered after the failure.
+  for (const bool hand_over : {false, true}) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      MissionConfig m = small(4, seed);
+      m.controller.bc.repartition_on_failure = hand_over;
+      m.failures = {FailureSpec{1, 5, FailureSpec::Kind::kKill, 0}};
+      const RunSummary s = run_inproc(m);
+      EXPECT_TRUE(s.full_coverage) << "seed " << seed << " hand over " << hand_over;
+      EXPECT_EQ(s.live_robots, 3);
+      ASSERT_EQ(s.failures.size(), 1u);
+      EXPECT_GT(s.failures[0].cells_left, 0);
+      ASSERT_TRUE(s.failures[0].takeover_steps);
+      EXPECT_GT(*s.failures[0].takeover_steps, 0);
+      EXPECT_LE(*s.failures[0].takeover_steps + 5, *s.steps_to_full_coverage);
+    }
+  }
+}
+
 TEST(Inproc, SameSeedSameRunOtherSeedOtherRun) {
   const auto a = run_inproc(small(5, 7));
   const auto b = run_inproc(small(5, 7));

@@ -1,6 +1,8 @@
 // Scenario files: errors name the file, line and field.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "idl/proto/scenario_loader.hpp"
 
 namespace swarm {
@@ -138,6 +140,50 @@ TEST(Scenario, KillOptionsBecomeScheduledFailures) {
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("failure[0].robot"), std::string::npos) << e.what();
   }
+}
+
+TEST(Scenario, StopOptionsBecomeStopFailures) {
+  EXPECT_EQ(stop_override("3@500:20"), "failure { robot: 3 step: 500 kind: STOP stop_steps: 20 }");
+  for (const char* bad : {"3@500", "3:20", "3@:20", "a@5:2", "3@5:"}) EXPECT_THROW(stop_override(bad), ScenarioError) << bad;
+  const auto m = parse_scenario("robots { count: 4 }", "x", {stop_override("1@10:30"), kill_override("2@12")});
+  ASSERT_EQ(m.failures.size(), 2u);
+  EXPECT_EQ(m.failures[0].kind, FailureSpec::Kind::kStop);
+  EXPECT_EQ(m.failures[0].stop_steps, 30);
+  EXPECT_EQ(m.failures[1].kind, FailureSpec::Kind::kKill);
+  EXPECT_THROW(parse_scenario("robots { count: 4 } failure { robot: 1 step: 5 kind: STOP }", "x"), ScenarioError);
+}
+
+TEST(Scenario, RandomFailuresAreAPureFunctionOfTheSeedAndSpareListedRobots) {
+  auto draw = [](std::uint64_t seed) {
+    MissionConfig m = parse_scenario("robots { count: 10 } random_failures { count: 4 first_step: 5 last_step: 50 }",
+                                     "x", {kill_override("3@7")});
+    m.seed = seed;
+    expand_random_failures(m);
+    expand_random_failures(m);  // a second call draws nothing more
+    return m.failures;
+  };
+  const auto a = draw(1);
+  ASSERT_EQ(a.size(), 5u);
+  std::set<int> robots;
+  for (const auto& f : a) {
+    robots.insert(f.robot);
+    EXPECT_GE(f.step, 5);
+    EXPECT_LE(f.step, 50);
+  }
+  EXPECT_EQ(robots.size(), 5u);  // robot 3 (listed) is not drawn again
+  const auto b = draw(1);
+  const auto c = draw(2);
+  auto same = [](const std::vector<FailureSpec>& x, const std::vector<FailureSpec>& y) {
+    if (x.size() != y.size()) return false;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (x[i].robot != y[i].robot || x[i].step != y[i].step) return false;
+    }
+    return true;
+  };
+  EXPECT_TRUE(same(a, b));
+  EXPECT_FALSE(same(a, c));
+  MissionConfig too_many = parse_scenario("robots { count: 3 } random_failures { count: 3 }", "x", {kill_override("0@5")});
+  EXPECT_THROW(expand_random_failures(too_many), ScenarioError);
 }
 
 }  // namespace
