@@ -82,6 +82,9 @@ struct CoverageDelta {
   /// The sender's obstacle hits at `step` (ObstacleMap::Key raster points, increasing):
   /// all of them, replacing those of an earlier delta.
   std::vector<std::int64_t> hits;
+  /// The sender found its motors failed (it was commanded to move and did not, for
+  /// several steps): it holds still from now on, and its cells go to the others.
+  bool disabled = false;
 };
 
 }  // namespace swarm

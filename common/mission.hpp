@@ -172,13 +172,28 @@ struct LockstepSpec {
 /// it from then on). kKill: the launcher kills its agent process with SIGKILL; kStop: it
 /// stops it (SIGSTOP) and lets it go on (SIGCONT) `stop_steps` steps later, when the agent
 /// reads that it was declared dead.
+/// kMotors, kBlind: hardware failures the world simulates while the agent process lives:
+/// the robot no longer moves, or its sensing frames are empty (odometry still works).
 struct FailureSpec {
-  enum class Kind { kKill, kStop };
+  enum class Kind { kKill, kStop, kMotors, kBlind };
   int robot = 0;
   int step = 1;
   Kind kind = Kind::kKill;
   int stop_steps = 0;
+  /// The robot is gone for the swarm (kill, stop); else it lives on, impaired.
+  bool declares_dead() const { return kind == Kind::kKill || kind == Kind::kStop; }
 };
+
+/// "kill", "stop", "motors" or "blind".
+inline const char* failure_kind_name(FailureSpec::Kind kind) {
+  switch (kind) {
+    case FailureSpec::Kind::kKill: return "kill";
+    case FailureSpec::Kind::kStop: return "stop";
+    case FailureSpec::Kind::kMotors: return "motors";
+    case FailureSpec::Kind::kBlind: return "blind";
+  }
+  return "kill";
+}
 
 /// K robots that die at steps drawn from the scenario seed (expand_random_failures).
 struct RandomFailuresSpec {

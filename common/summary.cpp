@@ -56,6 +56,7 @@ std::string to_json(const RunSummary& s, int indent) {
   for (const auto& f : s.failures) {
     failures.push_back({{"robot", f.robot},
                         {"step", f.step},
+                        {"kind", f.kind},
                         {"uniformity_before", f.uniformity_before ? nlohmann::ordered_json(*f.uniformity_before) : nullptr},
                         {"respace_steps", f.respace_steps ? nlohmann::ordered_json(*f.respace_steps) : nullptr},
                         {"cells_left", f.cells_left},
@@ -119,6 +120,7 @@ RunSummary summary_from_json(const std::string& text) {
       RobotFailure rf;
       rf.robot = f.at("robot").get<int>();
       rf.step = f.at("step").get<std::int64_t>();
+      rf.kind = f.at("kind").get<std::string>();
       if (!f.at("uniformity_before").is_null()) rf.uniformity_before = f.at("uniformity_before").get<double>();
       if (!f.at("respace_steps").is_null()) rf.respace_steps = f.at("respace_steps").get<std::int64_t>();
       rf.cells_left = f.at("cells_left").get<int>();
@@ -177,7 +179,7 @@ std::string to_table(const RunSummary& s) {
   }
   for (const auto& f : s.failures) {
     const std::string name = "failure of robot " + std::to_string(f.robot);
-    std::string text = "at step " + std::to_string(f.step);
+    std::string text = f.kind + " at step " + std::to_string(f.step);
     if (f.uniformity_before) text += ", uniformity before " + num(*f.uniformity_before, 3);
     if (f.uniformity_before) text += ", re-spaced after " + (f.respace_steps ? std::to_string(*f.respace_steps) + " steps" : std::string("-"));
     text += ", " + std::to_string(f.cells_left) + " cells of its own left, taken over after " +

@@ -30,6 +30,8 @@ struct TargetTrap {
 struct RobotFailure {
   int robot = 0;
   std::int64_t step = 0;
+  /// "kill", "stop", "motors" or "blind" (FailureSpec::Kind).
+  std::string kind = "kill";
   /// Trapping: the lowest angular_uniformity over the targets just before the failure.
   std::optional<double> uniformity_before;
   /// Trapping: steps from the failure until every target again had its (new) quota on

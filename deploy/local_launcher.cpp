@@ -280,6 +280,7 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     for (const auto& f : plan.kills) {
+      if (!f.declares_dead()) continue;  // hardware failures: the world simulates them
       Child& c = children[static_cast<std::size_t>(f.robot) + 1];
       if (f.kind == FailureSpec::Kind::kStop) {
         if (world_step >= static_cast<Step>(f.step) && !c.stopped) {

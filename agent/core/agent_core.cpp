@@ -21,6 +21,13 @@ constexpr double kMinSearchRadius = 5.0;
 /// steps are dropped (ObstacleMap::set_hit_lifetime): long enough that a robot going
 /// round a static obstacle keeps the hits of its far side.
 constexpr Step kMovingObstacleHitLifetime = 150;
+/// Steps in a row a robot commanded to move (at least kMinCommand m per step) may stay
+/// exactly where it was before it takes its motors for failed.
+constexpr int kMotorFailureSteps = 10;
+constexpr double kMinCommand = 1e-3;
+/// Exchanges at which a peer well within the proximity range (by its own delta) was not
+/// among the readings, before a robot takes its sensor for blind.
+constexpr int kBlindAfterExchanges = 2;
 
 }  // namespace
 
@@ -139,6 +146,11 @@ void AgentCore::observe(const SensingFrame& sensing) {
                                 std::to_string(last_->step));
   }
   const Pose2 pose = localization_->own_pose(sensing);
+  if (last_) {
+    const bool motionless = last_command_.norm() >= kMinCommand && (pose.position - pose_.position).norm() < 1e-9;
+    motionless_steps_ = motionless ? motionless_steps_ + 1 : 0;
+    if (motionless_steps_ >= kMotorFailureSteps) disabled_ = true;
+  }
   if (!last_) {
     record_visits(sweep_.place(pose.position));
   } else {
@@ -264,6 +276,8 @@ void AgentCore::partition(const std::vector<PeerState>& initial_states) {
   positions_.assign(n, std::nullopt);
   position_steps_.assign(n, 0);
   for (const auto& st : initial_states) positions_[st.robot] = st.pose.position;
+  if (dead_.size() != n) dead_.assign(n, false);
+  if (retired_.size() != n) retired_.assign(n, false);
   set_work_area(self_);
 }
 
@@ -357,12 +371,16 @@ int AgentCore::merge(const CoverageDelta& delta) {
     positions_[delta.robot] = delta.position;
     position_steps_[delta.robot] = delta.step;
   }
+  if (delta.disabled && delta.robot < retired_.size() && !retired_[delta.robot]) retire(delta.robot);
   return raised;
 }
 
 CoverageDelta AgentCore::take_delta() {
   CoverageDelta d = coverage_.take_delta(self_, last_ ? last_->step : 0);
   d.position = pose_.position;
+  d.disabled = disabled_;
+  // The others learn it from this delta at this exchange step: retire now, as they do.
+  if (disabled_ && !retired_.empty() && !retired_[self_]) retire(self_);
   if (own_hits_) d.hits = obstacle_map_.hits();
   for (const auto& [id, first_last] : unsent_sightings_) {
     if (first_last.first.step != first_last.second.step) d.sightings.push_back(first_last.first);
@@ -374,6 +392,7 @@ CoverageDelta AgentCore::take_delta() {
 }
 
 AgentMode AgentCore::mode() const {
+  if (disabled_) return AgentMode::kFailed;
   if (trap_target() >= 0) return AgentMode::kTrapping;
   if (field_done()) return AgentMode::kFinished;
   return leading_ ? AgentMode::kLeading : AgentMode::kSearching;
@@ -393,6 +412,7 @@ ControllerOutput AgentCore::decide() {
   in.obstacle_clearance = obstacle_clearance_;
   in.coverage = &coverage_;
   const bool exchange_step = exchange_due(last_->step);
+  if (exchange_step) check_sensor();
   // After the exchange every agent holds the same hits: the same blocked cells.
   if (exchange_step && obstacle_map_.update()) set_blocked(obstacle_map_.blocked_cells());
   if (exchange_step) rebalance();
@@ -416,12 +436,19 @@ ControllerOutput AgentCore::decide() {
   }
   in.max_speed = mission_.max_speed();
   // A robot without a target keeps searching (it holds still once the field is covered).
-  return controller_->step(in, rng_);
+  if (disabled_) {
+    last_command_ = Vec2(0.0, 0.0);
+    return ControllerOutput{};  // its motors failed: it holds still
+  }
+  ControllerOutput out = controller_->step(in, rng_);
+  last_command_ = out.command.velocity;
+  return out;
 }
 
 void AgentCore::set_live(const std::vector<RobotId>& live) {
   const auto n = static_cast<std::size_t>(mission_.robots.count);
   if (dead_.size() != n) dead_.assign(n, false);
+  if (retired_.size() != n) retired_.assign(n, false);
   if (live.size() + dead_count_ == n) return;  // nobody new is missing
   std::vector<bool> alive(n, false);
   for (RobotId r : live) {
@@ -431,11 +458,31 @@ void AgentCore::set_live(const std::vector<RobotId>& live) {
     if (alive[j] || dead_[j]) continue;
     dead_[j] = true;
     ++dead_count_;
-    if (j < positions_.size()) positions_[j].reset();
-    // Reassign now, as every agent does at this same step, so nobody waits for the dead.
-    if (trapping_ && last_) reassign_targets();
-    if (mission_.controller.bc.repartition_on_failure && !owner_.empty()) repartition_cells_of(static_cast<RobotId>(j));
+    if (!retired_.empty() && !retired_[j]) retire(static_cast<RobotId>(j));
   }
+}
+
+void AgentCore::check_sensor() {
+  if (disabled_ || positions_.empty()) return;
+  // The peers' positions of this very step (their deltas) against what the ring saw.
+  const double reach = 0.8 * mission_.proximity_range();
+  for (std::size_t j = 0; j < positions_.size(); ++j) {
+    if (j == self_ || retired_[j] || !positions_[j] || position_steps_[j] != last_->step) continue;
+    if ((*positions_[j] - pose_.position).norm() > reach) continue;
+    const bool seen = std::any_of(last_->neighbours.begin(), last_->neighbours.end(),
+                                  [&](const RangeBearing& n) { return n.id == static_cast<int>(j); });
+    if (seen) continue;
+    if (++unseen_peer_exchanges_ >= kBlindAfterExchanges) disabled_ = true;
+    return;
+  }
+}
+
+void AgentCore::retire(RobotId j) {
+  retired_[j] = true;
+  if (j < positions_.size()) positions_[j].reset();
+  // Reassign now, as every agent does at this same step, so nobody waits for it.
+  if (trapping_ && last_) reassign_targets();
+  if (mission_.controller.bc.repartition_on_failure && !owner_.empty()) repartition_cells_of(j);
 }
 
 void AgentCore::repartition_cells_of(RobotId dead) {
@@ -447,7 +494,7 @@ void AgentCore::repartition_cells_of(RobotId dead) {
     const Vec2 p = grid_.centre(static_cast<CellIndex>(c));
     std::optional<RobotId> best;
     for (std::size_t i = 0; i < sites_.size(); ++i) {
-      if (dead_[i]) continue;
+      if (retired_[i]) continue;
       if (!best || (sites_[i] - p).squaredNorm() < (sites_[*best] - p).squaredNorm()) best = static_cast<RobotId>(i);
     }
     if (!best) return;  // nobody left

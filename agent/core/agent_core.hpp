@@ -160,6 +160,21 @@ class AgentCore {
   /// Robots the world declared dead, and how many.
   std::vector<bool> dead_;
   std::size_t dead_count_ = 0;
+  /// Robots out of the search: dead, or disabled (their motors failed). Their cells went
+  /// to the others (repartition_on_failure) and they are no helpers.
+  std::vector<bool> retired_;
+  /// Takes robot `j` out of the search, as every agent does at this same step.
+  void retire(RobotId j);
+  /// This robot's motors failed: it was commanded to move and did not for
+  /// kMotorFailureSteps steps in a row. It holds still and says so in its deltas.
+  bool disabled_ = false;
+  int motionless_steps_ = 0;
+  /// Its sensor is blind: at kBlindAfterExchanges exchanges a peer well within the
+  /// proximity range (by the peer's own delta of that step) was not among its readings.
+  /// A blind robot holds still too (it could not keep clear of anything), disabled.
+  void check_sensor();
+  int unseen_peer_exchanges_ = 0;
+  Vec2 last_command_{0.0, 0.0};
   /// Centre distances (m) kept from neighbours, targets and obstacle surfaces (bodies and a margin).
   double robot_clearance_ = 0.0;
   double target_clearance_ = 0.0;

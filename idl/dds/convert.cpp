@@ -226,6 +226,7 @@ swarm_dds::Coverage to_sample(const CoverageDelta& delta) {
     c.sightings().push_back(ts);
   }
   c.hits(std::vector<int64_t>(delta.hits.begin(), delta.hits.end()));
+  c.disabled(delta.disabled);
   return c;
 }
 
@@ -291,6 +292,7 @@ Checked<CoverageDelta> from_sample(const swarm_dds::Coverage& c, const SampleLim
     }
     d.hits.push_back(key);
   }
+  d.disabled = c.disabled();
   out.value = std::move(d);
   return out;
 }

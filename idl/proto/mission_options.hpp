@@ -40,6 +40,24 @@ inline std::string stop_override(const std::string& spec) {
          " kind: STOP stop_steps: " + spec.substr(colon + 1) + " }";
 }
 
+/// "ID@STEP:motors" or "ID@STEP:blind" as a scenario override (a hardware failure).
+/// @throws ScenarioError naming the option otherwise.
+inline std::string hardware_failure_override(const std::string& spec) {
+  const auto colon = spec.rfind(':');
+  const std::string kind = colon == std::string::npos ? "" : spec.substr(colon + 1);
+  if (kind != "motors" && kind != "blind") {
+    throw ScenarioError("--fail '" + spec + "': expected ID@STEP:motors or ID@STEP:blind");
+  }
+  std::string kill;
+  try {
+    kill = kill_override(spec.substr(0, colon));
+  } catch (const ScenarioError&) {
+    throw ScenarioError("--fail '" + spec + "': expected ID@STEP:motors or ID@STEP:blind");
+  }
+  kill.pop_back();  // the closing brace
+  return kill + "kind: " + (kind == "motors" ? "MOTORS" : "BLIND") + " }";
+}
+
 struct MissionOptions {
   std::string scenario;
   int robots = 0;
@@ -53,6 +71,8 @@ struct MissionOptions {
   std::vector<std::string> kills;
   /// Scheduled stops "ID@STEP:STEPS" (SIGSTOP, SIGCONT STEPS steps later).
   std::vector<std::string> stops;
+  /// Hardware failures "ID@STEP:motors|blind" the world simulates.
+  std::vector<std::string> hardware_failures;
   /// K robots die at seeded random steps (random_failures { count: K }).
   int random_kills = -1;
 
@@ -75,6 +95,10 @@ struct MissionOptions {
                                     "(SIGCONT) STEPS steps later (ID@STEP:STEPS, repeatable); the world declares the "
                                     "robot dead at STEP, and the agent ends once it reads that")
         ->take_all();
+    app.add_option("--fail", hardware_failures,
+                   "robot ID's motors stop or its sensor goes blind at step STEP, simulated by the world while "
+                   "its agent process lives (ID@STEP:motors or ID@STEP:blind, repeatable)")
+        ->take_all();
     app.add_option("--random-kills", random_kills,
                    "K robots (none of those of --kill) die at steps drawn from the seed, uniform in the "
                    "scenario's random_failures window (default steps 1..1000)")
@@ -93,6 +117,7 @@ struct MissionOptions {
     for (const auto& snippet : set) a.insert(a.end(), {"--set", snippet});
     for (const auto& k : kills) a.insert(a.end(), {"--kill", k});
     for (const auto& k : stops) a.insert(a.end(), {"--stop", k});
+    for (const auto& k : hardware_failures) a.insert(a.end(), {"--fail", k});
     if (random_kills >= 0) a.insert(a.end(), {"--random-kills", std::to_string(random_kills)});
     return a;
   }
@@ -103,6 +128,7 @@ struct MissionOptions {
     std::vector<std::string> overrides = set;
     for (const auto& k : kills) overrides.push_back(kill_override(k));
     for (const auto& k : stops) overrides.push_back(stop_override(k));
+    for (const auto& k : hardware_failures) overrides.push_back(hardware_failure_override(k));
     if (random_kills >= 0) overrides.push_back("random_failures { count: " + std::to_string(random_kills) + " }");
     MissionConfig m = scenario.empty() ? default_scenario(overrides) : load_scenario_file(scenario, overrides);
     if (robots > 0) {

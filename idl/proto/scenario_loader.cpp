@@ -271,9 +271,11 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
     v.range({{"failure", i}, {"step"}}, f.step(), 1, 1e7);
     if (!failing.insert(f.robot()).second) v.fail({{"failure", i}, {"robot"}}, "robot fails twice");
     if (f.kind() == scenario::Failure::STOP) v.range({{"failure", i}, {"stop_steps"}}, f.stop_steps(), 1, 1e7);
-    m.failures.push_back(FailureSpec{f.robot(), f.step(),
-                                     f.kind() == scenario::Failure::STOP ? FailureSpec::Kind::kStop : FailureSpec::Kind::kKill,
-                                     f.stop_steps()});
+    const auto kind = f.kind() == scenario::Failure::STOP     ? FailureSpec::Kind::kStop
+                      : f.kind() == scenario::Failure::MOTORS ? FailureSpec::Kind::kMotors
+                      : f.kind() == scenario::Failure::BLIND  ? FailureSpec::Kind::kBlind
+                                                              : FailureSpec::Kind::kKill;
+    m.failures.push_back(FailureSpec{f.robot(), f.step(), kind, f.stop_steps()});
   }
   const auto& rf = s.random_failures();
   v.range({{"random_failures"}, {"count"}}, rf.count(), 0, 100000);

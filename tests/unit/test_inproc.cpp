@@ -1,6 +1,7 @@
 // Whole missions in one process (the same cores as the multi-process run).
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <numbers>
 
 #include "agent/core/agent_core.hpp"
@@ -72,6 +73,88 @@ TEST(Inproc, ExchangePeriodOneIsAlsoComplete) {
 
 namespace swarm {
 namespace {
+
+/// Runs robot 0 of a 2-robot mission for `steps` steps from (5, 5), with the world's
+/// pose frozen when `frozen` (its motors failed) or moved by the command; robot 1 sits
+/// at (30, 30). @returns the core after the last step.
+std::unique_ptr<AgentCore> drive_robot_0(int steps, bool frozen) {
+  MissionConfig m = default_scenario();
+  m.robots.count = 2;
+  auto core = std::make_unique<AgentCore>(m, 0);
+  Pose2 pose{Vec2(5.0, 5.0), 0.0};
+  for (int k = 0; k < steps; ++k) {
+    SensingFrame f;
+    f.robot = 0;
+    f.step = static_cast<Step>(k);
+    f.odometry = pose;
+    core->observe(f);
+    core->set_live({0, 1});
+    if (k == 0) core->partition({PeerState{0, 0, pose, AgentMode::kSearching}, PeerState{1, 0, Pose2{Vec2(30.0, 30.0), 0.0}, AgentMode::kSearching}});
+    if (core->exchange_due(f.step)) core->take_delta();
+    const ControllerOutput out = core->decide();
+    if (!frozen) pose.position += out.command.velocity;
+  }
+  return core;
+}
+
+TEST(AgentCoreFailures, ARobotThatIsCommandedButNeverMovesTakesItsMotorsForFailed) {
+  const auto healthy = drive_robot_0(40, false);
+  EXPECT_NE(healthy->mode(), AgentMode::kFailed);
+  const auto stuck = drive_robot_0(40, true);
+  EXPECT_EQ(stuck->mode(), AgentMode::kFailed);
+  EXPECT_EQ(stuck->decide().command.velocity, Vec2(0.0, 0.0));  // it holds still
+  EXPECT_TRUE(stuck->take_delta().disabled);  // and tells the others
+}
+
+/// Robot 0 moves as it commands, from (5, 5); robot 1 stays 1 m east of it and reports
+/// that position in its deltas; robot 0's frames list robot 1 among the neighbours when
+/// `sees`.
+AgentMode mode_beside_a_peer(bool sees, int steps) {
+  MissionConfig m = default_scenario();
+  m.robots.count = 2;
+  AgentCore core(m, 0);
+  Pose2 pose{Vec2(5.0, 5.0), 0.0};
+  Pose2 peer{Vec2(6.0, 5.0), 0.0};
+  for (int k = 0; k < steps; ++k) {
+    SensingFrame f;
+    f.robot = 0;
+    f.step = static_cast<Step>(k);
+    f.odometry = pose;
+    if (sees) f.neighbours.push_back(RangeBearing{1, 1.0, 0.0});
+    core.observe(f);
+    core.set_live({0, 1});
+    if (k == 0) core.partition({PeerState{0, 0, pose, AgentMode::kSearching}, PeerState{1, 0, peer, AgentMode::kSearching}});
+    if (core.exchange_due(f.step)) {
+      core.take_delta();
+      CoverageDelta d;
+      d.robot = 1;
+      d.step = f.step;
+      d.position = peer.position;
+      core.merge(d);
+    }
+    pose.position += core.decide().command.velocity;
+    peer.position = pose.position + Vec2(1.0, 0.0);
+  }
+  return core.mode();
+}
+
+TEST(AgentCoreFailures, ARobotThatNeverSeesAPeerBesideItTakesItsSensorForBlind) {
+  EXPECT_NE(mode_beside_a_peer(true, 25), AgentMode::kFailed);
+  EXPECT_NE(mode_beside_a_peer(false, 5), AgentMode::kFailed);  // one exchange is not enough
+  EXPECT_EQ(mode_beside_a_peer(false, 25), AgentMode::kFailed);
+}
+
+TEST(InprocFailures, FailedMotorsAndABlindSensorAreSimulatedAndTheFieldStillGetsCovered) {
+  for (const auto kind : {FailureSpec::Kind::kMotors, FailureSpec::Kind::kBlind}) {
+    MissionConfig m = small(4, 2);
+    m.failures = {FailureSpec{1, 5, kind, 0}};
+    const RunSummary s = run_inproc(m);
+    EXPECT_TRUE(s.full_coverage) << failure_kind_name(kind);
+    EXPECT_EQ(s.live_robots, 4);  // the process lives on
+    ASSERT_EQ(s.failures.size(), 1u);
+    EXPECT_EQ(s.failures[0].kind, failure_kind_name(kind));
+  }
+}
 
 TEST(AgentCoreTargets, ASightingIsReportedOnceWithItsPositionAndMergedDeterministically) {
   MissionConfig m = default_scenario();

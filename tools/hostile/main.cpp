@@ -127,7 +127,12 @@ int main(int argc, char** argv) {
   swarm::MissionOptions mission_options;
   mission_options.add_to(app);
   double wait_s = 30.0;
+  long long after_step = -1;
   app.add_option("--wait", wait_s, "seconds to wait for the mission's readers")->check(CLI::PositiveNumber);
+  app.add_option("--after-step", after_step,
+                 "send once the world's tick reports this step (default: two exchange periods and one): every "
+                 "robot's writers have spoken by then, and a robot's id belongs to the first writer it came from")
+      ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   spdlog::set_default_logger(spdlog::stderr_color_mt("hostile"));
   try {
@@ -136,6 +141,9 @@ int main(int argc, char** argv) {
     const auto cells = static_cast<std::uint32_t>(swarm::Grid(mission.field, mission.grid_length()).cell_count());
     swarm::dds::quiet_fastdds_log();
     swarm::dds::load_profiles(swarm::dds::profiles_path());
+    // The tick listener outlives the participant (declared before it).
+    swarm::dds::Waker waker;
+    swarm::dds::Inbox<swarm_dds::Tick> ticks(waker);
     swarm::dds::Participant participant(mission.lockstep.domain_id, "swarm_hostile");
     using namespace swarm_dds;
     auto* coverage = participant.writer(participant.topic<CoveragePubSubType>(swarm::dds::kCoverageTopic), "agent_writer");
@@ -143,6 +151,8 @@ int main(int argc, char** argv) {
     auto* states = participant.writer(participant.topic<RobotStatePubSubType>(swarm::dds::kRobotStateTopic),
                                       "agent_alive_writer");
     auto* commands = participant.writer(participant.topic<CommandPubSubType>(swarm::dds::kCommandTopic), "agent_writer");
+    participant.reader(participant.topic<TickPubSubType>(swarm::dds::kTickTopic), "world_reader", &ticks);
+    const long long send_at = after_step >= 0 ? after_step : 2LL * mission.exchange_period() + 1;
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
     while (swarm::dds::matched_readers(coverage) < robots || swarm::dds::matched_readers(targets) < robots ||
            swarm::dds::matched_readers(states) < robots + 1 || swarm::dds::matched_readers(commands) < 1) {
@@ -152,8 +162,15 @@ int main(int argc, char** argv) {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    // Let the agents bind their own writers first (their first deltas and states).
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    // Let every robot's writers speak first (commands, states, deltas): the world's tick.
+    for (long long step = -1; step < send_at;) {
+      for (const auto& t : ticks.drain()) step = std::max(step, static_cast<long long>(t.sample.step()));
+      if (Clock::now() > deadline) {
+        spdlog::error("the world's tick did not reach step {} within {} s", send_at, wait_s);
+        return 1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
     const auto c = coverage_samples(robots, cells);
     const auto t = target_samples(robots);
     const auto s = state_samples(robots);

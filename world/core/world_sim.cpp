@@ -225,6 +225,7 @@ SensingFrame WorldSim::sense(RobotId id) const {
   s.robot = id;
   s.step = step_;
   s.odometry = me.pose;
+  if (!me.sensor) return s;  // blind: odometry only
   const double proximity = mission_.proximity_range();
   const double p2 = proximity * proximity;
   for (const auto& other : robots_) {
@@ -272,6 +273,7 @@ void WorldSim::advance(const std::vector<std::optional<VelocityCommand>>& comman
       ++rejected_commands_;
       v = Vec2::Zero();
     }
+    if (!r.motors) v = Vec2::Zero();
     const double speed = v.norm();
     if (speed > vmax) v *= vmax / speed;
     const Vec2 from = r.pose.position;
@@ -339,11 +341,16 @@ void WorldSim::apply_failures() {
       for (const auto& t : traps_) lowest = std::min(lowest, t.angular_uniformity);
       rf.uniformity_before = lowest;
     }
-    robots_[f.robot].alive = false;
+    rf.kind = failure_kind_name(f.kind);
     takeover_left_.push_back(uncovered_cells_of(static_cast<RobotId>(f.robot)));
     rf.cells_left = static_cast<int>(takeover_left_.back().size());
     if (takeover_left_.back().empty()) rf.takeover_steps = 0;
-    if (mission_.controller.bc.repartition_on_failure) hand_over_cells_of(static_cast<RobotId>(f.robot));
+    if (f.kind == FailureSpec::Kind::kMotors) robots_[f.robot].motors = false;
+    if (f.kind == FailureSpec::Kind::kBlind) robots_[f.robot].sensor = false;
+    if (f.declares_dead()) {
+      robots_[f.robot].alive = false;
+      if (mission_.controller.bc.repartition_on_failure) hand_over_cells_of(static_cast<RobotId>(f.robot));
+    }
     failures_.push_back(rf);
     any = true;
   }

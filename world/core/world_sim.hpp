@@ -62,6 +62,9 @@ struct RobotTruth {
   RobotId id = 0;
   Pose2 pose;
   bool alive = true;
+  /// Hardware failures (FailureSpec kMotors, kBlind): it no longer moves / senses.
+  bool motors = true;
+  bool sensor = true;
 };
 
 /// Start positions of the mission's robots: the scenario's list, or uniform random from
