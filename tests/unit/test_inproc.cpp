@@ -1,6 +1,7 @@
 // Whole missions in one process (the same cores as the multi-process run).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 #include <numbers>
 
@@ -74,23 +75,33 @@ TEST(Inproc, ExchangePeriodOneIsAlsoComplete) {
 namespace swarm {
 namespace {
 
-/// Runs robot 0 of a 2-robot mission for `steps` steps from (5, 5), with the world's
-/// pose frozen when `frozen` (its motors failed) or moved by the command; robot 1 sits
-/// at (30, 30). @returns the core after the last step.
-std::unique_ptr<AgentCore> drive_robot_0(int steps, bool frozen) {
+/// Robot 0 of a 2-robot mission, from (5, 5), for `steps` steps: its pose follows its
+/// commands unless `frozen` (its motors failed). Robot 1 stays `peer_offset` (m) from it
+/// and reports that position in a delta at every exchange; robot 0's frames list it
+/// among the neighbours when `sees`. @returns the core after the last step.
+std::unique_ptr<AgentCore> drive_robot_0(int steps, bool frozen, const Vec2& peer_offset, bool sees) {
   MissionConfig m = default_scenario();
   m.robots.count = 2;
   auto core = std::make_unique<AgentCore>(m, 0);
   Pose2 pose{Vec2(5.0, 5.0), 0.0};
   for (int k = 0; k < steps; ++k) {
+    const Pose2 peer{pose.position + peer_offset, 0.0};
     SensingFrame f;
     f.robot = 0;
     f.step = static_cast<Step>(k);
     f.odometry = pose;
+    if (sees) f.neighbours.push_back(RangeBearing{1, peer_offset.norm(), std::atan2(peer_offset.y(), peer_offset.x())});
     core->observe(f);
     core->set_live({0, 1});
-    if (k == 0) core->partition({PeerState{0, 0, pose, AgentMode::kSearching}, PeerState{1, 0, Pose2{Vec2(30.0, 30.0), 0.0}, AgentMode::kSearching}});
-    if (core->exchange_due(f.step)) core->take_delta();
+    if (k == 0) core->partition({PeerState{0, 0, pose, AgentMode::kSearching}, PeerState{1, 0, peer, AgentMode::kSearching}});
+    if (core->exchange_due(f.step)) {
+      core->take_delta();
+      CoverageDelta d;
+      d.robot = 1;
+      d.step = f.step;
+      d.position = peer.position;
+      core->merge(d);
+    }
     const ControllerOutput out = core->decide();
     if (!frozen) pose.position += out.command.velocity;
   }
@@ -98,50 +109,19 @@ std::unique_ptr<AgentCore> drive_robot_0(int steps, bool frozen) {
 }
 
 TEST(AgentCoreFailures, ARobotThatIsCommandedButNeverMovesTakesItsMotorsForFailed) {
-  const auto healthy = drive_robot_0(40, false);
-  EXPECT_NE(healthy->mode(), AgentMode::kFailed);
-  const auto stuck = drive_robot_0(40, true);
+  const Vec2 far(25.0, 25.0);
+  EXPECT_NE(drive_robot_0(40, false, far, false)->mode(), AgentMode::kFailed);
+  const auto stuck = drive_robot_0(40, true, far, false);
   EXPECT_EQ(stuck->mode(), AgentMode::kFailed);
   EXPECT_EQ(stuck->decide().command.velocity, Vec2(0.0, 0.0));  // it holds still
   EXPECT_TRUE(stuck->take_delta().disabled);  // and tells the others
 }
 
-/// Robot 0 moves as it commands, from (5, 5); robot 1 stays 1 m east of it and reports
-/// that position in its deltas; robot 0's frames list robot 1 among the neighbours when
-/// `sees`.
-AgentMode mode_beside_a_peer(bool sees, int steps) {
-  MissionConfig m = default_scenario();
-  m.robots.count = 2;
-  AgentCore core(m, 0);
-  Pose2 pose{Vec2(5.0, 5.0), 0.0};
-  Pose2 peer{Vec2(6.0, 5.0), 0.0};
-  for (int k = 0; k < steps; ++k) {
-    SensingFrame f;
-    f.robot = 0;
-    f.step = static_cast<Step>(k);
-    f.odometry = pose;
-    if (sees) f.neighbours.push_back(RangeBearing{1, 1.0, 0.0});
-    core.observe(f);
-    core.set_live({0, 1});
-    if (k == 0) core.partition({PeerState{0, 0, pose, AgentMode::kSearching}, PeerState{1, 0, peer, AgentMode::kSearching}});
-    if (core.exchange_due(f.step)) {
-      core.take_delta();
-      CoverageDelta d;
-      d.robot = 1;
-      d.step = f.step;
-      d.position = peer.position;
-      core.merge(d);
-    }
-    pose.position += core.decide().command.velocity;
-    peer.position = pose.position + Vec2(1.0, 0.0);
-  }
-  return core.mode();
-}
-
 TEST(AgentCoreFailures, ARobotThatNeverSeesAPeerBesideItTakesItsSensorForBlind) {
-  EXPECT_NE(mode_beside_a_peer(true, 25), AgentMode::kFailed);
-  EXPECT_NE(mode_beside_a_peer(false, 5), AgentMode::kFailed);  // one exchange is not enough
-  EXPECT_EQ(mode_beside_a_peer(false, 25), AgentMode::kFailed);
+  const Vec2 beside(1.0, 0.0);
+  EXPECT_NE(drive_robot_0(25, false, beside, true)->mode(), AgentMode::kFailed);
+  EXPECT_NE(drive_robot_0(5, false, beside, false)->mode(), AgentMode::kFailed);  // one exchange is not enough
+  EXPECT_EQ(drive_robot_0(25, false, beside, false)->mode(), AgentMode::kFailed);
 }
 
 TEST(InprocFailures, FailedMotorsAndABlindSensorAreSimulatedAndTheFieldStillGetsCovered) {
