@@ -2,6 +2,7 @@
 # No Fast DDS or Protobuf header may appear here.
 add_library(swarm_common STATIC
   grid.cpp
+  cell_owners.cpp
   disk_sweep.cpp
   obstacle_geometry.cpp
   summary.cpp

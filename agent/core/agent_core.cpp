@@ -74,6 +74,8 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
   }
   for (const auto& o : mission.obstacles) obstacle_speed_limit_ = std::max(obstacle_speed_limit_, o.motion.top_speed());
   if (obstacle_speed_limit_ > 0.0) obstacle_map_.set_hit_lifetime(kMovingObstacleHitLifetime);
+  dead_.assign(static_cast<std::size_t>(mission.robots.count), false);
+  retired_.assign(dead_.size(), false);
   target_clearance_ = 2.0 * body + target_body;
   obstacle_clearance_ = 2.0 * body;  // a body and a body's margin
   if (self >= mission.robots.count) {
@@ -276,8 +278,6 @@ void AgentCore::partition(const std::vector<PeerState>& initial_states) {
   positions_.assign(n, std::nullopt);
   position_steps_.assign(n, 0);
   for (const auto& st : initial_states) positions_[st.robot] = st.pose.position;
-  if (dead_.size() != n) dead_.assign(n, false);
-  if (retired_.size() != n) retired_.assign(n, false);
   set_work_area(self_);
 }
 
@@ -371,7 +371,7 @@ int AgentCore::merge(const CoverageDelta& delta) {
     positions_[delta.robot] = delta.position;
     position_steps_[delta.robot] = delta.step;
   }
-  if (delta.disabled && delta.robot < retired_.size() && !retired_[delta.robot]) retire(delta.robot);
+  if (delta.disabled && !retired_[delta.robot]) retire(delta.robot);
   return raised;
 }
 
@@ -380,7 +380,7 @@ CoverageDelta AgentCore::take_delta() {
   d.position = pose_.position;
   d.disabled = disabled_;
   // The others learn it from this delta at this exchange step: retire now, as they do.
-  if (disabled_ && !retired_.empty() && !retired_[self_]) retire(self_);
+  if (disabled_ && !retired_[self_]) retire(self_);
   if (own_hits_) d.hits = obstacle_map_.hits();
   for (const auto& [id, first_last] : unsent_sightings_) {
     if (first_last.first.step != first_last.second.step) d.sightings.push_back(first_last.first);
@@ -447,8 +447,6 @@ ControllerOutput AgentCore::decide() {
 
 void AgentCore::set_live(const std::vector<RobotId>& live) {
   const auto n = static_cast<std::size_t>(mission_.robots.count);
-  if (dead_.size() != n) dead_.assign(n, false);
-  if (retired_.size() != n) retired_.assign(n, false);
   if (live.size() + dead_count_ == n) return;  // nobody new is missing
   std::vector<bool> alive(n, false);
   for (RobotId r : live) {
@@ -458,7 +456,7 @@ void AgentCore::set_live(const std::vector<RobotId>& live) {
     if (alive[j] || dead_[j]) continue;
     dead_[j] = true;
     ++dead_count_;
-    if (!retired_.empty() && !retired_[j]) retire(static_cast<RobotId>(j));
+    if (!retired_[j]) retire(static_cast<RobotId>(j));
   }
 }
 
@@ -486,23 +484,10 @@ void AgentCore::retire(RobotId j) {
 }
 
 void AgentCore::repartition_cells_of(RobotId dead) {
-  // Every agent holds the same sites and the same dead robots at this step: the same
-  // new owners. Ties go to the lowest id, as in nearest_site_of_cells.
-  bool changed = false;
-  for (std::size_t c = 0; c < owner_.size(); ++c) {
-    if (owner_[c] != dead) continue;
-    const Vec2 p = grid_.centre(static_cast<CellIndex>(c));
-    std::optional<RobotId> best;
-    for (std::size_t i = 0; i < sites_.size(); ++i) {
-      if (retired_[i]) continue;
-      if (!best || (sites_[i] - p).squaredNorm() < (sites_[*best] - p).squaredNorm()) best = static_cast<RobotId>(i);
-    }
-    if (!best) return;  // nobody left
-    owner_[c] = *best;
-    own_cell_[c] = *best == self_ ? 1 : 0;
-    changed = true;
-  }
-  if (!changed) return;
+  // Every agent holds the same sites and the same retired robots at this step: the same
+  // new owners.
+  if (!hand_over_cells(owner_, grid_, sites_, dead, retired_)) return;
+  for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
   count_work();
   cell_mask_owner_ = -2;  // rebuild the mask of the cell worked in
   set_work_area(works_in_ == static_cast<int>(dead) ? self_ : works_in_);

@@ -467,13 +467,18 @@ void BcController::set_aside(CellIndex goal, Step step) {
   follow_.reset();
 }
 
+bool BcController::obstacle_on_the_way(const ControllerInput& in, const Vec2& direction, double distance) const {
+  const double range = grid_->sensing_range();
+  return obstacle_ahead(in.obstacle_offsets, direction, std::min(distance, range), 0.5 * range);
+}
+
 void BcController::maybe_start_follow(CellIndex goal, const Vec2& aim, bool stuck, const ControllerInput& in) {
   const Vec2 to_goal = aim - in.pose.position;
   const double distance = to_goal.norm();
   const double range = grid_->sensing_range();
   if (follow_ || !stuck || distance < 1e-9) return;
   const Vec2 direction = to_goal / distance;
-  if (!obstacle_ahead(in.obstacle_offsets, direction, std::min(distance, range), 0.5 * range)) return;
+  if (!obstacle_on_the_way(in, direction, distance)) return;
   // The way round that starts closer to the goal's direction.
   const Vec2 left = boundary_direction(in.obstacle_offsets, 1, 0.5 * range);
   const Vec2 right = boundary_direction(in.obstacle_offsets, -1, 0.5 * range);
@@ -493,8 +498,7 @@ std::optional<ControllerOutput> BcController::follow_step(const Vec2& aim, bool 
     return std::nullopt;
   }
   const Vec2 direction = to_goal / distance;
-  if (distance < f.start_distance - grid_->cell_length() &&
-      !obstacle_ahead(in.obstacle_offsets, direction, std::min(distance, range), 0.5 * range)) {
+  if (distance < f.start_distance - grid_->cell_length() && !obstacle_on_the_way(in, direction, distance)) {
     follow_.reset();  // round it: on to the goal
     return std::nullopt;
   }

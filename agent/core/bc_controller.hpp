@@ -144,6 +144,9 @@ class BcController final : public Controller {
     int turnabouts = 0;
   };
   std::optional<BoundaryFollow> follow_;
+  /// An obstacle hit in the corridor (R/2 either side) along the unit `direction`, within
+  /// `distance` (m) and the sensing range.
+  bool obstacle_on_the_way(const ControllerInput& in, const Vec2& direction, double distance) const;
   /// Starts following if the robot is stuck with an obstacle ahead on the way to `aim`.
   void maybe_start_follow(CellIndex goal, const Vec2& aim, bool stuck, const ControllerInput& in);
   /// One step along the boundary, or none once the robot leaves it (or gives up).

@@ -86,24 +86,6 @@ std::vector<VoronoiCell> bounded_voronoi_cells(const std::vector<Vec2>& sites, c
   return cells;
 }
 
-std::vector<RobotId> nearest_site_of_cells(const Grid& grid, const std::vector<Vec2>& sites) {
-  if (sites.empty()) throw std::invalid_argument("voronoi: no sites");
-  std::vector<RobotId> owner(static_cast<std::size_t>(grid.cell_count()));
-  for (int c = 0; c < grid.cell_count(); ++c) {
-    const Vec2 p = grid.centre(static_cast<CellIndex>(c));
-    double best = std::numeric_limits<double>::infinity();
-    RobotId best_id = 0;
-    for (std::size_t i = 0; i < sites.size(); ++i) {
-      const double d = (sites[i] - p).squaredNorm();
-      if (d < best) {
-        best = d;
-        best_id = static_cast<RobotId>(i);
-      }
-    }
-    owner[static_cast<std::size_t>(c)] = best_id;
-  }
-  return owner;
-}
 
 bool polygon_contains(const std::vector<Vec2>& polygon, const Vec2& p, double eps) {
   if (polygon.size() < 3) return false;

@@ -2,6 +2,7 @@
 /// Voronoi partition of the field among the robots' initial positions (paper step 2).
 #include <vector>
 
+#include "common/cell_owners.hpp"  // nearest_site_of_cells
 #include "common/grid.hpp"
 #include "common/mission.hpp"
 #include "common/types.hpp"
@@ -20,8 +21,6 @@ struct VoronoiCell {
 /// @throws std::invalid_argument if a site lies outside the field or is not finite.
 std::vector<VoronoiCell> bounded_voronoi_cells(const std::vector<Vec2>& sites, const FieldSpec& field);
 
-/// For each grid cell, the index of the site nearest to its centre (ties: lowest index).
-std::vector<RobotId> nearest_site_of_cells(const Grid& grid, const std::vector<Vec2>& sites);
 
 /// True if p lies inside or on a convex counter-clockwise polygon (tolerance `eps`, m).
 bool polygon_contains(const std::vector<Vec2>& polygon, const Vec2& p, double eps = 1e-9);

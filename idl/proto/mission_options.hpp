@@ -11,14 +11,16 @@
 
 namespace swarm {
 
+/// A non-negative decimal integer of at most 8 digits (the failure options' fields).
+inline bool is_small_count(const std::string& t) {
+  return !t.empty() && t.size() < 9 && std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
 /// "ID@STEP" as a scenario override ("failure { robot: ID step: STEP }").
 /// @throws ScenarioError naming the option if it is not two integers around '@'.
 inline std::string kill_override(const std::string& spec) {
   const auto at = spec.find('@');
-  auto digits = [](const std::string& t) {
-    return !t.empty() && t.size() < 9 && std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
-  };
-  if (at == std::string::npos || !digits(spec.substr(0, at)) || !digits(spec.substr(at + 1))) {
+  if (at == std::string::npos || !is_small_count(spec.substr(0, at)) || !is_small_count(spec.substr(at + 1))) {
     throw ScenarioError("--kill '" + spec + "': expected ID@STEP, e.g. --kill 3@500");
   }
   return "failure { robot: " + spec.substr(0, at) + " step: " + spec.substr(at + 1) + " }";
@@ -29,11 +31,8 @@ inline std::string kill_override(const std::string& spec) {
 inline std::string stop_override(const std::string& spec) {
   const auto at = spec.find('@');
   const auto colon = spec.find(':', at == std::string::npos ? 0 : at);
-  auto digits = [](const std::string& t) {
-    return !t.empty() && t.size() < 9 && std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
-  };
-  if (at == std::string::npos || colon == std::string::npos || !digits(spec.substr(0, at)) ||
-      !digits(spec.substr(at + 1, colon - at - 1)) || !digits(spec.substr(colon + 1))) {
+  if (at == std::string::npos || colon == std::string::npos || !is_small_count(spec.substr(0, at)) ||
+      !is_small_count(spec.substr(at + 1, colon - at - 1)) || !is_small_count(spec.substr(colon + 1))) {
     throw ScenarioError("--stop '" + spec + "': expected ID@STEP:STEPS, e.g. --stop 3@500:200");
   }
   return "failure { robot: " + spec.substr(0, at) + " step: " + spec.substr(at + 1, colon - at - 1) +

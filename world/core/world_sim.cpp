@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/cell_owners.hpp"
 #include "common/trap_quota.hpp"
 
 namespace swarm {
@@ -188,13 +189,7 @@ WorldSim::WorldSim(const MissionConfig& mission)
   }
   const auto starts = initial_positions(mission_);
   starts_ = starts;
-  owner_.assign(static_cast<std::size_t>(grid_.cell_count()), 0);
-  for (CellIndex c = 0; c < static_cast<CellIndex>(grid_.cell_count()); ++c) {
-    const Vec2 p = grid_.centre(c);
-    for (std::size_t j = 1; j < starts_.size(); ++j) {
-      if ((starts_[j] - p).squaredNorm() < (starts_[owner_[c]] - p).squaredNorm()) owner_[c] = static_cast<RobotId>(j);
-    }
-  }
+  owner_ = nearest_site_of_cells(grid_, starts_);
   robots_.reserve(starts.size());
   sweeps_.reserve(starts.size());
   for (std::size_t i = 0; i < starts.size(); ++i) {
@@ -306,20 +301,6 @@ std::vector<CellIndex> WorldSim::uncovered_cells_of(RobotId robot) const {
   return out;
 }
 
-void WorldSim::hand_over_cells_of(RobotId dead) {
-  for (CellIndex c = 0; c < static_cast<CellIndex>(grid_.cell_count()); ++c) {
-    if (owner_[c] != dead) continue;
-    const Vec2 p = grid_.centre(c);
-    std::optional<RobotId> best;
-    for (const auto& r : robots_) {
-      if (!r.alive) continue;
-      if (!best || (starts_[r.id] - p).squaredNorm() < (starts_[*best] - p).squaredNorm()) best = r.id;
-    }
-    if (!best) return;
-    owner_[c] = *best;
-  }
-}
-
 void WorldSim::update_takeovers() {
   for (std::size_t i = 0; i < failures_.size(); ++i) {
     auto& left = takeover_left_[i];
@@ -349,7 +330,11 @@ void WorldSim::apply_failures() {
     if (f.kind == FailureSpec::Kind::kBlind) robots_[f.robot].sensor = false;
     if (f.declares_dead()) {
       robots_[f.robot].alive = false;
-      if (mission_.controller.bc.repartition_on_failure) hand_over_cells_of(static_cast<RobotId>(f.robot));
+      if (mission_.controller.bc.repartition_on_failure) {
+        std::vector<bool> dead(robots_.size());
+        for (const auto& r : robots_) dead[r.id] = !r.alive;
+        hand_over_cells(owner_, grid_, starts_, static_cast<RobotId>(f.robot), dead);
+      }
     }
     failures_.push_back(rf);
     any = true;

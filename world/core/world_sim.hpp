@@ -115,8 +115,6 @@ class WorldSim {
   /// Free cells of `robot`'s Voronoi cell still uncovered: the partition the agents
   /// search by (owner_).
   std::vector<CellIndex> uncovered_cells_of(RobotId robot) const;
-  /// repartition_on_failure: the cells of `dead` go to the live robot with the nearest start.
-  void hand_over_cells_of(RobotId dead);
   /// Records takeover_steps of the failures whose cells are all covered now.
   void update_takeovers();
 
