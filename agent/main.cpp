@@ -48,6 +48,13 @@ int main(int argc, char** argv) {
                  stats.rejected_samples, stats.peer_wait_timeouts);
     // 0 only when the world ended the run; stopped by a signal before that: 130.
     if (!stats.run_ended) return 130;
+    // Declared dead while the others go on: leave the way DDS expects (the node's
+    // destructor deletes every entity, so Fast DDS closes this process's shared-memory
+    // listeners and joins its threads). An abrupt exit here, right after SIGCONT while
+    // the receive thread works through what queued up during the stop, can leave the
+    // port's interprocess mutex locked: every peer that then writes to this port blocks
+    // for good (Fast DDS 2.9.1, SharedMemGlobal::Port::try_push), and the run stalls.
+    if (stats.declared_dead) return 0;
     swarm::dds::exit_without_teardown(0);
   } catch (const swarm::ScenarioError& e) {
     spdlog::error("{}", e.what());

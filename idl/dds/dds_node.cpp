@@ -122,7 +122,11 @@ void LivelinessWatch::on_data_available(fdds::DataReader* reader) {
 }
 
 void LivelinessWatch::on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) {
-  if (status.not_alive_count_change <= 0) return;
+  // A lease that expired (a killed or stopped process), or a writer that left while
+  // alive (a process that ended and deleted its entities): either way it is gone.
+  const bool expired = status.not_alive_count_change > 0;
+  const bool left = status.alive_count_change < 0 && status.not_alive_count_change == 0;
+  if (!expired && !left) return;
   const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   std::lock_guard<std::mutex> lock(mutex_);
   expired_.emplace_back(status.last_publication_handle, now);

@@ -111,7 +111,8 @@ class LivelinessWatch : public eprosima::fastdds::dds::DataReaderListener {
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
   void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                              const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
-  /// Robot -> the first time its writer's lease expired (s on the steady clock).
+  /// Robot -> the first time its writer was seen gone: its lease expired, or it left while
+  /// alive (s on the steady clock).
   std::map<int, double> lost_at_s() const;
 
  private:
