@@ -59,6 +59,7 @@ std::optional<swarm_dds::Sensing> AgentNode::wait_sensing(std::optional<Step> af
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
   while (!stop_requested_) {
     const auto seen = waker_.generation();
+    for (const auto& writer : sensing_inbox_.drain_gone()) sensing_binding_.release(writer);  // a restarted world
     for (auto& s : sensing_inbox_.drain()) {
       if (const std::string why = sensing_binding_.claim(s.writer, self_); !why.empty()) {
         reject("sensing", "not from the world's writer: " + why);
@@ -109,6 +110,7 @@ template <class Sample, class Handle>
 void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, dds::WriterBinding& binding, const char* topic, Handle handle) {
   // In lockstep a peer is at most one step ahead; two exchanges ahead is a forged step.
   const Step horizon = stats_.last_step + 2 * static_cast<Step>(mission_.exchange_period()) + 1;
+  for (const auto& writer : inbox.drain_gone()) binding.release(writer);
   for (const auto& received : inbox.drain()) {
     auto checked = dds::from_sample(received.sample, limits_);
     if (!checked.value) {

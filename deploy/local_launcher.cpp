@@ -113,6 +113,23 @@ void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
   }
 }
 
+/// SIGKILLs the world and starts it again with `--resume checkpoint`, its progress on a
+/// new pipe whose read end replaces `progress_fd`. @throws std::runtime_error.
+void restart_world(Child& world, int& progress_fd, const std::string& checkpoint, std::vector<std::string> args,
+                   const std::string& summary_path) {
+  kill(world.pid, SIGKILL);
+  waitpid(world.pid, &world.status, 0);
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  close(progress_fd);
+  progress_fd = fds[0];
+  args.insert(args.end(), {"--progress-lines", "--summary-json", summary_path, "--resume", checkpoint});
+  world.pid = spawn(args, fds[1]);
+  close(fds[1]);
+  world.running = true;
+  world.status = 0;
+}
+
 /// Parses the world's "progress STEP PCT LIVE" lines out of `buffer`.
 void parse_progress(std::string& buffer, const ProgressFn& progress) {
   std::size_t nl;
@@ -222,6 +239,8 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
   const auto summary_path = std::filesystem::temp_directory_path() /
                             ("swarm_launch_" + std::to_string(getpid()) + "_summary.json");
   std::filesystem::remove(summary_path);
+  const auto checkpoint_path = std::filesystem::temp_directory_path() /
+                               ("swarm_launch_" + std::to_string(getpid()) + "_world.ckpt");
 
   int pipe_fds[2];
   if (pipe2(pipe_fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
@@ -236,6 +255,7 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
   try {
     auto world_args = args_for("swarm_world");
     world_args.insert(world_args.end(), {"--progress-lines", "--summary-json", summary_path.string()});
+    if (plan.kill_world_at) world_args.insert(world_args.end(), {"--checkpoint", checkpoint_path.string()});
     children.push_back(Child{"swarm_world", spawn(world_args, pipe_fds[1])});
     result.world_pid = children.back().pid;
     for (int i = 0; i < plan.robots; ++i) {
@@ -301,6 +321,21 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
         spdlog::info("killed {} (pid {}) at step {} as scheduled", c.name, c.pid, world_step);
       }
     }
+    if (plan.kill_world_at && result.world_restarts.empty() && world_step >= *plan.kill_world_at &&
+        children[0].running) {
+      try {
+        restart_world(children[0], pipe_fds[0], checkpoint_path.string(), args_for("swarm_world"), summary_path.string());
+        result.world_restarts.push_back(world_step);
+        result.world_pid = children[0].pid;
+        world_open = true;
+        buffer.clear();
+        spdlog::info("killed swarm_world at step {} as scheduled; restarted it from its checkpoint as pid {}",
+                     world_step, children[0].pid);
+      } catch (const std::exception& e) {
+        result.failure = std::string("restarting swarm_world: ") + e.what();
+        break;
+      }
+    }
     reap(children);
     if (!children[0].running) break;  // the world ended the run
     for (std::size_t i = 1; i < children.size(); ++i) {
@@ -345,6 +380,7 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
     }
   }
   clean_dead_shared_memory(plan.domain);
+  std::filesystem::remove(checkpoint_path);
 
   if (std::ifstream in(summary_path); in) {
     std::ostringstream text;

@@ -24,10 +24,22 @@ int main(int argc, char** argv) {
   bool machine_progress = false;
   double discovery_timeout_s = 60.0;
   std::string log_level = "warn";
+  std::string checkpoint;
+  std::string resume;
+  swarm::Step checkpoint_every = 32;
   app.add_option("--qos", qos_file, "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
   app.add_flag("--progress-lines", machine_progress, "print 'progress STEP PCT LIVE' lines on stdout (for the launcher)");
   app.add_option("--discovery-timeout", discovery_timeout_s, "seconds to wait for all agents")->check(CLI::PositiveNumber);
+  app.add_option("--checkpoint", checkpoint,
+                 "write the checkpoint (the journal of applied commands) to this file as the run goes");
+  app.add_option("--checkpoint-every", checkpoint_every, "steps between two writes of the checkpoint")
+      ->check(CLI::Range(swarm::Step{1}, swarm::kMaxCheckpointEvery));
+  app.add_option("--resume", resume,
+                 "restart a killed world: replay this checkpoint (same mission arguments), then go on and "
+                 "keep writing it")
+      ->check(CLI::ExistingFile)
+      ->excludes("--checkpoint");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   CLI11_PARSE(app, argc, argv);
@@ -42,6 +54,10 @@ int main(int argc, char** argv) {
     swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
     swarm::WorldNodeOptions options;
     options.discovery_timeout_s = discovery_timeout_s;
+    options.checkpoint_path = checkpoint;
+    options.checkpoint_every = checkpoint_every;
+    options.resume_path = resume;
+    for (const auto& a : mission_options.to_args()) options.mission_args += (options.mission_args.empty() ? "" : " ") + a;
     if (machine_progress) {
       options.progress = [](swarm::Step k, double pct, int live) {
         std::printf("progress %u %.4f %d\n", k, pct, live);
@@ -69,6 +85,9 @@ int main(int argc, char** argv) {
     if (mission.termination.require_full_coverage && !summary.full_coverage) code = 3;
     if (mission.trapping.enabled && mission.trapping.hold_steps > 0 && !summary.time_to_trap) code = 3;
     swarm::dds::exit_without_teardown(code);
+  } catch (const swarm::CheckpointError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
   } catch (const swarm::ScenarioError& e) {
     spdlog::error("{}", e.what());
     return 2;

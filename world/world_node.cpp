@@ -11,6 +11,13 @@ namespace swarm {
 
 using Clock = std::chrono::steady_clock;
 
+namespace {
+/// How far ahead a command may be kept for its step (the agents' history: 64 samples).
+constexpr Step kEarlyCommandSteps = 64;
+/// The participants' lease (deploy/qos: 3 s) and a margin.
+constexpr auto kParticipantLease = std::chrono::milliseconds(3500);
+}  // namespace
+
 WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
     : mission_(mission),
       options_(std::move(options)),
@@ -35,11 +42,13 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
 
 void WorldNode::wait_for_agents() {
   const auto deadline = Clock::now() + std::chrono::duration<double>(options_.discovery_timeout_s);
-  const int n = mission_.robots.count;
+  // Every live robot's agent (all of them at the start; a resumed world may have dead ones).
+  const auto live = sim_.live_robots();
+  const int n = static_cast<int>(live.size());
   auto all_matched = [&] {
     if (dds::matched_writers(command_reader_) < n) return false;
-    for (auto* w : sensing_writers_) {
-      if (dds::matched_readers(w) < 1) return false;
+    for (RobotId i : live) {
+      if (dds::matched_readers(sensing_writers_[i]) < 1) return false;
     }
     return true;
   };
@@ -47,7 +56,7 @@ void WorldNode::wait_for_agents() {
     if (stop_requested_) throw std::runtime_error("stopped while waiting for agents");
     if (Clock::now() > deadline) {
       int sensing = 0;
-      for (auto* w : sensing_writers_) sensing += dds::matched_readers(w) > 0 ? 1 : 0;
+      for (RobotId i : live) sensing += dds::matched_readers(sensing_writers_[i]) > 0 ? 1 : 0;
       throw std::runtime_error("discovery timed out after " + std::to_string(options_.discovery_timeout_s) +
                                " s: " + std::to_string(dds::matched_writers(command_reader_)) + " of " +
                                std::to_string(n) + " command writers and " + std::to_string(sensing) +
@@ -94,9 +103,19 @@ std::vector<std::optional<VelocityCommand>> WorldNode::collect_commands(Step k, 
   std::vector<bool> expected(commands.size(), false);
   for (RobotId i : live) expected[i] = true;
   std::size_t missing = live.size();
+  // Commands that came before their step (a resumed world gets the agents' history).
+  if (auto early = early_commands_.find(k); early != early_commands_.end()) {
+    for (const auto& [id, command] : early->second) {
+      if (!expected[id] || commands[id]) continue;
+      commands[id] = command;
+      --missing;
+    }
+  }
+  early_commands_.erase(early_commands_.begin(), early_commands_.upper_bound(k));
   const auto deadline = Clock::now() + timeout;
   while (missing > 0) {
     const auto seen = waker_.generation();
+    for (const auto& writer : commands_inbox_.drain_gone()) command_binding_.release(writer);
     for (const auto& received : commands_inbox_.drain()) {
       const auto& sample = received.sample;
       auto checked = dds::from_sample(sample, limits_);
@@ -114,6 +133,10 @@ std::vector<std::optional<VelocityCommand>> WorldNode::collect_commands(Step k, 
       }
       agent_rejected_[id] = std::max(agent_rejected_[id], static_cast<std::int64_t>(sample.rejected_samples()));
       if (step < k) continue;  // late duplicate of an earlier step
+      if (step > k && step <= k + kEarlyCommandSteps && expected[id]) {
+        early_commands_[step].emplace(id, command);
+        continue;
+      }
       if (step > k || !expected[id]) {
         ++rejected_samples_;
         spdlog::warn("world: rejected a command of robot {} for step {} at step {}", id, step, k);
@@ -129,9 +152,43 @@ std::vector<std::optional<VelocityCommand>> WorldNode::collect_commands(Step k, 
   return commands;
 }
 
+void WorldNode::resume() {
+  const CommandJournal read = read_command_journal(options_.resume_path);
+  if (!read.warning.empty()) spdlog::warn("world: {}", read.warning);
+  if (read.mission != options_.mission_args || read.robots != mission_.robots.count) {
+    throw CheckpointError("checkpoint " + options_.resume_path + " is of another mission: it was written by a world run with '" +
+                          read.mission + "' (" + std::to_string(read.robots) + " robots), this one runs with '" +
+                          options_.mission_args + "' (" + std::to_string(mission_.robots.count) + " robots)");
+  }
+  for (const auto& commands : read.steps) {
+    if (sim_.done()) break;
+    sim_.advance(commands);
+  }
+  journal_ = std::make_unique<CommandJournalWriter>(options_.resume_path, read);
+  spdlog::info("world: resumed from {} at step {}", options_.resume_path, sim_.step());
+  // Each agent trusts the first writer of its sensing topic and lets it go once that
+  // writer is unmatched: the killed world's participant lease (3 s, deploy/qos) must run
+  // out before this world speaks.
+  const auto lease_end = Clock::now() + kParticipantLease;
+  while (Clock::now() < lease_end && !stop_requested_) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+}
+
+void WorldNode::journal(Step k, const StepCommands& commands) {
+  if (!journal_) return;
+  journal_->append(k, commands);
+  if ((k + 1) % options_.checkpoint_every == 0) journal_->flush();
+}
+
 RunSummary WorldNode::run() {
   const auto t0 = Clock::now();
+  if (!options_.resume_path.empty()) {
+    resume();
+  } else if (!options_.checkpoint_path.empty()) {
+    journal_ = std::make_unique<CommandJournalWriter>(options_.checkpoint_path, options_.mission_args,
+                                                      mission_.robots.count);
+  }
   wait_for_agents();
+  notify_declared_dead(sim_.step());  // a resumed world: notices that fell due before
   const auto t_start = Clock::now();
   while (!sim_.done() && !stop_requested_) {
     const Step k = sim_.step();
@@ -141,6 +198,7 @@ RunSummary WorldNode::run() {
     for (RobotId i : live) {
       if (!commands[i]) spdlog::warn("world: robot {} sent no command for step {} in time; it holds still", i, k);
     }
+    journal(k, commands);
     sim_.advance(commands);
     notify_declared_dead(sim_.step());
     if (options_.progress) {
@@ -149,6 +207,7 @@ RunSummary WorldNode::run() {
     }
   }
   const auto t_end = Clock::now();
+  if (journal_) journal_->flush();
   publish_step(stop_requested_ ? dds::Phase::kAborted : dds::Phase::kFinished);
   notify_declared_dead(std::nullopt);
   // Let the agents read the end of the run before this process goes away: each answers

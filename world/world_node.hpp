@@ -14,6 +14,7 @@
 #include "common/summary.hpp"
 #include "idl/dds/convert.hpp"
 #include "idl/dds/dds_node.hpp"
+#include "idl/proto/command_journal.hpp"
 #include "swarmPubSubTypes.h"
 #include "world/core/world_sim.hpp"
 
@@ -24,7 +25,20 @@ struct WorldNodeOptions {
   double discovery_timeout_s = 60.0;
   /// Called after every step with (step, coverage %, live robots).
   std::function<void(Step, double, int)> progress;
+  /// Journal of the applied commands (the checkpoint), written to this file; empty: none.
+  std::string checkpoint_path;
+  /// Steps between two writes of the journal (1 .. kMaxCheckpointEvery): a killed world
+  /// loses at most this many steps of it, which the agents' command history still holds.
+  Step checkpoint_every = 32;
+  /// Replay this checkpoint before running (a restarted world), and go on writing it.
+  std::string resume_path;
+  /// The mission arguments (scenario, seed, overrides): a checkpoint is resumed only by
+  /// a world started with the same.
+  std::string mission_args;
 };
+
+/// Below the agents' command history (64 samples per robot, profile agent_writer).
+inline constexpr Step kMaxCheckpointEvery = 48;
 
 class WorldNode {
  public:
@@ -42,6 +56,12 @@ class WorldNode {
 
  private:
   void wait_for_agents();
+  /// Replays options_.resume_path into the simulation and opens the journal to go on.
+  /// @throws CheckpointError if the checkpoint is unreadable or of another mission.
+  void resume();
+  /// Records the commands applied at step `k` in the journal (written every
+  /// checkpoint_every steps).
+  void journal(Step k, const StepCommands& commands);
   void publish_step(dds::Phase phase);
   /// Tells the stopped robots whose notice is due by step `now` (all of them if none
   /// given) that they were declared dead: one frame of phase kDeclaredDead each.
@@ -73,6 +93,10 @@ class WorldNode {
   dds::WriterBinding command_binding_;
   /// Samples each agent rejected so far (from its latest command).
   std::map<RobotId, std::int64_t> agent_rejected_;
+  /// Commands for steps after the one being collected (a resumed world receives the
+  /// agents' command history at once): step -> robot -> command.
+  std::map<Step, std::map<RobotId, VelocityCommand>> early_commands_;
+  std::unique_ptr<CommandJournalWriter> journal_;
 };
 
 }  // namespace swarm

@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   double timeout_s = 1800.0;
   bool inproc = false;
   bool quiet = false;
+  std::optional<swarm::Step> kill_world_at;
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
   app.add_option("--processes-json", processes_json, "write the PIDs of the world and agent processes to this file");
   app.add_flag("--inproc", inproc, "run agents and world in this process, without DDS (same result)");
@@ -56,6 +57,10 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "log level of the children: trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   app.add_flag("-q,--quiet", quiet, "no progress bar");
+  app.add_option("--kill-world", kill_world_at,
+                 "SIGKILL the world at STEP and restart it from its checkpoint (swarm_world --resume); with "
+                 "--inproc nothing happens (the run is the same)")
+      ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   spdlog::set_default_logger(spdlog::stderr_color_mt("launch"));
 
@@ -91,6 +96,7 @@ int main(int argc, char** argv) {
       plan.domain = mission.lockstep.domain_id;
       plan.timeout_s = timeout_s;
       plan.kills = mission.failures;
+      plan.kill_world_at = kill_world_at;
       plan.child_args = {"--log-level", log_level};
       if (!qos_file.empty()) plan.child_args.insert(plan.child_args.end(), {"--qos", qos_file});
       const auto result = swarm::launch_local(plan, progress, g_interrupted);

@@ -114,17 +114,19 @@
       sample and reader): at 30 robots that was about 70 of 376 context switches per
       step. The lease rides on robot_state instead (agent_alive_writer below).
     -->
+    <!-- 64 samples per robot: a resumed world (swarm_world started to resume) takes the commands
+         it did not journal yet from this history (its checkpoint period is below 64). -->
     <data_writer profile_name="agent_writer">
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>8</depth>
+          <depth>64</depth>
         </historyQos>
         <!-- Keyed by robot id: the default of 10 instances would drop robots 10 and up. -->
         <resourceLimitsQos>
-          <max_samples>8192</max_samples>
+          <max_samples>65536</max_samples>
           <max_instances>1024</max_instances>
-          <max_samples_per_instance>8</max_samples_per_instance>
+          <max_samples_per_instance>64</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
@@ -249,13 +251,13 @@
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>8</depth>
+          <depth>64</depth>
         </historyQos>
         <!-- Keyed by robot id: the default of 10 instances would drop robots 10 and up. -->
         <resourceLimitsQos>
-          <max_samples>8192</max_samples>
+          <max_samples>65536</max_samples>
           <max_instances>1024</max_instances>
-          <max_samples_per_instance>8</max_samples_per_instance>
+          <max_samples_per_instance>64</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>

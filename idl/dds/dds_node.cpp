@@ -90,8 +90,10 @@ fdds::DataWriter* Participant::writer(fdds::Topic* topic, const std::string& pro
 
 fdds::DataReader* Participant::reader(fdds::Topic* topic, const std::string& profile,
                                       fdds::DataReaderListener* listener) {
-  // Only data_available and liveliness: a data_on_readers bit would swallow data_available.
-  fdds::StatusMask mask = fdds::StatusMask::data_available() << fdds::StatusMask::liveliness_changed();
+  // Only data_available, liveliness and matching: a data_on_readers bit would swallow
+  // data_available.
+  fdds::StatusMask mask = fdds::StatusMask::data_available() << fdds::StatusMask::liveliness_changed()
+                          << fdds::StatusMask::subscription_matched();
   fdds::DataReader* r = subscriber_->create_datareader_with_profile(topic, profile, listener, mask);
   if (r == nullptr) {
     throw std::runtime_error("cannot create a DDS reader on " + topic->get_name() + " with profile '" + profile + "'");
@@ -152,6 +154,13 @@ std::string WriterBinding::claim(const eprosima::fastrtps::rtps::InstanceHandle_
   robot_of_writer_.emplace(writer, robot);
   writer_of_robot_.emplace(robot, writer);
   return {};
+}
+
+void WriterBinding::release(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) {
+  const auto by_writer = robot_of_writer_.find(writer);
+  if (by_writer == robot_of_writer_.end()) return;
+  writer_of_robot_.erase(by_writer->second);
+  robot_of_writer_.erase(by_writer);
 }
 
 std::atomic<std::uint64_t>& undecodable_payloads() {

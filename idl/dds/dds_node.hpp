@@ -137,6 +137,9 @@ class WriterBinding {
  public:
   /// @returns empty if `writer` may speak for `robot` (binding both on first use), else why not
   std::string claim(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, int robot);
+  /// Forgets `writer` (it was unmatched): its robot's id may be claimed again, by the
+  /// writer of a restarted process.
+  void release(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
 
  private:
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, int> robot_of_writer_;
@@ -167,6 +170,24 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
     waker_.notify_now();
   }
 
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+    if (status.current_count_change >= 0) return;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      gone_.push_back(status.last_publication_handle);
+    }
+    waker_.notify_now();
+  }
+
+  /// Writers unmatched since the last call (their process ended or its lease ran out).
+  std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> drain_gone() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> out;
+    out.swap(gone_);
+    return out;
+  }
+
   /// Everything received since the last drain, in arrival order.
   std::vector<Received<T>> drain() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -179,6 +200,7 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
   Waker& waker_;
   std::mutex mutex_;
   std::vector<Received<T>> queue_;
+  std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> gone_;
 };
 
 /// A participant with one publisher and one subscriber; owns every entity it creates

@@ -423,6 +423,54 @@ def hostile_samples_are_rejected(r):
           f"{multi['rejected_samples']} deliveries rejected, the run equals the in-process one")
 
 
+def world_kill_and_resume(r):
+    """The world gets SIGKILL at step 40 (--kill-world 40) while 5 agent processes search;
+    the launcher restarts it from its checkpoint (swarm_world --resume), which replays
+    the journal and takes the steps it had not written yet from the agents' command
+    history: the run ends exactly as the in-process one, so no covered cell is lost."""
+    domain = 64
+    shm = shm_files()
+    args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--kill-world", "40",
+            "--log-level", "info"]
+    log1, multi, _ = run_multi_and_inproc(r, args, watch_domain=domain, agents=5)
+    for expected in ("killed swarm_world at step", "restarted it from its checkpoint", "world: resumed from"):
+        if expected not in log1:
+            fail(f"'{expected}' not in the log:\n{log1}")
+    if not multi["full_coverage"] or multi["covered_cells"] != multi["free_cells"]:
+        fail(f"cells lost: {multi['covered_cells']} of {multi['free_cells']} covered")
+    if multi["rejected_samples"] != 0:
+        fail(f"samples rejected: {multi['rejected_samples']}")
+    check_clean(domain, shm)
+    print(f"ok: world killed at step 40 and resumed; the run equals the in-process one "
+          f"({multi['steps_to_full_coverage']} steps, {multi['covered_cells']} cells)")
+
+
+def resume_refuses_bad_checkpoints(r):
+    """swarm_world --resume refuses a file that is no checkpoint, and a checkpoint of
+    another mission, with exit code 2 and the file named."""
+    world = os.path.join(os.path.dirname(r.launch), "swarm_world")
+    garbage = os.path.join(r.tmp, "garbage.ckpt")
+    with open(garbage, "w") as f:
+        f.write("progress 10 5.0 26\n")
+    p = subprocess.run([world, "--scenario", r.scenario("small_5.pbtxt"), "--domain", "65", "--resume", garbage],
+                       capture_output=True, text=True, timeout=30)
+    if p.returncode != 2 or garbage not in p.stderr or "not a swarm_world checkpoint" not in p.stderr:
+        fail(f"garbage checkpoint: exit {p.returncode}, {p.stderr!r}")
+    # A real checkpoint (its header is written at the start) of the mission with seed 3 ...
+    ckpt = os.path.join(r.tmp, "seed3.ckpt")
+    p = subprocess.run([world, "--scenario", r.scenario("small_5.pbtxt"), "--domain", "65", "--seed", "3",
+                        "--checkpoint", ckpt, "--discovery-timeout", "0.5"], capture_output=True, text=True, timeout=30)
+    if p.returncode == 0 or not os.path.exists(ckpt):
+        fail(f"no checkpoint written: exit {p.returncode}, {p.stderr!r}")
+    # ... is not resumed by a world of seed 4.
+    p = subprocess.run([world, "--scenario", r.scenario("small_5.pbtxt"), "--domain", "65", "--seed", "4",
+                        "--resume", ckpt], capture_output=True, text=True, timeout=30)
+    if p.returncode != 2 or "is of another mission" not in p.stderr or "--seed 3" not in p.stderr:
+        fail(f"checkpoint of another mission: exit {p.returncode}, {p.stderr!r}")
+    subprocess.run(["fastdds", "shm", "clean"], capture_output=True, timeout=30)
+    print("ok: a file that is no checkpoint and a checkpoint of another mission are refused")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("test")
@@ -433,7 +481,8 @@ def main():
                                      malformed_scenario, ctrl_c_cleans_up, crashed_agent_fails_the_run,
                                      timeout_fails_the_run, busy_domain_is_refused, trapping_8_agents,
                                      kill_during_trapping, obstacles_6_agents, kill_during_search,
-                                     hostile_samples_are_rejected, stop_during_search)}
+                                     hostile_samples_are_rejected, stop_during_search,
+                                     world_kill_and_resume, resume_refuses_bad_checkpoints)}
     if a.test not in tests:
         fail(f"unknown test {a.test}; known: {', '.join(tests)}")
     tests[a.test](Runner(a.bin_dir, a.scenarios))
