@@ -132,16 +132,35 @@ void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, dds::WriterBinding& bindi
 }
 
 void AgentNode::drain_peers() {
+  // A peer whose lease expired is not waited for any more; the world declares it dead at
+  // a step every agent learns from its sensing.
+  for (const auto& writer : state_inbox_.drain_expired()) {
+    if (const auto robot = state_binding_.robot_of(writer); robot && *robot != static_cast<int>(self_)) {
+      if (peers_gone_.insert(static_cast<RobotId>(*robot)).second) {
+        spdlog::info("agent {}: robot {}'s lease expired; not waiting for it", self_, *robot);
+      }
+    }
+  }
   drain_valid(state_inbox_, state_binding_, "robot_state", [&](const PeerState& state) {
     if (state.step == 0) initial_states_[state.robot] = state;
   });
   drain_valid(targets_inbox_, targets_binding_, "targets", [&](const TargetReport& report) {
+    if (const auto since = core_.dead_since(report.reporter); since && report.step >= *since) {
+      reject("targets", "robot " + std::to_string(report.reporter) + " reports step " + std::to_string(report.step) +
+                            ", but it is dead since step " + std::to_string(*since));
+      return;
+    }
     if (core_.merge_target(report)) {
       spdlog::debug("agent {}: target {} reported by robot {}", self_, report.target, report.reporter);
     }
   });
   drain_valid(coverage_inbox_, coverage_binding_, "coverage", [&](const CoverageDelta& delta) {
     if (delta.robot == self_) return;  // our own delta, already counted
+    if (const auto since = core_.dead_since(delta.robot); since && delta.step >= *since) {
+      reject("coverage", "robot " + std::to_string(delta.robot) + " claims step " + std::to_string(delta.step) +
+                             ", but it is dead since step " + std::to_string(*since));
+      return;
+    }
     core_.merge(delta);
     Step& latest = peer_delta_step_[delta.robot];
     latest = std::max(latest, delta.step);
@@ -240,7 +259,8 @@ AgentNodeStats AgentNode::run() {
       if (!state_writer_->write(&own)) spdlog::error("agent {}: robot_state write failed", self_);
       spdlog::debug("agent {}: wrote initial state", self_);
       const bool complete = wait_peers([&] {
-        return std::count_if(live.begin(), live.end(), [&](RobotId p) { return initial_states_.count(p) == 0; });
+        return std::count_if(live.begin(), live.end(),
+                             [&](RobotId p) { return initial_states_.count(p) == 0 && peers_gone_.count(p) == 0; });
       });
       if (stop_requested_) break;
       if (!complete) {
@@ -264,7 +284,7 @@ AgentNodeStats AgentNode::run() {
       coverage_writer_->write(&delta);
       const bool complete = wait_peers([&] {
         return std::count_if(live.begin(), live.end(), [&](RobotId p) {
-          if (p == self_) return false;
+          if (p == self_ || peers_gone_.count(p) > 0) return false;
           auto it = peer_delta_step_.find(p);
           return it == peer_delta_step_.end() || it->second < k;
         });

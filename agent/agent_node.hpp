@@ -5,6 +5,7 @@
 /// samples; everything else runs on the thread that calls run().
 #include <atomic>
 #include <map>
+#include <set>
 #include <optional>
 #include <string>
 #include <thread>
@@ -99,6 +100,8 @@ class AgentNode {
   std::map<RobotId, PeerState> initial_states_;
   /// Step of the latest coverage delta merged from each peer.
   std::map<RobotId, Step> peer_delta_step_;
+  /// Peers whose robot_state lease expired (their process is gone or stopped).
+  std::set<RobotId> peers_gone_;
   AgentNodeStats stats_;
   std::atomic<bool> stop_requested_{false};
   std::atomic<bool> liveliness_running_{true};

@@ -175,22 +175,25 @@ struct LockstepSpec {
 /// kMotors, kBlind: hardware failures the world simulates while the agent process lives:
 /// the robot no longer moves, or its sensing frames are empty (odometry still works).
 struct FailureSpec {
-  enum class Kind { kKill, kStop, kMotors, kBlind };
+  /// kLost is never scheduled: the world records it for a robot whose process vanished
+  /// (its lease expired and it missed its command deadline).
+  enum class Kind { kKill, kStop, kMotors, kBlind, kLost };
   int robot = 0;
   int step = 1;
   Kind kind = Kind::kKill;
   int stop_steps = 0;
   /// The robot is gone for the swarm (kill, stop); else it lives on, impaired.
-  bool declares_dead() const { return kind == Kind::kKill || kind == Kind::kStop; }
+  bool declares_dead() const { return kind == Kind::kKill || kind == Kind::kStop || kind == Kind::kLost; }
 };
 
-/// "kill", "stop", "motors" or "blind".
+/// "kill", "stop", "motors", "blind" or "lost".
 inline const char* failure_kind_name(FailureSpec::Kind kind) {
   switch (kind) {
     case FailureSpec::Kind::kKill: return "kill";
     case FailureSpec::Kind::kStop: return "stop";
     case FailureSpec::Kind::kMotors: return "motors";
     case FailureSpec::Kind::kBlind: return "blind";
+    case FailureSpec::Kind::kLost: return "lost";
   }
   return "kill";
 }

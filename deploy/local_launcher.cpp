@@ -39,6 +39,8 @@ struct Child {
   int status = 0;
   /// Killed on schedule (--kill): its end is expected.
   bool killed_on_schedule = false;
+  /// Killed (SIGKILL) by someone else: a robot failure the swarm takes over, not a crash.
+  bool killed_from_outside = false;
   /// Stopped on schedule (--stop), and let go on since.
   bool stopped = false;
   bool continued = false;
@@ -339,9 +341,17 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
     reap(children);
     if (!children[0].running) break;  // the world ended the run
     for (std::size_t i = 1; i < children.size(); ++i) {
-      const auto& c = children[i];
+      auto& c = children[i];
+      if (!c.running && !c.killed_on_schedule && !c.killed_from_outside && WIFSIGNALED(c.status) &&
+          WTERMSIG(c.status) == SIGKILL) {
+        c.killed_from_outside = true;
+        spdlog::warn("{} (pid {}) was killed (SIGKILL) at step {}, not by this launcher: the world declares it "
+                     "lost once its lease expires, and the others take over",
+                     c.name, c.pid, world_step);
+      }
       // An agent ends with 0 once it read the end of the run, maybe before the world exits.
-      if (!c.running && !c.killed_on_schedule && !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) {
+      if (!c.running && !c.killed_on_schedule && !c.killed_from_outside &&
+          !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) {
         result.failure = c.name + " (pid " + std::to_string(c.pid) + ") ended before the world: " +
                          describe_status(c.status);
         break;
@@ -374,7 +384,8 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
   close(pipe_fds[0]);  // only now: a world still running must not die of SIGPIPE
   for (std::size_t i = 1; i < children.size() && result.failure.empty(); ++i) {
     const int status = children[i].status;
-    if (!children[i].killed_on_schedule && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+    if (!children[i].killed_on_schedule && !children[i].killed_from_outside &&
+        !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
       result.failure = children[i].name + " (pid " + std::to_string(children[i].pid) + ") ended with " +
                        describe_status(status);
     }

@@ -27,7 +27,8 @@ set(PROCESS_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/process_tests.py)
 foreach(name five_agents_full_coverage same_seed_same_summary multiprocess_equals_inproc malformed_scenario
         ctrl_c_cleans_up crashed_agent_fails_the_run timeout_fails_the_run busy_domain_is_refused
         trapping_8_agents kill_during_trapping obstacles_6_agents kill_during_search hostile_samples_are_rejected
-        stop_during_search world_kill_and_resume resume_refuses_bad_checkpoints)
+        stop_during_search world_kill_and_resume resume_refuses_bad_checkpoints
+        unscheduled_kill_is_taken_over)
   add_test(NAME process.${name}
            COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
                    --scenarios ${PROJECT_SOURCE_DIR}/scenarios)

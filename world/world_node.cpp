@@ -24,7 +24,7 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
       sim_(mission),
       limits_(dds::limits_of(mission, static_cast<std::uint32_t>(sim_.grid().cell_count()))),
       commands_inbox_(waker_),
-      liveliness_watch_(mission.robots.count),
+      liveliness_watch_(mission.robots.count, &waker_),
       participant_(mission.lockstep.domain_id, "swarm_world", dds::world_participant_id()) {
   for (int i = 0; i < mission_.robots.count; ++i) {
     auto* topic = participant_.topic<swarm_dds::SensingPubSubType>(dds::sensing_topic(i));
@@ -97,23 +97,26 @@ void WorldNode::publish_step(dds::Phase phase) {
   tick_writer_->write(&tick);
 }
 
-std::vector<std::optional<VelocityCommand>> WorldNode::collect_commands(Step k, const std::vector<RobotId>& live,
-                                                                        Clock::duration timeout) {
-  std::vector<std::optional<VelocityCommand>> commands(static_cast<std::size_t>(mission_.robots.count));
+JournalStep WorldNode::collect_commands(Step k, const std::vector<RobotId>& live, Clock::duration timeout) {
+  StepCommands commands(static_cast<std::size_t>(mission_.robots.count));
   std::vector<bool> expected(commands.size(), false);
   for (RobotId i : live) expected[i] = true;
-  std::size_t missing = live.size();
   // Commands that came before their step (a resumed world gets the agents' history).
   if (auto early = early_commands_.find(k); early != early_commands_.end()) {
     for (const auto& [id, command] : early->second) {
-      if (!expected[id] || commands[id]) continue;
-      commands[id] = command;
-      --missing;
+      if (expected[id]) commands[id] = command;
     }
   }
   early_commands_.erase(early_commands_.begin(), early_commands_.upper_bound(k));
+  // Robots still to hear from: not those whose process is gone (lease expired).
+  std::map<int, double> gone;
+  auto waiting_for = [&] {
+    gone = liveliness_watch_.lost_at_s();
+    return static_cast<std::size_t>(
+        std::count_if(live.begin(), live.end(), [&](RobotId i) { return !commands[i] && gone.count(i) == 0; }));
+  };
   const auto deadline = Clock::now() + timeout;
-  while (missing > 0) {
+  while (waiting_for() > 0) {
     const auto seen = waker_.generation();
     for (const auto& writer : commands_inbox_.drain_gone()) command_binding_.release(writer);
     for (const auto& received : commands_inbox_.drain()) {
@@ -142,14 +145,18 @@ std::vector<std::optional<VelocityCommand>> WorldNode::collect_commands(Step k, 
         spdlog::warn("world: rejected a command of robot {} for step {} at step {}", id, step, k);
         continue;
       }
-      if (!commands[id]) --missing;
       commands[id] = command;
     }
+    const std::size_t missing = waiting_for();
     if (missing == 0 || stop_requested_) break;
-    // Each missing robot sends at least one sample: sleep until that many came.
+    // Each missing robot sends at least one sample (a lease expiry wakes us too).
     if (!waker_.wait_after(seen, deadline, missing) && Clock::now() >= deadline) break;
   }
-  return commands;
+  JournalStep decided{std::move(commands), {}};
+  for (RobotId i : live) {
+    if (!decided.commands[i] && gone.count(i) > 0) decided.lost.push_back(i);
+  }
+  return decided;
 }
 
 void WorldNode::resume() {
@@ -160,9 +167,9 @@ void WorldNode::resume() {
                           read.mission + "' (" + std::to_string(read.robots) + " robots), this one runs with '" +
                           options_.mission_args + "' (" + std::to_string(mission_.robots.count) + " robots)");
   }
-  for (const auto& commands : read.steps) {
+  for (const auto& decided : read.steps) {
     if (sim_.done()) break;
-    sim_.advance(commands);
+    apply(decided);
   }
   journal_ = std::make_unique<CommandJournalWriter>(options_.resume_path, read);
   spdlog::info("world: resumed from {} at step {}", options_.resume_path, sim_.step());
@@ -173,9 +180,18 @@ void WorldNode::resume() {
   while (Clock::now() < lease_end && !stop_requested_) std::this_thread::sleep_for(std::chrono::milliseconds(20));
 }
 
-void WorldNode::journal(Step k, const StepCommands& commands) {
+void WorldNode::apply(const JournalStep& decided) {
+  for (RobotId i : decided.lost) {
+    sim_.declare_lost(i);
+    // Should its process only be stopped, it reads this once it goes on, and ends.
+    dead_notices_.emplace_back(i, sim_.step() + 1);
+  }
+  sim_.advance(decided.commands);
+}
+
+void WorldNode::journal(Step k, const JournalStep& decided) {
   if (!journal_) return;
-  journal_->append(k, commands);
+  journal_->append(k, decided);
   if ((k + 1) % options_.checkpoint_every == 0) journal_->flush();
 }
 
@@ -194,12 +210,18 @@ RunSummary WorldNode::run() {
     const Step k = sim_.step();
     publish_step(dds::Phase::kRunning);
     const auto live = sim_.live_robots();
-    const auto commands = collect_commands(k, live, std::chrono::milliseconds(mission_.lockstep.command_timeout_ms));
+    const auto decided = collect_commands(k, live, std::chrono::milliseconds(mission_.lockstep.command_timeout_ms));
     for (RobotId i : live) {
-      if (!commands[i]) spdlog::warn("world: robot {} sent no command for step {} in time; it holds still", i, k);
+      if (decided.commands[i]) continue;
+      if (std::find(decided.lost.begin(), decided.lost.end(), i) != decided.lost.end()) {
+        spdlog::warn("world: robot {} is gone (its lease expired, no command for step {}): dead from step {}", i, k,
+                     k + 1);
+      } else {
+        spdlog::warn("world: robot {} sent no command for step {} in time; it holds still", i, k);
+      }
     }
-    journal(k, commands);
-    sim_.advance(commands);
+    journal(k, decided);
+    apply(decided);
     notify_declared_dead(sim_.step());
     if (options_.progress) {
       options_.progress(sim_.step(), 100.0 * sim_.coverage().covered_cells() / std::max(1, sim_.coverage().free_cells()),
@@ -213,7 +235,7 @@ RunSummary WorldNode::run() {
   // Let the agents read the end of the run before this process goes away: each answers
   // the final frame with one more command for its step, then exits. One budget of 2 s
   // for all; within it, a lost final frame is still repaired by the 1 s heartbeat.
-  const auto goodbyes = collect_commands(sim_.step(), sim_.live_robots(), std::chrono::seconds(2));
+  const auto goodbyes = collect_commands(sim_.step(), sim_.live_robots(), std::chrono::seconds(2)).commands;
   spdlog::debug("world: {} of {} agents acknowledged the end of the run",
                 std::count_if(goodbyes.begin(), goodbyes.end(), [](const auto& c) { return c.has_value(); }),
                 sim_.live_robots().size());

@@ -61,15 +61,17 @@ class WorldNode {
   void resume();
   /// Records the commands applied at step `k` in the journal (written every
   /// checkpoint_every steps).
-  void journal(Step k, const StepCommands& commands);
+  void journal(Step k, const JournalStep& decided);
   void publish_step(dds::Phase phase);
   /// Tells the stopped robots whose notice is due by step `now` (all of them if none
   /// given) that they were declared dead: one frame of phase kDeclaredDead each.
   void notify_declared_dead(std::optional<Step> now);
   /// The commands for step `k` of the robots in `live` (indexed by robot id), waiting at
-  /// most `timeout`; a robot that sent none in time has no value.
-  std::vector<std::optional<VelocityCommand>> collect_commands(Step k, const std::vector<RobotId>& live,
-                                                               std::chrono::steady_clock::duration timeout);
+  /// most `timeout`; a robot that sent none in time has no value. A robot whose lease
+  /// expired is not waited for: without a command it is lost.
+  JournalStep collect_commands(Step k, const std::vector<RobotId>& live, std::chrono::steady_clock::duration timeout);
+  /// Applies what was decided at the current step (lost robots, then the commands).
+  void apply(const JournalStep& decided);
 
   MissionConfig mission_;
   WorldNodeOptions options_;

@@ -76,6 +76,7 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
   if (obstacle_speed_limit_ > 0.0) obstacle_map_.set_hit_lifetime(kMovingObstacleHitLifetime);
   dead_.assign(static_cast<std::size_t>(mission.robots.count), false);
   retired_.assign(dead_.size(), false);
+  dead_since_.assign(dead_.size(), std::nullopt);
   target_clearance_ = 2.0 * body + target_body;
   obstacle_clearance_ = 2.0 * body;  // a body and a body's margin
   if (self >= mission.robots.count) {
@@ -455,6 +456,7 @@ void AgentCore::set_live(const std::vector<RobotId>& live) {
   for (std::size_t j = 0; j < n; ++j) {
     if (alive[j] || dead_[j]) continue;
     dead_[j] = true;
+    if (last_) dead_since_[j] = last_->step;
     ++dead_count_;
     if (!retired_[j]) retire(static_cast<RobotId>(j));
   }

@@ -48,6 +48,11 @@ class AgentCore {
   /// The robots the world holds alive at the last observed step (from its sensing): the
   /// others are dropped from work sharing and trapping from now on.
   void set_live(const std::vector<RobotId>& live);
+  /// The step from which the world holds robot `j` dead (none while it lives): what it
+  /// claims for that step or later comes from an old incarnation.
+  std::optional<Step> dead_since(RobotId j) const {
+    return j < dead_since_.size() ? dead_since_[j] : std::nullopt;
+  }
   /// Decides the command for the last observed step.
   ControllerOutput decide();
 
@@ -159,6 +164,7 @@ class AgentCore {
   std::vector<Step> position_steps_;
   /// Robots the world declared dead, and how many.
   std::vector<bool> dead_;
+  std::vector<std::optional<Step>> dead_since_;
   std::size_t dead_count_ = 0;
   /// Robots out of the search: dead, or disabled (their motors failed). Their cells went
   /// to the others (repartition_on_failure) and they are no helpers.

@@ -130,8 +130,11 @@ void LivelinessWatch::on_liveliness_changed(fdds::DataReader*, const fdds::Livel
   const bool left = status.alive_count_change < 0 && status.not_alive_count_change == 0;
   if (!expired && !left) return;
   const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-  std::lock_guard<std::mutex> lock(mutex_);
-  expired_.emplace_back(status.last_publication_handle, now);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    expired_.emplace_back(status.last_publication_handle, now);
+  }
+  if (waker_ != nullptr) waker_->notify_now();
 }
 
 std::map<int, double> LivelinessWatch::lost_at_s() const {

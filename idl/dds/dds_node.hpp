@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -107,7 +108,8 @@ class Waker {
 /// copies data out; ids are checked against `robots`.
 class LivelinessWatch : public eprosima::fastdds::dds::DataReaderListener {
  public:
-  explicit LivelinessWatch(int robots) : robots_(robots) {}
+  /// `waker` (optional) is woken when a lease expires.
+  explicit LivelinessWatch(int robots, Waker* waker = nullptr) : robots_(robots), waker_(waker) {}
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
   void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                              const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
@@ -117,6 +119,7 @@ class LivelinessWatch : public eprosima::fastdds::dds::DataReaderListener {
 
  private:
   int robots_;
+  Waker* waker_;
   mutable std::mutex mutex_;
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, int> robot_of_writer_;
   std::vector<std::pair<eprosima::fastrtps::rtps::InstanceHandle_t, double>> expired_;
@@ -140,6 +143,11 @@ class WriterBinding {
   /// Forgets `writer` (it was unmatched): its robot's id may be claimed again, by the
   /// writer of a restarted process.
   void release(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
+  /// The robot `writer` speaks for, if it has spoken.
+  std::optional<int> robot_of(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) const {
+    const auto it = robot_of_writer_.find(writer);
+    return it == robot_of_writer_.end() ? std::nullopt : std::optional<int>(it->second);
+  }
 
  private:
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, int> robot_of_writer_;
@@ -166,8 +174,20 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
   }
 
   void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
-                             const eprosima::fastdds::dds::LivelinessChangedStatus&) override {
+                             const eprosima::fastdds::dds::LivelinessChangedStatus& status) override {
+    if (status.not_alive_count_change > 0) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      expired_.push_back(status.last_publication_handle);
+    }
     waker_.notify_now();
+  }
+
+  /// Writers whose liveliness lease expired since the last call (readers with a lease).
+  std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> drain_expired() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> out;
+    out.swap(expired_);
+    return out;
   }
 
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
@@ -201,6 +221,7 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
   std::mutex mutex_;
   std::vector<Received<T>> queue_;
   std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> gone_;
+  std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> expired_;
 };
 
 /// A participant with one publisher and one subscriber; owns every entity it creates

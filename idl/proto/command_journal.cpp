@@ -41,6 +41,9 @@ std::string check_step(const checkpoint::StepCommands& step, std::size_t expecte
     if (c.robot() >= static_cast<std::uint32_t>(robots)) return "robot " + std::to_string(c.robot()) + " out of range";
     if (!std::isfinite(c.vx()) || !std::isfinite(c.vy())) return "a velocity that is not finite";
   }
+  for (std::uint32_t r : step.lost()) {
+    if (r >= static_cast<std::uint32_t>(robots)) return "lost robot " + std::to_string(r) + " out of range";
+  }
   return {};
 }
 
@@ -104,9 +107,11 @@ CommandJournal read_command_journal(const std::string& path) {
                         "; dropped " + std::to_string(data.size() - journal.good_bytes) + " bytes after it (" + why + ")";
       break;
     }
-    StepCommands commands(static_cast<std::size_t>(journal.robots));
-    for (const auto& c : frame.step().commands()) commands[c.robot()] = VelocityCommand{Vec2{c.vx(), c.vy()}};
-    journal.steps.push_back(std::move(commands));
+    JournalStep decided;
+    decided.commands.resize(static_cast<std::size_t>(journal.robots));
+    for (const auto& c : frame.step().commands()) decided.commands[c.robot()] = VelocityCommand{Vec2{c.vx(), c.vy()}};
+    for (std::uint32_t r : frame.step().lost()) decided.lost.push_back(static_cast<RobotId>(r));
+    journal.steps.push_back(std::move(decided));
     journal.good_bytes = static_cast<std::uint64_t>(coded.CurrentPosition());
   }
   return journal;
@@ -145,10 +150,12 @@ CommandJournalWriter::~CommandJournalWriter() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-void CommandJournalWriter::append(Step step, const StepCommands& commands) {
+void CommandJournalWriter::append(Step step, const JournalStep& decided) {
+  const StepCommands& commands = decided.commands;
   checkpoint::Frame frame;
   auto* s = frame.mutable_step();
   s->set_step(step);
+  for (RobotId r : decided.lost) s->add_lost(static_cast<std::uint32_t>(r));
   for (std::size_t i = 0; i < commands.size(); ++i) {
     if (!commands[i]) continue;
     auto* c = s->add_commands();

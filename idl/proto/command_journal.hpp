@@ -21,12 +21,19 @@ class CheckpointError : public std::runtime_error {
 /// The commands of one step, indexed by robot id; no value: the robot held still.
 using StepCommands = std::vector<std::optional<VelocityCommand>>;
 
+/// What the world decided at one step: the commands it applied, and the robots it
+/// declared lost then (WorldSim::declare_lost, before the step's advance).
+struct JournalStep {
+  StepCommands commands;
+  std::vector<RobotId> lost;
+};
+
 struct CommandJournal {
   /// The mission arguments of the run that wrote it.
   std::string mission;
   int robots = 0;
   /// Steps 0, 1, 2, ... in order: entry k holds the commands applied at step k.
-  std::vector<StepCommands> steps;
+  std::vector<JournalStep> steps;
   /// Bytes up to the end of the last good frame (a resumed world appends from there).
   std::uint64_t good_bytes = 0;
   /// Set when the file ends in a cut or unreadable frame: what was dropped.
@@ -51,8 +58,8 @@ class CommandJournalWriter {
   CommandJournalWriter(const CommandJournalWriter&) = delete;
   CommandJournalWriter& operator=(const CommandJournalWriter&) = delete;
 
-  /// Records the commands applied at `step` (the next step after the last one recorded).
-  void append(Step step, const StepCommands& commands);
+  /// Records what was decided at `step` (the next step after the last one recorded).
+  void append(Step step, const JournalStep& decided);
   /// Writes what was appended since the last flush to the file (the page cache keeps it
   /// if this process is killed; no fsync).
   /// @throws CheckpointError if the write fails.

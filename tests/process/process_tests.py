@@ -231,11 +231,13 @@ def ctrl_c_cleans_up(r):
 
 
 def crashed_agent_fails_the_run(r):
+    """An agent that crashes (SIGSEGV) fails the run: every child is stopped, exit code 4.
+    (A SIGKILL from outside is a robot failure instead: unscheduled_kill_is_taken_over.)"""
     domain = 55
     shm = shm_files()
     proc, agents = start_mission(r, domain, 4)
     time.sleep(2.0)
-    os.kill(agents[1], signal.SIGKILL)
+    os.kill(agents[1], signal.SIGSEGV)
     try:
         out, err = proc.communicate(timeout=30)
     except subprocess.TimeoutExpired:
@@ -471,6 +473,47 @@ def resume_refuses_bad_checkpoints(r):
     print("ok: a file that is no checkpoint and a checkpoint of another mission are refused")
 
 
+def unscheduled_kill_is_taken_over(r):
+    """kill -9 of an agent by hand, not on any schedule, while 5 agent processes search:
+    its lease expires, the others stop waiting for it, the world declares it lost at the
+    step it missed (kind "lost") and the others cover the field."""
+    domain = 66
+    shm = shm_files()
+    args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--log-level", "info", "--set",
+            "termination { stop_on_full_coverage: false require_full_coverage: false max_steps: 1500 }"]
+    result = {}
+    worker = threading.Thread(target=lambda: result.update(run=r.run(args, timeout=60, watch_domain=domain)))
+    worker.start()
+    deadline = time.monotonic() + 30
+    agents = []
+    while len(agents) < 5:
+        if time.monotonic() > deadline or not worker.is_alive():
+            worker.join()
+            fail(f"the mission did not start: {result}")
+        agents = [pid for pid, exe in processes_on_domain(domain).items() if exe == "swarm_agent"]
+        time.sleep(0.05)
+    victim = None
+    for pid in agents:
+        with open(f"/proc/{pid}/cmdline", "rb") as f:
+            if f.read().split(b"\0")[-2] == b"2":
+                victim = pid
+    time.sleep(0.5)
+    os.kill(victim, signal.SIGKILL)
+    worker.join()
+    rc, log, s, _ = result["run"]
+    if rc != 0 or s is None:
+        fail(f"exit code {rc} after a kill -9 by hand:\n{log[-3000:]}")
+    f = s["failures"]
+    if len(f) != 1 or f[0]["robot"] != 2 or f[0]["kind"] != "lost":
+        fail(f"the lost robot was not recorded: {f}")
+    if s["coverage_pct"] != 100.0 or s["live_robots"] != 4:
+        fail(f"coverage {s['coverage_pct']} %, live robots {s['live_robots']}")
+    if "was killed (SIGKILL)" not in log or "is gone (its lease expired" not in log:
+        fail(f"launcher or world did not report the loss:\n{log[-3000:]}")
+    check_clean(domain, shm)
+    print(f"ok: agent 2 killed by hand, declared lost at step {f[0]['step']}, the 4 others covered the field")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("test")
@@ -482,7 +525,8 @@ def main():
                                      timeout_fails_the_run, busy_domain_is_refused, trapping_8_agents,
                                      kill_during_trapping, obstacles_6_agents, kill_during_search,
                                      hostile_samples_are_rejected, stop_during_search,
-                                     world_kill_and_resume, resume_refuses_bad_checkpoints)}
+                                     world_kill_and_resume, resume_refuses_bad_checkpoints,
+                                     unscheduled_kill_is_taken_over)}
     if a.test not in tests:
         fail(f"unknown test {a.test}; known: {', '.join(tests)}")
     tests[a.test](Runner(a.bin_dir, a.scenarios))

@@ -15,22 +15,25 @@ std::string temp_path(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("swarm_test_" + std::to_string(::getpid()) + "_" + name)).string();
 }
 
-StepCommands commands_of(double k) {
-  StepCommands c(3);
-  c[0] = VelocityCommand{Vec2{0.1 * k, -0.2}};
-  c[2] = VelocityCommand{Vec2{0.0, 0.3 * k}};  // robot 1 sent none: it held still
-  return c;
+JournalStep commands_of(double k) {
+  JournalStep d;
+  d.commands.resize(3);
+  d.commands[0] = VelocityCommand{Vec2{0.1 * k, -0.2}};
+  d.commands[2] = VelocityCommand{Vec2{0.0, 0.3 * k}};  // robot 1 sent none: it held still
+  if (k == 2.0) d.lost = {1};                            // and was declared lost at step 2
+  return d;
 }
 
 void expect_steps(const CommandJournal& j, std::size_t count) {
   ASSERT_EQ(j.steps.size(), count);
   for (std::size_t k = 0; k < count; ++k) {
-    const StepCommands expected = commands_of(static_cast<double>(k));
-    ASSERT_EQ(j.steps[k].size(), 3u);
+    const JournalStep expected = commands_of(static_cast<double>(k));
+    ASSERT_EQ(j.steps[k].commands.size(), 3u);
+    EXPECT_EQ(j.steps[k].lost, expected.lost) << "step " << k;
     for (std::size_t r = 0; r < 3; ++r) {
-      ASSERT_EQ(j.steps[k][r].has_value(), expected[r].has_value()) << "step " << k << " robot " << r;
-      if (expected[r]) {
-        EXPECT_EQ(j.steps[k][r]->velocity, expected[r]->velocity);
+      ASSERT_EQ(j.steps[k].commands[r].has_value(), expected.commands[r].has_value()) << "step " << k << " robot " << r;
+      if (expected.commands[r]) {
+        EXPECT_EQ(j.steps[k].commands[r]->velocity, expected.commands[r]->velocity);
       }
     }
   }

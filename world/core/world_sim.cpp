@@ -310,6 +310,11 @@ void WorldSim::update_takeovers() {
   }
 }
 
+void WorldSim::declare_lost(RobotId id) {
+  if (id >= robots_.size() || !robots_[id].alive) return;
+  mission_.failures.push_back(FailureSpec{static_cast<int>(id), static_cast<int>(step_ + 1), FailureSpec::Kind::kLost, 0});
+}
+
 void WorldSim::apply_failures() {
   bool any = false;
   for (const auto& f : mission_.failures) {

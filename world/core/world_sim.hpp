@@ -91,6 +91,10 @@ class WorldSim {
   /// holds still and is counted. Non-finite commands hold still and are counted too.
   void advance(const std::vector<std::optional<VelocityCommand>>& commands);
 
+  /// Robot `id` is gone without a schedule (its process vanished): dead from the next
+  /// step on, recorded as a failure of kind "lost". No effect on a robot already dead.
+  void declare_lost(RobotId id);
+
   /// True when the run is over (full coverage if the scenario stops there, or max steps).
   bool done() const;
   const CoverageMetrics& coverage() const { return metrics_; }
