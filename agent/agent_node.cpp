@@ -54,19 +54,34 @@ void AgentNode::assert_liveliness_loop() {
   }
 }
 
+void AgentNode::drain_sensing() {
+  for (const auto& writer : sensing_inbox_.drain_gone()) sensing_binding_.release(writer);  // a restarted world
+  for (auto& s : sensing_inbox_.drain()) {
+    if (const std::string why = sensing_binding_.claim(s.writer, self_); !why.empty()) {
+      reject("sensing", "not from the world's writer: " + why);
+      continue;
+    }
+    pending_sensing_.push_back(std::move(s.sample));
+  }
+}
+
+bool AgentNode::dropped_since(Step k, RobotId peer) const {
+  // The world went on without this agent's command for step k (it timed out) and
+  // declared `peer` gone: its frame of a later step no longer lists it.
+  for (const auto& s : pending_sensing_) {
+    if (s.step() <= k || s.phase() != static_cast<uint8_t>(dds::Phase::kRunning)) continue;
+    const auto& live = s.live_robots();
+    if (std::find(live.begin(), live.end(), peer) == live.end()) return true;
+  }
+  return false;
+}
+
 std::optional<swarm_dds::Sensing> AgentNode::wait_sensing(std::optional<Step> after) {
   const auto deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
   while (!stop_requested_) {
     const auto seen = waker_.generation();
-    for (const auto& writer : sensing_inbox_.drain_gone()) sensing_binding_.release(writer);  // a restarted world
-    for (auto& s : sensing_inbox_.drain()) {
-      if (const std::string why = sensing_binding_.claim(s.writer, self_); !why.empty()) {
-        reject("sensing", "not from the world's writer: " + why);
-        continue;
-      }
-      pending_sensing_.push_back(std::move(s.sample));
-    }
+    drain_sensing();
     drain_peers();
     // Oldest frame newer than the last one handled.
     auto best = pending_sensing_.end();
@@ -132,15 +147,6 @@ void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, dds::WriterBinding& bindi
 }
 
 void AgentNode::drain_peers() {
-  // A peer whose lease expired is not waited for any more; the world declares it dead at
-  // a step every agent learns from its sensing.
-  for (const auto& writer : state_inbox_.drain_expired()) {
-    if (const auto robot = state_binding_.robot_of(writer); robot && *robot != static_cast<int>(self_)) {
-      if (peers_gone_.insert(static_cast<RobotId>(*robot)).second) {
-        spdlog::info("agent {}: robot {}'s lease expired; not waiting for it", self_, *robot);
-      }
-    }
-  }
   drain_valid(state_inbox_, state_binding_, "robot_state", [&](const PeerState& state) {
     if (state.step == 0) initial_states_[state.robot] = state;
   });
@@ -175,6 +181,7 @@ bool AgentNode::wait_peers(Missing missing) {
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
   while (!stop_requested_) {
     const auto seen = waker_.generation();
+    drain_sensing();
     drain_peers();
     const std::size_t still_missing = missing();
     if (still_missing == 0) return true;
@@ -260,7 +267,7 @@ AgentNodeStats AgentNode::run() {
       spdlog::debug("agent {}: wrote initial state", self_);
       const bool complete = wait_peers([&] {
         return std::count_if(live.begin(), live.end(),
-                             [&](RobotId p) { return initial_states_.count(p) == 0 && peers_gone_.count(p) == 0; });
+                             [&](RobotId p) { return initial_states_.count(p) == 0 && !dropped_since(k, p); });
       });
       if (stop_requested_) break;
       if (!complete) {
@@ -284,7 +291,7 @@ AgentNodeStats AgentNode::run() {
       coverage_writer_->write(&delta);
       const bool complete = wait_peers([&] {
         return std::count_if(live.begin(), live.end(), [&](RobotId p) {
-          if (p == self_ || peers_gone_.count(p) > 0) return false;
+          if (p == self_ || dropped_since(k, p)) return false;
           auto it = peer_delta_step_.find(p);
           return it == peer_delta_step_.end() || it->second < k;
         });

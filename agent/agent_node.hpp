@@ -55,6 +55,11 @@ class AgentNode {
 
   /// The next sensing frame after `after` (or of step 0 first).
   std::optional<swarm_dds::Sensing> wait_sensing(std::optional<Step> after);
+  /// Queues the world's frames (from its writer only) in pending_sensing_.
+  void drain_sensing();
+  /// True if a queued frame after step `k` no longer lists `peer` as live: the world
+  /// declared it gone meanwhile, and this agent must not wait for it at step `k`.
+  bool dropped_since(Step k, RobotId peer) const;
   void drain_peers();
   /// Validates every queued sample of `inbox`; counts and logs the bad ones (invalid, of
   /// a robot from a writer not its own (`binding`), or from more than two exchanges in
@@ -100,8 +105,7 @@ class AgentNode {
   std::map<RobotId, PeerState> initial_states_;
   /// Step of the latest coverage delta merged from each peer.
   std::map<RobotId, Step> peer_delta_step_;
-  /// Peers whose robot_state lease expired (their process is gone or stopped).
-  std::set<RobotId> peers_gone_;
+
   AgentNodeStats stats_;
   std::atomic<bool> stop_requested_{false};
   std::atomic<bool> liveliness_running_{true};

@@ -14,6 +14,8 @@ using Clock = std::chrono::steady_clock;
 namespace {
 /// How far ahead a command may be kept for its step (the agents' history: 64 samples).
 constexpr Step kEarlyCommandSteps = 64;
+/// How long a robot's lease must stay expired before the world stops waiting for it (s).
+constexpr double kLostGrace = 1.0;
 /// The participants' lease (deploy/qos: 3 s) and a margin.
 constexpr auto kParticipantLease = std::chrono::milliseconds(3500);
 }  // namespace
@@ -108,12 +110,16 @@ JournalStep WorldNode::collect_commands(Step k, const std::vector<RobotId>& live
     }
   }
   early_commands_.erase(early_commands_.begin(), early_commands_.upper_bound(k));
-  // Robots still to hear from: not those whose process is gone (lease expired).
+  // Robots still to hear from: not those whose lease has been expired for kLostGrace (a
+  // lease that comes back within it was a late assertion, not a dead process).
   std::map<int, double> gone;
   auto waiting_for = [&] {
-    gone = liveliness_watch_.lost_at_s();
-    return static_cast<std::size_t>(
-        std::count_if(live.begin(), live.end(), [&](RobotId i) { return !commands[i] && gone.count(i) == 0; }));
+    gone = liveliness_watch_.lost_now();
+    const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+    return static_cast<std::size_t>(std::count_if(live.begin(), live.end(), [&](RobotId i) {
+      const auto it = gone.find(i);
+      return !commands[i] && (it == gone.end() || now - it->second < kLostGrace);
+    }));
   };
   const auto deadline = Clock::now() + timeout;
   while (waiting_for() > 0) {

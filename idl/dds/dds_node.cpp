@@ -119,7 +119,11 @@ void LivelinessWatch::on_data_available(fdds::DataReader* reader) {
   while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     if (!info.valid_data || sample.robot_id() >= robots_) continue;
     std::lock_guard<std::mutex> lock(mutex_);
-    robot_of_writer_[info.publication_handle] = sample.robot_id();
+    // The first writer of a robot speaks for it (a forged sample from another writer
+    // must not make that writer's departure the robot's).
+    if (binding_.claim(info.publication_handle, sample.robot_id()).empty()) {
+      robot_of_writer_[info.publication_handle] = sample.robot_id();
+    }
   }
 }
 
@@ -128,13 +132,28 @@ void LivelinessWatch::on_liveliness_changed(fdds::DataReader*, const fdds::Livel
   // alive (a process that ended and deleted its entities): either way it is gone.
   const bool expired = status.not_alive_count_change > 0;
   const bool left = status.alive_count_change < 0 && status.not_alive_count_change == 0;
-  if (!expired && !left) return;
+  const bool back = status.alive_count_change > 0 && status.not_alive_count_change < 0;
   const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    expired_.emplace_back(status.last_publication_handle, now);
+    if (expired || left) {
+      expired_.emplace_back(status.last_publication_handle, now);
+      expired_now_.emplace(status.last_publication_handle, now);
+    } else if (back) {
+      expired_now_.erase(status.last_publication_handle);
+    }
   }
-  if (waker_ != nullptr) waker_->notify_now();
+  if ((expired || left) && waker_ != nullptr) waker_->notify_now();
+}
+
+std::map<int, double> LivelinessWatch::lost_now() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::map<int, double> out;
+  for (const auto& [writer, t] : expired_now_) {
+    const auto it = robot_of_writer_.find(writer);
+    if (it != robot_of_writer_.end()) out.emplace(it->second, t);
+  }
+  return out;
 }
 
 std::map<int, double> LivelinessWatch::lost_at_s() const {

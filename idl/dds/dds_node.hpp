@@ -103,6 +103,23 @@ class Waker {
   bool forced_ = false;
 };
 
+/// Which writer speaks for which robot, on one topic: the first writer a robot's id
+/// comes from owns it (trust on first use: without DDS Security no sender can be proven),
+/// and a sample of that id from another writer, or of another id from that writer, is
+/// refused. Not thread-safe: used from the node's own thread.
+class WriterBinding {
+ public:
+  /// @returns empty if `writer` may speak for `robot` (binding both on first use), else why not
+  std::string claim(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, int robot);
+  /// Forgets `writer` (it was unmatched): its robot's id may be claimed again, by the
+  /// writer of a restarted process.
+  void release(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
+
+ private:
+  std::map<eprosima::fastrtps::rtps::InstanceHandle_t, int> robot_of_writer_;
+  std::map<int, eprosima::fastrtps::rtps::InstanceHandle_t> writer_of_robot_;
+};
+
 /// A robot_state reader's listener for observers: which writer is which robot (from its
 /// samples) and when each writer's liveliness lease expired (steady clock). It only
 /// copies data out; ids are checked against `robots`.
@@ -116,6 +133,9 @@ class LivelinessWatch : public eprosima::fastdds::dds::DataReaderListener {
   /// Robot -> the first time its writer was seen gone: its lease expired, or it left while
   /// alive (s on the steady clock).
   std::map<int, double> lost_at_s() const;
+  /// Robot -> since when (s, steady clock) its lease is expired, for the robots whose
+  /// lease is expired now (a writer that asserts itself again is alive again).
+  std::map<int, double> lost_now() const;
 
  private:
   int robots_;
@@ -123,6 +143,9 @@ class LivelinessWatch : public eprosima::fastdds::dds::DataReaderListener {
   mutable std::mutex mutex_;
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, int> robot_of_writer_;
   std::vector<std::pair<eprosima::fastrtps::rtps::InstanceHandle_t, double>> expired_;
+  /// Writers whose lease is expired now, and since when.
+  std::map<eprosima::fastrtps::rtps::InstanceHandle_t, double> expired_now_;
+  WriterBinding binding_;
 };
 
 /// A sample as received, with the writer that sent it.
@@ -130,28 +153,6 @@ template <class T>
 struct Received {
   T sample;
   eprosima::fastrtps::rtps::InstanceHandle_t writer;
-};
-
-/// Which writer speaks for which robot, on one topic: the first writer a robot's id
-/// comes from owns it (trust on first use: without DDS Security no sender can be proven),
-/// and a sample of that id from another writer, or of another id from that writer, is
-/// refused. Not thread-safe: used from the node's own thread.
-class WriterBinding {
- public:
-  /// @returns empty if `writer` may speak for `robot` (binding both on first use), else why not
-  std::string claim(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, int robot);
-  /// Forgets `writer` (it was unmatched): its robot's id may be claimed again, by the
-  /// writer of a restarted process.
-  void release(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
-  /// The robot `writer` speaks for, if it has spoken.
-  std::optional<int> robot_of(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) const {
-    const auto it = robot_of_writer_.find(writer);
-    return it == robot_of_writer_.end() ? std::nullopt : std::optional<int>(it->second);
-  }
-
- private:
-  std::map<eprosima::fastrtps::rtps::InstanceHandle_t, int> robot_of_writer_;
-  std::map<int, eprosima::fastrtps::rtps::InstanceHandle_t> writer_of_robot_;
 };
 
 /// A reader's listener that takes every valid sample into a queue (T: generated type).
@@ -174,20 +175,8 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
   }
 
   void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
-                             const eprosima::fastdds::dds::LivelinessChangedStatus& status) override {
-    if (status.not_alive_count_change > 0) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      expired_.push_back(status.last_publication_handle);
-    }
+                             const eprosima::fastdds::dds::LivelinessChangedStatus&) override {
     waker_.notify_now();
-  }
-
-  /// Writers whose liveliness lease expired since the last call (readers with a lease).
-  std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> drain_expired() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> out;
-    out.swap(expired_);
-    return out;
   }
 
   void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
@@ -221,7 +210,6 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
   std::mutex mutex_;
   std::vector<Received<T>> queue_;
   std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> gone_;
-  std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> expired_;
 };
 
 /// A participant with one publisher and one subscriber; owns every entity it creates
