@@ -4,9 +4,17 @@
   (swarm::dds::load_profiles); select another file with swarm_agent/swarm_world
   - -qos FILE or the SWARM_QOS_FILE environment variable.
 
-  This default profile keeps all traffic on this host: shared memory for data and
-  UDPv4 restricted to 127.0.0.1, with unicast discovery over loopback (loopback has no
-  multicast). For robots on a network, copy this file and change the transports.
+  This default profile keeps all traffic on this host: UDPv4 restricted to 127.0.0.1,
+  with unicast discovery over loopback (loopback has no multicast). For robots on a
+  network, copy this file and change the transports.
+
+  No shared memory: in Fast DDS 2.9.1 each shared-memory port is guarded by an
+  interprocess mutex that is not robust, so a process killed while holding it (SIGKILL
+  is how this system's failures are made) blocks every process that writes to that port
+  for good; a killed world left 2 of 26 agents unable to discover its restart. UDP on
+  loopback ran as fast (30 robots: 145 steps/s against 134 with shared memory, same
+  build, one run each; scripts/bench speed). The swarm_shm descriptor below is kept for
+  profiles that want it (add it to userTransports).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -31,7 +39,6 @@
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
-          <transport_id>swarm_shm</transport_id>
           <transport_id>swarm_udp_loopback</transport_id>
         </userTransports>
         <builtin>
