@@ -100,7 +100,8 @@ class AgentNode {
   eprosima::fastdds::dds::DataWriter* state_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* coverage_writer_ = nullptr;
   /// Which writer speaks for which robot, per topic (sensing: the world's, for self).
-  dds::WriterBinding sensing_binding_, state_binding_, coverage_binding_, targets_binding_;
+  dds::WriterBinding sensing_binding_{dds::WriterBinding::Speaker::kWorld};
+  dds::WriterBinding state_binding_, coverage_binding_, targets_binding_;
   std::vector<swarm_dds::Sensing> pending_sensing_;
   std::map<RobotId, PeerState> initial_states_;
   /// Step of the latest coverage delta merged from each peer.

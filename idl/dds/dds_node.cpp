@@ -166,7 +166,19 @@ std::map<int, double> LivelinessWatch::lost_at_s() const {
   return out;
 }
 
+int participant_id_of(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) {
+  return static_cast<int>(static_cast<std::uint32_t>(writer.value[8]) | (static_cast<std::uint32_t>(writer.value[9]) << 8) |
+                          (static_cast<std::uint32_t>(writer.value[10]) << 16) |
+                          (static_cast<std::uint32_t>(writer.value[11]) << 24));
+}
+
 std::string WriterBinding::claim(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, int robot) {
+  const int expected = speaker_ == Speaker::kWorld ? world_participant_id() : agent_participant_id(robot);
+  if (expected >= 0 && participant_id_of(writer) != expected) {
+    return "a writer of participant " + std::to_string(participant_id_of(writer)) + " speaks for robot " +
+           std::to_string(robot) + ", whose " + (speaker_ == Speaker::kWorld ? "world" : "agent") + " is participant " +
+           std::to_string(expected);
+  }
   const auto by_writer = robot_of_writer_.find(writer);
   if (by_writer != robot_of_writer_.end()) {
     if (by_writer->second == robot) return {};

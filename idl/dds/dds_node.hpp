@@ -103,12 +103,28 @@ class Waker {
   bool forced_ = false;
 };
 
-/// Which writer speaks for which robot, on one topic: the first writer a robot's id
-/// comes from owns it (trust on first use: without DDS Security no sender can be proven),
-/// and a sample of that id from another writer, or of another id from that writer, is
-/// refused. Not thread-safe: used from the node's own thread.
+/// Participant ids of a lockstep run on one host: the world 0, agent i i+1 (the RTPS
+/// port scheme allows 0..119 per domain); -1 (automatic) beyond.
+inline int world_participant_id() { return 0; }
+inline int agent_participant_id(int robot_id) { return robot_id + 1 <= 119 ? robot_id + 1 : -1; }
+
+/// The RTPS participant id a writer belongs to (bytes 8..11 of its GUID prefix, which
+/// Fast DDS 2.9 fills with the participant id, little-endian).
+int participant_id_of(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
+
+/// Which writer speaks for which robot, on one topic. With fixed participant ids (up
+/// to 119 robots, world_participant_id and agent_participant_id below), only a writer of
+/// the speaker's own participant may: robot i's agent, or the world. Beyond that, the
+/// first writer a robot's id comes from owns it (trust on first use: without DDS
+/// Security no sender can be proven), and a sample of that id from another writer, or
+/// of another id from that writer, is refused. Not thread-safe: used from the node's own
+/// thread.
 class WriterBinding {
  public:
+  /// Whose participant writes the robots' samples on this topic.
+  enum class Speaker { kAgent, kWorld };
+  explicit WriterBinding(Speaker speaker = Speaker::kAgent) : speaker_(speaker) {}
+
   /// @returns empty if `writer` may speak for `robot` (binding both on first use), else why not
   std::string claim(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, int robot);
   /// Forgets `writer` (it was unmatched): its robot's id may be claimed again, by the
@@ -116,6 +132,7 @@ class WriterBinding {
   void release(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
 
  private:
+  Speaker speaker_;
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, int> robot_of_writer_;
   std::map<int, eprosima::fastrtps::rtps::InstanceHandle_t> writer_of_robot_;
 };
@@ -273,10 +290,6 @@ class Participant {
 int matched_readers(eprosima::fastdds::dds::DataWriter* writer);
 int matched_writers(eprosima::fastdds::dds::DataReader* reader);
 
-/// Participant ids of a lockstep run on one host: the world 0, agent i i+1 (the RTPS
-/// port scheme allows 0..119 per domain); -1 (automatic) beyond.
-inline int world_participant_id() { return 0; }
-inline int agent_participant_id(int robot_id) { return robot_id + 1 <= 119 ? robot_id + 1 : -1; }
 
 /// Topic names.
 inline std::string sensing_topic(int robot_id) { return "swarm/sensing/" + std::to_string(robot_id); }

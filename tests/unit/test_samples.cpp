@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "idl/dds/convert.hpp"
+#include "idl/dds/dds_node.hpp"
 
 namespace swarm {
 namespace {
@@ -146,6 +147,46 @@ TEST(Samples, ObstacleReadingsRoundTripAndBadOnesAreRejected) {
     EXPECT_FALSE(r.value) << bad;
     EXPECT_NE(r.error.find("obstacles"), std::string::npos) << r.error;
   }
+}
+
+/// A writer handle as Fast DDS 2.9 makes it: GUID prefix (participant id in bytes 8..11,
+/// little-endian), then the entity id.
+eprosima::fastrtps::rtps::InstanceHandle_t writer_of(int participant, std::uint8_t entity) {
+  eprosima::fastrtps::rtps::InstanceHandle_t h;
+  h.value[0] = 0x01;
+  h.value[1] = 0x0f;
+  h.value[8] = static_cast<std::uint8_t>(participant & 0xff);
+  h.value[9] = static_cast<std::uint8_t>((participant >> 8) & 0xff);
+  h.value[15] = entity;
+  return h;
+}
+
+TEST(WriterBinding, OnlyTheRobotsOwnParticipantSpeaksForItEvenFirst) {
+  dds::WriterBinding binding;
+  // A forged sample of robot 0 comes before robot 0's own first one: refused all the same.
+  const std::string why = binding.claim(writer_of(57, 3), 0);
+  EXPECT_NE(why.find("participant 57 speaks for robot 0, whose agent is participant 1"), std::string::npos) << why;
+  EXPECT_EQ(binding.claim(writer_of(1, 3), 0), "");
+  EXPECT_EQ(binding.claim(writer_of(1, 3), 0), "");
+  // Robot 0's writer may not speak for robot 1, nor a second writer of robot 0.
+  EXPECT_NE(binding.claim(writer_of(1, 3), 1), "");
+  EXPECT_NE(binding.claim(writer_of(1, 4), 0), "");
+  // Once robot 0's writer is gone (unmatched), a restarted agent's writer may speak.
+  binding.release(writer_of(1, 3));
+  EXPECT_EQ(binding.claim(writer_of(1, 4), 0), "");
+}
+
+TEST(WriterBinding, SensingComesFromTheWorldsParticipantOnly) {
+  dds::WriterBinding binding(dds::WriterBinding::Speaker::kWorld);
+  EXPECT_NE(binding.claim(writer_of(3, 9), 2), "");  // robot 2's agent is no world
+  EXPECT_EQ(binding.claim(writer_of(0, 9), 2), "");
+}
+
+TEST(WriterBinding, BeyondFixedIdsTheFirstWriterOwnsTheRobot) {
+  dds::WriterBinding binding;
+  const int robot = 200;  // no fixed participant id: trust on first use
+  EXPECT_EQ(binding.claim(writer_of(140, 3), robot), "");
+  EXPECT_NE(binding.claim(writer_of(141, 3), robot), "");
 }
 
 }  // namespace

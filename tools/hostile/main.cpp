@@ -127,11 +127,11 @@ int main(int argc, char** argv) {
   swarm::MissionOptions mission_options;
   mission_options.add_to(app);
   double wait_s = 30.0;
-  long long after_step = -1;
+  long long after_step = 0;
   app.add_option("--wait", wait_s, "seconds to wait for the mission's readers")->check(CLI::PositiveNumber);
   app.add_option("--after-step", after_step,
-                 "send once the world's tick reports this step (default: two exchange periods and one): every "
-                 "robot's writers have spoken by then, and a robot's id belongs to the first writer it came from")
+                 "send once the world's tick reports this step (default 0: at once; a robot's samples are "
+                 "trusted only from its own agent's participant, even before its first one)")
       ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   spdlog::set_default_logger(spdlog::stderr_color_mt("hostile"));
@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
                                       "agent_alive_writer");
     auto* commands = participant.writer(participant.topic<CommandPubSubType>(swarm::dds::kCommandTopic), "agent_writer");
     participant.reader(participant.topic<TickPubSubType>(swarm::dds::kTickTopic), "world_reader", &ticks);
-    const long long send_at = after_step >= 0 ? after_step : 2LL * mission.exchange_period() + 1;
+    const long long send_at = after_step;
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
     while (swarm::dds::matched_readers(coverage) < robots || swarm::dds::matched_readers(targets) < robots ||
            swarm::dds::matched_readers(states) < robots + 1 || swarm::dds::matched_readers(commands) < 1) {
