@@ -473,6 +473,24 @@ def resume_refuses_bad_checkpoints(r):
     print("ok: a file that is no checkpoint and a checkpoint of another mission are refused")
 
 
+def agent_pid(domain, robot, worker, result):
+    """The PID of robot `robot`'s swarm_agent on `domain`, once it runs (fails if the
+    mission run by `worker` ends first or does not start within 30 s)."""
+    deadline = time.monotonic() + 30
+    while True:
+        for pid, exe in processes_on_domain(domain).items():
+            if exe != "swarm_agent":
+                continue
+            with open(f"/proc/{pid}/cmdline", "rb") as f:
+                argv = f.read().split(b"\0")
+            if b"--id" in argv and argv[argv.index(b"--id") + 1] == str(robot).encode():
+                return pid
+        if time.monotonic() > deadline or not worker.is_alive():
+            worker.join()
+            fail(f"the mission did not start: {result}")
+        time.sleep(0.05)
+
+
 def unscheduled_kill_is_taken_over(r):
     """kill -9 of an agent by hand, not on any schedule, while 5 agent processes search:
     its lease expires, the others stop waiting for it, the world declares it lost at the
@@ -484,19 +502,7 @@ def unscheduled_kill_is_taken_over(r):
     result = {}
     worker = threading.Thread(target=lambda: result.update(run=r.run(args, timeout=60, watch_domain=domain)))
     worker.start()
-    deadline = time.monotonic() + 30
-    agents = []
-    while len(agents) < 5:
-        if time.monotonic() > deadline or not worker.is_alive():
-            worker.join()
-            fail(f"the mission did not start: {result}")
-        agents = [pid for pid, exe in processes_on_domain(domain).items() if exe == "swarm_agent"]
-        time.sleep(0.05)
-    victim = None
-    for pid in agents:
-        with open(f"/proc/{pid}/cmdline", "rb") as f:
-            if f.read().split(b"\0")[-2] == b"2":
-                victim = pid
+    victim = agent_pid(domain, 2, worker, result)
     time.sleep(0.5)
     os.kill(victim, signal.SIGKILL)
     worker.join()
@@ -514,6 +520,35 @@ def unscheduled_kill_is_taken_over(r):
     print(f"ok: agent 2 killed by hand, declared lost at step {f[0]['step']}, the 4 others covered the field")
 
 
+def unscheduled_stop_is_declared_lost(r):
+    """SIGSTOP of an agent by hand for 3 s, no schedule: its lease expires, the world
+    declares it lost, the others cover the field; once it goes on (SIGCONT) it reads
+    that it was declared dead and ends with exit code 0."""
+    domain = 67
+    shm = shm_files()
+    args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--log-level", "info", "--set",
+            "termination { stop_on_full_coverage: false require_full_coverage: false max_steps: 2500 }"]
+    result = {}
+    worker = threading.Thread(target=lambda: result.update(run=r.run(args, timeout=60, watch_domain=domain)))
+    worker.start()
+    victim = agent_pid(domain, 2, worker, result)
+    time.sleep(0.5)
+    os.kill(victim, signal.SIGSTOP)
+    time.sleep(3.0)
+    os.kill(victim, signal.SIGCONT)
+    worker.join()
+    rc, log, s, _ = result["run"]
+    if rc != 0 or s is None:
+        fail(f"exit code {rc} after a SIGSTOP by hand:\n{log[-3000:]}")
+    f = s["failures"]
+    if len(f) != 1 or f[0]["robot"] != 2 or f[0]["kind"] != "lost":
+        fail(f"the stopped robot was not recorded as lost: {f}")
+    if s["coverage_pct"] != 100.0 or "agent 2: the world declared robot 2 dead" not in log:
+        fail(f"coverage {s['coverage_pct']} %, or agent 2 did not end on its notice:\n{log[-3000:]}")
+    check_clean(domain, shm)
+    print(f"ok: agent 2 stopped by hand, declared lost at step {f[0]['step']}, ended once it went on")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("test")
@@ -526,7 +561,7 @@ def main():
                                      kill_during_trapping, obstacles_6_agents, kill_during_search,
                                      hostile_samples_are_rejected, stop_during_search,
                                      world_kill_and_resume, resume_refuses_bad_checkpoints,
-                                     unscheduled_kill_is_taken_over)}
+                                     unscheduled_kill_is_taken_over, unscheduled_stop_is_declared_lost)}
     if a.test not in tests:
         fail(f"unknown test {a.test}; known: {', '.join(tests)}")
     tests[a.test](Runner(a.bin_dir, a.scenarios))
