@@ -491,63 +491,58 @@ def agent_pid(domain, robot, worker, result):
         time.sleep(0.05)
 
 
-def unscheduled_kill_is_taken_over(r):
-    """kill -9 of an agent by hand, not on any schedule, while 5 agent processes search:
-    its lease expires, the others stop waiting for it, the world declares it lost at the
-    step it missed (kind "lost") and the others cover the field."""
-    domain = 66
-    shm = shm_files()
+def robot_2_lost_by_hand(r, domain, act, steps):
+    """Runs small_5 on `domain` for `steps` steps (past full coverage; the run must
+    outlast `act`), calls act(PID) on agent 2 half a second in, and checks that the world recorded robot 2 as lost and the others covered
+    the field. Returns (log, summary)."""
     args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--log-level", "info", "--set",
-            "termination { stop_on_full_coverage: false require_full_coverage: false max_steps: 1500 }"]
+            "termination { stop_on_full_coverage: false require_full_coverage: false max_steps: %d }" % steps]
     result = {}
     worker = threading.Thread(target=lambda: result.update(run=r.run(args, timeout=60, watch_domain=domain)))
     worker.start()
     victim = agent_pid(domain, 2, worker, result)
     time.sleep(0.5)
-    os.kill(victim, signal.SIGKILL)
+    act(victim)
     worker.join()
     rc, log, s, _ = result["run"]
     if rc != 0 or s is None:
-        fail(f"exit code {rc} after a kill -9 by hand:\n{log[-3000:]}")
+        fail(f"exit code {rc}:\n{log[-3000:]}")
     f = s["failures"]
     if len(f) != 1 or f[0]["robot"] != 2 or f[0]["kind"] != "lost":
-        fail(f"the lost robot was not recorded: {f}")
+        fail(f"robot 2 was not recorded as lost: {f}")
     if s["coverage_pct"] != 100.0 or s["live_robots"] != 4:
         fail(f"coverage {s['coverage_pct']} %, live robots {s['live_robots']}")
+    return log, s
+
+
+def unscheduled_kill_is_taken_over(r):
+    """kill -9 of an agent by hand, not on any schedule, while 5 agent processes search:
+    its lease expires, the world declares it lost at the step it missed (kind "lost")
+    and the others cover the field."""
+    shm = shm_files()
+    log, s = robot_2_lost_by_hand(r, 66, lambda pid: os.kill(pid, signal.SIGKILL), 2500)
     if "was killed (SIGKILL)" not in log or "is gone (its lease expired" not in log:
         fail(f"launcher or world did not report the loss:\n{log[-3000:]}")
-    check_clean(domain, shm)
-    print(f"ok: agent 2 killed by hand, declared lost at step {f[0]['step']}, the 4 others covered the field")
+    check_clean(66, shm)
+    print(f"ok: agent 2 killed by hand, declared lost at step {s['failures'][0]['step']}, the 4 others covered the field")
 
 
 def unscheduled_stop_is_declared_lost(r):
-    """SIGSTOP of an agent by hand for 3 s, no schedule: its lease expires, the world
+    """SIGSTOP of an agent by hand for 7 s, no schedule: its lease expires, the world
     declares it lost, the others cover the field; once it goes on (SIGCONT) it reads
-    that it was declared dead and ends with exit code 0."""
-    domain = 67
+    that it was declared dead and ends. (7 s: past the world's command deadline of 5 s,
+    so the world has decided before the agent is back; back sooner, it would still be
+    alive.)"""
+    def stop_for_7_s(pid):
+        os.kill(pid, signal.SIGSTOP)
+        time.sleep(7.0)
+        os.kill(pid, signal.SIGCONT)
     shm = shm_files()
-    args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--log-level", "info", "--set",
-            "termination { stop_on_full_coverage: false require_full_coverage: false max_steps: 2500 }"]
-    result = {}
-    worker = threading.Thread(target=lambda: result.update(run=r.run(args, timeout=60, watch_domain=domain)))
-    worker.start()
-    victim = agent_pid(domain, 2, worker, result)
-    time.sleep(0.5)
-    os.kill(victim, signal.SIGSTOP)
-    time.sleep(3.0)
-    os.kill(victim, signal.SIGCONT)
-    worker.join()
-    rc, log, s, _ = result["run"]
-    if rc != 0 or s is None:
-        fail(f"exit code {rc} after a SIGSTOP by hand:\n{log[-3000:]}")
-    f = s["failures"]
-    if len(f) != 1 or f[0]["robot"] != 2 or f[0]["kind"] != "lost":
-        fail(f"the stopped robot was not recorded as lost: {f}")
-    if s["coverage_pct"] != 100.0 or "agent 2: the world declared robot 2 dead" not in log:
-        fail(f"coverage {s['coverage_pct']} %, or agent 2 did not end on its notice:\n{log[-3000:]}")
-    check_clean(domain, shm)
-    print(f"ok: agent 2 stopped by hand, declared lost at step {f[0]['step']}, ended once it went on")
-
+    log, s = robot_2_lost_by_hand(r, 67, stop_for_7_s, 25000)
+    if "agent 2: the world declared robot 2 dead" not in log:
+        fail(f"agent 2 did not end on its notice:\n{log[-3000:]}")
+    check_clean(67, shm)
+    print(f"ok: agent 2 stopped by hand, declared lost at step {s['failures'][0]['step']}, ended once it went on")
 
 def main():
     ap = argparse.ArgumentParser()
