@@ -493,7 +493,7 @@ def agent_pid(domain, robot, worker, result):
 
 def robot_2_lost_by_hand(r, domain, act, steps):
     """Runs small_5 on `domain` for `steps` steps (past full coverage; the run must
-    outlast `act`), calls act(PID) on agent 2 half a second in, and checks that the world recorded robot 2 as lost and the others covered
+    outlast `act`), calls act(PID) on agent 2 1.5 s in (discovery is over by then), and checks that the world recorded robot 2 as lost and the others covered
     the field. Returns (log, summary)."""
     args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--log-level", "info", "--set",
             "termination { stop_on_full_coverage: false require_full_coverage: false max_steps: %d }" % steps]
@@ -501,7 +501,7 @@ def robot_2_lost_by_hand(r, domain, act, steps):
     worker = threading.Thread(target=lambda: result.update(run=r.run(args, timeout=60, watch_domain=domain)))
     worker.start()
     victim = agent_pid(domain, 2, worker, result)
-    time.sleep(0.5)
+    time.sleep(1.5)
     act(victim)
     worker.join()
     rc, log, s, _ = result["run"]
@@ -520,7 +520,7 @@ def unscheduled_kill_is_taken_over(r):
     its lease expires, the world declares it lost at the step it missed (kind "lost")
     and the others cover the field."""
     shm = shm_files()
-    log, s = robot_2_lost_by_hand(r, 66, lambda pid: os.kill(pid, signal.SIGKILL), 2500)
+    log, s = robot_2_lost_by_hand(r, 66, lambda pid: os.kill(pid, signal.SIGKILL), 8000)
     if "was killed (SIGKILL)" not in log or "is gone (its lease expired" not in log:
         fail(f"launcher or world did not report the loss:\n{log[-3000:]}")
     check_clean(66, shm)
