@@ -30,7 +30,7 @@ struct TargetTrap {
 struct RobotFailure {
   int robot = 0;
   std::int64_t step = 0;
-  /// "kill", "stop", "motors" or "blind" (FailureSpec::Kind).
+  /// "kill", "stop", "motors", "blind" or "lost" (FailureSpec::Kind).
   std::string kind = "kill";
   /// Trapping: the lowest angular_uniformity over the targets just before the failure.
   std::optional<double> uniformity_before;

@@ -132,6 +132,24 @@ void restart_world(Child& world, int& progress_fd, const std::string& checkpoint
   world.status = 0;
 }
 
+/// The robots the world's summary at `path` lists as dead (killed, stopped or lost);
+/// none if it wrote no summary.
+std::set<int> robots_declared_dead(const std::string& path) {
+  std::set<int> dead;
+  std::ifstream in(path);
+  if (!in) return dead;
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    for (const auto& f : summary_from_json(text.str()).failures) {
+      if (f.kind == "kill" || f.kind == "stop" || f.kind == "lost") dead.insert(f.robot);
+    }
+  } catch (const std::exception& e) {
+    spdlog::warn("the world's summary cannot be read: {}", e.what());
+  }
+  return dead;
+}
+
 /// Parses the world's "progress STEP PCT LIVE" lines out of `buffer`.
 void parse_progress(std::string& buffer, const ProgressFn& progress) {
   std::size_t nl;
@@ -382,10 +400,13 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
   }
   stop_all(children, std::chrono::milliseconds(5000));
   close(pipe_fds[0]);  // only now: a world still running must not die of SIGPIPE
+  const std::set<int> dead = robots_declared_dead(summary_path.string());
   for (std::size_t i = 1; i < children.size() && result.failure.empty(); ++i) {
     const int status = children[i].status;
+    // A robot the world declared dead may end any way (one stopped by hand and left
+    // stopped gets SIGTERM from stop_all): its end is no failure of the run.
     if (!children[i].killed_on_schedule && !children[i].killed_from_outside &&
-        !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+        dead.count(static_cast<int>(i) - 1) == 0 && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
       result.failure = children[i].name + " (pid " + std::to_string(children[i].pid) + ") ended with " +
                        describe_status(status);
     }

@@ -28,7 +28,8 @@ foreach(name five_agents_full_coverage same_seed_same_summary multiprocess_equal
         ctrl_c_cleans_up crashed_agent_fails_the_run timeout_fails_the_run busy_domain_is_refused
         trapping_8_agents kill_during_trapping obstacles_6_agents kill_during_search hostile_samples_are_rejected
         stop_during_search world_kill_and_resume resume_refuses_bad_checkpoints
-        unscheduled_kill_is_taken_over unscheduled_stop_is_declared_lost)
+        unscheduled_kill_is_taken_over unscheduled_stop_is_declared_lost
+        stopped_until_the_end_is_no_failure)
   add_test(NAME process.${name}
            COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
                    --scenarios ${PROJECT_SOURCE_DIR}/scenarios)

@@ -544,6 +544,15 @@ def unscheduled_stop_is_declared_lost(r):
     check_clean(67, shm)
     print(f"ok: agent 2 stopped by hand, declared lost at step {s['failures'][0]['step']}, ended once it went on")
 
+def stopped_until_the_end_is_no_failure(r):
+    """An agent stopped by hand (SIGSTOP) and never let go on: declared lost, and its
+    end at the launcher's clean-up (SIGTERM, SIGCONT) does not fail the run."""
+    shm = shm_files()
+    _, s = robot_2_lost_by_hand(r, 68, lambda pid: os.kill(pid, signal.SIGSTOP), 8000)
+    check_clean(68, shm)
+    print(f"ok: agent 2 stopped for good, declared lost at step {s['failures'][0]['step']}, the run succeeded")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("test")
@@ -556,7 +565,8 @@ def main():
                                      kill_during_trapping, obstacles_6_agents, kill_during_search,
                                      hostile_samples_are_rejected, stop_during_search,
                                      world_kill_and_resume, resume_refuses_bad_checkpoints,
-                                     unscheduled_kill_is_taken_over, unscheduled_stop_is_declared_lost)}
+                                     unscheduled_kill_is_taken_over, unscheduled_stop_is_declared_lost,
+                                     stopped_until_the_end_is_no_failure)}
     if a.test not in tests:
         fail(f"unknown test {a.test}; known: {', '.join(tests)}")
     tests[a.test](Runner(a.bin_dir, a.scenarios))
