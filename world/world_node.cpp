@@ -99,6 +99,36 @@ void WorldNode::publish_step(dds::Phase phase) {
   tick_writer_->write(&tick);
 }
 
+void WorldNode::file_command(const dds::Received<swarm_dds::Command>& received, Step k,
+                             const std::vector<bool>& expected, StepCommands& commands) {
+  const auto& sample = received.sample;
+  auto checked = dds::from_sample(sample, limits_);
+  if (!checked.value) {
+    ++rejected_samples_;
+    spdlog::warn("world: rejected a command sample: {}", checked.error);
+    return;
+  }
+  const auto& [step, command] = *checked.value;
+  const RobotId id = sample.robot_id();
+  if (const std::string why = command_binding_.claim(received.writer, static_cast<int>(id)); !why.empty()) {
+    ++rejected_samples_;
+    spdlog::warn("world: rejected a command sample: {}", why);
+    return;
+  }
+  agent_rejected_[id] = std::max(agent_rejected_[id], static_cast<std::int64_t>(sample.rejected_samples()));
+  if (step < k) return;  // late duplicate of an earlier step
+  if (step > k && step <= k + kEarlyCommandSteps && expected[id]) {
+    early_commands_[step].emplace(id, command);
+    return;
+  }
+  if (step > k || !expected[id]) {
+    ++rejected_samples_;
+    spdlog::warn("world: rejected a command of robot {} for step {} at step {}", id, step, k);
+    return;
+  }
+  commands[id] = command;
+}
+
 JournalStep WorldNode::collect_commands(Step k, const std::vector<RobotId>& live, Clock::duration timeout) {
   StepCommands commands(static_cast<std::size_t>(mission_.robots.count));
   std::vector<bool> expected(commands.size(), false);
@@ -125,34 +155,7 @@ JournalStep WorldNode::collect_commands(Step k, const std::vector<RobotId>& live
   while (waiting_for() > 0) {
     const auto seen = waker_.generation();
     for (const auto& writer : commands_inbox_.drain_gone()) command_binding_.release(writer);
-    for (const auto& received : commands_inbox_.drain()) {
-      const auto& sample = received.sample;
-      auto checked = dds::from_sample(sample, limits_);
-      if (!checked.value) {
-        ++rejected_samples_;
-        spdlog::warn("world: rejected a command sample: {}", checked.error);
-        continue;
-      }
-      const auto& [step, command] = *checked.value;
-      const RobotId id = sample.robot_id();
-      if (const std::string why = command_binding_.claim(received.writer, static_cast<int>(id)); !why.empty()) {
-        ++rejected_samples_;
-        spdlog::warn("world: rejected a command sample: {}", why);
-        continue;
-      }
-      agent_rejected_[id] = std::max(agent_rejected_[id], static_cast<std::int64_t>(sample.rejected_samples()));
-      if (step < k) continue;  // late duplicate of an earlier step
-      if (step > k && step <= k + kEarlyCommandSteps && expected[id]) {
-        early_commands_[step].emplace(id, command);
-        continue;
-      }
-      if (step > k || !expected[id]) {
-        ++rejected_samples_;
-        spdlog::warn("world: rejected a command of robot {} for step {} at step {}", id, step, k);
-        continue;
-      }
-      commands[id] = command;
-    }
+    for (const auto& received : commands_inbox_.drain()) file_command(received, k, expected, commands);
     const std::size_t missing = waiting_for();
     if (missing == 0 || stop_requested_) break;
     // Each missing robot sends at least one sample (a lease expiry wakes us too).

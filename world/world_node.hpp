@@ -70,6 +70,10 @@ class WorldNode {
   /// most `timeout`; a robot that sent none in time has no value. A robot whose lease
   /// expired is not waited for: without a command it is lost.
   JournalStep collect_commands(Step k, const std::vector<RobotId>& live, std::chrono::steady_clock::duration timeout);
+  /// Validates one received command and files it: for step `k` into `commands`, for a
+  /// later step (within the agents' history) into early_commands_; counts a rejection.
+  void file_command(const dds::Received<swarm_dds::Command>& received, Step k, const std::vector<bool>& expected,
+                    StepCommands& commands);
   /// Applies what was decided at the current step (lost robots, then the commands).
   void apply(const JournalStep& decided);
 
