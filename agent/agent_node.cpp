@@ -146,27 +146,27 @@ void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, dds::WriterBinding& bindi
   }
 }
 
+bool AgentNode::stale_claim(const char* topic, RobotId robot, Step step) {
+  const auto since = core_.dead_since(robot);
+  if (!since || step < *since) return false;
+  reject(topic, "robot " + std::to_string(robot) + " claims step " + std::to_string(step) + ", but it is dead since step " +
+                    std::to_string(*since));
+  return true;
+}
+
 void AgentNode::drain_peers() {
   drain_valid(state_inbox_, state_binding_, "robot_state", [&](const PeerState& state) {
     if (state.step == 0) initial_states_[state.robot] = state;
   });
   drain_valid(targets_inbox_, targets_binding_, "targets", [&](const TargetReport& report) {
-    if (const auto since = core_.dead_since(report.reporter); since && report.step >= *since) {
-      reject("targets", "robot " + std::to_string(report.reporter) + " reports step " + std::to_string(report.step) +
-                            ", but it is dead since step " + std::to_string(*since));
-      return;
-    }
+    if (stale_claim("targets", report.reporter, report.step)) return;
     if (core_.merge_target(report)) {
       spdlog::debug("agent {}: target {} reported by robot {}", self_, report.target, report.reporter);
     }
   });
   drain_valid(coverage_inbox_, coverage_binding_, "coverage", [&](const CoverageDelta& delta) {
     if (delta.robot == self_) return;  // our own delta, already counted
-    if (const auto since = core_.dead_since(delta.robot); since && delta.step >= *since) {
-      reject("coverage", "robot " + std::to_string(delta.robot) + " claims step " + std::to_string(delta.step) +
-                             ", but it is dead since step " + std::to_string(*since));
-      return;
-    }
+    if (stale_claim("coverage", delta.robot, delta.step)) return;
     core_.merge(delta);
     Step& latest = peer_delta_step_[delta.robot];
     latest = std::max(latest, delta.step);

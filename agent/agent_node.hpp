@@ -61,6 +61,9 @@ class AgentNode {
   /// declared it gone meanwhile, and this agent must not wait for it at step `k`.
   bool dropped_since(Step k, RobotId peer) const;
   void drain_peers();
+  /// Rejects (and counts) a claim of `robot` for `step` made after the world declared it
+  /// dead: it comes from an old incarnation. @returns true if rejected.
+  bool stale_claim(const char* topic, RobotId robot, Step step);
   /// Validates every queued sample of `inbox`; counts and logs the bad ones (invalid, of
   /// a robot from a writer not its own (`binding`), or from more than two exchanges in
   /// the future), hands the good ones (as core structs) to `handle`.

@@ -198,6 +198,15 @@ inline const char* failure_kind_name(FailureSpec::Kind kind) {
   return "kill";
 }
 
+/// True if a failure recorded as `name` (failure_kind_name) takes the robot out for good.
+inline bool declares_dead(const std::string& name) {
+  for (auto kind : {FailureSpec::Kind::kKill, FailureSpec::Kind::kStop, FailureSpec::Kind::kMotors,
+                    FailureSpec::Kind::kBlind, FailureSpec::Kind::kLost}) {
+    if (name == failure_kind_name(kind)) return FailureSpec{0, 0, kind, 0}.declares_dead();
+  }
+  return false;
+}
+
 /// K robots that die at steps drawn from the scenario seed (expand_random_failures).
 struct RandomFailuresSpec {
   int count = 0;

@@ -142,7 +142,7 @@ std::set<int> robots_declared_dead(const std::string& path) {
   text << in.rdbuf();
   try {
     for (const auto& f : summary_from_json(text.str()).failures) {
-      if (f.kind == "kill" || f.kind == "stop" || f.kind == "lost") dead.insert(f.robot);
+      if (declares_dead(f.kind)) dead.insert(f.robot);
     }
   } catch (const std::exception& e) {
     spdlog::warn("the world's summary cannot be read: {}", e.what());

@@ -152,7 +152,7 @@ JournalStep WorldNode::collect_commands(Step k, const std::vector<RobotId>& live
     }));
   };
   const auto deadline = Clock::now() + timeout;
-  while (waiting_for() > 0) {
+  for (;;) {
     const auto seen = waker_.generation();
     for (const auto& writer : commands_inbox_.drain_gone()) command_binding_.release(writer);
     for (const auto& received : commands_inbox_.drain()) file_command(received, k, expected, commands);

@@ -148,20 +148,20 @@ void LivelinessWatch::on_liveliness_changed(fdds::DataReader*, const fdds::Livel
 
 std::map<int, double> LivelinessWatch::lost_now() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  std::map<int, double> out;
-  for (const auto& [writer, t] : expired_now_) {
-    const auto it = robot_of_writer_.find(writer);
-    if (it != robot_of_writer_.end()) out.emplace(it->second, t);
-  }
-  return out;
+  return by_robot(expired_now_);
 }
 
 std::map<int, double> LivelinessWatch::lost_at_s() const {
   std::lock_guard<std::mutex> lock(mutex_);
+  return by_robot(expired_);  // the first expiry of a robot counts
+}
+
+template <class Expiries>
+std::map<int, double> LivelinessWatch::by_robot(const Expiries& expiries) const {
   std::map<int, double> out;
-  for (const auto& [writer, t] : expired_) {
+  for (const auto& [writer, t] : expiries) {
     const auto it = robot_of_writer_.find(writer);
-    if (it != robot_of_writer_.end()) out.emplace(it->second, t);  // the first expiry counts
+    if (it != robot_of_writer_.end()) out.emplace(it->second, t);
   }
   return out;
 }

@@ -163,6 +163,9 @@ class LivelinessWatch : public eprosima::fastdds::dds::DataReaderListener {
   /// Writers whose lease is expired now, and since when.
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, double> expired_now_;
   WriterBinding binding_;
+  /// (writer, time) pairs keyed by the robots those writers speak for (mutex_ held).
+  template <class Expiries>
+  std::map<int, double> by_robot(const Expiries& expiries) const;
 };
 
 /// A sample as received, with the writer that sent it.

@@ -126,6 +126,13 @@ def run_multi_and_inproc(r, args, watch_domain=None, agents=None):
     return log1, multi, seen
 
 
+def require_in_log(log, *phrases):
+    """Fails unless every phrase appears in `log`."""
+    for phrase in phrases:
+        if phrase not in log:
+            fail(f"'{phrase}' not in the log:\n{log[-3000:]}")
+
+
 def check_clean(domain, shm_before):
     left = processes_on_domain(domain)
     if left:
@@ -367,9 +374,7 @@ def stop_during_search(r):
     args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--stop", "2@10:40",
             "--log-level", "info"]
     log1, multi, _ = run_multi_and_inproc(r, args, watch_domain=domain, agents=5)
-    for expected in ("stopped swarm_agent 2", "let swarm_agent 2", "agent 2: the world declared robot 2 dead"):
-        if expected not in log1:
-            fail(f"'{expected}' not in the log:\n{log1}")
+    require_in_log(log1, "stopped swarm_agent 2", "let swarm_agent 2", "agent 2: the world declared robot 2 dead")
     f = multi["failures"]
     if len(f) != 1 or f[0]["robot"] != 2 or f[0]["step"] != 10 or not multi["full_coverage"]:
         fail(f"failure not recorded or coverage incomplete: {f}, {multi['coverage_pct']} %")
@@ -435,9 +440,7 @@ def world_kill_and_resume(r):
     args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--kill-world", "40",
             "--log-level", "info"]
     log1, multi, _ = run_multi_and_inproc(r, args, watch_domain=domain, agents=5)
-    for expected in ("killed swarm_world at step", "restarted it from its checkpoint", "world: resumed from"):
-        if expected not in log1:
-            fail(f"'{expected}' not in the log:\n{log1}")
+    require_in_log(log1, "killed swarm_world at step", "restarted it from its checkpoint", "world: resumed from")
     if not multi["full_coverage"] or multi["covered_cells"] != multi["free_cells"]:
         fail(f"cells lost: {multi['covered_cells']} of {multi['free_cells']} covered")
     if multi["rejected_samples"] != 0:
@@ -521,8 +524,7 @@ def unscheduled_kill_is_taken_over(r):
     and the others cover the field."""
     shm = shm_files()
     log, s = robot_2_lost_by_hand(r, 66, lambda pid: os.kill(pid, signal.SIGKILL), 8000)
-    if "was killed (SIGKILL)" not in log or "is gone (its lease expired" not in log:
-        fail(f"launcher or world did not report the loss:\n{log[-3000:]}")
+    require_in_log(log, "was killed (SIGKILL)", "is gone (its lease expired")
     check_clean(66, shm)
     print(f"ok: agent 2 killed by hand, declared lost at step {s['failures'][0]['step']}, the 4 others covered the field")
 
@@ -539,8 +541,7 @@ def unscheduled_stop_is_declared_lost(r):
         os.kill(pid, signal.SIGCONT)
     shm = shm_files()
     log, s = robot_2_lost_by_hand(r, 67, stop_for_7_s, 25000)
-    if "agent 2: the world declared robot 2 dead" not in log:
-        fail(f"agent 2 did not end on its notice:\n{log[-3000:]}")
+    require_in_log(log, "agent 2: the world declared robot 2 dead")
     check_clean(67, shm)
     print(f"ok: agent 2 stopped by hand, declared lost at step {s['failures'][0]['step']}, ended once it went on")
 

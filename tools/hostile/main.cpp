@@ -152,7 +152,6 @@ int main(int argc, char** argv) {
                                       "agent_alive_writer");
     auto* commands = participant.writer(participant.topic<CommandPubSubType>(swarm::dds::kCommandTopic), "agent_writer");
     participant.reader(participant.topic<TickPubSubType>(swarm::dds::kTickTopic), "world_reader", &ticks);
-    const long long send_at = after_step;
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
     while (swarm::dds::matched_readers(coverage) < robots || swarm::dds::matched_readers(targets) < robots ||
            swarm::dds::matched_readers(states) < robots + 1 || swarm::dds::matched_readers(commands) < 1) {
@@ -162,11 +161,11 @@ int main(int argc, char** argv) {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    // Let every robot's writers speak first (commands, states, deltas): the world's tick.
-    for (long long step = -1; step < send_at;) {
+    // Wait for the world's tick of that step.
+    for (long long step = -1; step < after_step;) {
       for (const auto& t : ticks.drain()) step = std::max(step, static_cast<long long>(t.sample.step()));
       if (Clock::now() > deadline) {
-        spdlog::error("the world's tick did not reach step {} within {} s", send_at, wait_s);
+        spdlog::error("the world's tick did not reach step {} within {} s", after_step, wait_s);
         return 1;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -183,7 +182,7 @@ int main(int argc, char** argv) {
     std::cout << "{\"sent\": {\"coverage\": " << c.size() << ", \"targets\": " << t.size() << ", \"robot_state\": "
               << s.size() << ", \"command\": " << k.size() << "}, \"expected_rejections\": " << expected << "}"
               << std::endl;
-    return 0;  // the participant goes with its shared-memory segment
+    return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;
