@@ -147,9 +147,9 @@ void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, dds::WriterBinding& bindi
 }
 
 bool AgentNode::stale_claim(const char* topic, RobotId robot, Step step) {
-  const auto since = core_.dead_since(robot);
-  if (!since || step < *since) return false;
-  reject(topic, "robot " + std::to_string(robot) + " claims step " + std::to_string(step) + ", but it is dead since step " +
+  const auto since = core_.dead_at(robot, step);
+  if (!since) return false;
+  reject(topic, "robot " + std::to_string(robot) + " claims step " + std::to_string(step) + ", but it was dead then (from step " +
                     std::to_string(*since));
   return true;
 }

@@ -2,6 +2,7 @@
 /// Plain-struct forms of what flows between the world and the agents (the DDS nodes
 /// convert IDL samples to and from these; the in-process driver passes them directly).
 #include <cstdint>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -85,6 +86,54 @@ struct CoverageDelta {
   /// The sender found its motors failed (it was commanded to move and did not, for
   /// several steps): it holds still from now on, and its cells go to the others.
   bool disabled = false;
+};
+
+/// What one agent's replica holds about one robot, in a ReplicaSnapshot.
+struct RobotReplica {
+  /// The robot's visit counters (absolute), cells strictly increasing.
+  std::vector<std::pair<CellIndex, std::uint16_t>> counts;
+  /// Its last exchanged position (m, swarm frame) and that delta's step; none: unknown
+  /// (dead, or not heard from yet).
+  std::optional<Vec2> position;
+  Step position_step = 0;
+  /// Its obstacle hits (ObstacleMap keys, increasing) and the step of the delta that
+  /// brought them.
+  std::vector<std::int64_t> hits;
+  Step hits_step = 0;
+  /// Out of the search (dead or disabled); dead since `dead_since` (none: alive).
+  bool retired = false;
+  std::optional<Step> dead_since;
+  /// Earlier deaths it came back from: [dead from, back from) steps, oldest first.
+  std::vector<std::pair<Step, Step>> past_deaths;
+  /// Uncovered grid cells of its Voronoi cell and the sum of their centres (m).
+  int remaining = 0;
+  Vec2 uncovered_sum{0.0, 0.0};
+  /// The work-sharing assignment (owner of the cell it works in, -1: none) and the
+  /// trapping assignment (target id, -1: none) of the last exchange.
+  int works_in = -1;
+  int target_of = -1;
+};
+
+/// The swarm's shared state as one agent holds it after an exchange step: what every
+/// live agent agrees on then. A restarted agent takes it from a peer and carries on
+/// (issue #5, "snapshot on rejoin").
+struct ReplicaSnapshot {
+  /// Whose replica, for which rejoining robot, after which exchange step.
+  RobotId sender = 0;
+  RobotId joiner = 0;
+  Step step = 0;
+  /// One entry per robot of the mission, by id.
+  std::vector<RobotReplica> robots;
+  /// Voronoi owner of every grid cell (after hand-overs), and the robots' start positions.
+  std::vector<RobotId> owner;
+  std::vector<Vec2> sites;
+  /// Cells the shared obstacle map holds blocked, increasing.
+  std::vector<CellIndex> blocked;
+  /// Every known target (earliest sighting) and the shared sightings of the two latest
+  /// steps per target.
+  std::vector<TargetReport> known_targets;
+  std::vector<TargetReport> sightings;
+  bool trapping = false;
 };
 
 }  // namespace swarm

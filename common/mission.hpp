@@ -207,6 +207,15 @@ inline bool declares_dead(const std::string& name) {
   return false;
 }
 
+/// A scheduled restart: robot `robot`'s agent, killed earlier (FailureSpec kKill), is
+/// started again and rejoins the swarm with the shared state a peer hands it (a snapshot
+/// after an exchange). It is back from MissionConfig::rejoin_step(), the step after the
+/// first exchange at or after `step` - 1.
+struct RestartSpec {
+  int robot = 0;
+  int step = 1;
+};
+
 /// K robots that die at steps drawn from the scenario seed (expand_random_failures).
 struct RandomFailuresSpec {
   int count = 0;
@@ -231,6 +240,7 @@ struct MissionConfig {
   std::vector<FailureSpec> failures;
   /// Drawn into `failures` once the seed and robot count are final (mission options).
   RandomFailuresSpec random_failures;
+  std::vector<RestartSpec> restarts;
 
   /// Grid length L = R * sqrt(2) (m), SPEC.md.
   double grid_length() const { return sensing_range * std::sqrt(2.0); }
@@ -239,6 +249,13 @@ struct MissionConfig {
   /// deliveries per step, linear in N instead of quadratic (README, "Lockstep speed").
   int exchange_period() const {
     return lockstep.exchange_period > 0 ? lockstep.exchange_period : std::max(10, (robots.count + 1) / 2);
+  }
+  /// The step from which a restarted robot is back: the first step at or after the
+  /// requested one that follows an exchange step (the snapshot is of that exchange).
+  Step rejoin_step(const RestartSpec& restart) const {
+    const auto k = static_cast<Step>(exchange_period());
+    const auto after = static_cast<Step>(std::max(restart.step, 1) - 1);
+    return (after + k - 1) / k * k + 1;
   }
   /// Reach (m) of the obstacle rays after resolving the default (0).
   double obstacle_range() const { return obstacle_sensing.range > 0.0 ? obstacle_sensing.range : 2.0 * sensing_range; }

@@ -66,6 +66,9 @@ std::string to_json(const RunSummary& s, int indent) {
   }
   j["takeover_steps"] = all_taken_over ? nlohmann::ordered_json(*takeover) : nullptr;
   j["failures"] = failures;
+  nlohmann::ordered_json rejoins = nlohmann::ordered_json::object();
+  for (const auto& [robot, step] : s.rejoins) rejoins[std::to_string(robot)] = step;
+  j["rejoins"] = rejoins;
   j["steps"] = s.steps;
   j["silent_robot_steps"] = s.silent_robot_steps;
   j["live_robots"] = s.live_robots;
@@ -126,6 +129,9 @@ RunSummary summary_from_json(const std::string& text) {
       rf.cells_left = f.at("cells_left").get<int>();
       if (!f.at("takeover_steps").is_null()) rf.takeover_steps = f.at("takeover_steps").get<std::int64_t>();
       s.failures.push_back(rf);
+    }
+    if (j.contains("rejoins")) {
+      for (const auto& [robot, step] : j.at("rejoins").items()) s.rejoins[std::stoi(robot)] = step.get<std::int64_t>();
     }
     j.at("steps").get_to(s.steps);
     j.at("silent_robot_steps").get_to(s.silent_robot_steps);

@@ -79,6 +79,8 @@ struct RunSummary {
   /// Per target, at the end (trapping scenarios only).
   std::vector<TargetTrap> traps;
   std::vector<RobotFailure> failures;
+  /// Restarted robots (RestartSpec): robot -> the step from which it was back.
+  std::map<int, std::int64_t> rejoins;
   /// Steps the world ran.
   std::int64_t steps = 0;
   /// Robot-steps in which a live robot sent no command in time and held still.

@@ -1,57 +1,72 @@
 #include "deploy/inproc_driver.hpp"
 
+#include <algorithm>
 #include <chrono>
-#include <memory>
-#include <optional>
-#include <vector>
-
-#include "agent/core/agent_core.hpp"
-#include "world/core/world_sim.hpp"
 
 namespace swarm {
 
+InprocRun::InprocRun(const MissionConfig& mission) : mission_(mission), world_(mission) {
+  for (int i = 0; i < mission.robots.count; ++i) {
+    agents_.push_back(std::make_unique<AgentCore>(mission, static_cast<RobotId>(i)));
+  }
+  commands_.resize(agents_.size());
+}
+
+void InprocRun::step() {
+  const Step k = world_.step();
+  const auto live = world_.live_robots();
+  for (RobotId i : live) {
+    agents_[i]->observe(world_.sense(i));
+    agents_[i]->set_live(live);
+  }
+  for (RobotId i : live) {
+    for (const auto& report : agents_[i]->take_target_reports()) {
+      for (RobotId j : live) agents_[j]->merge_target(report);
+    }
+  }
+  if (k == 0) {
+    std::vector<PeerState> states;
+    for (RobotId i : live) states.push_back(agents_[i]->state());
+    for (RobotId i : live) agents_[i]->partition(states);
+  }
+  if (agents_.front()->exchange_due(k)) {
+    deltas_.clear();
+    for (RobotId i : live) deltas_.push_back(agents_[i]->take_delta());
+    for (RobotId i : live) {
+      for (const auto& d : deltas_) {
+        if (d.robot != i) agents_[i]->merge(d);
+      }
+    }
+  }
+  for (auto& c : commands_) c.reset();
+  for (RobotId i : live) commands_[i] = agents_[i]->decide().command;
+  restart_agents(k, live);
+  world_.advance(commands_);
+}
+
+void InprocRun::restart_agents(Step k, const std::vector<RobotId>& live) {
+  for (const auto& r : mission_.restarts) {
+    const auto joiner = static_cast<RobotId>(r.robot);
+    if (mission_.rejoin_step(r) != k + 1 || live.empty() ||
+        std::find(live.begin(), live.end(), joiner) != live.end()) {
+      continue;
+    }
+    const ReplicaSnapshot snapshot = agents_[live.front()]->snapshot(joiner);
+    agents_[joiner] = std::make_unique<AgentCore>(mission_, joiner);
+    agents_[joiner]->restore(snapshot);
+  }
+}
+
 RunSummary run_inproc(const MissionConfig& mission, const ProgressFn& progress) {
   const auto t0 = std::chrono::steady_clock::now();
-  WorldSim world(mission);
-  std::vector<std::unique_ptr<AgentCore>> agents;
-  for (int i = 0; i < mission.robots.count; ++i) {
-    agents.push_back(std::make_unique<AgentCore>(mission, static_cast<RobotId>(i)));
-  }
-  std::vector<std::optional<VelocityCommand>> commands(agents.size());
-  std::vector<CoverageDelta> deltas;
-  while (!world.done()) {
-    const Step k = world.step();
-    const auto live = world.live_robots();
-    for (RobotId i : live) {
-      agents[i]->observe(world.sense(i));
-      agents[i]->set_live(live);
-    }
-    for (RobotId i : live) {
-      for (const auto& report : agents[i]->take_target_reports()) {
-        for (RobotId j : live) agents[j]->merge_target(report);
-      }
-    }
-    if (k == 0) {
-      std::vector<PeerState> states;
-      for (RobotId i : live) states.push_back(agents[i]->state());
-      for (RobotId i : live) agents[i]->partition(states);
-    }
-    if (agents.front()->exchange_due(k)) {
-      deltas.clear();
-      for (RobotId i : live) deltas.push_back(agents[i]->take_delta());
-      for (RobotId i : live) {
-        for (const auto& d : deltas) {
-          if (d.robot != i) agents[i]->merge(d);
-        }
-      }
-    }
-    for (auto& c : commands) c.reset();
-    for (RobotId i : live) commands[i] = agents[i]->decide().command;
-    world.advance(commands);
+  InprocRun run(mission);
+  while (!run.done()) {
+    run.step();
+    const WorldSim& world = run.world();
     if (progress) progress(world.step(), 100.0 * world.coverage().covered_cells() / world.coverage().free_cells(),
                            static_cast<int>(world.live_robots().size()));
   }
-  RunSummary s = world.summary();
+  RunSummary s = run.world().summary();
   s.driver = "inproc";
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   s.steps_per_s = s.wall_s > 0.0 ? static_cast<double>(s.steps) / s.wall_s : 0.0;

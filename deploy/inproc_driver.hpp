@@ -2,14 +2,44 @@
 /// Runs a whole mission in one process without DDS: the same agent and world cores, in
 /// the same lockstep order as the multi-process run, so both give the same summary.
 #include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
 
+#include "agent/core/agent_core.hpp"
 #include "common/mission.hpp"
 #include "common/summary.hpp"
+#include "world/core/world_sim.hpp"
 
 namespace swarm {
 
 /// Called after every world step with (step, coverage %, live robots).
 using ProgressFn = std::function<void(Step, double, int)>;
+
+/// One mission in one process, a lockstep step at a time (tests look at the agents
+/// between steps).
+class InprocRun {
+ public:
+  /// @throws std::invalid_argument / std::runtime_error on a bad mission.
+  explicit InprocRun(const MissionConfig& mission);
+  bool done() const { return world_.done(); }
+  /// Runs the world's current step: sensing, exchange, decisions, restarts, integration.
+  void step();
+  const WorldSim& world() const { return world_; }
+  /// Robot i's agent (a restarted robot's is a new one from its restart on).
+  const AgentCore& agent(RobotId i) const { return *agents_.at(i); }
+
+ private:
+  /// Restarted robots back at the next step start afresh from the lowest live peer's
+  /// replica, as the DDS agents do.
+  void restart_agents(Step k, const std::vector<RobotId>& live);
+
+  MissionConfig mission_;
+  WorldSim world_;
+  std::vector<std::unique_ptr<AgentCore>> agents_;
+  std::vector<std::optional<VelocityCommand>> commands_;
+  std::vector<CoverageDelta> deltas_;
+};
 
 /// @throws std::invalid_argument / std::runtime_error on a bad mission.
 RunSummary run_inproc(const MissionConfig& mission, const ProgressFn& progress = {});

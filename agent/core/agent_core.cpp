@@ -77,6 +77,7 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
   dead_.assign(static_cast<std::size_t>(mission.robots.count), false);
   retired_.assign(dead_.size(), false);
   dead_since_.assign(dead_.size(), std::nullopt);
+  past_deaths_.assign(dead_.size(), {});
   target_clearance_ = 2.0 * body + target_body;
   obstacle_clearance_ = 2.0 * body;  // a body and a body's margin
   if (self >= mission.robots.count) {
@@ -448,18 +449,157 @@ ControllerOutput AgentCore::decide() {
 
 void AgentCore::set_live(const std::vector<RobotId>& live) {
   const auto n = static_cast<std::size_t>(mission_.robots.count);
-  if (live.size() + dead_count_ == n) return;  // nobody new is missing
+  std::size_t listed_dead = 0;
+  for (RobotId r : live) listed_dead += r < n && dead_[r] ? 1 : 0;
+  if (listed_dead == 0 && live.size() + dead_count_ == n) return;  // nobody new is missing or back
   std::vector<bool> alive(n, false);
   for (RobotId r : live) {
     if (r < n) alive[r] = true;
   }
   for (std::size_t j = 0; j < n; ++j) {
+    if (alive[j] && dead_[j]) revive(static_cast<RobotId>(j));
     if (alive[j] || dead_[j]) continue;
     dead_[j] = true;
     if (last_) dead_since_[j] = last_->step;
     ++dead_count_;
     if (!retired_[j]) retire(static_cast<RobotId>(j));
   }
+}
+
+void AgentCore::revive(RobotId j) {
+  // Every agent reads the same live list at this step: all revive it here.
+  dead_[j] = false;
+  --dead_count_;
+  retired_[j] = false;
+  past_deaths_[j].emplace_back(dead_since_[j].value_or(0), last_ ? last_->step : 0);
+  dead_since_[j].reset();
+  // Its position comes with its first delta; it gets work at the next exchange.
+}
+
+std::optional<Step> AgentCore::dead_at(RobotId j, Step step) const {
+  if (j >= dead_since_.size()) return std::nullopt;
+  if (dead_since_[j] && step >= *dead_since_[j]) return dead_since_[j];
+  for (const auto& [from, back] : past_deaths_[j]) {
+    if (step >= from && step < back) return from;
+  }
+  return std::nullopt;
+}
+
+ReplicaSnapshot AgentCore::snapshot(RobotId joiner) const {
+  if (own_cell_.empty()) throw std::logic_error("agent: snapshot() before partition()");
+  const auto n = static_cast<std::size_t>(mission_.robots.count);
+  ReplicaSnapshot s;
+  s.sender = self_;
+  s.joiner = joiner;
+  s.step = last_ ? last_->step : restored_step_;
+  s.robots.resize(n);
+  for (std::size_t r = 0; r < n; ++r) {
+    RobotReplica& out = s.robots[r];
+    out.counts = coverage_.snapshot(static_cast<RobotId>(r), s.step).counts;
+    out.position = positions_[r];
+    out.position_step = r == self_ ? s.step : position_steps_[r];
+    if (r == self_) {
+      if (own_hits_) out.hits = obstacle_map_.hits();
+      out.hits_step = s.step;
+    } else {
+      if (const auto it = obstacle_map_.peer_hits().find(static_cast<int>(r)); it != obstacle_map_.peer_hits().end()) {
+        out.hits = it->second;
+      }
+      out.hits_step = peer_hit_steps_[r];
+    }
+    out.retired = retired_[r];
+    out.dead_since = dead_since_[r];
+    out.past_deaths = past_deaths_[r];
+    out.remaining = cell_work_[r].remaining;
+    out.uncovered_sum = uncovered_sum_[r];
+    out.works_in = r < assignment_.works_in.size() ? assignment_.works_in[r] : -1;
+    out.target_of = r < trap_assignment_.target_of.size() ? trap_assignment_.target_of[r] : -1;
+  }
+  s.owner = owner_;
+  s.sites = sites_;
+  s.blocked = blocked_cells_;
+  for (const auto& [id, report] : known_targets_) s.known_targets.push_back(report);
+  for (const auto& [id, by_step] : shared_targets_) {
+    for (const auto& [step, sighting] : by_step) s.sightings.push_back(sighting);
+  }
+  s.trapping = trapping_;
+  return s;
+}
+
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("agent: snapshot rejected: " + what);
+}
+
+}  // namespace
+
+void AgentCore::restore(const ReplicaSnapshot& s) {
+  if (last_ || !own_cell_.empty()) throw std::logic_error("agent: restore() on an agent that has run");
+  const auto n = static_cast<std::size_t>(mission_.robots.count);
+  const auto cells = static_cast<std::size_t>(grid_.cell_count());
+  require(s.joiner == self_, "it is for robot " + std::to_string(s.joiner) + ", this is robot " + std::to_string(self_));
+  require(s.robots.size() == n && s.sites.size() == n, "it holds " + std::to_string(s.robots.size()) + " robots and " +
+                                                           std::to_string(s.sites.size()) + " sites, the mission has " +
+                                                           std::to_string(n));
+  require(s.owner.size() == cells, "it has " + std::to_string(s.owner.size()) + " cell owners, the grid " +
+                                       std::to_string(cells) + " cells");
+  for (RobotId o : s.owner) require(o < n, "cell owner " + std::to_string(o) + " out of range");
+  for (CellIndex c : s.blocked) require(c < cells, "blocked cell " + std::to_string(c) + " out of range");
+  require(std::is_sorted(s.blocked.begin(), s.blocked.end()), "blocked cells not increasing");
+  for (const auto& site : s.sites) require(site.allFinite(), "a site is not finite");
+  require(s.robots[self_].dead_since.has_value(), "robot " + std::to_string(self_) + " is not dead in it");
+  restored_step_ = s.step;
+  sites_ = s.sites;
+  owner_ = s.owner;
+  cell_polygon_ = bounded_voronoi_cells(sites_, mission_.field)[self_];
+  own_cell_.assign(cells, 0);
+  for (std::size_t c = 0; c < cells; ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
+  positions_.assign(n, std::nullopt);
+  position_steps_.assign(n, 0);
+  assignment_.works_in.assign(n, -1);
+  trap_assignment_.target_of.clear();
+  if (s.trapping) trap_assignment_.target_of.assign(n, -1);
+  for (std::size_t r = 0; r < n; ++r) {
+    const RobotReplica& in = s.robots[r];
+    const std::string who = "robot " + std::to_string(r) + ": ";
+    for (const auto& [cell, count] : in.counts) require(cell < cells, who + "cell " + std::to_string(cell) + " out of range");
+    coverage_.merge(CoverageDelta{static_cast<RobotId>(r), s.step, Vec2(0.0, 0.0), in.counts, {}, {}, false});
+    require(!in.position || in.position->allFinite(), who + "position not finite");
+    positions_[r] = in.position;
+    position_steps_[r] = in.position_step;
+    for (std::int64_t key : in.hits) require(obstacle_map_.valid_key(key), who + "obstacle hit key " + std::to_string(key) + " invalid");
+    if (r != self_) obstacle_map_.set_peer_hits(static_cast<int>(r), in.hits);
+    peer_hit_steps_[r] = r == self_ ? 0 : in.hits_step;
+    retired_[r] = in.retired;
+    dead_[r] = in.dead_since.has_value();
+    dead_since_[r] = in.dead_since;
+    past_deaths_[r] = in.past_deaths;
+    dead_count_ += dead_[r] ? 1 : 0;
+    require(in.works_in >= -1 && in.works_in < static_cast<int>(n), who + "works in robot " + std::to_string(in.works_in));
+    assignment_.works_in[r] = in.works_in;
+    if (s.trapping) trap_assignment_.target_of[r] = in.target_of;
+  }
+  // The obstacle map regroups the hits at the next exchange; until then the sender's
+  // blocked cells hold.
+  blocked_cells_ = s.blocked;
+  for (CellIndex c : blocked_cells_) {
+    blocked_[c] = 1;
+    if (!coverage_.covered(c)) ++blocked_uncovered_;
+  }
+  count_work();
+  for (std::size_t r = 0; r < n; ++r) {
+    require(cell_work_[r].remaining == s.robots[r].remaining,
+            "robot " + std::to_string(r) + "'s cell has " + std::to_string(s.robots[r].remaining) +
+                " uncovered cells in it, but " + std::to_string(cell_work_[r].remaining) + " by its counters");
+    uncovered_sum_[r] = s.robots[r].uncovered_sum;  // the sender's sums, to the last bit
+  }
+  for (const auto& report : s.known_targets) merge_target(report);
+  for (const auto& sighting : s.sightings) merge_sighting(sighting);
+  trapping_ = s.trapping;
+  // A new incarnation draws new random numbers.
+  rng_ = make_stream(mission_.seed, self_ | (static_cast<std::uint64_t>(past_deaths_[self_].size() + 1) << 32U));
+  set_work_area(mission_.controller.bc.share_work ? assignment_.works_in[self_] : static_cast<int>(self_));
 }
 
 void AgentCore::check_sensor() {

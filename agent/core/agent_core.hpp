@@ -46,13 +46,22 @@ class AgentCore {
   /// Merges a peer's coverage delta. @returns counters raised.
   int merge(const CoverageDelta& delta);
   /// The robots the world holds alive at the last observed step (from its sensing): the
-  /// others are dropped from work sharing and trapping from now on.
+  /// missing ones are dropped from work sharing and trapping from now on; a dead robot
+  /// listed again was restarted and is back (a new incarnation, without cells of its
+  /// own when its cells went to the others).
   void set_live(const std::vector<RobotId>& live);
-  /// The step from which the world holds robot `j` dead (none while it lives): what it
-  /// claims for that step or later comes from an old incarnation.
-  std::optional<Step> dead_since(RobotId j) const {
-    return j < dead_since_.size() ? dead_since_[j] : std::nullopt;
-  }
+  /// If robot `j` was dead at step `step` (it is, or it was and came back since): the
+  /// step its death began. A claim of `j` for such a step comes from an old incarnation.
+  std::optional<Step> dead_at(RobotId j, Step step) const;
+  /// The shared state as this agent holds it now (call after decide() at an exchange
+  /// step), for robot `joiner` to carry on from.
+  /// @throws std::logic_error before partition().
+  ReplicaSnapshot snapshot(RobotId joiner) const;
+  /// Takes over a peer's snapshot: this agent is a restarted robot, created fresh and not
+  /// yet fed any frame. It then observes the frame of the step after the snapshot's.
+  /// @throws std::invalid_argument if the snapshot is for another robot or does not fit
+  ///         the mission (sizes, ids, cells, keys), std::logic_error if this agent has run.
+  void restore(const ReplicaSnapshot& snapshot);
   /// Decides the command for the last observed step.
   ControllerOutput decide();
 
@@ -165,6 +174,12 @@ class AgentCore {
   /// Robots the world declared dead, and how many.
   std::vector<bool> dead_;
   std::vector<std::optional<Step>> dead_since_;
+  /// Per robot: earlier deaths it came back from, [dead from, back from) steps.
+  std::vector<std::vector<std::pair<Step, Step>>> past_deaths_;
+  /// The step of the snapshot this agent was restored from.
+  Step restored_step_ = 0;
+  /// Robot `j`, dead, is back (restarted) from the last observed step.
+  void revive(RobotId j);
   std::size_t dead_count_ = 0;
   /// Robots out of the search: dead, or disabled (their motors failed). Their cells went
   /// to the others (repartition_on_failure) and they are no helpers.

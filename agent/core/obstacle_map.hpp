@@ -68,6 +68,8 @@ class ObstacleMap {
   std::vector<Key> hits() const;
   /// Replaces the hits peer `peer` reported (keys increasing, each valid_key()).
   void set_peer_hits(int peer, std::vector<Key> keys);
+  /// The peers' hits, by peer id.
+  const std::unordered_map<int, std::vector<Key>>& peer_hits() const { return peer_hits_; }
   /// Recomputes the blocked cells from the own and the peers' hits if any changed.
   /// @returns true if the blocked cells changed
   bool update();

@@ -57,6 +57,18 @@ inline std::string hardware_failure_override(const std::string& spec) {
   return kill + "kind: " + (kind == "motors" ? "MOTORS" : "BLIND") + " }";
 }
 
+/// "ID@STEP" as a scenario override ("restart { robot: ID step: STEP }").
+/// @throws ScenarioError naming the option otherwise.
+inline std::string restart_override(const std::string& spec) {
+  std::string restart;
+  try {
+    restart = kill_override(spec);
+  } catch (const ScenarioError&) {
+    throw ScenarioError("--restart '" + spec + "': expected ID@STEP, e.g. --restart 3@900");
+  }
+  return "restart" + restart.substr(std::string("failure").size());
+}
+
 struct MissionOptions {
   std::string scenario;
   int robots = 0;
@@ -72,6 +84,8 @@ struct MissionOptions {
   std::vector<std::string> stops;
   /// Hardware failures "ID@STEP:motors|blind" the world simulates.
   std::vector<std::string> hardware_failures;
+  /// Restarts "ID@STEP" of agents killed earlier (--kill).
+  std::vector<std::string> restarts;
   /// K robots die at seeded random steps (random_failures { count: K }).
   int random_kills = -1;
 
@@ -98,6 +112,11 @@ struct MissionOptions {
                    "robot ID's motors stop or its sensor goes blind at step STEP, simulated by the world while "
                    "its agent process lives (ID@STEP:motors or ID@STEP:blind, repeatable)")
         ->take_all();
+    app.add_option("--restart", restarts,
+                   "robot ID's agent, killed earlier (--kill), is started again at step STEP (ID@STEP, "
+                   "repeatable): it takes the shared state from a peer and is back from the step after the next "
+                   "exchange")
+        ->take_all();
     app.add_option("--random-kills", random_kills,
                    "K robots (none of those of --kill) die at steps drawn from the seed, uniform in the "
                    "scenario's random_failures window (default steps 1..1000)")
@@ -117,6 +136,7 @@ struct MissionOptions {
     for (const auto& k : kills) a.insert(a.end(), {"--kill", k});
     for (const auto& k : stops) a.insert(a.end(), {"--stop", k});
     for (const auto& k : hardware_failures) a.insert(a.end(), {"--fail", k});
+    for (const auto& r : restarts) a.insert(a.end(), {"--restart", r});
     if (random_kills >= 0) a.insert(a.end(), {"--random-kills", std::to_string(random_kills)});
     return a;
   }
@@ -128,6 +148,7 @@ struct MissionOptions {
     for (const auto& k : kills) overrides.push_back(kill_override(k));
     for (const auto& k : stops) overrides.push_back(stop_override(k));
     for (const auto& k : hardware_failures) overrides.push_back(hardware_failure_override(k));
+    for (const auto& r : restarts) overrides.push_back(restart_override(r));
     if (random_kills >= 0) overrides.push_back("random_failures { count: " + std::to_string(random_kills) + " }");
     MissionConfig m = scenario.empty() ? default_scenario(overrides) : load_scenario_file(scenario, overrides);
     if (robots > 0) {

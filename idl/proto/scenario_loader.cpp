@@ -277,6 +277,23 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
                                                               : FailureSpec::Kind::kKill;
     m.failures.push_back(FailureSpec{f.robot(), f.step(), kind, f.stop_steps()});
   }
+  std::set<int> restarting;
+  for (int i = 0; i < s.restart_size(); ++i) {
+    const auto& restart = s.restart(i);
+    v.range({{"restart", i}, {"robot"}}, restart.robot(), 0, m.robots.count - 1);
+    v.range({{"restart", i}, {"step"}}, restart.step(), 1, 1e7);
+    if (!restarting.insert(restart.robot()).second) v.fail({{"restart", i}, {"robot"}}, "robot restarts twice");
+    const auto kill = std::find_if(m.failures.begin(), m.failures.end(), [&](const FailureSpec& f) {
+      return f.robot == restart.robot() && f.kind == FailureSpec::Kind::kKill;
+    });
+    if (kill == m.failures.end()) {
+      v.fail({{"restart", i}, {"robot"}}, "robot " + std::to_string(restart.robot()) + " has no KILL failure to come back from");
+    } else if (restart.step() <= kill->step) {
+      v.fail({{"restart", i}, {"step"}}, "step " + std::to_string(restart.step()) + " is not after robot " +
+                                             std::to_string(restart.robot()) + "'s kill at step " + std::to_string(kill->step));
+    }
+    m.restarts.push_back(RestartSpec{restart.robot(), restart.step()});
+  }
   const auto& rf = s.random_failures();
   v.range({{"random_failures"}, {"count"}}, rf.count(), 0, 100000);
   v.range({{"random_failures"}, {"first_step"}}, rf.first_step(), 1, 1e7);

@@ -142,6 +142,32 @@ TEST(Scenario, KillOptionsBecomeScheduledFailures) {
   }
 }
 
+TEST(Scenario, RestartOptionsComeBackAfterAKillAtTheStepAfterAnExchange) {
+  EXPECT_EQ(restart_override("3@900"), "restart { robot: 3 step: 900 }");
+  for (const char* bad : {"3", "3@", "x@9", "3@9:2"}) EXPECT_THROW(restart_override(bad), ScenarioError) << bad;
+  const auto m = parse_scenario("robots { count: 4 } lockstep { exchange_period: 10 }", "x",
+                                {kill_override("2@10"), restart_override("2@45")});
+  ASSERT_EQ(m.restarts.size(), 1u);
+  EXPECT_EQ(m.restarts[0].robot, 2);
+  EXPECT_EQ(m.rejoin_step(m.restarts[0]), 51);  // the exchange of step 50, then back
+  EXPECT_EQ(m.rejoin_step(RestartSpec{2, 41}), 41);
+  EXPECT_EQ(m.rejoin_step(RestartSpec{2, 42}), 51);
+  auto error_of = [](const std::vector<std::string>& overrides) {
+    try {
+      parse_scenario("robots { count: 4 }", "x", overrides);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(error_of({restart_override("2@45")}).find("restart[0].robot': robot 2 has no KILL failure"), std::string::npos)
+      << error_of({restart_override("2@45")});
+  EXPECT_NE(error_of({kill_override("2@50"), restart_override("2@45")}).find("restart[0].step"), std::string::npos);
+  EXPECT_NE(error_of({stop_override("2@10:5"), restart_override("2@45")}).find("no KILL failure"), std::string::npos);
+  EXPECT_NE(error_of({kill_override("2@10"), restart_override("2@45"), restart_override("2@95")}).find("restarts twice"),
+            std::string::npos);
+}
+
 TEST(Scenario, StopOptionsBecomeStopFailures) {
   EXPECT_EQ(stop_override("3@500:20"), "failure { robot: 3 step: 500 kind: STOP stop_steps: 20 }");
   for (const char* bad : {"3@500", "3:20", "3@:20", "a@5:2", "3@5:"}) EXPECT_THROW(stop_override(bad), ScenarioError) << bad;

@@ -291,6 +291,17 @@ void WorldSim::advance(const std::vector<std::optional<VelocityCommand>>& comman
   update_traps();
   update_takeovers();
   apply_failures();
+  apply_restarts();
+}
+
+void WorldSim::apply_restarts() {
+  for (const auto& r : mission_.restarts) {
+    RobotTruth& robot = robots_[static_cast<std::size_t>(r.robot)];
+    if (mission_.rejoin_step(r) != step_ || robot.alive || !robot.motors || !robot.sensor) continue;
+    // A new agent on the same body, where it stopped; its cells stay with those they went to.
+    robot.alive = true;
+    rejoins_[r.robot] = static_cast<std::int64_t>(step_);
+  }
 }
 
 std::vector<CellIndex> WorldSim::uncovered_cells_of(RobotId robot) const {
@@ -541,6 +552,7 @@ RunSummary WorldSim::summary() const {
   if (time_to_trap_) s.time_to_trap = *time_to_trap_;
   s.traps = traps_;
   s.failures = failures_;
+  s.rejoins = rejoins_;
   return s;
 }
 

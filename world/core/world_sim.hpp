@@ -116,6 +116,8 @@ class WorldSim {
   void update_traps();
   /// Drops the robots whose scheduled failure is at the current step.
   void apply_failures();
+  /// Takes back the restarted robots (RestartSpec) whose rejoin step is the current one.
+  void apply_restarts();
   /// Free cells of `robot`'s Voronoi cell still uncovered: the partition the agents
   /// search by (owner_).
   std::vector<CellIndex> uncovered_cells_of(RobotId robot) const;
@@ -161,6 +163,7 @@ class WorldSim {
   std::optional<Step> time_to_trap_;
   int trapped_run_ = 0;
   std::vector<RobotFailure> failures_;
+  std::map<int, std::int64_t> rejoins_;
 };
 
 }  // namespace swarm
