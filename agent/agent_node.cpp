@@ -6,6 +6,8 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "idl/proto/snapshot_codec.hpp"
+
 namespace swarm {
 
 AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions options)
@@ -18,6 +20,7 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
       state_inbox_(waker_),
       coverage_inbox_(waker_),
       targets_inbox_(waker_),
+      snapshot_inbox_(waker_),
       participant_(mission.lockstep.domain_id, "swarm_agent_" + std::to_string(id), dds::agent_participant_id(id)) {
   using namespace swarm_dds;
   sensing_reader_ = participant_.reader(participant_.topic<SensingPubSubType>(dds::sensing_topic(id)), "world_reader",
@@ -31,6 +34,9 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
   targets_writer_ = participant_.writer(targets_topic, "agent_writer");
   state_writer_ = participant_.writer(state_topic, "agent_alive_writer");
   coverage_writer_ = participant_.writer(coverage_topic, "agent_writer");
+  auto* snapshot_topic = participant_.topic<SnapshotPubSubType>(dds::kSnapshotTopic);
+  snapshot_reader_ = participant_.reader(snapshot_topic, "agent_reader", &snapshot_inbox_);
+  snapshot_writer_ = participant_.writer(snapshot_topic, "agent_writer");
   liveliness_thread_ = std::thread([this] { assert_liveliness_loop(); });
 }
 
@@ -218,9 +224,97 @@ void AgentNode::wait_for_peers_matched() {
                                         "agent_writer");
 }
 
+void AgentNode::hand_over_snapshots(Step k, const std::vector<RobotId>& live) {
+  if (live.empty() || *std::min_element(live.begin(), live.end()) != self_) return;
+  for (const auto& restart : mission_.restarts) {
+    const auto joiner = static_cast<RobotId>(restart.robot);
+    if (mission_.rejoin_step(restart) != k + 1 || std::find(live.begin(), live.end(), joiner) != live.end()) continue;
+    const std::vector<std::uint8_t> bytes = encode_snapshot(core_.snapshot(joiner));
+    swarm_dds::Snapshot sample;
+    sample.joiner(joiner);
+    sample.sender(self_);
+    sample.step(k);
+    sample.replica(bytes);
+    if (!snapshot_writer_->write(&sample)) spdlog::error("agent {}: snapshot write failed", self_);
+    spdlog::info("agent {}: wrote robot {} its snapshot of step {} ({} bytes)", self_, joiner, k, bytes.size());
+  }
+}
+
+bool AgentNode::restore_from_inbox(Step after) {
+  for (const auto& writer : snapshot_inbox_.drain_gone()) snapshot_binding_.release(writer);
+  for (const auto& received : snapshot_inbox_.drain()) {
+    const swarm_dds::Snapshot& sample = received.sample;
+    if (sample.joiner() != self_ || sample.step() < after) continue;  // another robot's, or of an earlier restart
+    if (const std::string why = snapshot_binding_.claim(received.writer, sample.sender()); !why.empty()) {
+      reject("snapshot", why);
+      continue;
+    }
+    const DecodedSnapshot decoded = decode_snapshot(sample.replica(), mission_.robots.count);
+    if (!decoded.value) {
+      reject("snapshot", decoded.error);
+      continue;
+    }
+    const ReplicaSnapshot& snapshot = *decoded.value;
+    if (snapshot.step != after || sample.step() != after || snapshot.sender != sample.sender()) {
+      reject("snapshot", "robot " + std::to_string(sample.sender()) + " sent one of step " + std::to_string(snapshot.step) +
+                             " (sample: step " + std::to_string(sample.step()) + ", sender " +
+                             std::to_string(snapshot.sender) + "), robot " + std::to_string(self_) +
+                             " needs step " + std::to_string(after));
+      continue;
+    }
+    try {
+      core_.restore(snapshot);
+    } catch (const std::invalid_argument& e) {
+      reject("snapshot", e.what());
+      continue;
+    }
+    spdlog::info("agent {}: restored the replica of robot {} after step {} ({} bytes, coverage digest {:016x})", self_,
+                 snapshot.sender, after, sample.replica().size(), core_.coverage().digest());
+    return true;
+  }
+  return false;
+}
+
+Step AgentNode::rejoin() {
+  const auto restart = std::find_if(mission_.restarts.begin(), mission_.restarts.end(),
+                                    [&](const RestartSpec& r) { return r.robot == static_cast<int>(self_); });
+  if (restart == mission_.restarts.end()) {
+    throw std::invalid_argument("--rejoin: the mission schedules no restart of robot " + std::to_string(self_) +
+                                " (--restart ID@STEP)");
+  }
+  const Step back = mission_.rejoin_step(*restart);
+  const Step after = back - 1;
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
+  while (!stop_requested_) {
+    const auto seen = waker_.generation();
+    if (restore_from_inbox(after)) break;
+    if (!waker_.wait_after(seen, deadline) && Clock::now() >= deadline) {
+      throw std::runtime_error("no snapshot of step " + std::to_string(after) + " for robot " + std::to_string(self_) +
+                               " came from a peer in " + std::to_string(options_.world_timeout_s) + " s");
+    }
+  }
+  while (!stop_requested_ && dds::matched_writers(sensing_reader_) < 1) {
+    if (Clock::now() > deadline) throw std::runtime_error("the world's sensing writer did not match");
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  stats_.last_step = after;
+  command_writer_ = participant_.writer(participant_.topic<swarm_dds::CommandPubSubType>(dds::kCommandTopic),
+                                        "agent_writer");
+  // The world waits for this before it takes the robot back at step `back`.
+  swarm_dds::RobotState ready = dds::to_sample(PeerState{self_, back, Pose2{}, AgentMode::kSearching});
+  if (!state_writer_->write(&ready)) spdlog::error("agent {}: robot_state write failed", self_);
+  spdlog::info("agent {}: ready to be back at step {}", self_, back);
+  return after;
+}
+
 AgentNodeStats AgentNode::run() {
-  wait_for_peers_matched();
   std::optional<Step> last;
+  if (options_.rejoin) {
+    last = rejoin();
+  } else {
+    wait_for_peers_matched();
+  }
   while (!stop_requested_) {
     auto sample = wait_sensing(last);
     if (!sample) break;
@@ -303,6 +397,7 @@ AgentNodeStats AgentNode::run() {
     }
 
     const ControllerOutput out = core_.decide();
+    hand_over_snapshots(k, live);
     swarm_dds::Command command = dds::to_sample(self_, k, out.command);
     command.rejected_samples(rejected_so_far());
     command_writer_->write(&command);

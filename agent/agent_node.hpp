@@ -22,6 +22,9 @@ namespace swarm {
 struct AgentNodeOptions {
   /// Give up if no sensing arrives for this long (s): the world is gone.
   double world_timeout_s = 120.0;
+  /// This process restarts a robot killed earlier (the mission's RestartSpec): it takes
+  /// the shared state from a peer's snapshot and carries on from the step it is back.
+  bool rejoin = false;
 };
 
 /// Counters of one agent's run, logged at the end.
@@ -80,6 +83,18 @@ class AgentNode {
   template <class Missing>
   bool wait_peers(Missing missing);
   void assert_liveliness_loop();
+  /// After deciding step `k`: if a restarted robot is back at k + 1 and this agent is the
+  /// lowest live one, it writes that robot its snapshot of the replica.
+  void hand_over_snapshots(Step k, const std::vector<RobotId>& live);
+  /// A restarted agent: waits for its snapshot, restores it, creates the command writer
+  /// and announces that it is ready (robot_state of the step it is back from).
+  /// @returns the step of the snapshot (the last one before it is back)
+  /// @throws std::invalid_argument if the mission schedules no restart of this robot,
+  ///         std::runtime_error if no valid snapshot came within world_timeout_s.
+  Step rejoin();
+  /// Restores the first valid snapshot for this robot of step `after` among the queued
+  /// ones; counts and logs the bad ones. @returns true once restored.
+  bool restore_from_inbox(Step after);
 
   MissionConfig mission_;
   RobotId self_;
@@ -93,6 +108,7 @@ class AgentNode {
   dds::Inbox<swarm_dds::RobotState> state_inbox_;
   dds::Inbox<swarm_dds::Coverage> coverage_inbox_;
   dds::Inbox<swarm_dds::TargetReport> targets_inbox_;
+  dds::Inbox<swarm_dds::Snapshot> snapshot_inbox_;
   dds::Participant participant_;
   eprosima::fastdds::dds::DataReader* sensing_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* state_reader_ = nullptr;
@@ -102,9 +118,11 @@ class AgentNode {
   eprosima::fastdds::dds::DataWriter* command_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* state_writer_ = nullptr;
   eprosima::fastdds::dds::DataWriter* coverage_writer_ = nullptr;
+  eprosima::fastdds::dds::DataReader* snapshot_reader_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* snapshot_writer_ = nullptr;
   /// Which writer speaks for which robot, per topic (sensing: the world's, for self).
   dds::WriterBinding sensing_binding_{dds::WriterBinding::Speaker::kWorld};
-  dds::WriterBinding state_binding_, coverage_binding_, targets_binding_;
+  dds::WriterBinding state_binding_, coverage_binding_, targets_binding_, snapshot_binding_;
   std::vector<swarm_dds::Sensing> pending_sensing_;
   std::map<RobotId, PeerState> initial_states_;
   /// Step of the latest coverage delta merged from each peer.

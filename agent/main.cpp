@@ -20,10 +20,14 @@ int main(int argc, char** argv) {
   std::string qos_file;
   double world_timeout_s = 120.0;
   std::string log_level = "warn";
+  bool rejoin = false;
   app.add_option("--id", id, "this robot's id, 0 .. robots-1")->required()->check(CLI::Range(0, 999));
   app.add_option("--qos", qos_file, "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
   app.add_option("--world-timeout", world_timeout_s, "seconds without sensing before giving up")
       ->check(CLI::PositiveNumber);
+  app.add_flag("--rejoin", rejoin,
+               "this process restarts a robot killed earlier (the mission's --restart): it takes the shared state "
+               "from a peer and carries on");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   CLI11_PARSE(app, argc, argv);
@@ -41,7 +45,7 @@ int main(int argc, char** argv) {
     }
     swarm::dds::quiet_fastdds_log();
     swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
-    swarm::AgentNode node(mission, static_cast<swarm::RobotId>(id), swarm::AgentNodeOptions{world_timeout_s});
+    swarm::AgentNode node(mission, static_cast<swarm::RobotId>(id), swarm::AgentNodeOptions{world_timeout_s, rejoin});
     const swarm::StopOnSignal<swarm::AgentNode> stop_on_signal(node);
     const swarm::AgentNodeStats stats = node.run();
     spdlog::info("agent {}: ended at step {}, {} rejected samples, {} peer wait timeouts", id, stats.last_step,
@@ -58,6 +62,9 @@ int main(int argc, char** argv) {
     swarm::dds::exit_without_teardown(0);
   } catch (const swarm::ScenarioError& e) {
     spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("agent {}: {}", id, e.what());
     return 2;
   } catch (const std::exception& e) {
     spdlog::error("agent {}: {}", id, e.what());

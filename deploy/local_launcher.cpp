@@ -44,7 +44,17 @@ struct Child {
   /// Stopped on schedule (--stop), and let go on since.
   bool stopped = false;
   bool continued = false;
+  /// A restarted agent (--restart): it must end well even though its robot died once.
+  bool restarted = false;
+  /// Its end is no failure of the run whatever it is.
+  bool end_expected() const { return (killed_on_schedule && !restarted) || killed_from_outside; }
 };
+
+/// A restarted agent starts once the killed one's participant lease (3 s, deploy/qos)
+/// has run out, so that its peers have let the old writers go; and at most this many
+/// steps before it is back (it waits for its snapshot until then).
+constexpr auto kRestartAfterKill = std::chrono::milliseconds(3500);
+constexpr Step kRestartLeadSteps = 100;
 
 /// SIGCONT for a child stopped on schedule.
 void go_on(Child& c, Step world_step) {
@@ -341,6 +351,30 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
         spdlog::info("killed {} (pid {}) at step {} as scheduled", c.name, c.pid, world_step);
       }
     }
+    for (const auto& r : plan.restarts) {
+      Child& c = children[static_cast<std::size_t>(r.robot) + 1];
+      const auto killed = result.killed_at_s.find(r.robot);
+      if (!c.killed_on_schedule || c.running || c.restarted || killed == result.killed_at_s.end() ||
+          world_step + kRestartLeadSteps + 1 < static_cast<Step>(r.step)) {
+        continue;
+      }
+      const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+      if (now - killed->second < std::chrono::duration<double>(kRestartAfterKill).count()) continue;
+      auto agent_args = args_for("swarm_agent");
+      agent_args.insert(agent_args.end(), {"--id", std::to_string(r.robot), "--rejoin"});
+      try {
+        c = Child{"swarm_agent " + std::to_string(r.robot) + " (restarted)", spawn(agent_args, -1)};
+      } catch (const std::exception& e) {
+        result.failure = std::string("restarting an agent: ") + e.what();
+        break;
+      }
+      c.killed_on_schedule = true;  // its kill is done
+      c.restarted = true;
+      result.restarted_pids[r.robot] = c.pid;
+      spdlog::info("restarted swarm_agent {} as pid {} at step {} (back from step {})", r.robot, c.pid, world_step,
+                   r.step);
+    }
+    if (!result.failure.empty()) break;
     if (plan.kill_world_at && result.world_restarts.empty() && world_step >= *plan.kill_world_at &&
         children[0].running) {
       try {
@@ -360,16 +394,14 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
     if (!children[0].running) break;  // the world ended the run
     for (std::size_t i = 1; i < children.size(); ++i) {
       auto& c = children[i];
-      if (!c.running && !c.killed_on_schedule && !c.killed_from_outside && WIFSIGNALED(c.status) &&
-          WTERMSIG(c.status) == SIGKILL) {
+      if (!c.running && !c.end_expected() && WIFSIGNALED(c.status) && WTERMSIG(c.status) == SIGKILL) {
         c.killed_from_outside = true;
         spdlog::warn("{} (pid {}) was killed (SIGKILL) at step {}, not by this launcher: the world declares it "
                      "lost once its lease expires, and the others take over",
                      c.name, c.pid, world_step);
       }
       // An agent ends with 0 once it read the end of the run, maybe before the world exits.
-      if (!c.running && !c.killed_on_schedule && !c.killed_from_outside &&
-          !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) {
+      if (!c.running && !c.end_expected() && !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) {
         result.failure = c.name + " (pid " + std::to_string(c.pid) + ") ended before the world: " +
                          describe_status(c.status);
         break;
@@ -405,8 +437,9 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
     const int status = children[i].status;
     // A robot the world declared dead may end any way (one stopped by hand and left
     // stopped gets SIGTERM from stop_all): its end is no failure of the run.
-    if (!children[i].killed_on_schedule && !children[i].killed_from_outside &&
-        dead.count(static_cast<int>(i) - 1) == 0 && !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
+    const bool may_end_any_way = !children[i].restarted && dead.count(static_cast<int>(i) - 1) > 0;
+    if (!children[i].end_expected() && !may_end_any_way &&
+        !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
       result.failure = children[i].name + " (pid " + std::to_string(children[i].pid) + ") ended with " +
                        describe_status(status);
     }

@@ -32,6 +32,9 @@ struct LocalLaunchPlan {
   /// Scheduled failures: agent `robot` gets SIGKILL once the world reports step `step`
   /// (the world drops the robot at that step itself); its death is not a failed run.
   std::vector<FailureSpec> kills;
+  /// Scheduled restarts of agents killed on schedule: agent `robot` is started again with
+  /// --rejoin (RestartSpec; `step`: the step it is back from, MissionConfig::rejoin_step).
+  std::vector<RestartSpec> restarts;
   /// SIGKILL the world once it reports this step, and start it again at once from its
   /// checkpoint (swarm_world --resume): the run goes on as if nothing happened.
   std::optional<Step> kill_world_at;
@@ -48,6 +51,8 @@ struct LocalLaunchResult {
   std::vector<pid_t> agent_pids;
   /// Robot -> when its agent got SIGKILL (s on the steady clock every process shares).
   std::map<int, double> killed_at_s;
+  /// Robot -> pid of its restarted agent.
+  std::map<int, pid_t> restarted_pids;
   /// Steps at which the world was killed and restarted from its checkpoint.
   std::vector<Step> world_restarts;
 };

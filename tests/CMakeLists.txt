@@ -30,7 +30,7 @@ foreach(name five_agents_full_coverage same_seed_same_summary multiprocess_equal
         trapping_8_agents kill_during_trapping obstacles_6_agents kill_during_search hostile_samples_are_rejected
         stop_during_search world_kill_and_resume resume_refuses_bad_checkpoints
         unscheduled_kill_is_taken_over unscheduled_stop_is_declared_lost
-        stopped_until_the_end_is_no_failure)
+        stopped_until_the_end_is_no_failure agent_restart_rejoins)
   add_test(NAME process.${name}
            COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
                    --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
@@ -54,13 +54,14 @@ set_tests_properties(bench.speed_tiny PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 # libFuzzer targets (configure with clang and -DSWARM_FUZZ=ON: scripts/fuzz does this in
 # build-fuzz/). In the regular build, ctest runs scripts/fuzz --quick, a short bounded run.
 if(SWARM_FUZZ)
-  foreach(target fuzz_scenario fuzz_samples)
+  foreach(target fuzz_scenario fuzz_samples fuzz_snapshot)
     add_executable(${target} fuzz/${target}.cpp)
     target_compile_options(${target} PRIVATE ${SWARM_WARNINGS})
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   endforeach()
   target_link_libraries(fuzz_scenario PRIVATE swarm_scenario_io)
   target_link_libraries(fuzz_samples PRIVATE swarm_idl)
+  target_link_libraries(fuzz_snapshot PRIVATE swarm_scenario_io swarm_agent_core)
 else()
   add_test(NAME fuzz.quick COMMAND ${PROJECT_SOURCE_DIR}/scripts/fuzz --quick)
   set_tests_properties(fuzz.quick PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)

@@ -36,6 +36,7 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
   for (const auto& f : mission_.failures) {
     if (f.kind == FailureSpec::Kind::kStop) dead_notices_.emplace_back(f.robot, f.step + f.stop_steps);
   }
+  no_show_.assign(static_cast<std::size_t>(mission_.robots.count), false);
   command_reader_ = participant_.reader(participant_.topic<swarm_dds::CommandPubSubType>(dds::kCommandTopic),
                                         "agent_reader", &commands_inbox_);
   state_reader_ = participant_.reader(participant_.topic<swarm_dds::RobotStatePubSubType>(dds::kRobotStateTopic),
@@ -148,7 +149,7 @@ JournalStep WorldNode::collect_commands(Step k, const std::vector<RobotId>& live
     const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
     return static_cast<std::size_t>(std::count_if(live.begin(), live.end(), [&](RobotId i) {
       const auto it = gone.find(i);
-      return !commands[i] && (it == gone.end() || now - it->second < kLostGrace);
+      return !commands[i] && !no_show_[i] && (it == gone.end() || now - it->second < kLostGrace);
     }));
   };
   const auto deadline = Clock::now() + timeout;
@@ -163,7 +164,7 @@ JournalStep WorldNode::collect_commands(Step k, const std::vector<RobotId>& live
   }
   JournalStep decided{std::move(commands), {}};
   for (RobotId i : live) {
-    if (!decided.commands[i] && gone.count(i) > 0) decided.lost.push_back(i);
+    if (!decided.commands[i] && (gone.count(i) > 0 || no_show_[i])) decided.lost.push_back(i);
   }
   return decided;
 }
@@ -198,6 +199,30 @@ void WorldNode::apply(const JournalStep& decided) {
   sim_.advance(decided.commands);
 }
 
+void WorldNode::wait_for_rejoining(Step k) {
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.discovery_timeout_s));
+  for (const auto& restart : mission_.restarts) {
+    const auto id = static_cast<std::size_t>(restart.robot);
+    if (mission_.rejoin_step(restart) != k + 1 || sim_.robots()[id].alive) continue;
+    auto ready = [&] {
+      const auto announced = liveliness_watch_.announced_step(restart.robot);
+      return announced && *announced >= k + 1 && dds::matched_readers(sensing_writers_[id]) > 0;
+    };
+    while (!ready() && !stop_requested_ && Clock::now() < deadline) {
+      const auto seen = waker_.generation();
+      waker_.wait_after(seen, deadline);
+    }
+    if (ready()) {
+      spdlog::info("world: robot {}'s restarted agent is ready: back from step {}", restart.robot, k + 1);
+    } else {
+      no_show_[id] = true;
+      spdlog::error("world: robot {}'s restarted agent did not announce itself in {} s: back from step {}, it is lost "
+                    "then", restart.robot, options_.discovery_timeout_s, k + 1);
+    }
+  }
+}
+
 void WorldNode::journal(Step k, const JournalStep& decided) {
   if (!journal_) return;
   journal_->append(k, decided);
@@ -229,6 +254,7 @@ RunSummary WorldNode::run() {
         spdlog::warn("world: robot {} sent no command for step {} in time; it holds still", i, k);
       }
     }
+    wait_for_rejoining(k);
     journal(k, decided);
     apply(decided);
     notify_declared_dead(sim_.step());

@@ -76,6 +76,9 @@ class WorldNode {
                     StepCommands& commands);
   /// Applies what was decided at the current step (lost robots, then the commands).
   void apply(const JournalStep& decided);
+  /// Before step `k` + 1: waits (at most discovery_timeout_s) until every restarted robot
+  /// back then announced that its agent is ready; one that did not is lost once back.
+  void wait_for_rejoining(Step k);
 
   MissionConfig mission_;
   WorldNodeOptions options_;
@@ -103,6 +106,8 @@ class WorldNode {
   /// agents' command history at once): step -> robot -> command.
   std::map<Step, std::map<RobotId, VelocityCommand>> early_commands_;
   std::unique_ptr<CommandJournalWriter> journal_;
+  /// Restarted robots whose agent did not come back in time: not waited for.
+  std::vector<bool> no_show_;
 };
 
 }  // namespace swarm

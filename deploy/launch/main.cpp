@@ -96,6 +96,7 @@ int main(int argc, char** argv) {
       plan.domain = mission.lockstep.domain_id;
       plan.timeout_s = timeout_s;
       plan.kills = mission.failures;
+      for (const auto& r : mission.restarts) plan.restarts.push_back(swarm::RestartSpec{r.robot, static_cast<int>(mission.rejoin_step(r))});
       plan.kill_world_at = kill_world_at;
       plan.child_args = {"--log-level", log_level};
       if (!qos_file.empty()) plan.child_args.insert(plan.child_args.end(), {"--qos", qos_file});

@@ -123,8 +123,30 @@ void LivelinessWatch::on_data_available(fdds::DataReader* reader) {
     // must not make that writer's departure the robot's).
     if (binding_.claim(info.publication_handle, sample.robot_id()).empty()) {
       robot_of_writer_[info.publication_handle] = sample.robot_id();
+      present_.insert(info.publication_handle);
+      auto [it, first] = announced_.try_emplace(info.publication_handle, sample.step());
+      if (!first) it->second = std::max(it->second, sample.step());
     }
   }
+  if (waker_ != nullptr) waker_->notify_now();
+}
+
+void LivelinessWatch::on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) {
+  if (status.current_count_change >= 0) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  announced_.erase(status.last_publication_handle);
+  present_.erase(status.last_publication_handle);
+  binding_.release(status.last_publication_handle);
+}
+
+std::optional<std::uint32_t> LivelinessWatch::announced_step(int robot) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::optional<std::uint32_t> latest;
+  for (const auto& [writer, step] : announced_) {
+    const auto it = robot_of_writer_.find(writer);
+    if (it != robot_of_writer_.end() && it->second == robot) latest = std::max(latest.value_or(0), step);
+  }
+  return latest;
 }
 
 void LivelinessWatch::on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& status) {
@@ -148,7 +170,13 @@ void LivelinessWatch::on_liveliness_changed(fdds::DataReader*, const fdds::Livel
 
 std::map<int, double> LivelinessWatch::lost_now() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return by_robot(expired_now_);
+  std::map<int, double> lost = by_robot(expired_now_);
+  // A robot with a present writer whose lease runs (a restarted agent) is alive.
+  for (const auto& writer : present_) {
+    const auto it = robot_of_writer_.find(writer);
+    if (it != robot_of_writer_.end() && expired_now_.count(writer) == 0) lost.erase(it->second);
+  }
+  return lost;
 }
 
 std::map<int, double> LivelinessWatch::lost_at_s() const {

@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -153,6 +154,12 @@ class LivelinessWatch : public eprosima::fastdds::dds::DataReaderListener {
   /// Robot -> since when (s, steady clock) its lease is expired, for the robots whose
   /// lease is expired now (a writer that asserts itself again is alive again).
   std::map<int, double> lost_now() const;
+  /// A writer that left lets its robot's id go: a restarted agent's writer may claim it.
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override;
+  /// The latest step a present writer of robot `robot` announced (a restarted agent
+  /// announces the step it is back from once it is ready), if any.
+  std::optional<std::uint32_t> announced_step(int robot) const;
 
  private:
   int robots_;
@@ -163,6 +170,10 @@ class LivelinessWatch : public eprosima::fastdds::dds::DataReaderListener {
   /// Writers whose lease is expired now, and since when.
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, double> expired_now_;
   WriterBinding binding_;
+  /// Writers that spoke for a robot and are still matched.
+  std::set<eprosima::fastrtps::rtps::InstanceHandle_t> present_;
+  /// The latest step each present writer announced.
+  std::map<eprosima::fastrtps::rtps::InstanceHandle_t, std::uint32_t> announced_;
   /// (writer, time) pairs keyed by the robots those writers speak for (mutex_ held).
   template <class Expiries>
   std::map<int, double> by_robot(const Expiries& expiries) const;
@@ -302,6 +313,7 @@ inline constexpr const char* kRobotStateTopic = "swarm/robot_state";
 inline constexpr const char* kCoverageTopic = "swarm/coverage";
 inline constexpr const char* kTargetsTopic = "swarm/targets";
 inline constexpr const char* kEventsTopic = "swarm/events";
+inline constexpr const char* kSnapshotTopic = "swarm/snapshot";
 
 /// Run phase carried by tick and sensing.
 /// kDeclaredDead: the last frame a robot gets once the world declared it dead (its

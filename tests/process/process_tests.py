@@ -554,6 +554,36 @@ def stopped_until_the_end_is_no_failure(r):
     print(f"ok: agent 2 stopped for good, declared lost at step {s['failures'][0]['step']}, the run succeeded")
 
 
+def agent_restart_rejoins(r):
+    """Agent 2 gets SIGKILL at step 20 and is started again (--restart 2@60): the new
+    process takes the shared replica from agent 0's snapshot of step 60, the world takes
+    robot 2 back at step 61, and the run equals the in-process one (which restores from
+    the same snapshot): 6 agent processes, none of their samples rejected. A restart the
+    mission does not schedule is refused."""
+    domain = 69
+    shm = shm_files()
+    args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--kill", "2@20", "--restart", "2@60",
+            "--log-level", "info"]
+    log, multi, _ = run_multi_and_inproc(r, args, watch_domain=domain, agents=6)
+    require_in_log(log, "killed swarm_agent 2", "restarted swarm_agent 2", "agent 0: wrote robot 2 its snapshot of step 60",
+                   "agent 2: restored the replica of robot 0 after step 60", "robot 2's restarted agent is ready")
+    if multi["rejoins"] != {"2": 61}:
+        fail(f"rejoins: {multi['rejoins']}")
+    f = multi["failures"]
+    if len(f) != 1 or f[0]["kind"] != "kill" or not multi["full_coverage"] or multi["live_robots"] != 5:
+        fail(f"failures {f}, coverage {multi['coverage_pct']} %, live robots {multi['live_robots']}")
+    if multi["rejected_samples"] != 0:
+        fail(f"samples rejected: {multi['rejected_samples']}")
+    agent = os.path.join(os.path.dirname(r.launch), "swarm_agent")
+    p = subprocess.run([agent, "--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--id", "2", "--rejoin"],
+                       capture_output=True, text=True, timeout=30)
+    if p.returncode != 2 or "schedules no restart of robot 2" not in p.stderr:
+        fail(f"an unscheduled --rejoin: exit {p.returncode}, {p.stderr!r}")
+    check_clean(domain, shm)
+    print(f"ok: agent 2 killed at step 20, restarted, back at step 61 from a peer's snapshot; the run equals the "
+          f"in-process one ({multi['steps_to_full_coverage']} steps)")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("test")
@@ -567,7 +597,7 @@ def main():
                                      hostile_samples_are_rejected, stop_during_search,
                                      world_kill_and_resume, resume_refuses_bad_checkpoints,
                                      unscheduled_kill_is_taken_over, unscheduled_stop_is_declared_lost,
-                                     stopped_until_the_end_is_no_failure)}
+                                     stopped_until_the_end_is_no_failure, agent_restart_rejoins)}
     if a.test not in tests:
         fail(f"unknown test {a.test}; known: {', '.join(tests)}")
     tests[a.test](Runner(a.bin_dir, a.scenarios))

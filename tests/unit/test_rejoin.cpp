@@ -2,9 +2,12 @@
 // snapshot and carries on (issue #5, "snapshot on rejoin").
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "agent/core/agent_core.hpp"
 #include "deploy/inproc_driver.hpp"
 #include "idl/proto/scenario_loader.hpp"
+#include "idl/proto/snapshot_codec.hpp"
 
 namespace swarm {
 namespace {
@@ -128,6 +131,43 @@ TEST(Rejoin, ASnapshotThatDoesNotFitIsRefused) {
   AgentCore fresh(m, 2);
   fresh.restore(good);
   EXPECT_THROW(fresh.restore(good), std::logic_error);  // only a fresh agent restores
+}
+
+TEST(SnapshotCodec, RoundTripsExactlyAndRefusesBadBytesSayingWhy) {
+  MissionConfig m = restart_mission(true, 2);
+  m.trapping.enabled = true;
+  InprocRun run(m);
+  while (run.world().step() < 41) run.step();
+  const ReplicaSnapshot original = run.agent(0).snapshot(2);
+  const auto bytes = encode_snapshot(original);
+  const DecodedSnapshot decoded = decode_snapshot(bytes, 4);
+  ASSERT_TRUE(decoded.value) << decoded.error;
+  expect_same_shared_state(*decoded.value, original, 2);
+  EXPECT_EQ(decoded.value->step, original.step);
+  EXPECT_EQ(decoded.value->robots[2].dead_since, Step{15});
+  AgentCore fresh(m, 2);
+  fresh.restore(*decoded.value);  // what crossed the wire restores as the original does
+  EXPECT_EQ(fresh.coverage().digest(), run.agent(0).coverage().digest());
+
+  auto error_of = [](const std::vector<std::uint8_t>& b, int robots = 4) {
+    const DecodedSnapshot d = decode_snapshot(b, robots);
+    EXPECT_FALSE(d.value);
+    return d.error;
+  };
+  EXPECT_NE(error_of({0xff, 0xff, 0xff}).find("no snapshot.proto Replica"), std::string::npos);
+  EXPECT_NE(error_of(bytes, 5).find("4 robots, the mission has 5"), std::string::npos);
+  ReplicaSnapshot bad = original;
+  bad.robots[1].counts = {{5, 1}, {3, 1}};
+  EXPECT_NE(error_of(encode_snapshot(bad)).find("robots[1].cells not strictly increasing"), std::string::npos);
+  bad = original;
+  bad.robots[3].position = Vec2(std::nan(""), 1.0);
+  EXPECT_NE(error_of(encode_snapshot(bad)).find("robots[3].position is not finite"), std::string::npos);
+  bad = original;
+  bad.owner[7] = 9;
+  EXPECT_NE(error_of(encode_snapshot(bad)).find("owner 9 out of range"), std::string::npos);
+  bad = original;
+  bad.known_targets.push_back(TargetReport{7, 6, 3, Vec2(1.0, 1.0)});
+  EXPECT_NE(error_of(encode_snapshot(bad)).find("known_targets"), std::string::npos);
 }
 
 }  // namespace
