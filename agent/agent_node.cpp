@@ -34,9 +34,13 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
   targets_writer_ = participant_.writer(targets_topic, "agent_writer");
   state_writer_ = participant_.writer(state_topic, "agent_alive_writer");
   coverage_writer_ = participant_.writer(coverage_topic, "agent_writer");
-  auto* snapshot_topic = participant_.topic<SnapshotPubSubType>(dds::kSnapshotTopic);
-  snapshot_reader_ = participant_.reader(snapshot_topic, "agent_reader", &snapshot_inbox_);
-  snapshot_writer_ = participant_.writer(snapshot_topic, "agent_writer");
+  // Only a restarted agent reads snapshots, and only missions with restarts write them:
+  // every endpoint costs discovery traffic with each peer.
+  if (!mission.restarts.empty()) {
+    auto* snapshot_topic = participant_.topic<SnapshotPubSubType>(dds::kSnapshotTopic);
+    if (options_.rejoin) snapshot_reader_ = participant_.reader(snapshot_topic, "agent_reader", &snapshot_inbox_);
+    snapshot_writer_ = participant_.writer(snapshot_topic, "agent_writer");
+  }
   liveliness_thread_ = std::thread([this] { assert_liveliness_loop(); });
 }
 
@@ -174,17 +178,20 @@ void AgentNode::drain_peers() {
     if (delta.robot == self_) return;  // our own delta, already counted
     if (stale_claim("coverage", delta.robot, delta.step)) return;
     core_.merge(delta);
+    if (missed_peers_.erase(delta.robot) > 0) {
+      resync_due_ = true;
+      spdlog::info("agent {}: robot {} is heard from again (its delta of step {}): full counters at the next exchange",
+                   self_, delta.robot, delta.step);
+    }
     Step& latest = peer_delta_step_[delta.robot];
     latest = std::max(latest, delta.step);
   });
 }
 
 template <class Missing>
-bool AgentNode::wait_peers(Missing missing) {
-  // Peers' samples are reliable and transient-local: wait for them as long as for the
-  // world, so a slow peer delays the step instead of splitting the replicas.
+bool AgentNode::wait_peers(Missing missing, double timeout_s) {
   const auto deadline =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
   while (!stop_requested_) {
     const auto seen = waker_.generation();
     drain_sensing();
@@ -222,6 +229,32 @@ void AgentNode::wait_for_peers_matched() {
   }
   command_writer_ = participant_.writer(participant_.topic<swarm_dds::CommandPubSubType>(dds::kCommandTopic),
                                         "agent_writer");
+}
+
+void AgentNode::exchange(Step k, const std::vector<RobotId>& live) {
+  swarm_dds::Coverage delta = dds::to_sample(core_.take_delta(resync_due_));
+  resync_due_ = false;
+  coverage_writer_->write(&delta);
+  auto missing = [&](RobotId p) {
+    if (p == self_ || dropped_since(k, p)) return false;
+    auto it = peer_delta_step_.find(p);
+    return it == peer_delta_step_.end() || it->second < k;
+  };
+  // Peers' samples are reliable and transient-local: by default wait for them as long as
+  // for the world, so a slow peer delays the step instead of splitting the replicas.
+  const double timeout_s =
+      mission_.lockstep.peer_timeout_ms > 0 ? mission_.lockstep.peer_timeout_ms / 1000.0 : options_.world_timeout_s;
+  const bool complete =
+      wait_peers([&] { return std::count_if(live.begin(), live.end(), missing); }, timeout_s);
+  if (complete || stop_requested_) return;
+  ++stats_.peer_wait_timeouts;
+  std::string who;
+  for (RobotId p : live) {
+    if (!missing(p)) continue;
+    missed_peers_.insert(p);
+    who += " " + std::to_string(p);
+  }
+  spdlog::warn("agent {}: step {}: went on without the coverage deltas of robots{}", self_, k, who);
 }
 
 void AgentNode::hand_over_snapshots(Step k, const std::vector<RobotId>& live) {
@@ -362,7 +395,7 @@ AgentNodeStats AgentNode::run() {
       const bool complete = wait_peers([&] {
         return std::count_if(live.begin(), live.end(),
                              [&](RobotId p) { return initial_states_.count(p) == 0 && !dropped_since(k, p); });
-      });
+      }, options_.world_timeout_s);
       if (stop_requested_) break;
       if (!complete) {
         ++stats_.peer_wait_timeouts;
@@ -380,26 +413,13 @@ AgentNodeStats AgentNode::run() {
       core_.partition(states);
     }
 
-    if (core_.exchange_due(k)) {
-      swarm_dds::Coverage delta = dds::to_sample(core_.take_delta());
-      coverage_writer_->write(&delta);
-      const bool complete = wait_peers([&] {
-        return std::count_if(live.begin(), live.end(), [&](RobotId p) {
-          if (p == self_ || dropped_since(k, p)) return false;
-          auto it = peer_delta_step_.find(p);
-          return it == peer_delta_step_.end() || it->second < k;
-        });
-      });
-      if (!complete && !stop_requested_) {
-        ++stats_.peer_wait_timeouts;
-        spdlog::warn("agent {}: step {}: not every live peer's coverage delta arrived in time", self_, k);
-      }
-    }
+    if (core_.exchange_due(k)) exchange(k, live);
 
     const ControllerOutput out = core_.decide();
     hand_over_snapshots(k, live);
     swarm_dds::Command command = dds::to_sample(self_, k, out.command);
     command.rejected_samples(rejected_so_far());
+    command.replica_digest(core_.coverage().digest());
     command_writer_->write(&command);
   }
   return stats_;

@@ -79,10 +79,13 @@ class AgentNode {
   /// Blocks until every peer endpoint is matched, then creates the command writer.
   void wait_for_peers_matched();
   /// Waits until `missing()` (the number of live peers whose samples have not come yet)
-  /// is 0, draining peer samples. @returns false on timeout.
+  /// is 0, draining peer samples, at most `timeout_s`. @returns false on timeout.
   template <class Missing>
-  bool wait_peers(Missing missing);
+  bool wait_peers(Missing missing, double timeout_s);
   void assert_liveliness_loop();
+  /// Exchange step `k`: writes the own delta (full counters when a missed peer is back),
+  /// waits for every live peer's, and notes the peers it went on without.
+  void exchange(Step k, const std::vector<RobotId>& live);
   /// After deciding step `k`: if a restarted robot is back at k + 1 and this agent is the
   /// lowest live one, it writes that robot its snapshot of the replica.
   void hand_over_snapshots(Step k, const std::vector<RobotId>& live);
@@ -127,6 +130,10 @@ class AgentNode {
   std::map<RobotId, PeerState> initial_states_;
   /// Step of the latest coverage delta merged from each peer.
   std::map<RobotId, Step> peer_delta_step_;
+  /// Peers this agent went on without at an exchange (peer_timeout_ms); once one of them
+  /// is heard from again, this agent sends its full counters at the next exchange.
+  std::set<RobotId> missed_peers_;
+  bool resync_due_ = false;
 
   AgentNodeStats stats_;
   std::atomic<bool> stop_requested_{false};

@@ -166,6 +166,9 @@ struct LockstepSpec {
   int exchange_period = 10;
   /// The world waits this long (ms) for a robot's command before it holds still.
   int command_timeout_ms = 3000;
+  /// An agent waits this long (ms) for a live peer's delta at an exchange before it goes
+  /// on without it (scenario.proto Lockstep.peer_timeout_ms); 0: as long as for the world.
+  int peer_timeout_ms = 0;
 };
 
 /// A scheduled failure: robot `robot` fails at the start of step `step` (the world drops

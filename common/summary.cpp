@@ -69,6 +69,8 @@ std::string to_json(const RunSummary& s, int indent) {
   nlohmann::ordered_json rejoins = nlohmann::ordered_json::object();
   for (const auto& [robot, step] : s.rejoins) rejoins[std::to_string(robot)] = step;
   j["rejoins"] = rejoins;
+  j["replica_checks"] = s.replica_checks;
+  j["replica_splits"] = s.replica_splits;
   j["steps"] = s.steps;
   j["silent_robot_steps"] = s.silent_robot_steps;
   j["live_robots"] = s.live_robots;
@@ -130,6 +132,8 @@ RunSummary summary_from_json(const std::string& text) {
       if (!f.at("takeover_steps").is_null()) rf.takeover_steps = f.at("takeover_steps").get<std::int64_t>();
       s.failures.push_back(rf);
     }
+    if (j.contains("replica_checks")) j.at("replica_checks").get_to(s.replica_checks);
+    if (j.contains("replica_splits")) j.at("replica_splits").get_to(s.replica_splits);
     if (j.contains("rejoins")) {
       for (const auto& [robot, step] : j.at("rejoins").items()) s.rejoins[std::stoi(robot)] = step.get<std::int64_t>();
     }
@@ -192,8 +196,14 @@ std::string to_table(const RunSummary& s) {
             (f.takeover_steps ? std::to_string(*f.takeover_steps) + " steps" : std::string("-"));
     row(name.c_str(), text);
   }
+  for (const auto& [robot, step] : s.rejoins) {
+    const std::string name = "restart of robot " + std::to_string(robot);
+    row(name.c_str(), "back at step " + std::to_string(step) + " with a peer's snapshot");
+  }
   row("silent_robot_steps", std::to_string(s.silent_robot_steps));
   row("rejected_samples", std::to_string(s.rejected_samples));
+  row("replica_splits", std::to_string(s.replica_splits) + " of " + std::to_string(s.replica_checks) +
+                            " exchanges (agents' coverage digests differed)");
   row("live_robots", std::to_string(s.live_robots));
   for (const auto& [robot, t] : s.detection_latency_s) {
     const std::string name = "detection of robot " + std::to_string(robot);

@@ -81,6 +81,10 @@ struct RunSummary {
   std::vector<RobotFailure> failures;
   /// Restarted robots (RestartSpec): robot -> the step from which it was back.
   std::map<int, std::int64_t> rejoins;
+  /// Exchange steps at which the live agents' replica digests were compared, and of them
+  /// those where they differed (lost deltas, a partition): 0 in a healthy run.
+  std::int64_t replica_checks = 0;
+  std::int64_t replica_splits = 0;
   /// Steps the world ran.
   std::int64_t steps = 0;
   /// Robot-steps in which a live robot sent no command in time and held still.

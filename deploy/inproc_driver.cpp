@@ -40,6 +40,11 @@ void InprocRun::step() {
   }
   for (auto& c : commands_) c.reset();
   for (RobotId i : live) commands_[i] = agents_[i]->decide().command;
+  if (agents_.front()->exchange_due(k) && live.size() >= 2) {
+    const std::uint64_t first = agents_[live.front()]->coverage().digest();
+    world_.record_replica_check(std::all_of(live.begin(), live.end(),
+                                            [&](RobotId i) { return agents_[i]->coverage().digest() == first; }));
+  }
   restart_agents(k, live);
   world_.advance(commands_);
 }

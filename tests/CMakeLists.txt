@@ -36,6 +36,11 @@ foreach(name five_agents_full_coverage same_seed_same_summary multiprocess_equal
                    --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
   set_tests_properties(process.${name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 endforeach()
+# Cuts of 10 s and 60 s; needs root and ip netns, says "skipped" (exit 77) otherwise.
+add_test(NAME process.partition_heals
+         COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} partition_heals --bin-dir $<TARGET_FILE_DIR:swarm_launch>
+                 --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
+set_tests_properties(process.partition_heals PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 
 # The benchmark suite itself runs (one seed of each fast experiment), so a broken
 # scripts/bench cannot hide until someone needs its numbers.

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   std::string summary_json;
   bool machine_progress = false;
   double discovery_timeout_s = 60.0;
+  int step_period_ms = 0;
   std::string log_level = "warn";
   std::string checkpoint;
   std::string resume;
@@ -31,6 +32,10 @@ int main(int argc, char** argv) {
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
   app.add_flag("--progress-lines", machine_progress, "print 'progress STEP PCT LIVE' lines on stdout (for the launcher)");
   app.add_option("--discovery-timeout", discovery_timeout_s, "seconds to wait for all agents")->check(CLI::PositiveNumber);
+  app.add_option("--step-period-ms", step_period_ms,
+                 "start a step at most every this many ms (wall-clock pacing, to watch or to test a run in real "
+                 "time; the results do not change); 0: as fast as the agents go")
+      ->check(CLI::Range(0, 60000));
   app.add_option("--checkpoint", checkpoint,
                  "write the checkpoint (the journal of applied commands) to this file as the run goes");
   app.add_option("--checkpoint-every", checkpoint_every, "steps between two writes of the checkpoint")
@@ -54,6 +59,7 @@ int main(int argc, char** argv) {
     swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
     swarm::WorldNodeOptions options;
     options.discovery_timeout_s = discovery_timeout_s;
+    options.step_period = std::chrono::milliseconds(step_period_ms);
     options.checkpoint_path = checkpoint;
     options.checkpoint_every = checkpoint_every;
     options.resume_path = resume;

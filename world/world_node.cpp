@@ -120,6 +120,7 @@ void WorldNode::file_command(const dds::Received<swarm_dds::Command>& received, 
   if (step < k) return;  // late duplicate of an earlier step
   if (step > k && step <= k + kEarlyCommandSteps && expected[id]) {
     early_commands_[step].emplace(id, command);
+    digests_[step].emplace(id, sample.replica_digest());
     return;
   }
   if (step > k || !expected[id]) {
@@ -128,6 +129,7 @@ void WorldNode::file_command(const dds::Received<swarm_dds::Command>& received, 
     return;
   }
   commands[id] = command;
+  digests_[step][id] = sample.replica_digest();
 }
 
 JournalStep WorldNode::collect_commands(Step k, const std::vector<RobotId>& live, Clock::duration timeout) {
@@ -162,11 +164,42 @@ JournalStep WorldNode::collect_commands(Step k, const std::vector<RobotId>& live
     // Each missing robot sends at least one sample (a lease expiry wakes us too).
     if (!waker_.wait_after(seen, deadline, missing) && Clock::now() >= deadline) break;
   }
-  JournalStep decided{std::move(commands), {}};
+  JournalStep decided{std::move(commands), {}, std::nullopt};
   for (RobotId i : live) {
     if (!decided.commands[i] && (gone.count(i) > 0 || no_show_[i])) decided.lost.push_back(i);
   }
+  decided.replicas_agree = replicas_agree(k, live, decided.commands);
+  digests_.erase(digests_.begin(), digests_.upper_bound(k));
   return decided;
+}
+
+std::optional<bool> WorldNode::replicas_agree(Step k, const std::vector<RobotId>& live, const StepCommands& commands) {
+  if (k % static_cast<Step>(mission_.exchange_period()) != 0) return std::nullopt;
+  const auto of_step = digests_.find(k);
+  if (of_step == digests_.end()) return std::nullopt;
+  std::map<std::uint64_t, std::vector<RobotId>> holders;
+  for (RobotId i : live) {
+    if (const auto d = of_step->second.find(i); commands[i] && d != of_step->second.end()) holders[d->second].push_back(i);
+  }
+  std::size_t checked = 0;
+  for (const auto& [digest, robots] : holders) checked += robots.size();
+  if (checked < 2) return std::nullopt;
+  const bool agree = holders.size() == 1;
+  if (agree != replicas_agreed_last_) {
+    std::string groups;
+    for (const auto& [digest, robots] : holders) {
+      groups += " {";
+      for (RobotId r : robots) groups += (groups.back() == '{' ? "" : " ") + std::to_string(r);
+      groups += "}";
+    }
+    if (agree) {
+      spdlog::info("world: replicas agree again at step {}", k);
+    } else {
+      spdlog::warn("world: replicas differ at step {}: robots by digest{}", k, groups);
+    }
+    replicas_agreed_last_ = agree;
+  }
+  return agree;
 }
 
 void WorldNode::resume() {
@@ -191,6 +224,7 @@ void WorldNode::resume() {
 }
 
 void WorldNode::apply(const JournalStep& decided) {
+  if (decided.replicas_agree) sim_.record_replica_check(*decided.replicas_agree);
   for (RobotId i : decided.lost) {
     sim_.declare_lost(i);
     // Should its process only be stopped, it reads this once it goes on, and ends.
@@ -240,8 +274,13 @@ RunSummary WorldNode::run() {
   wait_for_agents();
   notify_declared_dead(sim_.step());  // a resumed world: notices that fell due before
   const auto t_start = Clock::now();
+  auto next_step_at = Clock::now();
   while (!sim_.done() && !stop_requested_) {
     const Step k = sim_.step();
+    if (options_.step_period.count() > 0) {
+      std::this_thread::sleep_until(next_step_at);
+      next_step_at = std::max(next_step_at + options_.step_period, Clock::now());
+    }
     publish_step(dds::Phase::kRunning);
     const auto live = sim_.live_robots();
     const auto decided = collect_commands(k, live, std::chrono::milliseconds(mission_.lockstep.command_timeout_ms));

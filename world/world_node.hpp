@@ -3,6 +3,7 @@
 /// live robot's sensing on its own topic, waits for every live robot's command (or the
 /// timeout), integrates one step, and publishes a tick for observers.
 #include <atomic>
+#include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
@@ -23,6 +24,8 @@ namespace swarm {
 struct WorldNodeOptions {
   /// Give up if the agents have not all matched within this time (s).
   double discovery_timeout_s = 60.0;
+  /// A step starts at most this often (wall clock; zero: as fast as the agents go).
+  std::chrono::milliseconds step_period{0};
   /// Called after every step with (step, coverage %, live robots).
   std::function<void(Step, double, int)> progress;
   /// Journal of the applied commands (the checkpoint), written to this file; empty: none.
@@ -74,6 +77,10 @@ class WorldNode {
   /// later step (within the agents' history) into early_commands_; counts a rejection.
   void file_command(const dds::Received<swarm_dds::Command>& received, Step k, const std::vector<bool>& expected,
                     StepCommands& commands);
+  /// At an exchange step `k`: whether the digests the live agents sent with their
+  /// commands are all equal (none: not an exchange step, or fewer than two); logs when
+  /// that changes.
+  std::optional<bool> replicas_agree(Step k, const std::vector<RobotId>& live, const StepCommands& commands);
   /// Applies what was decided at the current step (lost robots, then the commands).
   void apply(const JournalStep& decided);
   /// Before step `k` + 1: waits (at most discovery_timeout_s) until every restarted robot
@@ -106,6 +113,9 @@ class WorldNode {
   /// agents' command history at once): step -> robot -> command.
   std::map<Step, std::map<RobotId, VelocityCommand>> early_commands_;
   std::unique_ptr<CommandJournalWriter> journal_;
+  /// Replica digests sent with the commands: step -> robot -> digest.
+  std::map<Step, std::map<RobotId, std::uint64_t>> digests_;
+  bool replicas_agreed_last_ = true;
   /// Restarted robots whose agent did not come back in time: not waited for.
   std::vector<bool> no_show_;
 };

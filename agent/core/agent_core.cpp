@@ -377,8 +377,9 @@ int AgentCore::merge(const CoverageDelta& delta) {
   return raised;
 }
 
-CoverageDelta AgentCore::take_delta() {
+CoverageDelta AgentCore::take_delta(bool full_state) {
   CoverageDelta d = coverage_.take_delta(self_, last_ ? last_->step : 0);
+  if (full_state) d.counts = coverage_.snapshot(self_, d.step).counts;
   d.position = pose_.position;
   d.disabled = disabled_;
   // The others learn it from this delta at this exchange step: retire now, as they do.

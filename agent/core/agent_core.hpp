@@ -41,8 +41,9 @@ class AgentCore {
   void partition(const std::vector<PeerState>& initial_states);
   /// True if step k is an exchange step (coverage deltas go out and come in).
   bool exchange_due(Step k) const { return k % static_cast<Step>(exchange_period_) == 0; }
-  /// Own coverage counters raised since the last exchange.
-  CoverageDelta take_delta();
+  /// Own coverage counters raised since the last exchange (`full_state`: all of them, for
+  /// peers that may have missed earlier deltas).
+  CoverageDelta take_delta(bool full_state = false);
   /// Merges a peer's coverage delta. @returns counters raised.
   int merge(const CoverageDelta& delta);
   /// The robots the world holds alive at the last observed step (from its sensing): the

@@ -21,10 +21,21 @@ std::vector<std::uint16_t>& CoverageReplica::counters(RobotId robot) {
   return c;
 }
 
+namespace {
+
+/// One counter's share of the digest (the digest XORs those of all non-zero counters).
+std::uint64_t digest_term(RobotId robot, CellIndex cell, std::uint16_t count) {
+  return splitmix64((static_cast<std::uint64_t>(robot) << 48U) ^ (static_cast<std::uint64_t>(cell) << 16U) ^ count);
+}
+
+}  // namespace
+
 void CoverageReplica::raise(RobotId robot, CellIndex cell, std::uint16_t count) {
   auto& c = counters(robot);
   const std::uint16_t old = c[cell];
   if (count <= old) return;
+  if (old != 0) digest_ ^= digest_term(robot, cell, old);
+  digest_ ^= digest_term(robot, cell, count);
   if (total_[cell] == 0) ++covered_cells_;
   total_[cell] += static_cast<std::uint32_t>(count - old);
   c[cell] = count;
@@ -71,17 +82,6 @@ CoverageDelta CoverageReplica::snapshot(RobotId robot, Step step) const {
     if (c[cell] > 0) d.counts.emplace_back(static_cast<CellIndex>(cell), c[cell]);
   }
   return d;
-}
-
-std::uint64_t CoverageReplica::digest() const {
-  std::uint64_t h = 0x243F6A8885A308D3ULL;
-  for (std::size_t r = 0; r < per_robot_.size(); ++r) {
-    const auto& c = per_robot_[r];
-    for (std::size_t cell = 0; cell < c.size(); ++cell) {
-      if (c[cell] != 0) h ^= splitmix64((static_cast<std::uint64_t>(r) << 48U) ^ (cell << 16U) ^ c[cell]);
-    }
-  }
-  return h;
 }
 
 }  // namespace swarm

@@ -32,8 +32,9 @@ class CoverageReplica {
   int covered_cells() const { return covered_cells_; }
   int cell_count() const { return static_cast<int>(total_.size()); }
   int robots() const { return static_cast<int>(per_robot_.size()); }
-  /// 64-bit digest of all counters (replicas holding the same state have equal digests).
-  std::uint64_t digest() const;
+  /// 64-bit digest of all counters (replicas holding the same state have equal digests),
+  /// kept up to date as counters rise.
+  std::uint64_t digest() const { return digest_; }
 
  private:
   void raise(RobotId robot, CellIndex cell, std::uint16_t count);
@@ -44,6 +45,7 @@ class CoverageReplica {
   std::vector<std::uint32_t> total_;
   std::vector<std::vector<CellIndex>> dirty_;
   int covered_cells_ = 0;
+  std::uint64_t digest_ = 0x243F6A8885A308D3ULL;
 };
 
 }  // namespace swarm

@@ -111,6 +111,7 @@ CommandJournal read_command_journal(const std::string& path) {
     decided.commands.resize(static_cast<std::size_t>(journal.robots));
     for (const auto& c : frame.step().commands()) decided.commands[c.robot()] = VelocityCommand{Vec2{c.vx(), c.vy()}};
     for (std::uint32_t r : frame.step().lost()) decided.lost.push_back(static_cast<RobotId>(r));
+    if (frame.step().has_replicas_agree()) decided.replicas_agree = frame.step().replicas_agree();
     journal.steps.push_back(std::move(decided));
     journal.good_bytes = static_cast<std::uint64_t>(coded.CurrentPosition());
   }
@@ -156,6 +157,7 @@ void CommandJournalWriter::append(Step step, const JournalStep& decided) {
   auto* s = frame.mutable_step();
   s->set_step(step);
   for (RobotId r : decided.lost) s->add_lost(static_cast<std::uint32_t>(r));
+  if (decided.replicas_agree) s->set_replicas_agree(*decided.replicas_agree);
   for (std::size_t i = 0; i < commands.size(); ++i) {
     if (!commands[i]) continue;
     auto* c = s->add_commands();

@@ -26,6 +26,9 @@ using StepCommands = std::vector<std::optional<VelocityCommand>>;
 struct JournalStep {
   StepCommands commands;
   std::vector<RobotId> lost;
+  /// At an exchange step: whether the replicas of the agents that sent commands held
+  /// equal digests (WorldSim::record_replica_check); none: not checked.
+  std::optional<bool> replicas_agree;
 };
 
 struct CommandJournal {

@@ -325,6 +325,8 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
   v.range({{"lockstep"}, {"exchange_period"}}, ls.exchange_period(), 0, 1000);
   m.lockstep.command_timeout_ms = ls.command_timeout_ms();
   v.range({{"lockstep"}, {"command_timeout_ms"}}, ls.command_timeout_ms(), 10, 600000);
+  m.lockstep.peer_timeout_ms = ls.peer_timeout_ms();
+  v.range({{"lockstep"}, {"peer_timeout_ms"}}, ls.peer_timeout_ms(), 0, 600000);
   return m;
 }
 

@@ -584,6 +584,176 @@ def agent_restart_rejoins(r):
           f"in-process one ({multi['steps_to_full_coverage']} steps)")
 
 
+SKIPPED = 77  # ctest SKIP_RETURN_CODE
+
+
+def skip(why):
+    print("skipped: " + why)
+    sys.exit(SKIPPED)
+
+
+class Partition:
+    """Three network namespaces this test creates and removes: W (the world) routes
+    between A and B (the agents), 10.77.1.0/24 to A and 10.77.2.0/24 to B. Turning
+    forwarding off in W cuts A from B while both still reach the world (whose link stands
+    for physics, not radio). UDP only: shared memory ignores a namespace partition."""
+
+    def __init__(self):
+        tag = str(os.getpid() % 100000)
+        self.ns = {side: f"sbc{tag}{side}" for side in "wab"}
+        self.created = []
+
+    def ip(self, *args):
+        subprocess.run(["ip"] + list(args), check=True, capture_output=True, text=True)
+
+    def up(self):
+        w, a, b = self.ns["w"], self.ns["a"], self.ns["b"]
+        for ns in (w, a, b):
+            self.ip("netns", "add", ns)
+            self.created.append(ns)
+            self.ip("-n", ns, "link", "set", "lo", "up")
+        for side, net in (("a", 1), ("b", 2)):
+            inside, outside = f"sbc{side}0", f"sbcw{side}"
+            ns = self.ns[side]
+            self.ip("-n", w, "link", "add", outside, "type", "veth", "peer", "name", inside, "netns", ns)
+            self.ip("-n", w, "addr", "add", f"10.77.{net}.1/24", "dev", outside)
+            self.ip("-n", ns, "addr", "add", f"10.77.{net}.2/24", "dev", inside)
+            self.ip("-n", w, "link", "set", outside, "up")
+            self.ip("-n", ns, "link", "set", inside, "up")
+            self.ip("-n", ns, "route", "add", "default", "via", f"10.77.{net}.1")
+        self.forward(True)
+        # A veth's carrier comes up about 1 s later; a participant started before that
+        # never reaches the other side (seen here), so wait for it.
+        links = [(w, "sbcwa"), (w, "sbcwb"), (a, "sbca0"), (b, "sbcb0")]
+        deadline = time.monotonic() + 10
+        while not all(self.operstate(ns, dev) == "up" for ns, dev in links):
+            if time.monotonic() > deadline:
+                raise RuntimeError("the namespaces' links did not come up in 10 s")
+            time.sleep(0.05)
+
+    def operstate(self, ns, dev):
+        return subprocess.run(["ip", "netns", "exec", ns, "cat", f"/sys/class/net/{dev}/operstate"],
+                              capture_output=True, text=True).stdout.strip()
+
+    def forward(self, on):
+        subprocess.run(["ip", "netns", "exec", self.ns["w"], "sysctl", "-qw", f"net.ipv4.ip_forward={1 if on else 0}"],
+                       check=True)
+
+    def down(self):
+        for ns in self.created:
+            subprocess.run(["ip", "netns", "del", ns], capture_output=True)
+
+
+def partition_qos(path):
+    """The shipped profiles with UDP on the namespaces' addresses instead of loopback."""
+    with open(os.path.join(os.path.dirname(__file__), "..", "..", "deploy", "qos", "swarm_profiles.xml")) as f:
+        xml = f.read()
+    start, end = xml.index("<interfaceWhiteList>"), xml.index("</interfaceWhiteList>") + len("</interfaceWhiteList>")
+    xml = xml[:start] + xml[end:]
+    xml = xml.replace("<maxInitialPeersRange>120</maxInitialPeersRange>", "<maxInitialPeersRange>8</maxInitialPeersRange>")
+    start, end = xml.index("<initialPeersList>"), xml.index("</initialPeersList>") + len("</initialPeersList>")
+    peers = "".join(f"<locator><udpv4><address>10.77.{n}.{h}</address></udpv4></locator>" for n in (1, 2) for h in (1, 2))
+    xml = xml[:start] + "<initialPeersList>" + peers + "</initialPeersList>" + xml[end:]
+    with open(path, "w") as f:
+        f.write(xml)
+
+
+def log_time(line):
+    """The local wall time of a spdlog line ("[2026-12-16 14:31:31.422] ...") as epoch seconds."""
+    import datetime
+    stamp = line[1:line.index("]")]
+    return datetime.datetime.strptime(stamp, "%Y-%m-%d %H:%M:%S.%f").timestamp()
+
+
+def partition_heals(r):
+    """6 agents, 3 in namespace A and 3 in B, the world in W routing between them. The
+    A-B link is cut for 10 s, restored, then cut for 60 s and restored. Each side keeps
+    working (lockstep peer_timeout_ms 1500: an agent goes on without the deltas it does
+    not get); the world compares the agents' replica digests at every exchange. They must
+    differ during each cut and agree again after each heal (lost deltas come from the
+    writers' history, and every agent that missed a peer sends its full counters); the
+    time from heal to agreement is printed. The world paces the run at 50 steps/s, so the
+    200 m x 200 m field is far from covered (the replicas still change) during the cuts.
+    Needs root and ip netns; skipped otherwise."""
+    if os.geteuid() != 0:
+        skip("the partition test needs root (it creates network namespaces)")
+    if subprocess.run(["ip", "netns", "list"], capture_output=True).returncode != 0:
+        skip("ip netns is not available")
+    net = Partition()
+    try:
+        net.up()
+    except (subprocess.CalledProcessError, FileNotFoundError, RuntimeError) as e:
+        net.down()
+        skip(f"cannot create network namespaces: {getattr(e, 'stderr', e)}")
+    domain = 70
+    qos = os.path.join(r.tmp, "partition_qos.xml")
+    partition_qos(qos)
+    bin_dir = os.path.dirname(r.launch)
+    mission = ["--scenario", r.scenario("small_5.pbtxt"), "--robots", "6", "--domain", str(domain), "--qos", qos,
+               "--log-level", "info", "--set", "field { width: 200 height: 200 }",
+               "--set", "termination { stop_on_full_coverage: false require_full_coverage: false max_steps: 10000000 }",
+               "--set", "lockstep { peer_timeout_ms: 1500 }"]
+    summary_path = os.path.join(r.tmp, "partition_summary.json")
+    logs = {name: open(os.path.join(r.tmp, f"{name}.log"), "w+") for name in ["world"] + [f"agent{i}" for i in range(6)]}
+    procs = []
+    try:
+        procs.append(subprocess.Popen(["ip", "netns", "exec", net.ns["w"], os.path.join(bin_dir, "swarm_world")] + mission +
+                                      ["--summary-json", summary_path, "--step-period-ms", "20"],
+                                      stdout=subprocess.DEVNULL, stderr=logs["world"]))
+        for i in range(6):
+            side = "a" if i < 3 else "b"
+            procs.append(subprocess.Popen(["ip", "netns", "exec", net.ns[side], os.path.join(bin_dir, "swarm_agent"),
+                                           "--id", str(i)] + mission, stdout=subprocess.DEVNULL, stderr=logs[f"agent{i}"]))
+        time.sleep(5.0)  # discovery, and the swarm at work
+        heals = []
+        for cut_s in (10.0, 60.0):
+            net.forward(False)
+            cut_at = time.time()
+            time.sleep(cut_s)
+            net.forward(True)
+            heals.append((cut_at, time.time()))
+            time.sleep(8.0)
+        procs[0].send_signal(signal.SIGINT)
+        for p in procs:
+            p.wait(timeout=30)
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                p.kill()
+                p.wait()
+        net.down()
+        subprocess.run(["fastdds", "shm", "clean"], capture_output=True)
+    text = {}
+    for name, f in logs.items():
+        f.seek(0)
+        text[name] = f.read()
+        f.close()
+    codes = [p.returncode for p in procs]
+    if codes[0] != 130 or any(c != 0 for c in codes[1:]):
+        fail(f"exit codes world {codes[0]} (130 expected: stopped), agents {codes[1:]}:\n{text['world'][-3000:]}")
+    events = [(log_time(l), "differ" if "replicas differ" in l else "agree") for l in text["world"].splitlines()
+              if "replicas differ" in l or "replicas agree again" in l]
+    delays = []
+    for cut_at, healed_at in heals:
+        if not any(cut_at <= t <= healed_at and e == "differ" for t, e in events):
+            fail(f"the replicas never differed during the cut at {cut_at:.1f}: {events}")
+        agreed = [t for t, e in events if e == "agree" and t > healed_at]
+        if not agreed:
+            fail(f"the replicas did not agree again after the heal at {healed_at:.1f}:\n{text['world'][-3000:]}")
+        delays.append(agreed[0] - healed_at)
+    if events[-1][1] != "agree":
+        fail(f"the replicas differ at the end: {events[-3:]}")
+    resynced = sum(1 for i in range(6) if "is heard from again" in text[f"agent{i}"])
+    with open(summary_path) as f:
+        s = json.load(f)
+    if s["replica_splits"] <= 0 or s["replica_checks"] <= s["replica_splits"]:
+        fail(f"replica checks {s['replica_checks']}, splits {s['replica_splits']}")
+    print(f"ok: cut 10 s and 60 s; the replicas differed during each cut and agreed again "
+          f"{delays[0]:.2f} s and {delays[1]:.2f} s after the heal; {s['replica_splits']} of {s['replica_checks']} "
+          f"exchanges split; {resynced} agents sent their full counters; {s['steps']} steps, "
+          f"{s['coverage_pct']:.1f} % covered")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("test")
@@ -597,7 +767,8 @@ def main():
                                      hostile_samples_are_rejected, stop_during_search,
                                      world_kill_and_resume, resume_refuses_bad_checkpoints,
                                      unscheduled_kill_is_taken_over, unscheduled_stop_is_declared_lost,
-                                     stopped_until_the_end_is_no_failure, agent_restart_rejoins)}
+                                     stopped_until_the_end_is_no_failure, agent_restart_rejoins,
+                                     partition_heals)}
     if a.test not in tests:
         fail(f"unknown test {a.test}; known: {', '.join(tests)}")
     tests[a.test](Runner(a.bin_dir, a.scenarios))

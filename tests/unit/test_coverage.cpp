@@ -26,6 +26,25 @@ std::vector<CoverageDelta> random_deltas(int robots, int cells, unsigned seed) {
   return deltas;
 }
 
+TEST(CoverageReplica, TheDigestFollowsTheStateWhateverPathLedThere) {
+  // Visit by visit, and one full snapshot per robot merged into a fresh replica: the
+  // same counters, the same (incrementally kept) digest; one more visit changes it.
+  const int robots = 3, cells = 40;
+  CoverageReplica visited(robots, cells);
+  std::mt19937_64 rng(4);
+  for (int i = 0; i < 200; ++i) {
+    visited.add_visit(static_cast<RobotId>(rng() % robots), static_cast<CellIndex>(rng() % cells));
+  }
+  CoverageReplica merged(robots, cells);
+  for (int r = robots - 1; r >= 0; --r) merged.merge(visited.snapshot(static_cast<RobotId>(r), 9));
+  EXPECT_EQ(merged.digest(), visited.digest());
+  merged.add_visit(1, 7);
+  EXPECT_NE(merged.digest(), visited.digest());
+  visited.add_visit(1, 7);
+  EXPECT_EQ(merged.digest(), visited.digest());
+  EXPECT_NE(CoverageReplica(robots, cells).digest(), visited.digest());
+}
+
 TEST(CoverageReplica, MergeIsIdempotentAndOrderIndependent) {
   const int robots = 4, cells = 50;
   const auto deltas = random_deltas(robots, cells, 3);

@@ -30,6 +30,9 @@ TEST(Inproc, ReachesFullCoverageAndCountsFromGroundTruth) {
   ASSERT_TRUE(s.efficiency);
   EXPECT_LE(*s.efficiency, 1.0 + 1e-12);  // cannot beat one new cell per robot-step by much
   EXPECT_EQ(s.silent_robot_steps, 0);
+  // The replicas agree at every exchange (every step's deltas reach everyone).
+  EXPECT_GE(s.replica_checks, s.steps / 10);
+  EXPECT_EQ(s.replica_splits, 0);
 }
 
 TEST(InprocFailures, ARobotDyingDuringSearchIsTakenOverBothWays) {

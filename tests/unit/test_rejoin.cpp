@@ -133,6 +133,24 @@ TEST(Rejoin, ASnapshotThatDoesNotFitIsRefused) {
   EXPECT_THROW(fresh.restore(good), std::logic_error);  // only a fresh agent restores
 }
 
+TEST(Rejoin, AFullStateDeltaCarriesEveryOwnCounterAPlainOneOnlyTheNewOnes) {
+  const MissionConfig m = restart_mission(false, 1);
+  InprocRun run(m);
+  while (run.world().step() < 31) run.step();  // after the exchange of step 30
+  const ReplicaSnapshot snapshot = run.agent(0).snapshot(2);
+  ASSERT_FALSE(snapshot.robots[2].counts.empty());  // robot 2 worked until step 15
+  for (const bool full : {false, true}) {
+    AgentCore restarted(m, 2);
+    restarted.restore(snapshot);
+    const CoverageDelta d = restarted.take_delta(full);
+    if (full) {
+      EXPECT_EQ(d.counts, snapshot.robots[2].counts);
+    } else {
+      EXPECT_TRUE(d.counts.empty());  // nothing new since the snapshot
+    }
+  }
+}
+
 TEST(SnapshotCodec, RoundTripsExactlyAndRefusesBadBytesSayingWhy) {
   MissionConfig m = restart_mission(true, 2);
   m.trapping.enabled = true;

@@ -321,6 +321,11 @@ void WorldSim::update_takeovers() {
   }
 }
 
+void WorldSim::record_replica_check(bool agree) {
+  ++replica_checks_;
+  if (!agree) ++replica_splits_;
+}
+
 void WorldSim::declare_lost(RobotId id) {
   if (id >= robots_.size() || !robots_[id].alive) return;
   mission_.failures.push_back(FailureSpec{static_cast<int>(id), static_cast<int>(step_ + 1), FailureSpec::Kind::kLost, 0});
@@ -553,6 +558,8 @@ RunSummary WorldSim::summary() const {
   s.traps = traps_;
   s.failures = failures_;
   s.rejoins = rejoins_;
+  s.replica_checks = replica_checks_;
+  s.replica_splits = replica_splits_;
   return s;
 }
 

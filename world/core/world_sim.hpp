@@ -91,6 +91,11 @@ class WorldSim {
   /// holds still and is counted. Non-finite commands hold still and are counted too.
   void advance(const std::vector<std::optional<VelocityCommand>>& commands);
 
+  /// The drivers compare the live agents' replica digests at each exchange step (after
+  /// the exchange every replica holds the same counters, unless deltas were lost): one
+  /// check, and whether they agreed. Counted in the summary.
+  void record_replica_check(bool agree);
+
   /// Robot `id` is gone without a schedule (its process vanished): dead from the next
   /// step on, recorded as a failure of kind "lost". No effect on a robot already dead.
   void declare_lost(RobotId id);
@@ -164,6 +169,8 @@ class WorldSim {
   int trapped_run_ = 0;
   std::vector<RobotFailure> failures_;
   std::map<int, std::int64_t> rejoins_;
+  std::int64_t replica_checks_ = 0;
+  std::int64_t replica_splits_ = 0;
 };
 
 }  // namespace swarm
