@@ -14,8 +14,8 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
     : mission_(mission),
       self_(id),
       options_(options),
-      core_(mission, id),
-      limits_(dds::limits_of(mission, static_cast<std::uint32_t>(core_.coverage().cell_count()))),
+      core_(std::make_unique<AgentCore>(mission, id)),
+      limits_(dds::limits_of(mission, static_cast<std::uint32_t>(core_->coverage().cell_count()))),
       sensing_inbox_(waker_),
       state_inbox_(waker_),
       coverage_inbox_(waker_),
@@ -36,9 +36,9 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
   coverage_writer_ = participant_.writer(coverage_topic, "agent_writer");
   // Only a restarted agent reads snapshots, and only missions with restarts write them:
   // every endpoint costs discovery traffic with each peer.
-  if (!mission.restarts.empty()) {
+  if (!mission.rejoins().empty()) {
     auto* snapshot_topic = participant_.topic<SnapshotPubSubType>(dds::kSnapshotTopic);
-    if (options_.rejoin) snapshot_reader_ = participant_.reader(snapshot_topic, "agent_reader", &snapshot_inbox_);
+    if (mission.rejoin_of(id)) snapshot_reader_ = participant_.reader(snapshot_topic, "agent_reader", &snapshot_inbox_);
     snapshot_writer_ = participant_.writer(snapshot_topic, "agent_writer");
   }
   liveliness_thread_ = std::thread([this] { assert_liveliness_loop(); });
@@ -133,8 +133,12 @@ void AgentNode::reject(const char* topic, const std::string& why) {
 
 template <class Sample, class Handle>
 void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, dds::WriterBinding& binding, const char* topic, Handle handle) {
-  // In lockstep a peer is at most one step ahead; two exchanges ahead is a forged step.
-  const Step horizon = stats_.last_step + 2 * static_cast<Step>(mission_.exchange_period()) + 1;
+  // In lockstep a peer is at most one step ahead of the world's latest frame; two
+  // exchanges ahead is a forged step. (The latest frame, not the last one handled: an
+  // agent that was stopped has frames to catch up on.)
+  Step world_step = stats_.last_step;
+  for (const auto& s : pending_sensing_) world_step = std::max<Step>(world_step, s.step());
+  const Step horizon = world_step + 2 * static_cast<Step>(mission_.exchange_period()) + 1;
   for (const auto& writer : inbox.drain_gone()) binding.release(writer);
   for (const auto& received : inbox.drain()) {
     auto checked = dds::from_sample(received.sample, limits_);
@@ -157,7 +161,7 @@ void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, dds::WriterBinding& bindi
 }
 
 bool AgentNode::stale_claim(const char* topic, RobotId robot, Step step) {
-  const auto since = core_.dead_at(robot, step);
+  const auto since = core_->dead_at(robot, step);
   if (!since) return false;
   reject(topic, "robot " + std::to_string(robot) + " claims step " + std::to_string(step) + ", but it was dead then (from step " +
                     std::to_string(*since));
@@ -170,14 +174,14 @@ void AgentNode::drain_peers() {
   });
   drain_valid(targets_inbox_, targets_binding_, "targets", [&](const TargetReport& report) {
     if (stale_claim("targets", report.reporter, report.step)) return;
-    if (core_.merge_target(report)) {
+    if (core_->merge_target(report)) {
       spdlog::debug("agent {}: target {} reported by robot {}", self_, report.target, report.reporter);
     }
   });
   drain_valid(coverage_inbox_, coverage_binding_, "coverage", [&](const CoverageDelta& delta) {
     if (delta.robot == self_) return;  // our own delta, already counted
     if (stale_claim("coverage", delta.robot, delta.step)) return;
-    core_.merge(delta);
+    core_->merge(delta);
     if (missed_peers_.erase(delta.robot) > 0) {
       resync_due_ = true;
       spdlog::info("agent {}: robot {} is heard from again (its delta of step {}): full counters at the next exchange",
@@ -232,7 +236,7 @@ void AgentNode::wait_for_peers_matched() {
 }
 
 void AgentNode::exchange(Step k, const std::vector<RobotId>& live) {
-  swarm_dds::Coverage delta = dds::to_sample(core_.take_delta(resync_due_));
+  swarm_dds::Coverage delta = dds::to_sample(core_->take_delta(resync_due_));
   resync_due_ = false;
   coverage_writer_->write(&delta);
   auto missing = [&](RobotId p) {
@@ -259,10 +263,9 @@ void AgentNode::exchange(Step k, const std::vector<RobotId>& live) {
 
 void AgentNode::hand_over_snapshots(Step k, const std::vector<RobotId>& live) {
   if (live.empty() || *std::min_element(live.begin(), live.end()) != self_) return;
-  for (const auto& restart : mission_.restarts) {
-    const auto joiner = static_cast<RobotId>(restart.robot);
-    if (mission_.rejoin_step(restart) != k + 1 || std::find(live.begin(), live.end(), joiner) != live.end()) continue;
-    const std::vector<std::uint8_t> bytes = encode_snapshot(core_.snapshot(joiner));
+  for (const auto& [joiner, back] : mission_.rejoins()) {
+    if (back != k + 1 || std::find(live.begin(), live.end(), joiner) != live.end()) continue;
+    const std::vector<std::uint8_t> bytes = encode_snapshot(core_->snapshot(joiner));
     swarm_dds::Snapshot sample;
     sample.joiner(joiner);
     sample.sender(self_);
@@ -296,26 +299,25 @@ bool AgentNode::restore_from_inbox(Step after) {
       continue;
     }
     try {
-      core_.restore(snapshot);
+      core_->restore(snapshot);
     } catch (const std::invalid_argument& e) {
       reject("snapshot", e.what());
       continue;
     }
     spdlog::info("agent {}: restored the replica of robot {} after step {} ({} bytes, coverage digest {:016x})", self_,
-                 snapshot.sender, after, sample.replica().size(), core_.coverage().digest());
+                 snapshot.sender, after, sample.replica().size(), core_->coverage().digest());
     return true;
   }
   return false;
 }
 
 Step AgentNode::rejoin() {
-  const auto restart = std::find_if(mission_.restarts.begin(), mission_.restarts.end(),
-                                    [&](const RestartSpec& r) { return r.robot == static_cast<int>(self_); });
-  if (restart == mission_.restarts.end()) {
+  const auto scheduled = mission_.rejoin_of(self_);
+  if (!scheduled) {
     throw std::invalid_argument("--rejoin: the mission schedules no restart of robot " + std::to_string(self_) +
                                 " (--restart ID@STEP)");
   }
-  const Step back = mission_.rejoin_step(*restart);
+  const Step back = *scheduled;
   const Step after = back - 1;
   const auto deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
@@ -332,8 +334,10 @@ Step AgentNode::rejoin() {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   stats_.last_step = after;
-  command_writer_ = participant_.writer(participant_.topic<swarm_dds::CommandPubSubType>(dds::kCommandTopic),
-                                        "agent_writer");
+  if (command_writer_ == nullptr) {
+    command_writer_ = participant_.writer(participant_.topic<swarm_dds::CommandPubSubType>(dds::kCommandTopic),
+                                          "agent_writer");
+  }
   // The world waits for this before it takes the robot back at step `back`.
   swarm_dds::RobotState ready = dds::to_sample(PeerState{self_, back, Pose2{}, AgentMode::kSearching});
   if (!state_writer_->write(&ready)) spdlog::error("agent {}: robot_state write failed", self_);
@@ -360,11 +364,22 @@ AgentNodeStats AgentNode::run() {
     if (k == 0 || !last) spdlog::debug("agent {}: first sensing, step {}", self_, k);
     last = k;
     if (sample->phase() == static_cast<uint8_t>(dds::Phase::kDeclaredDead)) {
-      // Stopped on schedule and declared dead meanwhile: this incarnation is over, and
-      // nothing of it may reach the others any more.
+      // Stopped and declared dead meanwhile: this incarnation is over, and nothing of it
+      // may reach the others any more. On a scheduled stop the robot comes back as a new
+      // incarnation with a peer's replica; else this agent ends.
+      stats_.declared_dead = true;
+      if (mission_.rejoin_of(self_) && *mission_.rejoin_of(self_) > k) {
+        spdlog::info("agent {}: the world declared robot {} dead; it rejoins at step {}", self_, self_,
+                     *mission_.rejoin_of(self_));
+        core_ = std::make_unique<AgentCore>(mission_, self_);
+        pending_sensing_.clear();
+        missed_peers_.clear();
+        resync_due_ = false;
+        last = rejoin();
+        continue;
+      }
       spdlog::info("agent {}: the world declared robot {} dead; this agent ends", self_, self_);
       stats_.run_ended = true;
-      stats_.declared_dead = true;
       break;
     }
     if (sample->phase() != static_cast<uint8_t>(dds::Phase::kRunning)) {
@@ -378,18 +393,18 @@ AgentNodeStats AgentNode::run() {
       break;
     }
     const auto& [frame, live] = *checked.value;
-    core_.observe(frame);
-    core_.set_live(live);
+    core_->observe(frame);
+    core_->set_live(live);
     stats_.last_step = k;
-    for (const auto& report : core_.take_target_reports()) {
+    for (const auto& report : core_->take_target_reports()) {
       swarm_dds::TargetReport r = dds::to_sample(report);
       targets_writer_->write(&r);
       spdlog::info("agent {}: target {} seen at ({:.2f}, {:.2f}) at step {}", self_, report.target, report.position.x(),
                    report.position.y(), k);
     }
 
-    if (!core_.partitioned()) {
-      swarm_dds::RobotState own = dds::to_sample(core_.state());
+    if (!core_->partitioned()) {
+      swarm_dds::RobotState own = dds::to_sample(core_->state());
       if (!state_writer_->write(&own)) spdlog::error("agent {}: robot_state write failed", self_);
       spdlog::debug("agent {}: wrote initial state", self_);
       const bool complete = wait_peers([&] {
@@ -410,16 +425,16 @@ AgentNodeStats AgentNode::run() {
       for (RobotId p : live) {
         if (auto it = initial_states_.find(p); it != initial_states_.end()) states.push_back(it->second);
       }
-      core_.partition(states);
+      core_->partition(states);
     }
 
-    if (core_.exchange_due(k)) exchange(k, live);
+    if (core_->exchange_due(k)) exchange(k, live);
 
-    const ControllerOutput out = core_.decide();
+    const ControllerOutput out = core_->decide();
     hand_over_snapshots(k, live);
     swarm_dds::Command command = dds::to_sample(self_, k, out.command);
     command.rejected_samples(rejected_so_far());
-    command.replica_digest(core_.coverage().digest());
+    command.replica_digest(core_->coverage().digest());
     command_writer_->write(&command);
   }
   return stats_;

@@ -5,6 +5,7 @@
 /// samples; everything else runs on the thread that calls run().
 #include <atomic>
 #include <map>
+#include <memory>
 #include <set>
 #include <optional>
 #include <string>
@@ -102,7 +103,8 @@ class AgentNode {
   MissionConfig mission_;
   RobotId self_;
   AgentNodeOptions options_;
-  AgentCore core_;
+  /// The robot's algorithm; a new one for each incarnation (a rejoin after a stop).
+  std::unique_ptr<AgentCore> core_;
   dds::SampleLimits limits_;
   // The listeners outlive the participant (declared before it, destroyed after it): a
   // Fast DDS thread may be inside a callback until the readers are deleted.

@@ -1,6 +1,8 @@
 #pragma once
 /// The mission as the cores see it: a validated, plain-struct form of a scenario file.
 #include <algorithm>
+#include <utility>
+#include <optional>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -259,6 +261,25 @@ struct MissionConfig {
     const auto k = static_cast<Step>(exchange_period());
     const auto after = static_cast<Step>(std::max(restart.step, 1) - 1);
     return (after + k - 1) / k * k + 1;
+  }
+  /// Every scheduled return: restarted robots (RestartSpec) and robots stopped on
+  /// schedule (FailureSpec kStop), which rejoin under a new incarnation once they go on:
+  /// back from rejoin_step of the step after their stop ends. (robot, step it is back.)
+  std::vector<std::pair<RobotId, Step>> rejoins() const {
+    std::vector<std::pair<RobotId, Step>> out;
+    for (const auto& r : restarts) out.emplace_back(static_cast<RobotId>(r.robot), rejoin_step(r));
+    for (const auto& f : failures) {
+      if (f.kind != FailureSpec::Kind::kStop) continue;
+      out.emplace_back(static_cast<RobotId>(f.robot), rejoin_step(RestartSpec{f.robot, f.step + f.stop_steps + 1}));
+    }
+    return out;
+  }
+  /// The step robot `robot` is back at (rejoins()), if it is scheduled to come back.
+  std::optional<Step> rejoin_of(RobotId robot) const {
+    for (const auto& [id, step] : rejoins()) {
+      if (id == robot) return step;
+    }
+    return std::nullopt;
   }
   /// Reach (m) of the obstacle rays after resolving the default (0).
   double obstacle_range() const { return obstacle_sensing.range > 0.0 ? obstacle_sensing.range : 2.0 * sensing_range; }

@@ -50,12 +50,8 @@ void InprocRun::step() {
 }
 
 void InprocRun::restart_agents(Step k, const std::vector<RobotId>& live) {
-  for (const auto& r : mission_.restarts) {
-    const auto joiner = static_cast<RobotId>(r.robot);
-    if (mission_.rejoin_step(r) != k + 1 || live.empty() ||
-        std::find(live.begin(), live.end(), joiner) != live.end()) {
-      continue;
-    }
+  for (const auto& [joiner, back] : mission_.rejoins()) {
+    if (back != k + 1 || live.empty() || std::find(live.begin(), live.end(), joiner) != live.end()) continue;
     const ReplicaSnapshot snapshot = agents_[live.front()]->snapshot(joiner);
     agents_[joiner] = std::make_unique<AgentCore>(mission_, joiner);
     agents_[joiner]->restore(snapshot);

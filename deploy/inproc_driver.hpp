@@ -30,8 +30,8 @@ class InprocRun {
   const AgentCore& agent(RobotId i) const { return *agents_.at(i); }
 
  private:
-  /// Restarted robots back at the next step start afresh from the lowest live peer's
-  /// replica, as the DDS agents do.
+  /// Robots back at the next step (restarted, or stopped and gone on) start afresh from
+  /// the lowest live peer's replica, as the DDS agents do.
   void restart_agents(Step k, const std::vector<RobotId>& live);
 
   MissionConfig mission_;

@@ -142,7 +142,8 @@ void restart_world(Child& world, int& progress_fd, const std::string& checkpoint
   world.status = 0;
 }
 
-/// The robots the world's summary at `path` lists as dead (killed, stopped or lost);
+/// The robots the world's summary at `path` lists as dead (killed, stopped or lost) and
+/// not back;
 /// none if it wrote no summary.
 std::set<int> robots_declared_dead(const std::string& path) {
   std::set<int> dead;
@@ -151,8 +152,10 @@ std::set<int> robots_declared_dead(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   try {
-    for (const auto& f : summary_from_json(text.str()).failures) {
-      if (declares_dead(f.kind)) dead.insert(f.robot);
+    const RunSummary s = summary_from_json(text.str());
+    for (const auto& f : s.failures) {
+      // One that came back (a new incarnation) must end well like any other.
+      if (declares_dead(f.kind) && s.rejoins.count(f.robot) == 0) dead.insert(f.robot);
     }
   } catch (const std::exception& e) {
     spdlog::warn("the world's summary cannot be read: {}", e.what());

@@ -236,23 +236,22 @@ void WorldNode::apply(const JournalStep& decided) {
 void WorldNode::wait_for_rejoining(Step k) {
   const auto deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.discovery_timeout_s));
-  for (const auto& restart : mission_.restarts) {
-    const auto id = static_cast<std::size_t>(restart.robot);
-    if (mission_.rejoin_step(restart) != k + 1 || sim_.robots()[id].alive) continue;
-    auto ready = [&] {
-      const auto announced = liveliness_watch_.announced_step(restart.robot);
-      return announced && *announced >= k + 1 && dds::matched_readers(sensing_writers_[id]) > 0;
+  for (const auto& [id, back] : mission_.rejoins()) {
+    if (back != k + 1 || sim_.robots()[id].alive) continue;
+    auto ready = [&, robot = id] {
+      const auto announced = liveliness_watch_.announced_step(robot);
+      return announced && *announced >= k + 1 && dds::matched_readers(sensing_writers_[robot]) > 0;
     };
     while (!ready() && !stop_requested_ && Clock::now() < deadline) {
       const auto seen = waker_.generation();
       waker_.wait_after(seen, deadline);
     }
     if (ready()) {
-      spdlog::info("world: robot {}'s restarted agent is ready: back from step {}", restart.robot, k + 1);
+      spdlog::info("world: robot {}'s restarted agent is ready: back from step {}", id, k + 1);
     } else {
       no_show_[id] = true;
       spdlog::error("world: robot {}'s restarted agent did not announce itself in {} s: back from step {}, it is lost "
-                    "then", restart.robot, options_.discovery_timeout_s, k + 1);
+                    "then", id, options_.discovery_timeout_s, k + 1);
     }
   }
 }

@@ -83,8 +83,9 @@ class WorldNode {
   std::optional<bool> replicas_agree(Step k, const std::vector<RobotId>& live, const StepCommands& commands);
   /// Applies what was decided at the current step (lost robots, then the commands).
   void apply(const JournalStep& decided);
-  /// Before step `k` + 1: waits (at most discovery_timeout_s) until every restarted robot
-  /// back then announced that its agent is ready; one that did not is lost once back.
+  /// Before step `k` + 1: waits (at most discovery_timeout_s) until every robot back then
+  /// (restarted, or stopped and gone on) announced that its agent is ready; one that did
+  /// not is lost once back.
   void wait_for_rejoining(Step k);
 
   MissionConfig mission_;

@@ -366,22 +366,27 @@ def kill_during_search(r):
 
 def stop_during_search(r):
     """Agent 2 is stopped (SIGSTOP) at step 10 and goes on (SIGCONT) at step 50
-    (--stop 2@10:40): the world declared it dead at step 10, so it reads that and ends
-    cleanly without sending anything of its old incarnation; the 4 others take over, and
-    the run equals the in-process one (where the stop is the same failure)."""
+    (--stop 2@10:40): the world declared it dead at step 10, so it reads that, drops its
+    old incarnation without sending anything of it, and rejoins as a new one with agent
+    0's snapshot of step 50, back at step 51; the run equals the in-process one (where
+    the stop and the return are the same)."""
     domain = 63
     shm = shm_files()
     args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--stop", "2@10:40",
             "--log-level", "info"]
     log1, multi, _ = run_multi_and_inproc(r, args, watch_domain=domain, agents=5)
-    require_in_log(log1, "stopped swarm_agent 2", "let swarm_agent 2", "agent 2: the world declared robot 2 dead")
+    require_in_log(log1, "stopped swarm_agent 2", "let swarm_agent 2",
+                   "agent 2: the world declared robot 2 dead; it rejoins at step 51",
+                   "agent 2: restored the replica of robot 0 after step 50")
     f = multi["failures"]
     if len(f) != 1 or f[0]["robot"] != 2 or f[0]["step"] != 10 or not multi["full_coverage"]:
         fail(f"failure not recorded or coverage incomplete: {f}, {multi['coverage_pct']} %")
+    if multi["rejoins"] != {"2": 51} or multi["live_robots"] != 5:
+        fail(f"rejoins {multi['rejoins']}, live robots {multi['live_robots']}")
     if multi["rejected_samples"] != 0:
         fail(f"samples rejected: {multi['rejected_samples']} (the stopped agent sent something stale)")
     check_clean(domain, shm)
-    print(f"ok: agent 2 stopped at step 10, declared dead, went on at step 50 and ended; full coverage in "
+    print(f"ok: agent 2 stopped at step 10, declared dead, went on at step 50 and rejoined at 51; full coverage in "
           f"{multi['steps_to_full_coverage']} steps, no stale sample")
 
 

@@ -100,6 +100,19 @@ TEST(Rejoin, ARestartedRobotHelpsCoverTheFieldBothWays) {
   }
 }
 
+TEST(Rejoin, AStoppedRobotComesBackAsANewIncarnationAfterItsStop) {
+  MissionConfig m = restart_mission(true, 2);
+  m.restarts.clear();
+  m.failures = {FailureSpec{2, 15, FailureSpec::Kind::kStop, 20}};  // goes on at step 35
+  EXPECT_EQ(m.rejoin_of(2), Step{41});  // after the exchange of step 40
+  const RunSummary s = run_inproc(m);
+  EXPECT_TRUE(s.full_coverage);
+  ASSERT_EQ(s.rejoins.count(2), 1u);
+  EXPECT_EQ(s.rejoins.at(2), 41);
+  EXPECT_EQ(s.live_robots, 4);
+  EXPECT_EQ(s.replica_splits, 0);
+}
+
 TEST(Rejoin, ASnapshotThatDoesNotFitIsRefused) {
   const MissionConfig m = restart_mission(true, 1);
   InprocRun run(m);

@@ -295,12 +295,13 @@ void WorldSim::advance(const std::vector<std::optional<VelocityCommand>>& comman
 }
 
 void WorldSim::apply_restarts() {
-  for (const auto& r : mission_.restarts) {
-    RobotTruth& robot = robots_[static_cast<std::size_t>(r.robot)];
-    if (mission_.rejoin_step(r) != step_ || robot.alive || !robot.motors || !robot.sensor) continue;
-    // A new agent on the same body, where it stopped; its cells stay with those they went to.
+  for (const auto& [id, back] : mission_.rejoins()) {
+    RobotTruth& robot = robots_[id];
+    if (back != step_ || robot.alive || !robot.motors || !robot.sensor) continue;
+    // A new incarnation on the same body, where it stopped; its cells stay with those
+    // they went to.
     robot.alive = true;
-    rejoins_[r.robot] = static_cast<std::int64_t>(step_);
+    rejoins_[id] = static_cast<std::int64_t>(step_);
   }
 }
 

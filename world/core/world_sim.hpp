@@ -121,7 +121,7 @@ class WorldSim {
   void update_traps();
   /// Drops the robots whose scheduled failure is at the current step.
   void apply_failures();
-  /// Takes back the restarted robots (RestartSpec) whose rejoin step is the current one.
+  /// Takes back the robots whose scheduled return (MissionConfig::rejoins) is now.
   void apply_restarts();
   /// Free cells of `robot`'s Voronoi cell still uncovered: the partition the agents
   /// search by (owner_).
