@@ -57,6 +57,7 @@ class Runner:
         self.launch = os.path.join(bin_dir, "swarm_launch")
         self.scenarios = scenarios
         self.tmp = tempfile.mkdtemp(prefix="swarm_test_")
+        self.json_out = None
 
     def scenario(self, name):
         return os.path.join(self.scenarios, name)
@@ -753,6 +754,10 @@ def partition_heals(r):
         s = json.load(f)
     if s["replica_splits"] <= 0 or s["replica_checks"] <= s["replica_splits"]:
         fail(f"replica checks {s['replica_checks']}, splits {s['replica_splits']}")
+    if r.json_out:
+        with open(r.json_out, "w") as f:
+            json.dump({"cuts_s": [10, 60], "converged_after_heal_s": delays, "replica_checks": s["replica_checks"],
+                       "replica_splits": s["replica_splits"], "agents_resynced": resynced, "steps": s["steps"]}, f)
     print(f"ok: cut 10 s and 60 s; the replicas differed during each cut and agreed again "
           f"{delays[0]:.2f} s and {delays[1]:.2f} s after the heal; {s['replica_splits']} of {s['replica_checks']} "
           f"exchanges split; {resynced} agents sent their full counters; {s['steps']} steps, "
@@ -764,6 +769,7 @@ def main():
     ap.add_argument("test")
     ap.add_argument("--bin-dir", required=True)
     ap.add_argument("--scenarios", required=True)
+    ap.add_argument("--json", help="write the test's numbers here (partition_heals)")
     a = ap.parse_args()
     tests = {f.__name__: f for f in (five_agents_full_coverage, same_seed_same_summary, multiprocess_equals_inproc,
                                      malformed_scenario, ctrl_c_cleans_up, crashed_agent_fails_the_run,
@@ -776,7 +782,9 @@ def main():
                                      partition_heals)}
     if a.test not in tests:
         fail(f"unknown test {a.test}; known: {', '.join(tests)}")
-    tests[a.test](Runner(a.bin_dir, a.scenarios))
+    runner = Runner(a.bin_dir, a.scenarios)
+    runner.json_out = a.json
+    tests[a.test](runner)
 
 
 if __name__ == "__main__":
