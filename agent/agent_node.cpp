@@ -34,13 +34,8 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
   targets_writer_ = participant_.writer(targets_topic, "agent_writer");
   state_writer_ = participant_.writer(state_topic, "agent_alive_writer");
   coverage_writer_ = participant_.writer(coverage_topic, "agent_writer");
-  // Only a restarted agent reads snapshots, and only missions with restarts write them:
-  // every endpoint costs discovery traffic with each peer.
-  if (!mission.rejoins().empty()) {
-    auto* snapshot_topic = participant_.topic<SnapshotPubSubType>(dds::kSnapshotTopic);
-    if (mission.rejoin_of(id)) snapshot_reader_ = participant_.reader(snapshot_topic, "agent_reader", &snapshot_inbox_);
-    snapshot_writer_ = participant_.writer(snapshot_topic, "agent_writer");
-  }
+  // Snapshot endpoints come when needed (every endpoint costs discovery traffic with each
+  // peer): the writer at the first hand-over, the reader when this agent rejoins.
   liveliness_thread_ = std::thread([this] { assert_liveliness_loop(); });
 }
 
@@ -131,14 +126,30 @@ void AgentNode::reject(const char* topic, const std::string& why) {
   spdlog::warn("agent {}: rejected a {} sample: {}", self_, topic, why);
 }
 
-template <class Sample, class Handle>
-void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, dds::WriterBinding& binding, const char* topic, Handle handle) {
-  // In lockstep a peer is at most one step ahead of the world's latest frame; two
-  // exchanges ahead is a forged step. (The latest frame, not the last one handled: an
-  // agent that was stopped has frames to catch up on.)
+template <class Sample, class Value, class Handle>
+void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, std::vector<Value>& deferred, dds::WriterBinding& binding,
+                            const char* topic, Handle handle) {
+  // In lockstep a peer is at most one step ahead of the world's latest frame; a sample
+  // more than two exchanges ahead waits until this agent has caught up (it was stopped,
+  // and its peers' samples came first), and is rejected if it never does (a forged
+  // step): at the end of the run, or when too many wait.
+  constexpr std::size_t kMaxDeferred = 4096;
   Step world_step = stats_.last_step;
   for (const auto& s : pending_sensing_) world_step = std::max<Step>(world_step, s.step());
   const Step horizon = world_step + 2 * static_cast<Step>(mission_.exchange_period()) + 1;
+  std::vector<Value> waiting;
+  waiting.swap(deferred);
+  for (const Value& value : waiting) {
+    const auto [robot, step] = origin(value);
+    if (step <= horizon) {
+      handle(value);
+    } else if (deferred.size() < kMaxDeferred) {
+      deferred.push_back(value);
+    } else {
+      reject(topic, "step " + std::to_string(step) + " of robot " + std::to_string(robot) + " lies beyond step " +
+                        std::to_string(horizon));
+    }
+  }
   for (const auto& writer : inbox.drain_gone()) binding.release(writer);
   for (const auto& received : inbox.drain()) {
     auto checked = dds::from_sample(received.sample, limits_);
@@ -152,12 +163,32 @@ void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, dds::WriterBinding& bindi
       continue;
     }
     if (step > horizon) {
-      reject(topic, "step " + std::to_string(step) + " of robot " + std::to_string(robot) + " lies beyond step " +
-                        std::to_string(horizon));
+      if (deferred.size() < kMaxDeferred) {
+        deferred.push_back(*checked.value);
+      } else {
+        reject(topic, "step " + std::to_string(step) + " of robot " + std::to_string(robot) + " lies beyond step " +
+                          std::to_string(horizon));
+      }
       continue;
     }
     handle(*checked.value);
   }
+}
+
+void AgentNode::reject_deferred() {
+  auto reject_all = [&](const auto& values, const char* topic) {
+    for (const auto& value : values) {
+      const auto [robot, step] = origin(value);
+      reject(topic, "step " + std::to_string(step) + " of robot " + std::to_string(robot) +
+                        " still lies beyond the run's last step " + std::to_string(stats_.last_step));
+    }
+  };
+  reject_all(deferred_states_, "robot_state");
+  reject_all(deferred_targets_, "targets");
+  reject_all(deferred_deltas_, "coverage");
+  deferred_states_.clear();
+  deferred_targets_.clear();
+  deferred_deltas_.clear();
 }
 
 bool AgentNode::stale_claim(const char* topic, RobotId robot, Step step) {
@@ -169,16 +200,16 @@ bool AgentNode::stale_claim(const char* topic, RobotId robot, Step step) {
 }
 
 void AgentNode::drain_peers() {
-  drain_valid(state_inbox_, state_binding_, "robot_state", [&](const PeerState& state) {
+  drain_valid(state_inbox_, deferred_states_, state_binding_, "robot_state", [&](const PeerState& state) {
     if (state.step == 0) initial_states_[state.robot] = state;
   });
-  drain_valid(targets_inbox_, targets_binding_, "targets", [&](const TargetReport& report) {
+  drain_valid(targets_inbox_, deferred_targets_, targets_binding_, "targets", [&](const TargetReport& report) {
     if (stale_claim("targets", report.reporter, report.step)) return;
     if (core_->merge_target(report)) {
       spdlog::debug("agent {}: target {} reported by robot {}", self_, report.target, report.reporter);
     }
   });
-  drain_valid(coverage_inbox_, coverage_binding_, "coverage", [&](const CoverageDelta& delta) {
+  drain_valid(coverage_inbox_, deferred_deltas_, coverage_binding_, "coverage", [&](const CoverageDelta& delta) {
     if (delta.robot == self_) return;  // our own delta, already counted
     if (stale_claim("coverage", delta.robot, delta.step)) return;
     core_->merge(delta);
@@ -261,10 +292,14 @@ void AgentNode::exchange(Step k, const std::vector<RobotId>& live) {
   spdlog::warn("agent {}: step {}: went on without the coverage deltas of robots{}", self_, k, who);
 }
 
-void AgentNode::hand_over_snapshots(Step k, const std::vector<RobotId>& live) {
+void AgentNode::hand_over_snapshots(Step k, const std::vector<RobotId>& live, const std::vector<RobotId>& joining) {
   if (live.empty() || *std::min_element(live.begin(), live.end()) != self_) return;
-  for (const auto& [joiner, back] : mission_.rejoins()) {
-    if (back != k + 1 || std::find(live.begin(), live.end(), joiner) != live.end()) continue;
+  for (RobotId joiner : joining) {
+    if (joiner >= mission_.robots.count || std::find(live.begin(), live.end(), joiner) != live.end()) continue;
+    if (snapshot_writer_ == nullptr) {
+      snapshot_writer_ = participant_.writer(participant_.topic<swarm_dds::SnapshotPubSubType>(dds::kSnapshotTopic),
+                                             "agent_writer");
+    }
     const std::vector<std::uint8_t> bytes = encode_snapshot(core_->snapshot(joiner));
     swarm_dds::Snapshot sample;
     sample.joiner(joiner);
@@ -311,14 +346,40 @@ bool AgentNode::restore_from_inbox(Step after) {
   return false;
 }
 
-Step AgentNode::rejoin() {
-  const auto scheduled = mission_.rejoin_of(self_);
-  if (!scheduled) {
-    throw std::invalid_argument("--rejoin: the mission schedules no restart of robot " + std::to_string(self_) +
-                                " (--restart ID@STEP)");
+std::optional<Step> AgentNode::ask_to_return(std::optional<Step> declared_at) {
+  // The robot's own topic keeps the world's last frames: a restarted process finds the
+  // notice of its death there.
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
+  auto last_ask = Clock::now() - std::chrono::seconds(10);
+  while (!stop_requested_ && Clock::now() < deadline) {
+    const auto seen = waker_.generation();
+    drain_sensing();
+    for (const auto& s : pending_sensing_) {
+      if (s.phase() == static_cast<uint8_t>(dds::Phase::kDeclaredDead)) declared_at = std::max(declared_at.value_or(0), s.step());
+      if (s.phase() == static_cast<uint8_t>(dds::Phase::kAdmitted) && declared_at && s.step() > *declared_at) {
+        pending_sensing_.clear();
+        return s.step() + 1;
+      }
+    }
+    // Asked again every second: the world may not take this writer's samples yet (a
+    // restarted process's, while the old one's are still matched).
+    if (declared_at && Clock::now() - last_ask > std::chrono::seconds(1)) {
+      swarm_dds::RobotState ask = dds::to_sample(PeerState{self_, *declared_at, Pose2{}, AgentMode::kFailed});
+      if (!state_writer_->write(&ask)) spdlog::error("agent {}: robot_state write failed", self_);
+      last_ask = Clock::now();
+    }
+    waker_.wait_after(seen, std::min(deadline, Clock::now() + std::chrono::seconds(1)));
   }
-  const Step back = *scheduled;
+  return std::nullopt;
+}
+
+Step AgentNode::rejoin(Step back) {
   const Step after = back - 1;
+  if (snapshot_reader_ == nullptr) {
+    snapshot_reader_ = participant_.reader(participant_.topic<swarm_dds::SnapshotPubSubType>(dds::kSnapshotTopic),
+                                           "agent_reader", &snapshot_inbox_);
+  }
   const auto deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
   while (!stop_requested_) {
@@ -348,7 +409,10 @@ Step AgentNode::rejoin() {
 AgentNodeStats AgentNode::run() {
   std::optional<Step> last;
   if (options_.rejoin) {
-    last = rejoin();
+    std::optional<Step> back = mission_.rejoin_of(self_);
+    if (!back) back = ask_to_return(std::nullopt);  // restarted by hand: the world decides
+    if (!back) throw std::runtime_error("the world did not take robot " + std::to_string(self_) + " back");
+    last = rejoin(*back);
   } else {
     wait_for_peers_matched();
   }
@@ -368,23 +432,27 @@ AgentNodeStats AgentNode::run() {
       // may reach the others any more. On a scheduled stop the robot comes back as a new
       // incarnation with a peer's replica; else this agent ends.
       stats_.declared_dead = true;
-      if (mission_.rejoin_of(self_) && *mission_.rejoin_of(self_) > k) {
-        spdlog::info("agent {}: the world declared robot {} dead; it rejoins at step {}", self_, self_,
-                     *mission_.rejoin_of(self_));
+      std::optional<Step> back = mission_.rejoin_of(self_);
+      if (!back || *back <= k) back = ask_to_return(k);
+      if (back) {
+        spdlog::info("agent {}: the world declared robot {} dead; it rejoins at step {}", self_, self_, *back);
         core_ = std::make_unique<AgentCore>(mission_, self_);
         pending_sensing_.clear();
         missed_peers_.clear();
         resync_due_ = false;
-        last = rejoin();
+        last = rejoin(*back);
         continue;
       }
-      spdlog::info("agent {}: the world declared robot {} dead; this agent ends", self_, self_);
+      spdlog::info("agent {}: the world declared robot {} dead and did not take it back; this agent ends", self_,
+                   self_);
       stats_.run_ended = true;
       break;
     }
     if (sample->phase() != static_cast<uint8_t>(dds::Phase::kRunning)) {
       stats_.world_finished = sample->phase() == static_cast<uint8_t>(dds::Phase::kFinished);
       stats_.run_ended = true;
+      drain_peers();
+      reject_deferred();
       // Tells the world this agent read the end of the run (a command for the final
       // step, with no motion), so that the world need not wait for acknowledgements.
       swarm_dds::Command goodbye = dds::to_sample(self_, k, VelocityCommand{});
@@ -431,7 +499,7 @@ AgentNodeStats AgentNode::run() {
     if (core_->exchange_due(k)) exchange(k, live);
 
     const ControllerOutput out = core_->decide();
-    hand_over_snapshots(k, live);
+    hand_over_snapshots(k, live, std::vector<RobotId>(sample->joining().begin(), sample->joining().end()));
     swarm_dds::Command command = dds::to_sample(self_, k, out.command);
     command.rejected_samples(rejected_so_far());
     command.replica_digest(core_->coverage().digest());

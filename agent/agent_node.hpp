@@ -71,8 +71,12 @@ class AgentNode {
   /// Validates every queued sample of `inbox`; counts and logs the bad ones (invalid, of
   /// a robot from a writer not its own (`binding`), or from more than two exchanges in
   /// the future), hands the good ones (as core structs) to `handle`.
-  template <class Sample, class Handle>
-  void drain_valid(dds::Inbox<Sample>& inbox, dds::WriterBinding& binding, const char* topic, Handle handle);
+  /// Samples more than two exchanges ahead wait in `deferred` until this agent catches up.
+  template <class Sample, class Value, class Handle>
+  void drain_valid(dds::Inbox<Sample>& inbox, std::vector<Value>& deferred, dds::WriterBinding& binding,
+                   const char* topic, Handle handle);
+  /// Rejects (and counts) the samples that still wait (at the end of the run).
+  void reject_deferred();
   /// Samples rejected so far, the undecodable payloads included.
   std::uint64_t rejected_so_far() const;
   /// Counts and logs a rejected sample.
@@ -89,13 +93,18 @@ class AgentNode {
   void exchange(Step k, const std::vector<RobotId>& live);
   /// After deciding step `k`: if a restarted robot is back at k + 1 and this agent is the
   /// lowest live one, it writes that robot its snapshot of the replica.
-  void hand_over_snapshots(Step k, const std::vector<RobotId>& live);
-  /// A restarted agent: waits for its snapshot, restores it, creates the command writer
-  /// and announces that it is ready (robot_state of the step it is back from).
+  void hand_over_snapshots(Step k, const std::vector<RobotId>& live, const std::vector<RobotId>& joining);
+  /// Declared dead at step `declared_at` (none: a restarted process, which finds that in
+  /// the world's last frames) and not scheduled to return: asks the world to take the
+  /// robot back (robot_state of that step) until it answers with a kAdmitted frame.
+  /// @returns the step it is back from, or none if the world did not answer in time.
+  std::optional<Step> ask_to_return(std::optional<Step> declared_at);
+  /// A robot back at step `back` (restarted, or stopped and gone on): waits for its
+  /// snapshot, restores it, creates the command writer if needed and announces that it
+  /// is ready (robot_state of the step it is back from).
   /// @returns the step of the snapshot (the last one before it is back)
-  /// @throws std::invalid_argument if the mission schedules no restart of this robot,
-  ///         std::runtime_error if no valid snapshot came within world_timeout_s.
-  Step rejoin();
+  /// @throws std::runtime_error if no valid snapshot came within world_timeout_s.
+  Step rejoin(Step back);
   /// Restores the first valid snapshot for this robot of step `after` among the queued
   /// ones; counts and logs the bad ones. @returns true once restored.
   bool restore_from_inbox(Step after);
@@ -135,6 +144,9 @@ class AgentNode {
   /// Peers this agent went on without at an exchange (peer_timeout_ms); once one of them
   /// is heard from again, this agent sends its full counters at the next exchange.
   std::set<RobotId> missed_peers_;
+  std::vector<PeerState> deferred_states_;
+  std::vector<TargetReport> deferred_targets_;
+  std::vector<CoverageDelta> deferred_deltas_;
   bool resync_due_ = false;
 
   AgentNodeStats stats_;

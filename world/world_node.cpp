@@ -87,9 +87,12 @@ void WorldNode::notify_declared_dead(std::optional<Step> now) {
 
 void WorldNode::publish_step(dds::Phase phase) {
   const auto live = sim_.live_robots();
+  const auto back = sim_.returning_at(sim_.step() + 1);
+  const std::vector<std::uint16_t> joining(back.begin(), back.end());
   for (RobotId i : live) {
     swarm_dds::Sensing s = dds::to_sample(sim_.sense(i), live);
     s.phase(static_cast<uint8_t>(phase));
+    s.joining(joining);
     sensing_writers_[i]->write(&s);
   }
   swarm_dds::Tick tick;
@@ -164,7 +167,7 @@ JournalStep WorldNode::collect_commands(Step k, const std::vector<RobotId>& live
     // Each missing robot sends at least one sample (a lease expiry wakes us too).
     if (!waker_.wait_after(seen, deadline, missing) && Clock::now() >= deadline) break;
   }
-  JournalStep decided{std::move(commands), {}, std::nullopt};
+  JournalStep decided{std::move(commands), {}, std::nullopt, {}};
   for (RobotId i : live) {
     if (!decided.commands[i] && (gone.count(i) > 0 || no_show_[i])) decided.lost.push_back(i);
   }
@@ -223,10 +226,39 @@ void WorldNode::resume() {
   while (Clock::now() < lease_end && !stop_requested_) std::this_thread::sleep_for(std::chrono::milliseconds(20));
 }
 
+void WorldNode::admit_returning(Step k, JournalStep& decided) {
+  for (auto it = lost_since_.begin(); it != lost_since_.end();) {
+    const auto [id, since] = *it;
+    const auto asked = liveliness_watch_.announced_step(static_cast<int>(id));
+    if (!asked || *asked < since || liveliness_watch_.lost_now().count(static_cast<int>(id)) > 0) {
+      ++it;
+      continue;
+    }
+    // Back after the next exchange, whose snapshot its peers write it.
+    const auto period = static_cast<Step>(mission_.exchange_period());
+    const Step snapshot_step = (k / period + 1) * period;
+    decided.returns.emplace_back(id, snapshot_step + 1);
+    no_show_[id] = false;
+    swarm_dds::Sensing s;
+    s.robot_id(id);
+    s.step(snapshot_step);
+    s.phase(static_cast<uint8_t>(dds::Phase::kAdmitted));
+    sensing_writers_[id]->write(&s);
+    spdlog::info("world: robot {}, lost since step {}, asked to come back: back from step {}", id, since,
+                 snapshot_step + 1);
+    it = lost_since_.erase(it);
+  }
+}
+
 void WorldNode::apply(const JournalStep& decided) {
+  for (const auto& [id, back] : decided.returns) {
+    sim_.schedule_return(id, back);
+    lost_since_.erase(id);
+  }
   if (decided.replicas_agree) sim_.record_replica_check(*decided.replicas_agree);
   for (RobotId i : decided.lost) {
     sim_.declare_lost(i);
+    lost_since_[i] = sim_.step() + 1;
     // Should its process only be stopped, it reads this once it goes on, and ends.
     dead_notices_.emplace_back(i, sim_.step() + 1);
   }
@@ -236,8 +268,7 @@ void WorldNode::apply(const JournalStep& decided) {
 void WorldNode::wait_for_rejoining(Step k) {
   const auto deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.discovery_timeout_s));
-  for (const auto& [id, back] : mission_.rejoins()) {
-    if (back != k + 1 || sim_.robots()[id].alive) continue;
+  for (RobotId id : sim_.returning_at(k + 1)) {
     auto ready = [&, robot = id] {
       const auto announced = liveliness_watch_.announced_step(robot);
       return announced && *announced >= k + 1 && dds::matched_readers(sensing_writers_[robot]) > 0;
@@ -282,7 +313,7 @@ RunSummary WorldNode::run() {
     }
     publish_step(dds::Phase::kRunning);
     const auto live = sim_.live_robots();
-    const auto decided = collect_commands(k, live, std::chrono::milliseconds(mission_.lockstep.command_timeout_ms));
+    auto decided = collect_commands(k, live, std::chrono::milliseconds(mission_.lockstep.command_timeout_ms));
     for (RobotId i : live) {
       if (decided.commands[i]) continue;
       if (std::find(decided.lost.begin(), decided.lost.end(), i) != decided.lost.end()) {
@@ -292,6 +323,7 @@ RunSummary WorldNode::run() {
         spdlog::warn("world: robot {} sent no command for step {} in time; it holds still", i, k);
       }
     }
+    admit_returning(k, decided);
     wait_for_rejoining(k);
     journal(k, decided);
     apply(decided);

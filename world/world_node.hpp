@@ -81,6 +81,10 @@ class WorldNode {
   /// commands are all equal (none: not an exchange step, or fewer than two); logs when
   /// that changes.
   std::optional<bool> replicas_agree(Step k, const std::vector<RobotId>& live, const StepCommands& commands);
+  /// Lost robots whose agent asked to come back (it announced a step from its loss on,
+  /// and its lease runs): each is back after the next exchange; the decision goes into
+  /// `decided` (journaled) and the robot gets a kAdmitted frame naming that exchange.
+  void admit_returning(Step k, JournalStep& decided);
   /// Applies what was decided at the current step (lost robots, then the commands).
   void apply(const JournalStep& decided);
   /// Before step `k` + 1: waits (at most discovery_timeout_s) until every robot back then
@@ -117,6 +121,8 @@ class WorldNode {
   /// Replica digests sent with the commands: step -> robot -> digest.
   std::map<Step, std::map<RobotId, std::uint64_t>> digests_;
   bool replicas_agreed_last_ = true;
+  /// Robots declared lost and not back, and the step they are dead from.
+  std::map<RobotId, Step> lost_since_;
   /// Restarted robots whose agent did not come back in time: not waited for.
   std::vector<bool> no_show_;
 };

@@ -154,7 +154,9 @@ void LivelinessWatch::on_liveliness_changed(fdds::DataReader*, const fdds::Livel
   // alive (a process that ended and deleted its entities): either way it is gone.
   const bool expired = status.not_alive_count_change > 0;
   const bool left = status.alive_count_change < 0 && status.not_alive_count_change == 0;
-  const bool back = status.alive_count_change > 0 && status.not_alive_count_change < 0;
+  // Alive again: its lease runs again, or it was matched anew (a stopped process whose
+  // participant was dropped meanwhile and is discovered again once it goes on).
+  const bool back = status.alive_count_change > 0;
   const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   {
     std::lock_guard<std::mutex> lock(mutex_);

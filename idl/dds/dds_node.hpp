@@ -318,6 +318,8 @@ inline constexpr const char* kSnapshotTopic = "swarm/snapshot";
 /// Run phase carried by tick and sensing.
 /// kDeclaredDead: the last frame a robot gets once the world declared it dead (its
 /// scheduled failure); its agent ends.
-enum class Phase : std::uint8_t { kRunning = 0, kFinished = 1, kAborted = 2, kDeclaredDead = 3 };
+/// kAdmitted: to a robot declared lost that asked to come back: it is back at step + 1,
+/// with a peer's snapshot of exchange step `step`.
+enum class Phase : std::uint8_t { kRunning = 0, kFinished = 1, kAborted = 2, kDeclaredDead = 3, kAdmitted = 4 };
 
 }  // namespace swarm::dds

@@ -44,6 +44,10 @@ std::string check_step(const checkpoint::StepCommands& step, std::size_t expecte
   for (std::uint32_t r : step.lost()) {
     if (r >= static_cast<std::uint32_t>(robots)) return "lost robot " + std::to_string(r) + " out of range";
   }
+  for (const auto& r : step.returns()) {
+    if (r.robot() >= static_cast<std::uint32_t>(robots)) return "returning robot " + std::to_string(r.robot()) + " out of range";
+    if (r.back() <= expected) return "a return at step " + std::to_string(r.back()) + ", not after step " + std::to_string(expected);
+  }
   return {};
 }
 
@@ -112,6 +116,7 @@ CommandJournal read_command_journal(const std::string& path) {
     for (const auto& c : frame.step().commands()) decided.commands[c.robot()] = VelocityCommand{Vec2{c.vx(), c.vy()}};
     for (std::uint32_t r : frame.step().lost()) decided.lost.push_back(static_cast<RobotId>(r));
     if (frame.step().has_replicas_agree()) decided.replicas_agree = frame.step().replicas_agree();
+    for (const auto& r : frame.step().returns()) decided.returns.emplace_back(static_cast<RobotId>(r.robot()), r.back());
     journal.steps.push_back(std::move(decided));
     journal.good_bytes = static_cast<std::uint64_t>(coded.CurrentPosition());
   }
@@ -158,6 +163,11 @@ void CommandJournalWriter::append(Step step, const JournalStep& decided) {
   s->set_step(step);
   for (RobotId r : decided.lost) s->add_lost(static_cast<std::uint32_t>(r));
   if (decided.replicas_agree) s->set_replicas_agree(*decided.replicas_agree);
+  for (const auto& [robot, back] : decided.returns) {
+    auto* r = s->add_returns();
+    r->set_robot(robot);
+    r->set_back(back);
+  }
   for (std::size_t i = 0; i < commands.size(); ++i) {
     if (!commands[i]) continue;
     auto* c = s->add_commands();

@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/types.hpp"
@@ -29,6 +30,9 @@ struct JournalStep {
   /// At an exchange step: whether the replicas of the agents that sent commands held
   /// equal digests (WorldSim::record_replica_check); none: not checked.
   std::optional<bool> replicas_agree;
+  /// Lost robots that asked to come back, and the step each is back from
+  /// (WorldSim::schedule_return).
+  std::vector<std::pair<RobotId, Step>> returns;
 };
 
 struct CommandJournal {

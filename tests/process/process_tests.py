@@ -500,7 +500,7 @@ def agent_pid(domain, robot, worker, result):
         time.sleep(0.05)
 
 
-def robot_2_lost_by_hand(r, domain, act, steps):
+def robot_2_lost_by_hand(r, domain, act, steps, live_at_end=4):
     """Runs small_5 on `domain` for `steps` steps (past full coverage; the run must
     outlast `act`), calls act(PID) on agent 2 1.5 s in (discovery is over by then), and checks that the world recorded robot 2 as lost and the others covered
     the field. Returns (log, summary)."""
@@ -519,8 +519,8 @@ def robot_2_lost_by_hand(r, domain, act, steps):
     f = s["failures"]
     if len(f) != 1 or f[0]["robot"] != 2 or f[0]["kind"] != "lost":
         fail(f"robot 2 was not recorded as lost: {f}")
-    if s["coverage_pct"] != 100.0 or s["live_robots"] != 4:
-        fail(f"coverage {s['coverage_pct']} %, live robots {s['live_robots']}")
+    if s["coverage_pct"] != 100.0 or s["live_robots"] != live_at_end:
+        fail(f"coverage {s['coverage_pct']} %, live robots {s['live_robots']} ({live_at_end} expected)")
     return log, s
 
 
@@ -538,18 +538,23 @@ def unscheduled_kill_is_taken_over(r):
 def unscheduled_stop_is_declared_lost(r):
     """SIGSTOP of an agent by hand for 7 s, no schedule: its lease expires, the world
     declares it lost, the others cover the field; once it goes on (SIGCONT) it reads
-    that it was declared dead and ends. (7 s: past the world's command deadline of 5 s,
-    so the world has decided before the agent is back; back sooner, it would still be
-    alive.)"""
+    that it was declared dead, asks to come back, and the world takes it back after the
+    next exchange, with a peer's snapshot, as a new incarnation. (7 s: past the world's
+    command deadline of 5 s, so the world has decided before the agent is back; back
+    sooner, it would still be alive.)"""
     def stop_for_7_s(pid):
         os.kill(pid, signal.SIGSTOP)
         time.sleep(7.0)
         os.kill(pid, signal.SIGCONT)
     shm = shm_files()
-    log, s = robot_2_lost_by_hand(r, 67, stop_for_7_s, 25000)
-    require_in_log(log, "agent 2: the world declared robot 2 dead")
+    log, s = robot_2_lost_by_hand(r, 67, stop_for_7_s, 25000, live_at_end=5)
+    require_in_log(log, "agent 2: the world declared robot 2 dead; it rejoins at step",
+                   "asked to come back: back from step", "agent 2: restored the replica of robot 0")
+    if "2" not in s["rejoins"] or s["rejected_samples"] != 0:
+        fail(f"rejoins {s['rejoins']}, rejected samples {s['rejected_samples']}")
     check_clean(67, shm)
-    print(f"ok: agent 2 stopped by hand, declared lost at step {s['failures'][0]['step']}, ended once it went on")
+    print(f"ok: agent 2 stopped by hand, declared lost at step {s['failures'][0]['step']}, back at step "
+          f"{s['rejoins']['2']} once it went on")
 
 def stopped_until_the_end_is_no_failure(r):
     """An agent stopped by hand (SIGSTOP) and never let go on: declared lost, and its
@@ -564,8 +569,7 @@ def agent_restart_rejoins(r):
     """Agent 2 gets SIGKILL at step 20 and is started again (--restart 2@60): the new
     process takes the shared replica from agent 0's snapshot of step 60, the world takes
     robot 2 back at step 61, and the run equals the in-process one (which restores from
-    the same snapshot): 6 agent processes, none of their samples rejected. A restart the
-    mission does not schedule is refused."""
+    the same snapshot): 6 agent processes, none of their samples rejected."""
     domain = 69
     shm = shm_files()
     args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--kill", "2@20", "--restart", "2@60",
@@ -580,11 +584,6 @@ def agent_restart_rejoins(r):
         fail(f"failures {f}, coverage {multi['coverage_pct']} %, live robots {multi['live_robots']}")
     if multi["rejected_samples"] != 0:
         fail(f"samples rejected: {multi['rejected_samples']}")
-    agent = os.path.join(os.path.dirname(r.launch), "swarm_agent")
-    p = subprocess.run([agent, "--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--id", "2", "--rejoin"],
-                       capture_output=True, text=True, timeout=30)
-    if p.returncode != 2 or "schedules no restart of robot 2" not in p.stderr:
-        fail(f"an unscheduled --rejoin: exit {p.returncode}, {p.stderr!r}")
     check_clean(domain, shm)
     print(f"ok: agent 2 killed at step 20, restarted, back at step 61 from a peer's snapshot; the run equals the "
           f"in-process one ({multi['steps_to_full_coverage']} steps)")

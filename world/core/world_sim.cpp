@@ -174,7 +174,8 @@ std::vector<Vec2> initial_positions(const MissionConfig& mission) {
 
 WorldSim::WorldSim(const MissionConfig& mission)
     : mission_(mission), grid_(mission.field, mission.grid_length()), metrics_(grid_),
-      area_(mission.field, mission.grid_length() / kAreaPointsPerCell, mission.sensing_range) {
+      area_(mission.field, mission.grid_length() / kAreaPointsPerCell, mission.sensing_range),
+      returns_(mission.rejoins()) {
   for (const auto& o : mission_.obstacles) {
     const Shape start = shape_of(o);
     obstacles_.push_back(ObstacleTruth{o.id, start, MovingState{start.centre, o.motion.velocity, 0}});
@@ -294,8 +295,26 @@ void WorldSim::advance(const std::vector<std::optional<VelocityCommand>>& comman
   apply_restarts();
 }
 
+void WorldSim::schedule_return(RobotId id, Step back) {
+  if (id >= robots_.size() || robots_[id].alive || back <= step_) return;
+  for (const auto& [robot, step] : returns_) {
+    if (robot == id && step > step_) return;
+  }
+  returns_.emplace_back(id, back);
+}
+
+std::vector<RobotId> WorldSim::returning_at(Step back) const {
+  std::vector<RobotId> out;
+  for (const auto& [id, step] : returns_) {
+    if (step == back && !robots_[id].alive && robots_[id].motors && robots_[id].sensor) out.push_back(id);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 void WorldSim::apply_restarts() {
-  for (const auto& [id, back] : mission_.rejoins()) {
+  for (const auto& [id, back] : returns_) {
     RobotTruth& robot = robots_[id];
     if (back != step_ || robot.alive || !robot.motors || !robot.sensor) continue;
     // A new incarnation on the same body, where it stopped; its cells stay with those

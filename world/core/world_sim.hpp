@@ -91,6 +91,13 @@ class WorldSim {
   /// holds still and is counted. Non-finite commands hold still and are counted too.
   void advance(const std::vector<std::optional<VelocityCommand>>& commands);
 
+  /// Robot `id`, declared lost, asked to come back: it is back from step `back` (after
+  /// the current one). No effect on a live robot or one already due back.
+  void schedule_return(RobotId id, Step back);
+  /// The dead robots due back at step `back` (scheduled returns, MissionConfig::rejoins,
+  /// and those of schedule_return).
+  std::vector<RobotId> returning_at(Step back) const;
+
   /// The drivers compare the live agents' replica digests at each exchange step (after
   /// the exchange every replica holds the same counters, unless deltas were lost): one
   /// check, and whether they agreed. Counted in the summary.
@@ -169,6 +176,8 @@ class WorldSim {
   int trapped_run_ = 0;
   std::vector<RobotFailure> failures_;
   std::map<int, std::int64_t> rejoins_;
+  /// Returns of lost robots (schedule_return), with the scheduled ones of the mission.
+  std::vector<std::pair<RobotId, Step>> returns_;
   std::int64_t replica_checks_ = 0;
   std::int64_t replica_splits_ = 0;
 };
