@@ -410,8 +410,9 @@ AgentNodeStats AgentNode::run() {
   std::optional<Step> last;
   if (options_.rejoin) {
     std::optional<Step> back = mission_.rejoin_of(self_);
-    if (!back) back = ask_to_return(std::nullopt);  // restarted by hand: the world decides
+    if (!back) back = ask_to_return(std::nullopt);  // not scheduled: the world decides
     if (!back) throw std::runtime_error("the world did not take robot " + std::to_string(self_) + " back");
+    spdlog::info("agent {}: rejoins at step {}", self_, *back);
     last = rejoin(*back);
   } else {
     wait_for_peers_matched();
@@ -429,22 +430,11 @@ AgentNodeStats AgentNode::run() {
     last = k;
     if (sample->phase() == static_cast<uint8_t>(dds::Phase::kDeclaredDead)) {
       // Stopped and declared dead meanwhile: this incarnation is over, and nothing of it
-      // may reach the others any more. On a scheduled stop the robot comes back as a new
-      // incarnation with a peer's replica; else this agent ends.
-      stats_.declared_dead = true;
-      std::optional<Step> back = mission_.rejoin_of(self_);
-      if (!back || *back <= k) back = ask_to_return(k);
-      if (back) {
-        spdlog::info("agent {}: the world declared robot {} dead; it rejoins at step {}", self_, self_, *back);
-        core_ = std::make_unique<AgentCore>(mission_, self_);
-        pending_sensing_.clear();
-        missed_peers_.clear();
-        resync_due_ = false;
-        last = rejoin(*back);
-        continue;
-      }
-      spdlog::info("agent {}: the world declared robot {} dead and did not take it back; this agent ends", self_,
+      // may reach the others any more. A new process takes over and rejoins
+      // (kExitToRejoin): the launcher starts it with --rejoin.
+      spdlog::info("agent {}: the world declared robot {} dead; this process ends for a new one to rejoin", self_,
                    self_);
+      stats_.declared_dead = true;
       stats_.run_ended = true;
       break;
     }

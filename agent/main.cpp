@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
     // the receive thread works through what queued up during the stop, can leave the
     // port's interprocess mutex locked: every peer that then writes to this port blocks
     // for good (Fast DDS 2.9.1, SharedMemGlobal::Port::try_push), and the run stalls.
-    if (stats.declared_dead) return 0;
+    if (stats.declared_dead) return swarm::kExitToRejoin;
     swarm::dds::exit_without_teardown(0);
   } catch (const swarm::ScenarioError& e) {
     spdlog::error("{}", e.what());

@@ -221,6 +221,12 @@ struct RestartSpec {
   int step = 1;
 };
 
+/// Exit code of an agent declared dead while its process lived (a stop): a new process
+/// (`swarm_agent --rejoin`) is to take over, with a new participant, and rejoin. (The
+/// resumed participant itself was dropped by its peers meanwhile, and Fast DDS 2.9.1
+/// did not always match it again: one peer in about 15 runs never got its samples.)
+inline constexpr int kExitToRejoin = 75;
+
 /// K robots that die at steps drawn from the scenario seed (expand_random_failures).
 struct RandomFailuresSpec {
   int count = 0;

@@ -403,6 +403,21 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
                      "lost once its lease expires, and the others take over",
                      c.name, c.pid, world_step);
       }
+      // Declared dead while its process lived: a new process rejoins in its place.
+      if (!c.running && !c.end_expected() && WIFEXITED(c.status) && WEXITSTATUS(c.status) == kExitToRejoin) {
+        auto agent_args = args_for("swarm_agent");
+        agent_args.insert(agent_args.end(), {"--id", std::to_string(i - 1), "--rejoin"});
+        try {
+          c = Child{"swarm_agent " + std::to_string(i - 1) + " (rejoining)", spawn(agent_args, -1)};
+        } catch (const std::exception& e) {
+          result.failure = std::string("restarting an agent: ") + e.what();
+          break;
+        }
+        c.restarted = true;
+        result.restarted_pids[static_cast<int>(i) - 1] = c.pid;
+        spdlog::info("swarm_agent {} was declared dead; started pid {} to rejoin at step {}", i - 1, c.pid, world_step);
+        continue;
+      }
       // An agent ends with 0 once it read the end of the run, maybe before the world exits.
       if (!c.running && !c.end_expected() && !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) {
         result.failure = c.name + " (pid " + std::to_string(c.pid) + ") ended before the world: " +
@@ -440,7 +455,7 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
     const int status = children[i].status;
     // A robot the world declared dead may end any way (one stopped by hand and left
     // stopped gets SIGTERM from stop_all): its end is no failure of the run.
-    const bool may_end_any_way = !children[i].restarted && dead.count(static_cast<int>(i) - 1) > 0;
+    const bool may_end_any_way = dead.count(static_cast<int>(i) - 1) > 0;
     if (!children[i].end_expected() && !may_end_any_way &&
         !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
       result.failure = children[i].name + " (pid " + std::to_string(children[i].pid) + ") ended with " +

@@ -367,17 +367,18 @@ def kill_during_search(r):
 
 def stop_during_search(r):
     """Agent 2 is stopped (SIGSTOP) at step 10 and goes on (SIGCONT) at step 50
-    (--stop 2@10:40): the world declared it dead at step 10, so it reads that, drops its
-    old incarnation without sending anything of it, and rejoins as a new one with agent
-    0's snapshot of step 50, back at step 51; the run equals the in-process one (where
+    (--stop 2@10:40): the world declared it dead at step 10, so it reads that and ends
+    without sending anything of its old incarnation (exit 75), and the launcher starts a
+    new process that rejoins with agent 0's snapshot of step 50, back at step 51; the run equals the in-process one (where
     the stop and the return are the same)."""
     domain = 63
     shm = shm_files()
     args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--stop", "2@10:40",
             "--log-level", "info"]
-    log1, multi, _ = run_multi_and_inproc(r, args, watch_domain=domain, agents=5)
+    log1, multi, _ = run_multi_and_inproc(r, args, watch_domain=domain, agents=6)
     require_in_log(log1, "stopped swarm_agent 2", "let swarm_agent 2",
-                   "agent 2: the world declared robot 2 dead; it rejoins at step 51",
+                   "agent 2: the world declared robot 2 dead; this process ends for a new one to rejoin",
+                   "started pid", "agent 2: rejoins at step 51",
                    "agent 2: restored the replica of robot 0 after step 50")
     f = multi["failures"]
     if len(f) != 1 or f[0]["robot"] != 2 or f[0]["step"] != 10 or not multi["full_coverage"]:
@@ -548,13 +549,46 @@ def unscheduled_stop_is_declared_lost(r):
         os.kill(pid, signal.SIGCONT)
     shm = shm_files()
     log, s = robot_2_lost_by_hand(r, 67, stop_for_7_s, 25000, live_at_end=5)
-    require_in_log(log, "agent 2: the world declared robot 2 dead; it rejoins at step",
+    require_in_log(log, "agent 2: the world declared robot 2 dead; this process ends", "agent 2: rejoins at step",
                    "asked to come back: back from step", "agent 2: restored the replica of robot 0")
     if "2" not in s["rejoins"] or s["rejected_samples"] != 0:
         fail(f"rejoins {s['rejoins']}, rejected samples {s['rejected_samples']}")
     check_clean(67, shm)
     print(f"ok: agent 2 stopped by hand, declared lost at step {s['failures'][0]['step']}, back at step "
           f"{s['rejoins']['2']} once it went on")
+
+def rejoin_by_hand(r):
+    """kill -9 of agent 2 by hand, then `swarm_agent --id 2 --rejoin` started by hand 4 s
+    later (after the killed participant's lease): the world declared robot 2 lost, the
+    new process finds that notice among the world's last frames, asks to come back, and
+    rejoins with a peer's snapshot; the run ends with 5 live robots, nothing rejected."""
+    shm = shm_files()
+    started = {}
+    steps = 25000
+    mission = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", "72", "--set",
+               "termination { stop_on_full_coverage: false require_full_coverage: false max_steps: %d }" % steps]
+
+    def kill_and_start_again(pid):
+        os.kill(pid, signal.SIGKILL)
+        time.sleep(4.0)
+        agent = os.path.join(os.path.dirname(r.launch), "swarm_agent")
+        started["proc"] = subprocess.Popen([agent] + mission + ["--id", "2", "--rejoin", "--log-level", "info"],
+                                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    log, s = robot_2_lost_by_hand(r, 72, kill_and_start_again, steps, live_at_end=5)
+    proc = started["proc"]
+    try:
+        _, err = proc.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        fail("the agent started by hand did not end")
+    if proc.returncode != 0 or "restored the replica of robot" not in err or "2" not in s["rejoins"]:
+        fail(f"exit {proc.returncode}, rejoins {s['rejoins']}:\n{err[-2000:]}")
+    if s["rejected_samples"] != 0:
+        fail(f"samples rejected: {s['rejected_samples']}")
+    check_clean(72, shm)
+    print(f"ok: agent 2 killed by hand, declared lost at step {s['failures'][0]['step']}, started again by hand and "
+          f"back at step {s['rejoins']['2']}")
+
 
 def stopped_until_the_end_is_no_failure(r):
     """An agent stopped by hand (SIGSTOP) and never let go on: declared lost, and its
@@ -778,7 +812,7 @@ def main():
                                      world_kill_and_resume, resume_refuses_bad_checkpoints,
                                      unscheduled_kill_is_taken_over, unscheduled_stop_is_declared_lost,
                                      stopped_until_the_end_is_no_failure, agent_restart_rejoins,
-                                     partition_heals)}
+                                     partition_heals, rejoin_by_hand)}
     if a.test not in tests:
         fail(f"unknown test {a.test}; known: {', '.join(tests)}")
     runner = Runner(a.bin_dir, a.scenarios)
