@@ -285,6 +285,21 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
     a.insert(a.end(), plan.child_args.begin(), plan.child_args.end());
     return a;
   };
+  // A new process for robot `robot`, to rejoin (swarm_agent --rejoin), in `c`.
+  // @returns false (and the failure set) if it cannot be started.
+  auto start_rejoining = [&](Child& c, int robot, const char* why) {
+    auto agent_args = args_for("swarm_agent");
+    agent_args.insert(agent_args.end(), {"--id", std::to_string(robot), "--rejoin"});
+    try {
+      c = Child{"swarm_agent " + std::to_string(robot) + " (" + why + ")", spawn(agent_args, -1)};
+    } catch (const std::exception& e) {
+      result.failure = std::string("restarting an agent: ") + e.what();
+      return false;
+    }
+    c.restarted = true;
+    result.restarted_pids[robot] = c.pid;
+    return true;
+  };
   try {
     auto world_args = args_for("swarm_world");
     world_args.insert(world_args.end(), {"--progress-lines", "--summary-json", summary_path.string()});
@@ -363,17 +378,8 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
       }
       const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
       if (now - killed->second < std::chrono::duration<double>(kRestartAfterKill).count()) continue;
-      auto agent_args = args_for("swarm_agent");
-      agent_args.insert(agent_args.end(), {"--id", std::to_string(r.robot), "--rejoin"});
-      try {
-        c = Child{"swarm_agent " + std::to_string(r.robot) + " (restarted)", spawn(agent_args, -1)};
-      } catch (const std::exception& e) {
-        result.failure = std::string("restarting an agent: ") + e.what();
-        break;
-      }
+      if (!start_rejoining(c, r.robot, "restarted")) break;
       c.killed_on_schedule = true;  // its kill is done
-      c.restarted = true;
-      result.restarted_pids[r.robot] = c.pid;
       spdlog::info("restarted swarm_agent {} as pid {} at step {} (back from step {})", r.robot, c.pid, world_step,
                    r.step);
     }
@@ -405,16 +411,7 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
       }
       // Declared dead while its process lived: a new process rejoins in its place.
       if (!c.running && !c.end_expected() && WIFEXITED(c.status) && WEXITSTATUS(c.status) == kExitToRejoin) {
-        auto agent_args = args_for("swarm_agent");
-        agent_args.insert(agent_args.end(), {"--id", std::to_string(i - 1), "--rejoin"});
-        try {
-          c = Child{"swarm_agent " + std::to_string(i - 1) + " (rejoining)", spawn(agent_args, -1)};
-        } catch (const std::exception& e) {
-          result.failure = std::string("restarting an agent: ") + e.what();
-          break;
-        }
-        c.restarted = true;
-        result.restarted_pids[static_cast<int>(i) - 1] = c.pid;
+        if (!start_rejoining(c, static_cast<int>(i) - 1, "rejoining")) break;
         spdlog::info("swarm_agent {} was declared dead; started pid {} to rejoin at step {}", i - 1, c.pid, world_step);
         continue;
       }
