@@ -23,8 +23,9 @@ namespace swarm {
 struct AgentNodeOptions {
   /// Give up if no sensing arrives for this long (s): the world is gone.
   double world_timeout_s = 120.0;
-  /// This process restarts a robot killed earlier (the mission's RestartSpec): it takes
-  /// the shared state from a peer's snapshot and carries on from the step it is back.
+  /// This process takes over a robot declared dead (killed or stopped, on a schedule or
+  /// not): at its scheduled return (MissionConfig::rejoins), else when the world takes it
+  /// back on request, it takes the shared state from a peer's snapshot and carries on.
   bool rejoin = false;
 };
 

@@ -26,8 +26,9 @@ int main(int argc, char** argv) {
   app.add_option("--world-timeout", world_timeout_s, "seconds without sensing before giving up")
       ->check(CLI::PositiveNumber);
   app.add_flag("--rejoin", rejoin,
-               "this process restarts a robot killed earlier (the mission's --restart): it takes the shared state "
-               "from a peer and carries on");
+               "this process takes over a robot declared dead (killed or stopped): at its scheduled return "
+               "(--restart, --stop), else once the world takes it back on request, it takes the shared state from a "
+               "peer and carries on");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   CLI11_PARSE(app, argc, argv);
