@@ -14,8 +14,8 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
     : mission_(mission),
       self_(id),
       options_(options),
-      core_(std::make_unique<AgentCore>(mission, id)),
-      limits_(dds::limits_of(mission, static_cast<std::uint32_t>(core_->coverage().cell_count()))),
+      core_(mission, id),
+      limits_(dds::limits_of(mission, static_cast<std::uint32_t>(core_.coverage().cell_count()))),
       sensing_inbox_(waker_),
       state_inbox_(waker_),
       coverage_inbox_(waker_),
@@ -192,7 +192,7 @@ void AgentNode::reject_deferred() {
 }
 
 bool AgentNode::stale_claim(const char* topic, RobotId robot, Step step) {
-  const auto since = core_->dead_at(robot, step);
+  const auto since = core_.dead_at(robot, step);
   if (!since) return false;
   reject(topic, "robot " + std::to_string(robot) + " claims step " + std::to_string(step) + ", but it was dead then (from step " +
                     std::to_string(*since));
@@ -205,14 +205,14 @@ void AgentNode::drain_peers() {
   });
   drain_valid(targets_inbox_, deferred_targets_, targets_binding_, "targets", [&](const TargetReport& report) {
     if (stale_claim("targets", report.reporter, report.step)) return;
-    if (core_->merge_target(report)) {
+    if (core_.merge_target(report)) {
       spdlog::debug("agent {}: target {} reported by robot {}", self_, report.target, report.reporter);
     }
   });
   drain_valid(coverage_inbox_, deferred_deltas_, coverage_binding_, "coverage", [&](const CoverageDelta& delta) {
     if (delta.robot == self_) return;  // our own delta, already counted
     if (stale_claim("coverage", delta.robot, delta.step)) return;
-    core_->merge(delta);
+    core_.merge(delta);
     if (missed_peers_.erase(delta.robot) > 0) {
       resync_due_ = true;
       spdlog::info("agent {}: robot {} is heard from again (its delta of step {}): full counters at the next exchange",
@@ -267,7 +267,7 @@ void AgentNode::wait_for_peers_matched() {
 }
 
 void AgentNode::exchange(Step k, const std::vector<RobotId>& live) {
-  swarm_dds::Coverage delta = dds::to_sample(core_->take_delta(resync_due_));
+  swarm_dds::Coverage delta = dds::to_sample(core_.take_delta(resync_due_));
   resync_due_ = false;
   coverage_writer_->write(&delta);
   auto missing = [&](RobotId p) {
@@ -294,13 +294,13 @@ void AgentNode::exchange(Step k, const std::vector<RobotId>& live) {
 
 void AgentNode::hand_over_snapshots(Step k, const std::vector<RobotId>& live, const std::vector<RobotId>& joining) {
   if (live.empty() || *std::min_element(live.begin(), live.end()) != self_) return;
-  for (RobotId joiner : joining) {
-    if (joiner >= mission_.robots.count || std::find(live.begin(), live.end(), joiner) != live.end()) continue;
+  for (RobotId joiner : joining) {  // ids checked by from_sample
+    if (std::find(live.begin(), live.end(), joiner) != live.end()) continue;
     if (snapshot_writer_ == nullptr) {
       snapshot_writer_ = participant_.writer(participant_.topic<swarm_dds::SnapshotPubSubType>(dds::kSnapshotTopic),
                                              "agent_writer");
     }
-    const std::vector<std::uint8_t> bytes = encode_snapshot(core_->snapshot(joiner));
+    const std::vector<std::uint8_t> bytes = encode_snapshot(core_.snapshot(joiner));
     swarm_dds::Snapshot sample;
     sample.joiner(joiner);
     sample.sender(self_);
@@ -334,21 +334,22 @@ bool AgentNode::restore_from_inbox(Step after) {
       continue;
     }
     try {
-      core_->restore(snapshot);
+      core_.restore(snapshot);
     } catch (const std::invalid_argument& e) {
       reject("snapshot", e.what());
       continue;
     }
     spdlog::info("agent {}: restored the replica of robot {} after step {} ({} bytes, coverage digest {:016x})", self_,
-                 snapshot.sender, after, sample.replica().size(), core_->coverage().digest());
+                 snapshot.sender, after, sample.replica().size(), core_.coverage().digest());
     return true;
   }
   return false;
 }
 
-std::optional<Step> AgentNode::ask_to_return(std::optional<Step> declared_at) {
-  // The robot's own topic keeps the world's last frames: a restarted process finds the
-  // notice of its death there.
+std::optional<Step> AgentNode::ask_to_return() {
+  // The robot's own topic keeps the world's last frames: a new process finds the notice
+  // of its death there.
+  std::optional<Step> declared_at;
   const auto deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
   auto last_ask = Clock::now() - std::chrono::seconds(10);
@@ -410,7 +411,7 @@ AgentNodeStats AgentNode::run() {
   std::optional<Step> last;
   if (options_.rejoin) {
     std::optional<Step> back = mission_.rejoin_of(self_);
-    if (!back) back = ask_to_return(std::nullopt);  // not scheduled: the world decides
+    if (!back) back = ask_to_return();  // not scheduled: the world decides
     if (!back) throw std::runtime_error("the world did not take robot " + std::to_string(self_) + " back");
     spdlog::info("agent {}: rejoins at step {}", self_, *back);
     last = rejoin(*back);
@@ -451,18 +452,18 @@ AgentNodeStats AgentNode::run() {
       break;
     }
     const auto& [frame, live] = *checked.value;
-    core_->observe(frame);
-    core_->set_live(live);
+    core_.observe(frame);
+    core_.set_live(live);
     stats_.last_step = k;
-    for (const auto& report : core_->take_target_reports()) {
+    for (const auto& report : core_.take_target_reports()) {
       swarm_dds::TargetReport r = dds::to_sample(report);
       targets_writer_->write(&r);
       spdlog::info("agent {}: target {} seen at ({:.2f}, {:.2f}) at step {}", self_, report.target, report.position.x(),
                    report.position.y(), k);
     }
 
-    if (!core_->partitioned()) {
-      swarm_dds::RobotState own = dds::to_sample(core_->state());
+    if (!core_.partitioned()) {
+      swarm_dds::RobotState own = dds::to_sample(core_.state());
       if (!state_writer_->write(&own)) spdlog::error("agent {}: robot_state write failed", self_);
       spdlog::debug("agent {}: wrote initial state", self_);
       const bool complete = wait_peers([&] {
@@ -483,16 +484,16 @@ AgentNodeStats AgentNode::run() {
       for (RobotId p : live) {
         if (auto it = initial_states_.find(p); it != initial_states_.end()) states.push_back(it->second);
       }
-      core_->partition(states);
+      core_.partition(states);
     }
 
-    if (core_->exchange_due(k)) exchange(k, live);
+    if (core_.exchange_due(k)) exchange(k, live);
 
-    const ControllerOutput out = core_->decide();
-    hand_over_snapshots(k, live, std::vector<RobotId>(sample->joining().begin(), sample->joining().end()));
+    const ControllerOutput out = core_.decide();
+    hand_over_snapshots(k, live, sample->joining());
     swarm_dds::Command command = dds::to_sample(self_, k, out.command);
     command.rejected_samples(rejected_so_far());
-    command.replica_digest(core_->coverage().digest());
+    command.replica_digest(core_.coverage().digest());
     command_writer_->write(&command);
   }
   return stats_;

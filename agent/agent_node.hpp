@@ -5,7 +5,6 @@
 /// samples; everything else runs on the thread that calls run().
 #include <atomic>
 #include <map>
-#include <memory>
 #include <set>
 #include <optional>
 #include <string>
@@ -95,11 +94,11 @@ class AgentNode {
   /// After deciding step `k`: if a restarted robot is back at k + 1 and this agent is the
   /// lowest live one, it writes that robot its snapshot of the replica.
   void hand_over_snapshots(Step k, const std::vector<RobotId>& live, const std::vector<RobotId>& joining);
-  /// Declared dead at step `declared_at` (none: a restarted process, which finds that in
-  /// the world's last frames) and not scheduled to return: asks the world to take the
+  /// A new process for a robot declared dead and not scheduled to return: finds the
+  /// notice of its death among the world's last frames and asks the world to take the
   /// robot back (robot_state of that step) until it answers with a kAdmitted frame.
   /// @returns the step it is back from, or none if the world did not answer in time.
-  std::optional<Step> ask_to_return(std::optional<Step> declared_at);
+  std::optional<Step> ask_to_return();
   /// A robot back at step `back` (restarted, or stopped and gone on): waits for its
   /// snapshot, restores it, creates the command writer if needed and announces that it
   /// is ready (robot_state of the step it is back from).
@@ -113,8 +112,7 @@ class AgentNode {
   MissionConfig mission_;
   RobotId self_;
   AgentNodeOptions options_;
-  /// The robot's algorithm; a new one for each incarnation (a rejoin after a stop).
-  std::unique_ptr<AgentCore> core_;
+  AgentCore core_;
   dds::SampleLimits limits_;
   // The listeners outlive the participant (declared before it, destroyed after it): a
   // Fast DDS thread may be inside a callback until the readers are deleted.

@@ -50,8 +50,8 @@ void InprocRun::step() {
 }
 
 void InprocRun::restart_agents(Step k, const std::vector<RobotId>& live) {
-  for (const auto& [joiner, back] : mission_.rejoins()) {
-    if (back != k + 1 || live.empty() || std::find(live.begin(), live.end(), joiner) != live.end()) continue;
+  if (live.empty()) return;
+  for (RobotId joiner : world_.returning_at(k + 1)) {
     const ReplicaSnapshot snapshot = agents_[live.front()]->snapshot(joiner);
     agents_[joiner] = std::make_unique<AgentCore>(mission_, joiner);
     agents_[joiner]->restore(snapshot);

@@ -227,10 +227,12 @@ void WorldNode::resume() {
 }
 
 void WorldNode::admit_returning(Step k, JournalStep& decided) {
+  if (lost_since_.empty()) return;
+  const auto gone = liveliness_watch_.lost_now();
   for (auto it = lost_since_.begin(); it != lost_since_.end();) {
     const auto [id, since] = *it;
     const auto asked = liveliness_watch_.announced_step(static_cast<int>(id));
-    if (!asked || *asked < since || liveliness_watch_.lost_now().count(static_cast<int>(id)) > 0) {
+    if (!asked || *asked < since || gone.count(static_cast<int>(id)) > 0) {
       ++it;
       continue;
     }

@@ -146,6 +146,13 @@ Checked<std::pair<SensingFrame, std::vector<RobotId>>> from_sample(const swarm_d
     if (out.error = robot_id_error(id, limits); !out.error.empty()) return out;
     live.push_back(id);
   }
+  if (s.joining().size() > static_cast<std::size_t>(limits.robot_count)) {
+    out.error = "joining lists " + std::to_string(s.joining().size()) + " ids";
+    return out;
+  }
+  for (auto id : s.joining()) {
+    if (out.error = robot_id_error(id, limits); !out.error.empty()) return out;
+  }
   out.value.emplace(std::move(frame), std::move(live));
   return out;
 }
