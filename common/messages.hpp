@@ -47,9 +47,6 @@ struct SensingFrame {
   std::vector<ObstacleReading> obstacles;
 };
 
-/// Operating mode of an agent (ARCHITECTURE.md robot_state).
-enum class AgentMode : std::uint8_t { kSearching = 0, kLeading = 1, kTrapping = 2, kFinished = 3, kFailed = 4 };
-
 /// What an agent announces about itself.
 struct PeerState {
   RobotId robot = 0;

@@ -20,9 +20,14 @@ struct Pose2 {
   double heading = 0.0;
 };
 
+/// Operating mode of an agent (ARCHITECTURE.md robot_state).
+enum class AgentMode : std::uint8_t { kSearching = 0, kLeading = 1, kTrapping = 2, kFinished = 3, kFailed = 4 };
+
 /// Velocity command in the mission frame (m per step).
 struct VelocityCommand {
   Vec2 velocity{0.0, 0.0};
+  /// What the agent was doing when it decided: the world only records it (pictures).
+  AgentMode mode = AgentMode::kSearching;
 };
 
 }  // namespace swarm

@@ -58,12 +58,13 @@ void InprocRun::restart_agents(Step k, const std::vector<RobotId>& live) {
   }
 }
 
-RunSummary run_inproc(const MissionConfig& mission, const ProgressFn& progress) {
+RunSummary run_inproc(const MissionConfig& mission, const ProgressFn& progress, const StepObserver& observe) {
   const auto t0 = std::chrono::steady_clock::now();
   InprocRun run(mission);
   while (!run.done()) {
     run.step();
     const WorldSim& world = run.world();
+    if (observe) observe(world, run.last_commands());
     if (progress) progress(world.step(), 100.0 * world.coverage().covered_cells() / world.coverage().free_cells(),
                            static_cast<int>(world.live_robots().size()));
   }

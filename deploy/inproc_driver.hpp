@@ -15,6 +15,8 @@ namespace swarm {
 
 /// Called after every world step with (step, coverage %, live robots).
 using ProgressFn = std::function<void(Step, double, int)>;
+/// Called after every world step with the world and the commands it applied (a recorder).
+using StepObserver = std::function<void(const WorldSim&, const std::vector<std::optional<VelocityCommand>>&)>;
 
 /// One mission in one process, a lockstep step at a time (tests look at the agents
 /// between steps).
@@ -28,6 +30,8 @@ class InprocRun {
   const WorldSim& world() const { return world_; }
   /// Robot i's agent (a restarted robot's is a new one from its restart on).
   const AgentCore& agent(RobotId i) const { return *agents_.at(i); }
+  /// The commands the last step() applied (by robot id; none: dead or silent).
+  const std::vector<std::optional<VelocityCommand>>& last_commands() const { return commands_; }
 
  private:
   /// Robots back at the next step (restarted, or stopped and gone on) start afresh from
@@ -42,6 +46,6 @@ class InprocRun {
 };
 
 /// @throws std::invalid_argument / std::runtime_error on a bad mission.
-RunSummary run_inproc(const MissionConfig& mission, const ProgressFn& progress = {});
+RunSummary run_inproc(const MissionConfig& mission, const ProgressFn& progress = {}, const StepObserver& observe = {});
 
 }  // namespace swarm

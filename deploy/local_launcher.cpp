@@ -41,13 +41,15 @@ struct Child {
   bool killed_on_schedule = false;
   /// Killed (SIGKILL) by someone else: a robot failure the swarm takes over, not a crash.
   bool killed_from_outside = false;
+  /// Killed (SIGKILL) on a request of the live view: the same.
+  bool killed_on_request = false;
   /// Stopped on schedule (--stop), and let go on since.
   bool stopped = false;
   bool continued = false;
   /// A restarted agent (--restart): it must end well even though its robot died once.
   bool restarted = false;
   /// Its end is no failure of the run whatever it is.
-  bool end_expected() const { return (killed_on_schedule && !restarted) || killed_from_outside; }
+  bool end_expected() const { return (killed_on_schedule && !restarted) || killed_from_outside || killed_on_request; }
 };
 
 /// A restarted agent starts once the killed one's participant lease (3 s, deploy/qos)
@@ -302,6 +304,7 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
   };
   try {
     auto world_args = args_for("swarm_world");
+    world_args.insert(world_args.end(), plan.world_args.begin(), plan.world_args.end());
     world_args.insert(world_args.end(), {"--progress-lines", "--summary-json", summary_path.string()});
     if (plan.kill_world_at) world_args.insert(world_args.end(), {"--checkpoint", checkpoint_path.string()});
     children.push_back(Child{"swarm_world", spawn(world_args, pipe_fds[1])});
@@ -369,6 +372,18 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
         spdlog::info("killed {} (pid {}) at step {} as scheduled", c.name, c.pid, world_step);
       }
     }
+    if (plan.take_kill_requests) {
+      for (int robot : plan.take_kill_requests()) {
+        if (robot < 0 || robot >= plan.robots) continue;
+        Child& c = children[static_cast<std::size_t>(robot) + 1];
+        if (!c.running || c.end_expected()) continue;
+        c.killed_on_request = true;
+        kill(c.pid, SIGKILL);
+        result.killed_at_s[robot] =
+            std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+        spdlog::info("killed {} (pid {}) at step {} on request (live view)", c.name, c.pid, world_step);
+      }
+    }
     for (const auto& r : plan.restarts) {
       Child& c = children[static_cast<std::size_t>(r.robot) + 1];
       const auto killed = result.killed_at_s.find(r.robot);
@@ -387,7 +402,9 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
     if (plan.kill_world_at && result.world_restarts.empty() && world_step >= *plan.kill_world_at &&
         children[0].running) {
       try {
-        restart_world(children[0], pipe_fds[0], checkpoint_path.string(), args_for("swarm_world"), summary_path.string());
+        auto world_args = args_for("swarm_world");
+        world_args.insert(world_args.end(), plan.world_args.begin(), plan.world_args.end());
+        restart_world(children[0], pipe_fds[0], checkpoint_path.string(), world_args, summary_path.string());
         result.world_restarts.push_back(world_step);
         result.world_pid = children[0].pid;
         world_open = true;

@@ -6,6 +6,7 @@
 #include <sys/types.h>
 
 #include <atomic>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -27,6 +28,12 @@ struct LocalLaunchPlan {
   int domain = 0;
   /// Extra arguments for every child (e.g. --qos FILE, --log-level).
   std::vector<std::string> child_args;
+  /// Extra arguments for the world only (e.g. --record FILE); a restarted world gets them too.
+  std::vector<std::string> world_args;
+  /// Polled about 10 times a second: robots whose agent to SIGKILL now (the live view's
+  /// kill button). The world declares such a robot lost once its lease expires, as after
+  /// a kill by hand, and the swarm takes over; it is not a failed run.
+  std::function<std::vector<int>()> take_kill_requests;
   /// Whole-run limit (s); the run fails when it passes.
   double timeout_s = 1800.0;
   /// Scheduled failures: agent `robot` gets SIGKILL once the world reports step `step`

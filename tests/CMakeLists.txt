@@ -16,6 +16,7 @@ add_executable(swarm_unit_tests
   unit/test_waker.cpp
   unit/test_checkpoint.cpp
   unit/test_rejoin.cpp
+  unit/test_recording.cpp
 )
 target_link_libraries(swarm_unit_tests PRIVATE swarm_agent_core swarm_world_core swarm_scenario_io swarm_idl swarm_deploy
                       GTest::gtest_main)

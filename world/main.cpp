@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
   std::string checkpoint;
   std::string resume;
   swarm::Step checkpoint_every = 32;
+  std::string record;
+  swarm::Step record_every = 1;
   app.add_option("--qos", qos_file, "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
   app.add_flag("--progress-lines", machine_progress, "print 'progress STEP PCT LIVE' lines on stdout (for the launcher)");
@@ -45,6 +47,12 @@ int main(int argc, char** argv) {
                  "keep writing it")
       ->check(CLI::ExistingFile)
       ->excludes("--checkpoint");
+  app.add_option("--record", record,
+                 "record the run to this file as it goes (length-delimited Protobuf: poses, modes, visits, events, "
+                 "the summary; read by swarm_render)");
+  app.add_option("--record-every", record_every, "a step frame of the recording every this many steps (visits and "
+                                                 "events in between are kept)")
+      ->check(CLI::Range(swarm::Step{1}, swarm::Step{100000}));
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   CLI11_PARSE(app, argc, argv);
@@ -63,7 +71,9 @@ int main(int argc, char** argv) {
     options.checkpoint_path = checkpoint;
     options.checkpoint_every = checkpoint_every;
     options.resume_path = resume;
-    for (const auto& a : mission_options.to_args()) options.mission_args += (options.mission_args.empty() ? "" : " ") + a;
+    options.record_path = record;
+    options.record_every = record_every;
+    options.mission_args = mission_options.args_text();
     if (machine_progress) {
       options.progress = [](swarm::Step k, double pct, int live) {
         std::printf("progress %u %.4f %d\n", k, pct, live);
@@ -91,6 +101,9 @@ int main(int argc, char** argv) {
     if (mission.termination.require_full_coverage && !summary.full_coverage) code = 3;
     if (mission.trapping.enabled && mission.trapping.hold_steps > 0 && !summary.time_to_trap) code = 3;
     swarm::dds::exit_without_teardown(code);
+  } catch (const swarm::RecordingError& e) {
+    spdlog::error("{}", e.what());
+    return 1;
   } catch (const swarm::CheckpointError& e) {
     spdlog::error("{}", e.what());
     return 2;

@@ -265,6 +265,7 @@ void WorldNode::apply(const JournalStep& decided) {
     dead_notices_.emplace_back(i, sim_.step() + 1);
   }
   sim_.advance(decided.commands);
+  if (recorder_) recorder_->record(sim_, decided.commands);
 }
 
 void WorldNode::wait_for_rejoining(Step k) {
@@ -297,6 +298,9 @@ void WorldNode::journal(Step k, const JournalStep& decided) {
 
 RunSummary WorldNode::run() {
   const auto t0 = Clock::now();
+  if (!options_.record_path.empty()) {
+    recorder_ = std::make_unique<RunRecorder>(options_.record_path, sim_, options_.record_every, options_.mission_args);
+  }
   if (!options_.resume_path.empty()) {
     resume();
   } else if (!options_.checkpoint_path.empty()) {
@@ -364,6 +368,10 @@ RunSummary WorldNode::run() {
   s.wall_s = std::chrono::duration<double>(t_end - t_start).count();
   s.steps_per_s = s.wall_s > 0.0 ? static_cast<double>(s.steps) / s.wall_s : 0.0;
   spdlog::debug("world: discovery took {:.2f} s", std::chrono::duration<double>(t_start - t0).count());
+  if (recorder_) {
+    recorder_->write_current(sim_);
+    recorder_->finish(s);
+  }
   return s;
 }
 

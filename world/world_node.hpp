@@ -16,6 +16,7 @@
 #include "idl/dds/convert.hpp"
 #include "idl/dds/dds_node.hpp"
 #include "idl/proto/command_journal.hpp"
+#include "idl/proto/recording.hpp"
 #include "swarmPubSubTypes.h"
 #include "world/core/world_sim.hpp"
 
@@ -38,6 +39,11 @@ struct WorldNodeOptions {
   /// The mission arguments (scenario, seed, overrides): a checkpoint is resumed only by
   /// a world started with the same.
   std::string mission_args;
+  /// Recording of the run (recording.proto), written as it goes; empty: none. A resumed
+  /// world writes it anew from step 0 (it replays the checkpoint).
+  std::string record_path;
+  /// A step frame every this many steps.
+  Step record_every = 1;
 };
 
 /// Below the agents' command history (64 samples per robot, profile agent_writer).
@@ -118,6 +124,7 @@ class WorldNode {
   /// agents' command history at once): step -> robot -> command.
   std::map<Step, std::map<RobotId, VelocityCommand>> early_commands_;
   std::unique_ptr<CommandJournalWriter> journal_;
+  std::unique_ptr<RunRecorder> recorder_;
   /// Replica digests sent with the commands: step -> robot -> digest.
   std::map<Step, std::map<RobotId, std::uint64_t>> digests_;
   bool replicas_agreed_last_ = true;

@@ -441,10 +441,13 @@ ControllerOutput AgentCore::decide() {
   // A robot without a target keeps searching (it holds still once the field is covered).
   if (disabled_) {
     last_command_ = Vec2(0.0, 0.0);
-    return ControllerOutput{};  // its motors failed: it holds still
+    ControllerOutput still;  // its motors failed: it holds still
+    still.command.mode = mode();
+    return still;
   }
   ControllerOutput out = controller_->step(in, rng_);
   last_command_ = out.command.velocity;
+  out.command.mode = mode();
   return out;
 }
 

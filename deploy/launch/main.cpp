@@ -15,6 +15,7 @@
 #include "deploy/inproc_driver.hpp"
 #include "deploy/local_launcher.hpp"
 #include "deploy/progress.hpp"
+#include "idl/proto/recording.hpp"
 #include "idl/proto/mission_options.hpp"
 
 namespace {
@@ -47,6 +48,8 @@ int main(int argc, char** argv) {
   bool inproc = false;
   bool quiet = false;
   std::optional<swarm::Step> kill_world_at;
+  std::string record;
+  swarm::Step record_every = 1;
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
   app.add_option("--processes-json", processes_json, "write the PIDs of the world and agent processes to this file");
   app.add_flag("--inproc", inproc, "run agents and world in this process, without DDS (same result)");
@@ -61,6 +64,11 @@ int main(int argc, char** argv) {
                  "SIGKILL the world at STEP and restart it from its checkpoint (swarm_world --resume); with "
                  "--inproc nothing happens (the run is the same)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--record", record,
+                 "record the run to this file as it goes (poses, modes, visits, events, summary; swarm_render "
+                 "draws it)");
+  app.add_option("--record-every", record_every, "a step frame of the recording every this many steps")
+      ->check(CLI::Range(swarm::Step{1}, swarm::Step{100000}));
   CLI11_PARSE(app, argc, argv);
   spdlog::set_default_logger(spdlog::stderr_color_mt("launch"));
 
@@ -86,7 +94,15 @@ int main(int argc, char** argv) {
     std::string json_text;  // the summary JSON as the driver wrote it
     swarm::RunSummary summary;
     if (inproc) {
-      summary = swarm::run_inproc(mission, progress);
+      std::unique_ptr<swarm::RunRecorder> recorder;
+      swarm::StepObserver observe;
+      if (!record.empty()) {
+        const swarm::WorldSim start(mission);
+        recorder = std::make_unique<swarm::RunRecorder>(record, start, record_every, mission_options.args_text());
+        observe = [&recorder](const swarm::WorldSim& world, const auto& commands) { recorder->record(world, commands); };
+      }
+      summary = swarm::run_inproc(mission, progress, observe);
+      if (recorder) recorder->finish(summary);  // the last step is written: the run is done
       json_text = swarm::to_json(summary) + "\n";
     } else {
       swarm::LocalLaunchPlan plan;
@@ -99,6 +115,9 @@ int main(int argc, char** argv) {
       for (const auto& r : mission.restarts) plan.restarts.push_back(swarm::RestartSpec{r.robot, static_cast<int>(mission.rejoin_step(r))});
       plan.kill_world_at = kill_world_at;
       plan.child_args = {"--log-level", log_level};
+      if (!record.empty()) {
+        plan.world_args = {"--record", record, "--record-every", std::to_string(record_every)};
+      }
       if (!qos_file.empty()) plan.child_args.insert(plan.child_args.end(), {"--qos", qos_file});
       const auto result = swarm::launch_local(plan, progress, g_interrupted);
       bar.finish();

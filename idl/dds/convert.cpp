@@ -163,6 +163,7 @@ swarm_dds::Command to_sample(RobotId robot, Step step, const VelocityCommand& co
   c.step(step);
   c.vx(command.velocity.x());
   c.vy(command.velocity.y());
+  c.mode(static_cast<uint8_t>(command.mode));
   return c;
 }
 
@@ -173,8 +174,13 @@ Checked<std::pair<Step, VelocityCommand>> from_sample(const swarm_dds::Command& 
     out.error = "non-finite velocity";
     return out;
   }
+  if (c.mode() > static_cast<uint8_t>(AgentMode::kFailed)) {
+    out.error = "unknown mode " + std::to_string(c.mode());
+    return out;
+  }
   VelocityCommand v;
   v.velocity = Vec2(c.vx(), c.vy());
+  v.mode = static_cast<AgentMode>(c.mode());
   out.value.emplace(c.step(), v);
   return out;
 }

@@ -3,9 +3,6 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <google/protobuf/io/coded_stream.h>
-#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
-
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -13,6 +10,7 @@
 #include <sstream>
 
 #include "checkpoint.pb.h"
+#include "idl/proto/delimited.hpp"
 
 namespace swarm {
 namespace {
@@ -23,15 +21,6 @@ constexpr std::uint32_t kMaxFrameBytes = 1u << 20;
 
 std::string errno_text() { return std::strerror(errno); }
 
-void append_frame(std::string& out, const checkpoint::Frame& frame) {
-  std::string body;
-  frame.SerializeToString(&body);
-  google::protobuf::io::StringOutputStream stream(&out);
-  google::protobuf::io::CodedOutputStream coded(&stream);
-  coded.WriteVarint32(static_cast<std::uint32_t>(body.size()));
-  coded.WriteRaw(body.data(), static_cast<int>(body.size()));
-}
-
 /// Why `step` cannot be the journal's next frame (empty if it can).
 std::string check_step(const checkpoint::StepCommands& step, std::size_t expected, int robots) {
   if (!step.has_step() || step.step() != expected) {
@@ -40,6 +29,7 @@ std::string check_step(const checkpoint::StepCommands& step, std::size_t expecte
   for (const auto& c : step.commands()) {
     if (c.robot() >= static_cast<std::uint32_t>(robots)) return "robot " + std::to_string(c.robot()) + " out of range";
     if (!std::isfinite(c.vx()) || !std::isfinite(c.vy())) return "a velocity that is not finite";
+    if (c.mode() > static_cast<std::uint32_t>(AgentMode::kFailed)) return "an unknown agent mode";
   }
   for (std::uint32_t r : step.lost()) {
     if (r >= static_cast<std::uint32_t>(robots)) return "lost robot " + std::to_string(r) + " out of range";
@@ -51,16 +41,6 @@ std::string check_step(const checkpoint::StepCommands& step, std::size_t expecte
   return {};
 }
 
-void write_all(int fd, const std::string& data, const std::string& path) {
-  std::size_t done = 0;
-  while (done < data.size()) {
-    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) throw CheckpointError("checkpoint " + path + ": write failed: " + errno_text());
-    done += static_cast<std::size_t>(n);
-  }
-}
-
 }  // namespace
 
 CommandJournal read_command_journal(const std::string& path) {
@@ -70,18 +50,17 @@ CommandJournal read_command_journal(const std::string& path) {
   text << in.rdbuf();
   const std::string data = text.str();
 
-  google::protobuf::io::ArrayInputStream stream(data.data(), static_cast<int>(data.size()));
-  google::protobuf::io::CodedInputStream coded(&stream);
-  coded.SetTotalBytesLimit(static_cast<int>(std::min<std::size_t>(data.size() + 16, 1u << 30)));
   CommandJournal journal;
+  std::uint64_t offset = 0;
   auto next_frame = [&](checkpoint::Frame& frame) -> std::string {
-    std::uint32_t size = 0;
-    if (!coded.ReadVarint32(&size)) return "a cut frame length";
-    if (size > kMaxFrameBytes) return "a frame of " + std::to_string(size) + " bytes";
-    const auto limit = coded.PushLimit(static_cast<int>(size));
-    const bool ok = frame.ParseFromCodedStream(&coded) && coded.ConsumedEntireMessage();
-    coded.PopLimit(limit);
-    return ok ? "" : "a cut or unreadable frame";
+    switch (read_delimited(data, offset, frame, kMaxFrameBytes)) {
+      case FrameRead::kOk: return "";
+      case FrameRead::kEnd: return "no frame";
+      case FrameRead::kTooLarge: return "a frame larger than " + std::to_string(kMaxFrameBytes) + " bytes";
+      case FrameRead::kCut: return "a cut frame";
+      case FrameRead::kUnreadable: break;
+    }
+    return "an unreadable frame";
   };
 
   checkpoint::Frame frame;
@@ -99,9 +78,9 @@ CommandJournal read_command_journal(const std::string& path) {
   }
   journal.mission = header.mission();
   journal.robots = static_cast<int>(header.robots());
-  journal.good_bytes = static_cast<std::uint64_t>(coded.CurrentPosition());
+  journal.good_bytes = offset;
 
-  while (static_cast<std::uint64_t>(coded.CurrentPosition()) < data.size()) {
+  while (offset < data.size()) {
     frame.Clear();
     std::string why = next_frame(frame);
     if (why.empty() && !frame.has_step()) why = "a frame that is not a step";
@@ -113,12 +92,14 @@ CommandJournal read_command_journal(const std::string& path) {
     }
     JournalStep decided;
     decided.commands.resize(static_cast<std::size_t>(journal.robots));
-    for (const auto& c : frame.step().commands()) decided.commands[c.robot()] = VelocityCommand{Vec2{c.vx(), c.vy()}};
+    for (const auto& c : frame.step().commands()) {
+      decided.commands[c.robot()] = VelocityCommand{Vec2{c.vx(), c.vy()}, static_cast<AgentMode>(c.mode())};
+    }
     for (std::uint32_t r : frame.step().lost()) decided.lost.push_back(static_cast<RobotId>(r));
     if (frame.step().has_replicas_agree()) decided.replicas_agree = frame.step().replicas_agree();
     for (const auto& r : frame.step().returns()) decided.returns.emplace_back(static_cast<RobotId>(r.robot()), r.back());
     journal.steps.push_back(std::move(decided));
-    journal.good_bytes = static_cast<std::uint64_t>(coded.CurrentPosition());
+    journal.good_bytes = offset;
   }
   return journal;
 }
@@ -132,7 +113,7 @@ CommandJournalWriter::CommandJournalWriter(const std::string& path, const std::s
   header->set_format_version(kFormatVersion);
   header->set_mission(mission);
   header->set_robots(static_cast<std::uint32_t>(robots));
-  append_frame(pending_, frame);
+  append_delimited(pending_, frame);
   flush();
 }
 
@@ -174,13 +155,14 @@ void CommandJournalWriter::append(Step step, const JournalStep& decided) {
     c->set_robot(static_cast<std::uint32_t>(i));
     c->set_vx(commands[i]->velocity.x());
     c->set_vy(commands[i]->velocity.y());
+    if (commands[i]->mode != AgentMode::kSearching) c->set_mode(static_cast<std::uint32_t>(commands[i]->mode));
   }
-  append_frame(pending_, frame);
+  append_delimited(pending_, frame);
 }
 
 void CommandJournalWriter::flush() {
   if (pending_.empty() || fd_ < 0) return;
-  write_all(fd_, pending_, path_);
+  if (!write_fully(fd_, pending_)) throw CheckpointError("checkpoint " + path_ + ": write failed: " + errno_text());
   pending_.clear();
 }
 

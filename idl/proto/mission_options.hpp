@@ -141,6 +141,13 @@ struct MissionOptions {
     return a;
   }
 
+  /// to_args() as one line (a checkpoint and a recording name their mission by it).
+  std::string args_text() const {
+    std::string out;
+    for (const auto& a : to_args()) out += (out.empty() ? "" : " ") + a;
+    return out;
+  }
+
   /// The scenario with the overrides applied.
   /// @throws ScenarioError if the file is invalid or an override conflicts with it.
   MissionConfig load() const {

@@ -21,11 +21,14 @@ void CoverageMetrics::add_visits(const std::vector<CellIndex>& cells) {
     if (!free_[c]) continue;
     if (visits_[c]++ == 0) ++covered_cells_;
     ++total_visits_;
+    open_step_visits_.push_back(c);
   }
 }
 
 void CoverageMetrics::end_step(Step step) {
   if (!full_step_ && full()) full_step_ = step;
+  last_step_visits_.swap(open_step_visits_);
+  open_step_visits_.clear();
 }
 
 double CoverageMetrics::recovered_rate_pct() const {

@@ -30,6 +30,9 @@ class CoverageMetrics {
   std::uint32_t visits(CellIndex c) const { return visits_[c]; }
   /// The cell needs a visit (its centre lies in no static obstacle).
   bool free(CellIndex c) const { return free_[c] != 0; }
+  /// The visits counted in the step last closed by end_step (free cells, once per visit,
+  /// in counting order): what a recording stores instead of the whole map.
+  const std::vector<CellIndex>& last_step_visits() const { return last_step_visits_; }
   /// Free cells with two or more visits, in % of free cells.
   double recovered_rate_pct() const;
   /// (all visits - free cells) / free cells.
@@ -44,6 +47,8 @@ class CoverageMetrics {
   int covered_cells_ = 0;
   std::uint64_t total_visits_ = 0;
   std::optional<Step> full_step_;
+  std::vector<CellIndex> open_step_visits_;
+  std::vector<CellIndex> last_step_visits_;
 };
 
 }  // namespace swarm

@@ -84,6 +84,19 @@ class WorldSim {
   const std::vector<ObstacleTruth>& obstacles() const { return obstacles_; }
   const std::vector<TargetTruth>& targets() const { return targets_; }
   std::vector<RobotId> live_robots() const;
+  /// Start positions (m), by robot id.
+  const std::vector<Vec2>& starts() const { return starts_; }
+  /// The partition the robots search by: the owner of every grid cell (Voronoi cell of
+  /// the start positions, dead robots' cells handed over if the mission says so).
+  const std::vector<RobotId>& cell_owners() const { return owner_; }
+  /// Failures so far, in order.
+  const std::vector<RobotFailure>& failures() const { return failures_; }
+  /// First detections of targets so far, in order.
+  const std::vector<TargetDetection>& detections() const { return detections_; }
+  /// Pairs in contact now: robot-robot (lower id first), robot-target, robot-obstacle.
+  const std::set<std::pair<RobotId, RobotId>>& robot_contacts() const { return contacts_; }
+  const std::set<std::pair<RobotId, int>>& target_contacts() const { return target_contacts_; }
+  const std::set<std::pair<RobotId, int>>& obstacle_contacts() const { return obstacle_contacts_; }
   /// What robot `id` senses now.
   SensingFrame sense(RobotId id) const;
 

@@ -1,0 +1,461 @@
+#include "idl/proto/recording.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "idl/proto/delimited.hpp"
+#include "recording.pb.h"
+#include "world/core/world_sim.hpp"
+
+namespace swarm {
+namespace {
+
+constexpr std::uint32_t kFormatVersion = 1;
+/// A frame larger than this is corrupt (the owners of a 1000 x 1000 grid, run-length
+/// coded, stay far below it).
+constexpr std::uint32_t kMaxFrameBytes = 64u << 20;
+/// Limits a header must keep (beyond them it is not one of ours).
+constexpr std::uint32_t kMaxRobots = 1024;
+constexpr std::uint64_t kMaxCells = 1u << 26;
+
+std::string errno_text() { return std::strerror(errno); }
+
+const char* frame_read_text(FrameRead r) {
+  switch (r) {
+    case FrameRead::kOk: return "ok";
+    case FrameRead::kEnd: return "no frame";
+    case FrameRead::kCut: return "a cut frame";
+    case FrameRead::kTooLarge: return "a frame too large to be one";
+    case FrameRead::kUnreadable: break;
+  }
+  return "an unreadable frame";
+}
+
+recording::Header to_proto(const WorldSim& sim, Step every, const std::string& mission_args) {
+  const MissionConfig& m = sim.mission();
+  recording::Header h;
+  h.set_format_version(kFormatVersion);
+  h.set_scenario(m.name);
+  h.set_controller(m.controller.name);
+  h.set_seed(m.seed);
+  h.set_field_width(m.field.width);
+  h.set_field_height(m.field.height);
+  h.set_cell_length(sim.grid().cell_length());
+  h.set_cols(static_cast<std::uint32_t>(sim.grid().cols()));
+  h.set_rows(static_cast<std::uint32_t>(sim.grid().rows()));
+  h.set_sensing_range(m.sensing_range);
+  h.set_body_radius(m.robots.body_radius);
+  h.set_robots(static_cast<std::uint32_t>(sim.robots().size()));
+  for (std::size_t k = 0; k < sim.obstacles().size(); ++k) {
+    const ObstacleTruth& o = sim.obstacles()[k];
+    auto* p = h.add_obstacles();
+    p->set_id(o.id);
+    p->set_circle(o.start.kind == Shape::Kind::kCircle);
+    p->set_cx(o.start.centre.x());
+    p->set_cy(o.start.centre.y());
+    p->set_radius(o.start.radius);
+    for (const Vec2& v : o.start.vertices) {
+      p->add_vertices(v.x());
+      p->add_vertices(v.y());
+    }
+    p->set_moving(m.obstacles[k].motion.moving());
+  }
+  for (std::size_t k = 0; k < m.targets.size(); ++k) {
+    auto* t = h.add_targets();
+    t->set_id(m.targets[k].id);
+    t->set_x(m.targets[k].position.x());
+    t->set_y(m.targets[k].position.y());
+    t->set_body_radius(m.targets[k].body_radius);
+  }
+  h.set_ring_radius(m.trapping.enabled ? m.trapping.ring_radius : 0.0);
+  for (CellIndex c = 0; c < static_cast<CellIndex>(sim.grid().cell_count()); ++c) {
+    if (!sim.coverage().free(c)) h.add_blocked_cells(c);
+  }
+  h.set_free_cells(static_cast<std::uint32_t>(sim.coverage().free_cells()));
+  h.set_every(every);
+  h.set_mission_args(mission_args);
+  h.set_max_steps(static_cast<std::uint32_t>(m.termination.max_steps));
+  return h;
+}
+
+/// Why `h` is not a header this build can read (empty if it is).
+std::string check_header(const recording::Header& h) {
+  if (h.format_version() != kFormatVersion) {
+    return "format version " + std::to_string(h.format_version()) + ", this build reads version " +
+           std::to_string(kFormatVersion);
+  }
+  if (h.robots() == 0 || h.robots() > kMaxRobots) return "header names " + std::to_string(h.robots()) + " robots";
+  const std::uint64_t cells = std::uint64_t{h.cols()} * h.rows();
+  if (cells == 0 || cells > kMaxCells) return "header names a grid of " + std::to_string(cells) + " cells";
+  if (!(h.field_width() > 0.0) || !(h.field_height() > 0.0) || !(h.cell_length() > 0.0) ||
+      !std::isfinite(h.field_width() + h.field_height() + h.cell_length() + h.sensing_range() + h.body_radius() +
+                     h.ring_radius())) {
+    return "header has a field or cell size that is not positive and finite";
+  }
+  if (h.every() == 0) return "header has every = 0";
+  for (std::uint32_t c : h.blocked_cells()) {
+    if (c >= cells) return "blocked cell " + std::to_string(c) + " outside the grid";
+  }
+  if (std::uint64_t{h.free_cells()} + static_cast<std::uint64_t>(h.blocked_cells_size()) != cells) {
+    return "header's free and blocked cells do not make up its grid";
+  }
+  for (const auto& o : h.obstacles()) {
+    if (o.vertices_size() % 2 != 0 || (!o.circle() && o.vertices_size() < 6)) {
+      return "obstacle " + std::to_string(o.id()) + " has a bad polygon";
+    }
+  }
+  return "";
+}
+
+RecordingHeader from_proto(const recording::Header& h) {
+  RecordingHeader out;
+  out.scenario = h.scenario();
+  out.controller = h.controller();
+  out.seed = h.seed();
+  out.field_width = h.field_width();
+  out.field_height = h.field_height();
+  out.cell_length = h.cell_length();
+  out.cols = static_cast<int>(h.cols());
+  out.rows = static_cast<int>(h.rows());
+  out.sensing_range = h.sensing_range();
+  out.body_radius = h.body_radius();
+  out.robots = static_cast<int>(h.robots());
+  for (const auto& o : h.obstacles()) {
+    RecordedObstacle r;
+    r.id = o.id();
+    r.moving = o.moving();
+    r.shape.kind = o.circle() ? Shape::Kind::kCircle : Shape::Kind::kPolygon;
+    r.shape.centre = Vec2(o.cx(), o.cy());
+    r.shape.radius = o.radius();
+    for (int i = 0; i + 1 < o.vertices_size(); i += 2) r.shape.vertices.emplace_back(o.vertices(i), o.vertices(i + 1));
+    out.obstacles.push_back(std::move(r));
+  }
+  for (const auto& t : h.targets()) out.targets.push_back(RecordedTarget{t.id(), Vec2(t.x(), t.y()), t.body_radius()});
+  out.ring_radius = h.ring_radius();
+  out.blocked_cells.assign(h.blocked_cells().begin(), h.blocked_cells().end());
+  out.free_cells = static_cast<int>(h.free_cells());
+  out.every = h.every();
+  out.mission_args = h.mission_args();
+  out.max_steps = h.max_steps();
+  return out;
+}
+
+/// Why `s` cannot follow `previous` in a recording of `h` (empty if it can).
+std::string check_step(const recording::Step& s, const RecordingHeader& h, const std::vector<RecordedStep>& previous) {
+  if (!previous.empty() && s.step() <= previous.back().step) {
+    return "step " + std::to_string(s.step()) + " after step " + std::to_string(previous.back().step);
+  }
+  if (s.robots_size() != h.robots) return "step " + std::to_string(s.step()) + " lists " +
+                                          std::to_string(s.robots_size()) + " robots";
+  const auto cells = static_cast<std::uint32_t>(h.cols * h.rows);
+  for (std::uint32_t c : s.visits()) {
+    if (c >= cells) return "step " + std::to_string(s.step()) + " visits cell " + std::to_string(c);
+  }
+  for (const auto& r : s.robots()) {
+    if (!std::isfinite(r.x()) || !std::isfinite(r.y()) || !std::isfinite(r.heading())) {
+      return "step " + std::to_string(s.step()) + " has a robot pose that is not finite";
+    }
+    if (r.mode() > static_cast<std::uint32_t>(AgentMode::kFailed)) {
+      return "step " + std::to_string(s.step()) + " has an unknown mode";
+    }
+  }
+  if (s.targets_size() != 2 * static_cast<int>(h.targets.size())) {
+    return "step " + std::to_string(s.step()) + " lists " + std::to_string(s.targets_size() / 2) + " targets";
+  }
+  const auto moving = std::count_if(h.obstacles.begin(), h.obstacles.end(), [](const auto& o) { return o.moving; });
+  if (s.obstacles_size() != 2 * moving) return "step " + std::to_string(s.step()) + " has the wrong obstacle count";
+  if (s.owner_runs_size() % 2 != 0) return "step " + std::to_string(s.step()) + " has a cut owner map";
+  std::uint64_t covered = 0;
+  for (int i = 1; i < s.owner_runs_size(); i += 2) {
+    if (s.owner_runs(i - 1) >= static_cast<std::uint32_t>(h.robots)) return "an owner out of range";
+    covered += s.owner_runs(i);
+  }
+  if (s.owner_runs_size() > 0 && covered != cells) return "step " + std::to_string(s.step()) + " has a cut owner map";
+  if (previous.empty() && s.owner_runs_size() == 0) return "the first step has no owner map";
+  return "";
+}
+
+RecordedStep from_proto(const recording::Step& s) {
+  RecordedStep out;
+  out.step = s.step();
+  for (const auto& r : s.robots()) {
+    out.robots.push_back(
+        RecordedRobot{Pose2{Vec2(r.x(), r.y()), r.heading()}, static_cast<AgentMode>(r.mode()), r.alive()});
+  }
+  out.visits.assign(s.visits().begin(), s.visits().end());
+  for (int i = 0; i + 1 < s.targets_size(); i += 2) out.targets.emplace_back(s.targets(i), s.targets(i + 1));
+  for (int i = 0; i + 1 < s.obstacles_size(); i += 2) out.obstacles.emplace_back(s.obstacles(i), s.obstacles(i + 1));
+  for (const auto& e : s.events()) {
+    out.events.push_back(
+        RecordedEvent{static_cast<RecordedEvent::Kind>(e.kind()), e.step(), e.robot(), e.other(), e.text()});
+  }
+  if (s.owner_runs_size() > 0) {
+    std::vector<RobotId> owners;
+    for (int i = 1; i < s.owner_runs_size(); i += 2) {
+      owners.insert(owners.end(), s.owner_runs(i), static_cast<RobotId>(s.owner_runs(i - 1)));
+    }
+    out.owners = std::move(owners);
+  }
+  out.covered_cells = static_cast<int>(s.covered_cells());
+  return out;
+}
+
+std::string read_file(const std::string& path, std::uint64_t from) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  in.seekg(static_cast<std::streamoff>(from));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+const char* event_kind_name(RecordedEvent::Kind kind) {
+  switch (kind) {
+    case RecordedEvent::Kind::kFailure: return "failure";
+    case RecordedEvent::Kind::kReturn: return "return";
+    case RecordedEvent::Kind::kRobotContact: return "robot_contact";
+    case RecordedEvent::Kind::kTargetContact: return "target_contact";
+    case RecordedEvent::Kind::kObstacleContact: return "obstacle_contact";
+    case RecordedEvent::Kind::kDetection: break;
+  }
+  return "detection";
+}
+
+ReplayState::ReplayState(const RecordingHeader& header)
+    : header_(header),
+      free_(static_cast<std::size_t>(header.cols * header.rows), 1),
+      visits_(free_.size(), 0),
+      owners_(free_.size(), 0) {
+  for (CellIndex c : header.blocked_cells) free_[c] = 0;
+}
+
+void ReplayState::apply(const RecordedStep& step) {
+  for (CellIndex c : step.visits) {
+    if (c >= visits_.size() || !free_[c]) continue;
+    if (visits_[c]++ == 0) ++covered_;
+    ++total_visits_;
+  }
+  if (step.owners && step.owners->size() == owners_.size()) owners_ = *step.owners;
+  if (!full_step_ && covered_ == header_.free_cells) full_step_ = step.step;
+  current_ = &step;
+}
+
+double ReplayState::coverage_pct() const { return header_.free_cells > 0 ? 100.0 * covered_ / header_.free_cells : 0.0; }
+
+double ReplayState::recovered_rate_pct() const {
+  if (header_.free_cells == 0) return 0.0;
+  int twice = 0;
+  for (std::size_t c = 0; c < visits_.size(); ++c) twice += free_[c] && visits_[c] >= 2 ? 1 : 0;
+  return 100.0 * twice / header_.free_cells;
+}
+
+double ReplayState::redundancy() const {
+  if (header_.free_cells == 0) return 0.0;
+  return (static_cast<double>(total_visits_) - header_.free_cells) / header_.free_cells;
+}
+
+std::size_t RecordingTail::poll(Recording& into) {
+  if (broken_) return 0;
+  std::ifstream probe(path_, std::ios::binary);
+  if (!probe) return 0;  // not written yet
+  probe.close();
+  pending_ += read_file(path_, offset_ + pending_.size());
+  std::uint64_t at = 0;
+  std::size_t added = 0;
+  recording::Frame frame;
+  for (;;) {
+    frame.Clear();
+    const FrameRead r = read_delimited(pending_, at, frame, kMaxFrameBytes);
+    if (r == FrameRead::kEnd || r == FrameRead::kCut) break;
+    std::string why;
+    if (r != FrameRead::kOk) why = frame_read_text(r);
+    if (why.empty() && !header_read_) {
+      if (!frame.has_header()) throw RecordingError("recording " + path_ + ": first frame is not a header");
+      why = check_header(frame.header());
+      if (!why.empty()) throw RecordingError("recording " + path_ + ": " + why);
+      into.header = from_proto(frame.header());
+      header_read_ = true;
+      continue;
+    }
+    if (why.empty() && frame.has_step()) why = check_step(frame.step(), into.header, into.steps);
+    if (why.empty() && frame.has_header()) why = "a second header";
+    if (why.empty() && into.summary_json) why = "a frame after the summary";
+    if (!why.empty()) {
+      into.warning = "recording " + path_ + ": read up to step " +
+                     (into.steps.empty() ? std::string("none") : std::to_string(into.steps.back().step)) +
+                     "; dropped the rest (" + why + " at byte " + std::to_string(offset_ + at) + ")";
+      broken_ = true;
+      break;
+    }
+    if (frame.has_step()) {
+      into.steps.push_back(from_proto(frame.step()));
+      ++added;
+    } else if (frame.has_summary()) {
+      into.summary_json = frame.summary().json();
+    }
+  }
+  offset_ += at;
+  pending_.erase(0, at);
+  return added;
+}
+
+Recording read_recording(const std::string& path) {
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw RecordingError("recording " + path + ": cannot be read: " + errno_text());
+  }
+  Recording rec;
+  RecordingTail tail(path);
+  tail.poll(rec);
+  if (!tail.header_read()) throw RecordingError("recording " + path + ": no complete header: not a recording");
+  if (!tail.broken() && !rec.summary_json) {
+    rec.warning = "recording " + path + ": ends at step " +
+                  (rec.steps.empty() ? std::string("none") : std::to_string(rec.steps.back().step)) +
+                  " without a summary (the run did not end, or the file is cut)";
+  }
+  return rec;
+}
+
+RunRecorder::RunRecorder(const std::string& path, const WorldSim& sim, Step every, const std::string& mission_args)
+    : path_(path), every_(every) {
+  if (every == 0) throw RecordingError("recording " + path + ": --record-every must be at least 1");
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw RecordingError("recording " + path + ": cannot be written: " + errno_text());
+  recording::Frame frame;
+  *frame.mutable_header() = to_proto(sim, every, mission_args);
+  std::string bytes;
+  append_delimited(bytes, frame);
+  write(bytes);
+  modes_.assign(sim.robots().size(), AgentMode::kSearching);
+  alive_.assign(sim.robots().size(), true);
+  collect(sim);
+  write_step(sim);
+}
+
+RunRecorder::~RunRecorder() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void RunRecorder::record(const WorldSim& sim, const std::vector<std::optional<VelocityCommand>>& commands) {
+  for (std::size_t i = 0; i < commands.size() && i < modes_.size(); ++i) {
+    if (commands[i]) modes_[i] = commands[i]->mode;
+  }
+  collect(sim);
+  if (sim.step() % every_ == 0 || sim.done()) write_step(sim);
+}
+
+void RunRecorder::write_current(const WorldSim& sim) {
+  if (!any_written_ || last_written_ != sim.step()) write_step(sim);
+}
+
+void RunRecorder::finish(const RunSummary& summary) {
+  recording::Frame frame;
+  frame.mutable_summary()->set_json(to_json(summary));
+  std::string bytes;
+  append_delimited(bytes, frame);
+  write(bytes);
+}
+
+void RunRecorder::collect(const WorldSim& sim) {
+  const Step k = sim.step();
+  const auto& visits = sim.coverage().last_step_visits();
+  visits_.insert(visits_.end(), visits.begin(), visits.end());
+  using Kind = RecordedEvent::Kind;
+  for (; failures_seen_ < sim.failures().size(); ++failures_seen_) {
+    const RobotFailure& f = sim.failures()[failures_seen_];
+    events_.push_back(RecordedEvent{Kind::kFailure, static_cast<Step>(f.step), f.robot, -1, f.kind});
+    owners_may_change_ = true;
+  }
+  for (const auto& r : sim.robots()) {
+    if (r.alive && !alive_[r.id]) events_.push_back(RecordedEvent{Kind::kReturn, k, r.id, -1, ""});
+    if (r.alive != alive_[r.id]) owners_may_change_ = true;
+    alive_[r.id] = r.alive;
+  }
+  for (; detections_seen_ < sim.detections().size(); ++detections_seen_) {
+    const TargetDetection& d = sim.detections()[detections_seen_];
+    events_.push_back(RecordedEvent{Kind::kDetection, static_cast<Step>(d.step), d.robot_id, d.target_id, ""});
+  }
+  // Contacts are events when they begin (as the summary counts them).
+  for (const auto& pair : sim.robot_contacts()) {
+    if (!robot_contacts_.count(pair)) events_.push_back(RecordedEvent{Kind::kRobotContact, k, pair.first, pair.second, ""});
+  }
+  for (const auto& pair : sim.target_contacts()) {
+    if (!target_contacts_.count(pair)) events_.push_back(RecordedEvent{Kind::kTargetContact, k, pair.first, pair.second, ""});
+  }
+  for (const auto& pair : sim.obstacle_contacts()) {
+    if (!obstacle_contacts_.count(pair)) {
+      events_.push_back(RecordedEvent{Kind::kObstacleContact, k, pair.first, pair.second, ""});
+    }
+  }
+  robot_contacts_ = sim.robot_contacts();
+  target_contacts_ = sim.target_contacts();
+  obstacle_contacts_ = sim.obstacle_contacts();
+}
+
+void RunRecorder::write_step(const WorldSim& sim) {
+  recording::Frame frame;
+  auto* s = frame.mutable_step();
+  s->set_step(sim.step());
+  for (std::size_t i = 0; i < sim.robots().size(); ++i) {
+    const RobotTruth& r = sim.robots()[i];
+    auto* p = s->add_robots();
+    p->set_x(r.pose.position.x());
+    p->set_y(r.pose.position.y());
+    p->set_heading(r.pose.heading);
+    p->set_mode(static_cast<std::uint32_t>(r.alive ? modes_[i] : AgentMode::kFailed));
+    p->set_alive(r.alive);
+  }
+  s->mutable_visits()->Add(visits_.begin(), visits_.end());
+  visits_.clear();
+  for (const auto& t : sim.targets()) {
+    s->add_targets(t.position().x());
+    s->add_targets(t.position().y());
+  }
+  for (std::size_t k = 0; k < sim.obstacles().size(); ++k) {
+    if (!sim.mission().obstacles[k].motion.moving()) continue;
+    s->add_obstacles(sim.obstacles()[k].motion.position.x());
+    s->add_obstacles(sim.obstacles()[k].motion.position.y());
+  }
+  for (const auto& e : events_) {
+    auto* p = s->add_events();
+    p->set_kind(static_cast<recording::Event::Kind>(e.kind));
+    p->set_step(e.step);
+    p->set_robot(e.robot);
+    p->set_other(e.other);
+    p->set_text(e.text);
+  }
+  events_.clear();
+  if (owners_may_change_ && sim.cell_owners() != owners_written_) {
+    const auto& owners = sim.cell_owners();
+    for (std::size_t c = 0; c < owners.size();) {
+      std::size_t end = c;
+      while (end < owners.size() && owners[end] == owners[c]) ++end;
+      s->add_owner_runs(owners[c]);
+      s->add_owner_runs(static_cast<std::uint32_t>(end - c));
+      c = end;
+    }
+    owners_written_ = owners;
+  }
+  owners_may_change_ = false;
+  s->set_covered_cells(static_cast<std::uint32_t>(sim.coverage().covered_cells()));
+  std::string bytes;
+  append_delimited(bytes, frame);
+  write(bytes);
+  last_written_ = sim.step();
+  any_written_ = true;
+}
+
+void RunRecorder::write(const std::string& frame) {
+  if (!write_fully(fd_, frame)) throw RecordingError("recording " + path_ + ": write failed: " + errno_text());
+}
+
+}  // namespace swarm
