@@ -17,8 +17,9 @@ add_executable(swarm_unit_tests
   unit/test_checkpoint.cpp
   unit/test_rejoin.cpp
   unit/test_recording.cpp
+  unit/test_render.cpp
 )
-target_link_libraries(swarm_unit_tests PRIVATE swarm_agent_core swarm_world_core swarm_scenario_io swarm_idl swarm_deploy
+target_link_libraries(swarm_unit_tests PRIVATE swarm_agent_core swarm_world_core swarm_scenario_io swarm_idl swarm_deploy swarm_render_core
                       GTest::gtest_main)
 target_compile_options(swarm_unit_tests PRIVATE ${SWARM_WARNINGS})
 include(GoogleTest)

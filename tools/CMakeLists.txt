@@ -2,3 +2,5 @@
 add_executable(swarm_hostile hostile/main.cpp)
 target_link_libraries(swarm_hostile PRIVATE swarm_idl swarm_scenario_io CLI11::CLI11 spdlog::spdlog)
 target_compile_options(swarm_hostile PRIVATE ${SWARM_WARNINGS})
+
+add_subdirectory(render)

@@ -231,7 +231,7 @@ const char* event_kind_name(RecordedEvent::Kind kind) {
 }
 
 ReplayState::ReplayState(const RecordingHeader& header)
-    : header_(header),
+    : header_(&header),
       free_(static_cast<std::size_t>(header.cols * header.rows), 1),
       visits_(free_.size(), 0),
       owners_(free_.size(), 0) {
@@ -245,22 +245,22 @@ void ReplayState::apply(const RecordedStep& step) {
     ++total_visits_;
   }
   if (step.owners && step.owners->size() == owners_.size()) owners_ = *step.owners;
-  if (!full_step_ && covered_ == header_.free_cells) full_step_ = step.step;
+  if (!full_step_ && covered_ == header_->free_cells) full_step_ = step.step;
   current_ = &step;
 }
 
-double ReplayState::coverage_pct() const { return header_.free_cells > 0 ? 100.0 * covered_ / header_.free_cells : 0.0; }
+double ReplayState::coverage_pct() const { return header_->free_cells > 0 ? 100.0 * covered_ / header_->free_cells : 0.0; }
 
 double ReplayState::recovered_rate_pct() const {
-  if (header_.free_cells == 0) return 0.0;
+  if (header_->free_cells == 0) return 0.0;
   int twice = 0;
   for (std::size_t c = 0; c < visits_.size(); ++c) twice += free_[c] && visits_[c] >= 2 ? 1 : 0;
-  return 100.0 * twice / header_.free_cells;
+  return 100.0 * twice / header_->free_cells;
 }
 
 double ReplayState::redundancy() const {
-  if (header_.free_cells == 0) return 0.0;
-  return (static_cast<double>(total_visits_) - header_.free_cells) / header_.free_cells;
+  if (header_->free_cells == 0) return 0.0;
+  return (static_cast<double>(total_visits_) - header_->free_cells) / header_->free_cells;
 }
 
 std::size_t RecordingTail::poll(Recording& into) {

@@ -137,7 +137,7 @@ class ReplayState {
   std::optional<Step> full_coverage_step() const { return full_step_; }
 
  private:
-  const RecordingHeader& header_;
+  const RecordingHeader* header_;
   std::vector<std::uint8_t> free_;
   std::vector<std::uint32_t> visits_;
   std::vector<RobotId> owners_;

@@ -1,0 +1,26 @@
+#pragma once
+/// Plots of a recorded run and of the experiment suite's tables.
+#include <ostream>
+#include <string>
+
+#include "idl/proto/recording.hpp"
+
+namespace swarm::render {
+
+/// coverage.EXT (coverage % against step) and visits.EXT (histogram of visits per free
+/// cell at the end) in `dir`; `ext` is png or svg.
+/// @throws std::runtime_error if a file cannot be written.
+void write_run_plots(const Recording& rec, const std::string& dir, const std::string& ext);
+
+/// Prints the metrics rebuilt from the frames (`state`: every step applied) beside the
+/// recorded summary's. @returns false if they differ.
+bool report_against_summary(const Recording& rec, const ReplayState& state, std::ostream& out);
+
+/// The plot beside a table of scripts/bench (its JSON, e.g. out/bench_E1.json): for E1,
+/// steps to full coverage and re-covered rate against the number of robots, mean and
+/// standard deviation over the seeds, with the paper's values (Fig. 6).
+/// @throws std::invalid_argument if the JSON is not a bench result this knows how to
+/// plot (naming the file and the field), std::runtime_error if writing fails.
+void write_bench_plot(const std::string& json_path, const std::string& out_path);
+
+}  // namespace swarm::render
