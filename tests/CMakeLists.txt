@@ -18,9 +18,11 @@ add_executable(swarm_unit_tests
   unit/test_rejoin.cpp
   unit/test_recording.cpp
   unit/test_render.cpp
+  unit/test_view_server.cpp
 )
-target_link_libraries(swarm_unit_tests PRIVATE swarm_agent_core swarm_world_core swarm_scenario_io swarm_idl swarm_deploy swarm_render_core
+target_link_libraries(swarm_unit_tests PRIVATE swarm_agent_core swarm_world_core swarm_scenario_io swarm_idl swarm_deploy swarm_render_core swarm_view
                       GTest::gtest_main)
+target_link_libraries(swarm_unit_tests PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 target_compile_options(swarm_unit_tests PRIVATE ${SWARM_WARNINGS})
 include(GoogleTest)
 gtest_discover_tests(swarm_unit_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
@@ -32,7 +34,7 @@ foreach(name five_agents_full_coverage same_seed_same_summary multiprocess_equal
         trapping_8_agents kill_during_trapping obstacles_6_agents kill_during_search hostile_samples_are_rejected
         stop_during_search world_kill_and_resume resume_refuses_bad_checkpoints
         unscheduled_kill_is_taken_over unscheduled_stop_is_declared_lost
-        stopped_until_the_end_is_no_failure agent_restart_rejoins rejoin_by_hand)
+        stopped_until_the_end_is_no_failure agent_restart_rejoins rejoin_by_hand record_and_render)
   add_test(NAME process.${name}
            COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
                    --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
@@ -43,6 +45,16 @@ add_test(NAME process.partition_heals
          COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} partition_heals --bin-dir $<TARGET_FILE_DIR:swarm_launch>
                  --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
 set_tests_properties(process.partition_heals PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+
+# The live view in headless Chromium (scripts/setup --test installs it; "skipped", exit 77,
+# without it); screenshots go to build/tests/artifacts.
+foreach(name live_view_in_browser replay_in_browser)
+  add_test(NAME browser.${name}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/process/browser_tests.py ${name}
+                   --bin-dir $<TARGET_FILE_DIR:swarm_launch> --scenarios ${PROJECT_SOURCE_DIR}/scenarios
+                   --artifacts ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
+  set_tests_properties(browser.${name} PROPERTIES TIMEOUT 150 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+endforeach()
 
 # The benchmark suite itself runs (one seed of each fast experiment), so a broken
 # scripts/bench cannot hide until someone needs its numbers.

@@ -1,17 +1,22 @@
 // swarm_world: the simulator process. Runs one mission in lockstep with the agents over
 // DDS and writes the ground-truth summary.
 #include <CLI/CLI.hpp>
+#include <unistd.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <memory>
+#include <thread>
 #include <iostream>
 
 #include "common/stop_on_signal.hpp"
 #include "idl/proto/mission_options.hpp"
+#include "deploy/view/view_server.hpp"
 #include "world/world_node.hpp"
 
 
@@ -30,6 +35,8 @@ int main(int argc, char** argv) {
   swarm::Step checkpoint_every = 32;
   std::string record;
   swarm::Step record_every = 1;
+  int http_port = -1;
+  std::string http_host = "127.0.0.1";
   app.add_option("--qos", qos_file, "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
   app.add_flag("--progress-lines", machine_progress, "print 'progress STEP PCT LIVE' lines on stdout (for the launcher)");
@@ -53,6 +60,12 @@ int main(int argc, char** argv) {
   app.add_option("--record-every", record_every, "a step frame of the recording every this many steps (visits and "
                                                  "events in between are kept)")
       ->check(CLI::Range(swarm::Step{1}, swarm::Step{100000}));
+  app.add_option("--http", http_port,
+                 "serve the live view of this run at http://127.0.0.1:PORT/ (0: any free port, printed); it reads "
+                 "the recording (--record, or a temporary one); agents are killed from the page only under "
+                 "swarm_launch --view")
+      ->check(CLI::Range(0, 65535));
+  app.add_option("--http-host", http_host, "address the live view listens on (default loopback only)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   CLI11_PARSE(app, argc, argv);
@@ -73,6 +86,17 @@ int main(int argc, char** argv) {
     options.resume_path = resume;
     options.record_path = record;
     options.record_every = record_every;
+    std::unique_ptr<swarm::ViewServer> view;
+    if (http_port >= 0) {
+      if (options.record_path.empty()) {
+        options.record_path = (std::filesystem::temp_directory_path() /
+                               ("swarm_world_" + std::to_string(getpid()) + "_view.pb")).string();
+      }
+      std::filesystem::remove(options.record_path);
+      view = std::make_unique<swarm::ViewServer>(
+          swarm::ViewOptions{http_host, http_port, options.record_path, false, {}});
+      std::cerr << "live view: " << view->url() << std::endl;
+    }
     options.mission_args = mission_options.args_text();
     if (machine_progress) {
       options.progress = [](swarm::Step k, double pct, int live) {
@@ -100,6 +124,10 @@ int main(int argc, char** argv) {
     int code = 0;
     if (mission.termination.require_full_coverage && !summary.full_coverage) code = 3;
     if (mission.trapping.enabled && mission.trapping.hold_steps > 0 && !summary.time_to_trap) code = 3;
+    if (view) {
+      std::this_thread::sleep_for(std::chrono::seconds(1));  // the page gets the last frames and the summary
+      if (record.empty()) std::filesystem::remove(options.record_path);
+    }
     swarm::dds::exit_without_teardown(code);
   } catch (const swarm::RecordingError& e) {
     spdlog::error("{}", e.what());

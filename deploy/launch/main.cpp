@@ -10,11 +10,15 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <mutex>
+#include <thread>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "deploy/inproc_driver.hpp"
 #include "deploy/local_launcher.hpp"
 #include "deploy/progress.hpp"
+#include "deploy/view/view_server.hpp"
 #include "idl/proto/recording.hpp"
 #include "idl/proto/mission_options.hpp"
 
@@ -30,6 +34,25 @@ std::string own_dir() {
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   return ec ? std::string(".") : exe.parent_path().string();
 }
+
+/// Kills asked for by the live view's page (its HTTP threads), taken by the launcher's loop.
+class KillRequests {
+ public:
+  std::string ask(int id) {
+    std::lock_guard lock(mutex_);
+    pending_.push_back(id);
+    return "killing robot " + std::to_string(id) + "'s agent (SIGKILL): the world declares it lost once its lease "
+           "expires (about 1 s), and the others take over";
+  }
+  std::vector<int> take() {
+    std::lock_guard lock(mutex_);
+    return std::exchange(pending_, {});
+  }
+
+ private:
+  std::mutex mutex_;
+  std::vector<int> pending_;
+};
 
 enum ExitCode { kOk = 0, kError = 1, kBadInput = 2, kIncomplete = 3, kRunFailed = 4, kInterrupted = 130 };
 
@@ -50,6 +73,11 @@ int main(int argc, char** argv) {
   std::optional<swarm::Step> kill_world_at;
   std::string record;
   swarm::Step record_every = 1;
+  bool live_view = false;
+  int view_port = 8765;
+  std::string view_host = "127.0.0.1";
+  double view_linger_s = 2.0;
+  int step_period_ms = -1;
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
   app.add_option("--processes-json", processes_json, "write the PIDs of the world and agent processes to this file");
   app.add_flag("--inproc", inproc, "run agents and world in this process, without DDS (same result)");
@@ -69,6 +97,17 @@ int main(int argc, char** argv) {
                  "draws it)");
   app.add_option("--record-every", record_every, "a step frame of the recording every this many steps")
       ->check(CLI::Range(swarm::Step{1}, swarm::Step{100000}));
+  app.add_flag("--view", live_view,
+               "serve a live view of the run (a web page: field, robots, coverage, a kill button) at "
+               "http://127.0.0.1:8765/; the steps are paced (--step-period-ms, default 20 with --view)");
+  app.add_option("--view-port", view_port, "port of the live view (0: any free one, printed)")->check(CLI::Range(0, 65535));
+  app.add_option("--view-host", view_host, "address the live view listens on (default loopback only)");
+  app.add_option("--view-linger", view_linger_s, "seconds the live view stays up after the run ends")
+      ->check(CLI::Range(0.0, 86400.0));
+  app.add_option("--step-period-ms", step_period_ms,
+                 "start a world step at most every this many ms (wall-clock pacing to watch a run; the results do "
+                 "not change); default 0, or 20 with --view")
+      ->check(CLI::Range(0, 60000));
   CLI11_PARSE(app, argc, argv);
   spdlog::set_default_logger(spdlog::stderr_color_mt("launch"));
 
@@ -87,6 +126,35 @@ int main(int argc, char** argv) {
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  // The live view reads the run's recording as it grows: --record's file, or a temporary one.
+  const bool temporary_recording = live_view && record.empty();
+  if (temporary_recording) {
+    record = (std::filesystem::temp_directory_path() / ("swarm_launch_" + std::to_string(getpid()) + "_view.pb")).string();
+  }
+  if (step_period_ms < 0) step_period_ms = live_view && !inproc ? 20 : 0;
+  KillRequests kill_requests;
+  std::unique_ptr<swarm::ViewServer> view;
+  if (live_view) {
+    std::filesystem::remove(record);  // a file of an earlier run is not this run
+    swarm::ViewOptions options;
+    options.host = view_host;
+    options.port = view_port;
+    options.recording_path = record;
+    if (!inproc) options.kill = [&kill_requests](int id) { return kill_requests.ask(id); };
+    try {
+      view = std::make_unique<swarm::ViewServer>(options);
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+      return kBadInput;
+    }
+    std::cerr << "live view: " << view->url() << std::endl;
+  }
+  struct RemoveOnExit {
+    std::string path;
+    ~RemoveOnExit() {
+      if (!path.empty()) std::filesystem::remove(path);
+    }
+  } const remove_recording{temporary_recording ? record : std::string()};
 
   try {
     swarm::ProgressBar bar(!quiet, mission.robots.count, mission.termination.max_steps);
@@ -118,6 +186,8 @@ int main(int argc, char** argv) {
       if (!record.empty()) {
         plan.world_args = {"--record", record, "--record-every", std::to_string(record_every)};
       }
+      if (step_period_ms > 0) plan.world_args.insert(plan.world_args.end(), {"--step-period-ms", std::to_string(step_period_ms)});
+      if (view) plan.take_kill_requests = [&kill_requests] { return kill_requests.take(); };
       if (!qos_file.empty()) plan.child_args.insert(plan.child_args.end(), {"--qos", qos_file});
       const auto result = swarm::launch_local(plan, progress, g_interrupted);
       bar.finish();
@@ -138,6 +208,14 @@ int main(int argc, char** argv) {
       }
     }
     bar.finish();
+    if (view) {
+      std::cerr << "live view: the run ended; it stays at " << view->url() << " for " << view_linger_s << " s"
+                << std::endl;
+      const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(view_linger_s);
+      while (std::chrono::steady_clock::now() < until && !g_interrupted) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    }
     std::cout << "Summary (" << summary.driver << ")\n" << swarm::to_table(summary);
     if (!summary_json.empty()) {
       std::ofstream out(summary_json);

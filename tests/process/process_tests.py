@@ -8,6 +8,7 @@ and no shared-memory file is left behind.  Usage: process_tests.py NAME --bin-di
 import argparse
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -626,6 +627,58 @@ def agent_restart_rejoins(r):
 SKIPPED = 77  # ctest SKIP_RETURN_CODE
 
 
+def record_and_render(r):
+    """5 agent processes record their run (--record): the recording replays to the
+    summary the launcher printed, swarm_render draws it (pictures, sheet, plots, and a video
+    when ffmpeg is installed); a cut copy is drawn up to its last frame with a warning, and
+    a file that is no recording is refused by name."""
+    domain = 74
+    shm_before = shm_files()
+    record = os.path.join(r.tmp, "run.pb")
+    rc, log, summary, _ = r.run(["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--record", record])
+    if rc != 0 or summary is None:
+        fail(f"exit code {rc}\n{log}")
+    check_clean(domain, shm_before)
+    render = os.path.join(os.path.dirname(r.launch), "swarm_render")
+    out = os.path.join(r.tmp, "pictures")
+    has_ffmpeg = shutil.which("ffmpeg") is not None
+    p = subprocess.run([render, record, "--out", out, "--steps", "0,40,end", "--video", "mp4" if has_ffmpeg else "none"],
+                       capture_output=True, text=True, timeout=120)
+    if p.returncode != 0:
+        fail(f"swarm_render exit code {p.returncode}\n{p.stdout}\n{p.stderr}")
+    require_in_log(p.stdout, "recorded summary", ": the same")
+    last = summary["steps"]
+    wanted = ["step_000000.png", "step_000040.svg", f"step_{last:06d}.png", "sheet.png", "sheet.svg", "coverage.png",
+              "visits.png"] + (["run.mp4"] if has_ffmpeg else [])
+    for name in wanted:
+        path = os.path.join(out, name)
+        if not os.path.exists(path) or os.path.getsize(path) < 1000:
+            fail(f"swarm_render did not write {name} (files: {sorted(os.listdir(out))})")
+    with open(os.path.join(out, "sheet.png"), "rb") as f:
+        if f.read(8) != b"\x89PNG\r\n\x1a\n":
+            fail("sheet.png is not a PNG")
+    # A recording cut in the middle (a crashed run): drawn up to its last frame.
+    with open(record, "rb") as f:
+        data = f.read()
+    cut = os.path.join(r.tmp, "cut.pb")
+    with open(cut, "wb") as f:
+        f.write(data[: len(data) // 2])
+    p = subprocess.run([render, cut, "--out", os.path.join(r.tmp, "cut"), "--video", "none", "--format", "png"],
+                       capture_output=True, text=True, timeout=60)
+    if p.returncode != 0:
+        fail(f"swarm_render of a cut recording: exit code {p.returncode}\n{p.stderr}")
+    require_in_log(p.stderr, "without a summary")
+    require_in_log(p.stdout, "no summary recorded")
+    bad = os.path.join(r.tmp, "bad.pb")
+    with open(bad, "w") as f:
+        f.write("this is not a recording\n" * 20)
+    p = subprocess.run([render, bad, "--out", os.path.join(r.tmp, "bad")], capture_output=True, text=True, timeout=30)
+    if p.returncode != 2 or bad not in p.stderr:
+        fail(f"a file that is no recording: exit code {p.returncode} (2 expected), stderr {p.stderr!r}")
+    print(f"recorded {os.path.getsize(record)} bytes for {last} steps; rendered {len(wanted)} files"
+          + ("" if has_ffmpeg else " (no ffmpeg: no video)"))
+
+
 def skip(why):
     print("skipped: " + why)
     sys.exit(SKIPPED)
@@ -812,7 +865,7 @@ def main():
                                      world_kill_and_resume, resume_refuses_bad_checkpoints,
                                      unscheduled_kill_is_taken_over, unscheduled_stop_is_declared_lost,
                                      stopped_until_the_end_is_no_failure, agent_restart_rejoins,
-                                     partition_heals, rejoin_by_hand)}
+                                     partition_heals, rejoin_by_hand, record_and_render)}
     if a.test not in tests:
         fail(f"unknown test {a.test}; known: {', '.join(tests)}")
     runner = Runner(a.bin_dir, a.scenarios)

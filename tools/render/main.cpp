@@ -5,12 +5,16 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <thread>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <set>
 
+#include "deploy/view/view_server.hpp"
 #include "tools/render/core/picture.hpp"
 #include "tools/render/core/plot.hpp"
 #include "tools/render/core/run_plots.hpp"
@@ -57,6 +61,23 @@ bool on_path(const std::string& program) {
   return std::system(("command -v " + program + " > /dev/null 2>&1").c_str()) == 0;
 }
 
+std::atomic<bool> g_interrupted{false};  // only for the signal handler
+
+void on_signal(int) { g_interrupted = true; }
+
+/// Serves `path` to the live view until Ctrl-C. @returns the exit code.
+int serve_replay(const std::string& path, const std::string& host, int port) {
+  const swarm::Recording rec = swarm::read_recording(path);  // refuses what is not a recording
+  if (!rec.warning.empty()) spdlog::warn("{}", rec.warning);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const swarm::ViewServer view(swarm::ViewOptions{host, port, path, true, {}});
+  std::cerr << "replay of " << path << " (" << rec.steps.size() << " frames): " << view.url() << "  (Ctrl-C ends)"
+            << std::endl;
+  while (!g_interrupted) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -73,9 +94,15 @@ int main(int argc, char** argv) {
   int fps = 20;
   int video_frames = 150;
   std::string bench_json;
+  bool replay = false;
+  int http_port = 8765;
+  std::string http_host = "127.0.0.1";
   app.add_option("recording", recording_path, "the recording (swarm_launch --record FILE)")->check(CLI::ExistingFile);
-  app.add_option("--out", out_dir, "folder for the pictures (created if needed); with --bench-plot, the plot's file")
-      ->required();
+  app.add_option("--out", out_dir, "folder for the pictures (created if needed); with --bench-plot, the plot's file");
+  app.add_flag("--replay", replay, "serve the recording to the live view's page (play, pause, seek) at "
+                                   "http://127.0.0.1:8765/ until Ctrl-C");
+  app.add_option("--http", http_port, "port of --replay (0: any free one, printed)")->check(CLI::Range(0, 65535));
+  app.add_option("--http-host", http_host, "address --replay listens on (default loopback only)");
   app.add_option("--bench-plot", bench_json, "plot a table of scripts/bench instead (its JSON, e.g. out/bench_E1.json) "
                                              "into the file --out (.png or .svg)")
       ->check(CLI::ExistingFile)
@@ -104,6 +131,11 @@ int main(int argc, char** argv) {
     }
     if (recording_path.empty()) {
       spdlog::error("give a recording (swarm_render RUN.pb --out DIR) or --bench-plot JSON");
+      return 2;
+    }
+    if (replay) return serve_replay(recording_path, http_host, http_port);
+    if (out_dir.empty()) {
+      spdlog::error("--out DIR is needed: the folder for the pictures");
       return 2;
     }
     const swarm::Recording rec = swarm::read_recording(recording_path);

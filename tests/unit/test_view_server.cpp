@@ -1,0 +1,112 @@
+// The live view's server: what its page reads, from a recording that grows.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "deploy/inproc_driver.hpp"
+#include "deploy/view/view_server.hpp"
+#include "idl/proto/scenario_loader.hpp"
+// After Eigen: httplib brings <resolv.h>, whose macro _res breaks Eigen's headers.
+#include <httplib.h>
+
+namespace swarm {
+namespace {
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("swarm_view_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+
+/// The server-sent events of /api/stream until `until` has appeared (or 10 s).
+std::string read_stream(int port, const std::string& until) {
+  httplib::Client client("127.0.0.1", port);
+  client.set_read_timeout(10, 0);
+  std::string text;
+  client.Get("/api/stream?from=0", [&](const char* data, std::size_t n) {
+    text.append(data, n);
+    return text.find(until) == std::string::npos;
+  });
+  return text;
+}
+
+TEST(ViewServer, StreamsTheHeaderTheStepsAndTheSummaryOfARecordingAsItIsWritten) {
+  const std::string path = temp_path("run.pb");
+  std::filesystem::remove(path);
+  ViewOptions options;
+  options.recording_path = path;  // does not exist yet
+  std::vector<int> killed;
+  options.kill = [&](int id) {
+    killed.push_back(id);
+    return std::string("killing ") + std::to_string(id);
+  };
+  const ViewServer view(options);
+  ASSERT_GT(view.port(), 0);
+  EXPECT_EQ(view.url(), "http://127.0.0.1:" + std::to_string(view.port()) + "/");
+
+  const MissionConfig mission = default_scenario({"field { width: 12 height: 10 } robots { count: 3 }"});
+  std::unique_ptr<RunRecorder> recorder;
+  {
+    const WorldSim start(mission);
+    recorder = std::make_unique<RunRecorder>(path, start, 1, "--test");
+  }
+  const RunSummary s = run_inproc(mission, {}, [&](const WorldSim& w, const auto& c) { recorder->record(w, c); });
+  recorder->finish(s);
+
+  const std::string text = read_stream(view.port(), "event: summary");
+  ASSERT_NE(text.find("event: header"), std::string::npos) << text.substr(0, 300);
+  ASSERT_NE(text.find("event: summary"), std::string::npos);
+  // Every step frame arrived, in order, in one or more "steps" events.
+  std::vector<int> steps;
+  for (std::size_t at = text.find("event: steps\ndata: "); at != std::string::npos;
+       at = text.find("event: steps\ndata: ", at + 1)) {
+    const auto begin = at + std::string("event: steps\ndata: ").size();
+    for (const auto& frame : nlohmann::json::parse(text.substr(begin, text.find('\n', begin) - begin))) {
+      steps.push_back(frame.at("step").get<int>());
+      EXPECT_EQ(frame.at("robots").size(), 3u);
+    }
+  }
+  ASSERT_EQ(steps.size(), static_cast<std::size_t>(s.steps) + 1);
+  for (std::size_t i = 0; i < steps.size(); ++i) EXPECT_EQ(steps[i], static_cast<int>(i));
+
+  httplib::Client client("127.0.0.1", view.port());
+  const auto page = client.Get("/");
+  ASSERT_TRUE(page);
+  EXPECT_NE(page->body.find("<canvas id=\"field\""), std::string::npos);
+  const auto script = client.Get("/view.js");
+  ASSERT_TRUE(script);
+  EXPECT_NE(script->body.find("EventSource"), std::string::npos);
+  const auto status = client.Get("/api/status");
+  ASSERT_TRUE(status);
+  const auto st = nlohmann::json::parse(status->body);
+  EXPECT_EQ(st.at("finished"), true);
+  EXPECT_EQ(st.at("steps"), s.steps + 1);
+  const auto kill = client.Post("/api/kill?robot=2", "", "text/plain");
+  ASSERT_TRUE(kill);
+  EXPECT_EQ(kill->status, 200);
+  EXPECT_EQ(killed, std::vector<int>{2});
+  const auto bad = client.Post("/api/kill?robot=two", "", "text/plain");
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 400);
+  const auto bad_from = client.Get("/api/stream?from=x");
+  ASSERT_TRUE(bad_from);
+  EXPECT_EQ(bad_from->status, 400);
+  std::filesystem::remove(path);
+}
+
+TEST(ViewServer, WithoutAKillHandlerTheKillIsRefusedAndATakenPortIsAnError) {
+  ViewOptions options;
+  options.recording_path = temp_path("none.pb");
+  const ViewServer view(options);
+  httplib::Client client("127.0.0.1", view.port());
+  const auto kill = client.Post("/api/kill?robot=1", "", "text/plain");
+  ASSERT_TRUE(kill);
+  EXPECT_EQ(kill->status, 501);
+  options.port = view.port();
+  EXPECT_THROW(ViewServer{options}, std::runtime_error);
+}
+
+}  // namespace
+}  // namespace swarm
