@@ -135,6 +135,17 @@ def read_url(proc, timeout=30):
     fail(f"no live view address printed (last line: {line!r})")
 
 
+def interrupt(proc, name, seconds):
+    """Ctrl-C for `proc` (if it runs), then waits; fails if it does not end in time."""
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+    try:
+        proc.wait(seconds)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        fail(f"{name} did not end within {seconds} s of Ctrl-C")
+
+
 def live_view_in_browser(a):
     """A mission of 6 agent processes with --view: the page draws the 6 robots and its step
     advances; the kill button kills agent 2 through the launcher, and the page then shows
@@ -166,13 +177,7 @@ def live_view_in_browser(a):
               f"page said: {after['message']!r}; screenshots in {a.artifacts}")
     finally:
         browser.close()
-        if launch.poll() is None:
-            launch.send_signal(signal.SIGINT)
-        try:
-            launch.wait(30)
-        except subprocess.TimeoutExpired:
-            launch.kill()
-            fail("swarm_launch did not end within 30 s of Ctrl-C")
+        interrupt(launch, "swarm_launch", 30)
     check_clean(domain, shm_before)
 
 
@@ -183,16 +188,19 @@ def replay_in_browser(a):
     browser = Browser()
     tmp = tempfile.mkdtemp(prefix="swarm_replay_")
     record = os.path.join(tmp, "run.pb")
+    summary = os.path.join(tmp, "summary.json")
     subprocess.run([os.path.join(a.bin_dir, "swarm_launch"), "-q", "--inproc", "--scenario",
-                    os.path.join(a.scenarios, "small_5.pbtxt"), "--record", record], check=True,
-                   stdout=subprocess.DEVNULL, timeout=60)
+                    os.path.join(a.scenarios, "small_5.pbtxt"), "--record", record, "--summary-json", summary],
+                   check=True, stdout=subprocess.DEVNULL, timeout=60)
+    with open(summary) as f:
+        last = str(json.load(f)["steps"])
     serve = subprocess.Popen([os.path.join(a.bin_dir, "swarm_render"), record, "--replay", "--http", "0"],
                              stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     try:
         browser.open(read_url(serve))
         wait_for(browser, "replay mode", lambda s: s["mode"] == "replay", 20)
         browser.click("#speed option[value='30']")
-        end = wait_for(browser, "the run's last step", lambda s: s["drawn"] == 5 and s["step"] == "80", 30)
+        end = wait_for(browser, "the run's last step", lambda s: s["drawn"] == 5 and s["step"] == last, 30)
         browser.js("const s = document.getElementById('seek'); s.value = '0'; s.dispatchEvent(new Event('input'));"
                    "document.getElementById('play').click();")  # pause at the start
         start = wait_for(browser, "step 0 after seeking back", lambda s: s["step"] == "0", 10)
@@ -200,12 +208,7 @@ def replay_in_browser(a):
         print(f"replay: played to step {end['step']}, sought back to step {start['step']}")
     finally:
         browser.close()
-        serve.send_signal(signal.SIGINT)
-        try:
-            serve.wait(10)
-        except subprocess.TimeoutExpired:
-            serve.kill()
-            fail("swarm_render --replay did not end within 10 s of Ctrl-C")
+        interrupt(serve, "swarm_render --replay", 10)
         shutil.rmtree(tmp, ignore_errors=True)
 
 

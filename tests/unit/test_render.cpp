@@ -185,14 +185,29 @@ TEST(Plot, BadSeriesAndBadBenchFilesAreRefusedByName) {
   spec.series[0].y = {1, 2};
   EXPECT_THROW(write_plot(temp_path("x.jpg"), spec), std::invalid_argument);
   const std::string json = temp_path("bench.json");
-  std::ofstream(json) << R"({"experiment": "E9", "table": []})";
-  try {
-    write_bench_plot(json, temp_path("bench.png"));
-    FAIL() << "no error";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("experiment"), std::string::npos) << e.what();
-  }
+  // The message write_bench_plot refuses `text` with.
+  auto refusal = [&](const std::string& text) {
+    std::ofstream(json, std::ios::trunc) << text;
+    try {
+      write_bench_plot(json, temp_path("bench.png"));
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(refusal(R"({"experiment": "E9", "table": []})").find("no 'plots'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"plots": [{"title": "t", "x_label": "x", "y_label": "y",
+      "series": [{"label": "a", "x": [1, 2], "y": [3, 4], "style": "zigzag"}]}]})")
+                .find("plots[0].series[0]: unknown style 'zigzag'"),
+            std::string::npos);
+  std::ofstream(json, std::ios::trunc) << R"({"plots": [{"title": "t", "x_label": "x", "y_label": "y",
+      "series": [{"label": "a", "x": [1, 2], "y": [3, 4], "error": [0.5, 0.5]}]}]})";
+  const std::string png = temp_path("bench.png");
+  write_bench_plot(json, png);
+  EXPECT_TRUE(Png(png).ok());
+  EXPECT_EQ(Png(png).width(), 560);
   std::filesystem::remove(json);
+  std::filesystem::remove(png);
 }
 
 }  // namespace

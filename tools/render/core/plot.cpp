@@ -12,6 +12,7 @@ namespace swarm::render {
 namespace {
 
 std::string tick_text(double v, double step) {
+  if (std::abs(v) < 1e-9 * step) v = 0.0;  // not "-0"
   char text[32];
   const int decimals = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step)));
   std::snprintf(text, sizeof text, "%.*f", decimals, v);
@@ -38,9 +39,17 @@ std::pair<double, double> data_range(const PlotSpec& spec, bool y) {
     }
     if (y && s.style == Series::Style::kBars) lo = std::min(lo, 0.0);
   }
-  if (y && lo > 0.0) lo = 0.0;
+  if (y && spec.y_from_zero && lo > 0.0) lo = 0.0;
+  if (y && !spec.y_from_zero) lo -= 0.05 * (hi - lo);
   if (hi - lo < 1e-12) hi = lo + 1.0;
-  if (y) hi += 0.05 * (hi - lo);
+  if (y) {
+    hi += 0.05 * (hi - lo);
+  } else {
+    // Points at the ends are drawn whole.
+    const double pad = 0.05 * (hi - lo);
+    lo -= pad;
+    hi += pad;
+  }
   return {lo, hi};
 }
 

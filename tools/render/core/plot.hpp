@@ -30,6 +30,8 @@ struct PlotSpec {
   /// Axis ranges; none: from the data (y from 0 when all values are positive).
   std::optional<std::pair<double, double>> x_range;
   std::optional<std::pair<double, double>> y_range;
+  /// Without y_range: the y axis starts at 0 when every value is positive.
+  bool y_from_zero = true;
   int width = 800;
   int height = 500;
 };

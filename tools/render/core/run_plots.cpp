@@ -13,8 +13,9 @@
 namespace swarm::render {
 namespace {
 
-constexpr Rgb kOurs{0.12, 0.47, 0.71};
-constexpr Rgb kPaper{0.84, 0.15, 0.16};
+/// Colours of a panel's series, in order (ours first, the paper's second).
+constexpr Rgb kSeriesColours[] = {{0.12, 0.47, 0.71}, {0.84, 0.15, 0.16}, {0.17, 0.63, 0.17}, {1.00, 0.50, 0.05},
+                                  {0.58, 0.40, 0.74}};
 
 }  // namespace
 
@@ -91,44 +92,50 @@ void write_bench_plot(const std::string& json_path, const std::string& out_path)
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument("bench plot: " + json_path + " is not JSON: " + e.what());
   }
-  const std::string experiment = j.value("experiment", "");
-  if (experiment != "E1" || !j.contains("table") || !j["table"].is_array()) {
-    throw std::invalid_argument("bench plot: " + json_path + ": field 'experiment' is '" + experiment +
-                                "', only E1 tables (with a 'table' array) are plotted");
+  if (!j.contains("plots") || !j["plots"].is_array() || j["plots"].empty()) {
+    throw std::invalid_argument("bench plot: " + json_path + " has no 'plots' (scripts/bench writes them)");
   }
-  Series steps_ours{"ours (mean, std over " + std::to_string(j.value("seeds", 0)) + " seeds)", {}, {}, {}, kOurs,
-                    Series::Style::kLinePoints, false};
-  Series steps_paper{"paper, Table I", {}, {}, {}, kPaper, Series::Style::kLinePoints, true};
-  Series rec_ours = steps_ours;
-  Series rec_paper = steps_paper;
-  for (const auto& row : j["table"]) {
+  std::vector<PlotSpec> panels;
+  for (std::size_t p = 0; p < j["plots"].size(); ++p) {
+    const auto& jp = j["plots"][p];
+    const std::string where = json_path + ": plots[" + std::to_string(p) + "]";
     try {
-      const double n = row.at("robots").get<double>();
-      steps_ours.x.push_back(n);
-      steps_ours.y.push_back(row.at("steps_mean").get<double>());
-      steps_ours.error.push_back(row.at("steps_std").get<double>());
-      rec_ours.x.push_back(n);
-      rec_ours.y.push_back(row.at("recovered_pct_mean").get<double>());
-      rec_ours.error.push_back(row.at("recovered_pct_std").get<double>());
-      if (row.contains("paper") && row["paper"].is_array() && row["paper"].size() == 4) {
-        const auto& p = row["paper"];
-        steps_paper.x.push_back(n);
-        steps_paper.y.push_back(p[0].get<double>());
-        steps_paper.error.push_back(p[1].get<double>());
-        rec_paper.x.push_back(n);
-        rec_paper.y.push_back(p[2].get<double>());
-        rec_paper.error.push_back(p[3].get<double>());
+      PlotSpec spec;
+      spec.title = jp.at("title").get<std::string>();
+      spec.x_label = jp.at("x_label").get<std::string>();
+      spec.y_label = jp.at("y_label").get<std::string>();
+      spec.y_from_zero = jp.value("y_from_zero", true);
+      spec.width = 560;
+      spec.height = 420;
+      for (std::size_t i = 0; i < jp.at("series").size(); ++i) {
+        const auto& js = jp["series"][i];
+        Series s;
+        s.label = js.at("label").get<std::string>();
+        s.x = js.at("x").get<std::vector<double>>();
+        s.y = js.at("y").get<std::vector<double>>();
+        if (js.contains("error")) s.error = js["error"].get<std::vector<double>>();
+        s.dashed = js.value("dashed", false);
+        const std::string style = js.value("style", "line_points");
+        if (style == "line") {
+          s.style = Series::Style::kLine;
+        } else if (style == "points") {
+          s.style = Series::Style::kPoints;
+        } else if (style == "bars") {
+          s.style = Series::Style::kBars;
+        } else if (style == "line_points") {
+          s.style = Series::Style::kLinePoints;
+        } else {
+          throw std::invalid_argument(where + ".series[" + std::to_string(i) + "]: unknown style '" + style + "'");
+        }
+        s.colour = kSeriesColours[i % std::size(kSeriesColours)];
+        spec.series.push_back(std::move(s));
       }
+      panels.push_back(std::move(spec));
     } catch (const nlohmann::json::exception& e) {
-      throw std::invalid_argument("bench plot: " + json_path + ": a row of 'table' lacks a number: " + e.what());
+      throw std::invalid_argument("bench plot: " + where + ": " + e.what());
     }
   }
-  const auto [lo, hi] = std::minmax_element(steps_ours.x.begin(), steps_ours.x.end());
-  const auto x_range = steps_ours.x.empty() ? std::make_pair(0.0, 1.0) : std::make_pair(*lo - 2.0, *hi + 2.0);
-  PlotSpec steps{"E1: steps to full coverage", "robots", "steps", {steps_ours, steps_paper}, x_range, {}, 560, 420};
-  PlotSpec recovered{"E1: re-covered rate", "robots", "cells visited twice or more (%)", {rec_ours, rec_paper},
-                     x_range, {}, 560, 420};
-  write_plots(out_path, {steps, recovered});
+  write_plots(out_path, panels);
 }
 
 }  // namespace swarm::render

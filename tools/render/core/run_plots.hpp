@@ -16,11 +16,11 @@ void write_run_plots(const Recording& rec, const std::string& dir, const std::st
 /// recorded summary's. @returns false if they differ.
 bool report_against_summary(const Recording& rec, const ReplayState& state, std::ostream& out);
 
-/// The plot beside a table of scripts/bench (its JSON, e.g. out/bench_E1.json): for E1,
-/// steps to full coverage and re-covered rate against the number of robots, mean and
-/// standard deviation over the seeds, with the paper's values (Fig. 6).
-/// @throws std::invalid_argument if the JSON is not a bench result this knows how to
-/// plot (naming the file and the field), std::runtime_error if writing fails.
+/// The plot beside a table of scripts/bench: the panels of its JSON's "plots" (title,
+/// x_label, y_label, y_from_zero, series of label, x, y, error, style, dashed) side by
+/// side; for E1, steps and re-covered rate against robots with the paper's (Fig. 6).
+/// @throws std::invalid_argument naming the file and the field if the JSON has no such
+/// plots or a bad one; std::runtime_error if writing fails.
 void write_bench_plot(const std::string& json_path, const std::string& out_path);
 
 }  // namespace swarm::render
