@@ -38,7 +38,11 @@ std::string own_dir() {
 /// Kills asked for by the live view's page (its HTTP threads), taken by the launcher's loop.
 class KillRequests {
  public:
+  explicit KillRequests(int robots) : robots_(robots) {}
   std::string ask(int id) {
+    if (id < 0 || id >= robots_) {
+      return "no robot " + std::to_string(id) + " in this mission (ids 0.." + std::to_string(robots_ - 1) + ")";
+    }
     std::lock_guard lock(mutex_);
     pending_.push_back(id);
     return "killing robot " + std::to_string(id) + "'s agent (SIGKILL): the world declares it lost once its lease "
@@ -50,9 +54,34 @@ class KillRequests {
   }
 
  private:
+  int robots_;
   std::mutex mutex_;
   std::vector<int> pending_;
 };
+
+/// The live view of --view, serving `record` as the run writes it; its kill button goes
+/// to `kills` (none: no button). @throws std::runtime_error if the port cannot be bound.
+std::unique_ptr<swarm::ViewServer> start_view(const std::string& host, int port, const std::string& record,
+                                              KillRequests* kills) {
+  std::filesystem::remove(record);  // a file of an earlier run is not this run
+  swarm::ViewOptions options;
+  options.host = host;
+  options.port = port;
+  options.recording_path = record;
+  if (kills) options.kill = [kills](int id) { return kills->ask(id); };
+  auto view = std::make_unique<swarm::ViewServer>(options);
+  std::cerr << "live view: " << view->url() << std::endl;
+  return view;
+}
+
+/// After the run: keeps the live view up `seconds` (or until Ctrl-C).
+void linger(const swarm::ViewServer& view, double seconds) {
+  std::cerr << "live view: the run ended; it stays at " << view.url() << " for " << seconds << " s" << std::endl;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < until && !g_interrupted) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
 
 enum ExitCode { kOk = 0, kError = 1, kBadInput = 2, kIncomplete = 3, kRunFailed = 4, kInterrupted = 130 };
 
@@ -132,22 +161,15 @@ int main(int argc, char** argv) {
     record = (std::filesystem::temp_directory_path() / ("swarm_launch_" + std::to_string(getpid()) + "_view.pb")).string();
   }
   if (step_period_ms < 0) step_period_ms = live_view && !inproc ? 20 : 0;
-  KillRequests kill_requests;
+  KillRequests kill_requests(mission.robots.count);
   std::unique_ptr<swarm::ViewServer> view;
   if (live_view) {
-    std::filesystem::remove(record);  // a file of an earlier run is not this run
-    swarm::ViewOptions options;
-    options.host = view_host;
-    options.port = view_port;
-    options.recording_path = record;
-    if (!inproc) options.kill = [&kill_requests](int id) { return kill_requests.ask(id); };
     try {
-      view = std::make_unique<swarm::ViewServer>(options);
+      view = start_view(view_host, view_port, record, inproc ? nullptr : &kill_requests);
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());
       return kBadInput;
     }
-    std::cerr << "live view: " << view->url() << std::endl;
   }
   struct RemoveOnExit {
     std::string path;
@@ -208,14 +230,7 @@ int main(int argc, char** argv) {
       }
     }
     bar.finish();
-    if (view) {
-      std::cerr << "live view: the run ended; it stays at " << view->url() << " for " << view_linger_s << " s"
-                << std::endl;
-      const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(view_linger_s);
-      while (std::chrono::steady_clock::now() < until && !g_interrupted) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      }
-    }
+    if (view) linger(*view, view_linger_s);
     std::cout << "Summary (" << summary.driver << ")\n" << swarm::to_table(summary);
     if (!summary_json.empty()) {
       std::ofstream out(summary_json);

@@ -27,6 +27,9 @@ constexpr auto kHeartbeat = std::chrono::milliseconds(1000);
 /// Rounds to 1 mm / 1 mrad: the page draws pixels, the file keeps the full values.
 double r3(double v) { return std::round(v * 1000.0) / 1000.0; }
 
+/// The header a kill request must carry (the page sends it).
+constexpr const char* kKillHeader = "X-Swarm-View";
+
 std::string sse(const char* event, const std::string& data) {
   return std::string("event: ") + event + "\ndata: " + data + "\n\n";
 }
@@ -234,6 +237,15 @@ void ViewServer::install_routes() {
     });
   });
   server_->Post("/api/kill", [this](const httplib::Request& req, httplib::Response& res) {
+    // A custom header: another site's page in the user's browser cannot send it without
+    // a CORS preflight, which this server never grants.
+    if (req.get_header_value(kKillHeader) != "1") {
+      res.status = 403;
+      res.set_content(Json{{"ok", false}, {"message", std::string("the kill needs the header ") + kKillHeader + ": 1"}}
+                          .dump(),
+                      "application/json");
+      return;
+    }
     if (!options_.kill) {
       res.status = 501;
       res.set_content(Json{{"ok", false},

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -265,9 +266,17 @@ double ReplayState::redundancy() const {
 
 std::size_t RecordingTail::poll(Recording& into) {
   if (broken_) return 0;
-  std::ifstream probe(path_, std::ios::binary);
-  if (!probe) return 0;  // not written yet
-  probe.close();
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path_, ec);
+  if (ec) return 0;  // not written yet
+  if (size < offset_ + pending_.size()) {
+    // Written anew from the start (a resumed world replays its checkpoint): the same
+    // frames again, as the run is a pure function of its mission; skip those read.
+    skip_ = frames_read_;
+    frames_read_ = 0;
+    offset_ = 0;
+    pending_.clear();
+  }
   pending_ += read_file(path_, offset_ + pending_.size());
   std::uint64_t at = 0;
   std::size_t added = 0;
@@ -276,6 +285,11 @@ std::size_t RecordingTail::poll(Recording& into) {
     frame.Clear();
     const FrameRead r = read_delimited(pending_, at, frame, kMaxFrameBytes);
     if (r == FrameRead::kEnd || r == FrameRead::kCut) break;
+    if (r == FrameRead::kOk) ++frames_read_;
+    if (r == FrameRead::kOk && skip_ > 0) {
+      --skip_;
+      continue;
+    }
     std::string why;
     if (r != FrameRead::kOk) why = frame_read_text(r);
     if (why.empty() && !header_read_) {

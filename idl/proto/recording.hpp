@@ -158,7 +158,8 @@ class RecordingTail {
   explicit RecordingTail(std::string path) : path_(std::move(path)) {}
   /// Reads the frames completed since the last call into `into` (the header first). A
   /// frame not yet complete waits for the next call; a corrupt one ends the tail (and
-  /// sets into.warning).
+  /// sets into.warning). A file written anew from its start (a resumed world) is read
+  /// on past the frames already read.
   /// @returns the number of step frames added.
   /// @throws RecordingError if the file exists but its first frame is not a header.
   std::size_t poll(Recording& into);
@@ -169,6 +170,9 @@ class RecordingTail {
   std::string path_;
   std::uint64_t offset_ = 0;
   std::string pending_;
+  /// Frames read so far, and frames to skip after the file was written anew.
+  std::size_t frames_read_ = 0;
+  std::size_t skip_ = 0;
   bool header_read_ = false;
   bool broken_ = false;
 };

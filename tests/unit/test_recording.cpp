@@ -170,6 +170,26 @@ TEST_F(RecordingTest, ATailReadsAFileAsItGrows) {
   std::filesystem::remove(growing);
 }
 
+TEST_F(RecordingTest, ATailGoesOnPastWhatItReadWhenTheFileIsWrittenAnew) {
+  // A resumed world writes its recording again from step 0, with the same frames.
+  const std::string bytes = file_bytes(*path_);
+  const std::string again = temp_path("again.pb");
+  write_bytes(again, bytes.substr(0, bytes.size() * 2 / 3));
+  RecordingTail tail(again);
+  Recording rec;
+  const std::size_t first = tail.poll(rec);
+  write_bytes(again, bytes.substr(0, bytes.size() / 3));  // cut back: the new writer started
+  EXPECT_EQ(tail.poll(rec), 0u);
+  write_bytes(again, bytes);
+  const std::size_t rest = tail.poll(rec);
+  EXPECT_FALSE(tail.broken()) << rec.warning;
+  const Recording full = read_recording(*path_);
+  EXPECT_EQ(first + rest, full.steps.size());
+  ASSERT_EQ(rec.steps.size(), full.steps.size());
+  for (std::size_t i = 0; i < rec.steps.size(); ++i) EXPECT_EQ(rec.steps[i].step, full.steps[i].step);
+  std::filesystem::remove(again);
+}
+
 TEST(Recording, EveryKStepsKeepsEveryVisitAndEvent) {
   const std::string path = temp_path("every.pb");
   const RunSummary s = record_run(busy_mission(), path, 25);

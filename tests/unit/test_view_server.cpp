@@ -83,11 +83,16 @@ TEST(ViewServer, StreamsTheHeaderTheStepsAndTheSummaryOfARecordingAsItIsWritten)
   const auto st = nlohmann::json::parse(status->body);
   EXPECT_EQ(st.at("finished"), true);
   EXPECT_EQ(st.at("steps"), s.steps + 1);
-  const auto kill = client.Post("/api/kill?robot=2", "", "text/plain");
+  const httplib::Headers from_page{{"X-Swarm-View", "1"}};
+  const auto forged = client.Post("/api/kill?robot=2", "", "text/plain");  // without the page's header
+  ASSERT_TRUE(forged);
+  EXPECT_EQ(forged->status, 403);
+  EXPECT_TRUE(killed.empty());
+  const auto kill = client.Post("/api/kill?robot=2", from_page, "", "text/plain");
   ASSERT_TRUE(kill);
   EXPECT_EQ(kill->status, 200);
   EXPECT_EQ(killed, std::vector<int>{2});
-  const auto bad = client.Post("/api/kill?robot=two", "", "text/plain");
+  const auto bad = client.Post("/api/kill?robot=two", from_page, "", "text/plain");
   ASSERT_TRUE(bad);
   EXPECT_EQ(bad->status, 400);
   const auto bad_from = client.Get("/api/stream?from=x");
@@ -101,7 +106,7 @@ TEST(ViewServer, WithoutAKillHandlerTheKillIsRefusedAndATakenPortIsAnError) {
   options.recording_path = temp_path("none.pb");
   const ViewServer view(options);
   httplib::Client client("127.0.0.1", view.port());
-  const auto kill = client.Post("/api/kill?robot=1", "", "text/plain");
+  const auto kill = client.Post("/api/kill?robot=1", httplib::Headers{{"X-Swarm-View", "1"}}, "", "text/plain");
   ASSERT_TRUE(kill);
   EXPECT_EQ(kill->status, 501);
   options.port = view.port();

@@ -310,7 +310,7 @@ $("kill").onclick = async () => {
   const robot = $("kill-robot").value;
   if (robot === "") return;
   try {
-    const res = await fetch("api/kill?robot=" + encodeURIComponent(robot), { method: "POST" });
+    const res = await fetch("api/kill?robot=" + encodeURIComponent(robot), { method: "POST", headers: { "X-Swarm-View": "1" } });
     const body = await res.json();
     $("message").textContent = body.message;
   } catch (err) {
