@@ -24,7 +24,7 @@ constexpr std::uint32_t kFormatVersion = 1;
 constexpr std::uint32_t kMaxFrameBytes = 64u << 20;
 /// Limits a header must keep (beyond them it is not one of ours).
 constexpr std::uint32_t kMaxRobots = 1024;
-constexpr std::uint64_t kMaxCells = 1u << 26;
+constexpr std::uint64_t kMaxCells = 1u << 24;
 
 std::string errno_text() { return std::strerror(errno); }
 
@@ -111,6 +111,14 @@ std::string check_header(const recording::Header& h) {
     if (o.vertices_size() % 2 != 0 || (!o.circle() && o.vertices_size() < 6)) {
       return "obstacle " + std::to_string(o.id()) + " has a bad polygon";
     }
+    const bool finite = std::isfinite(o.cx() + o.cy() + o.radius()) &&
+                        std::all_of(o.vertices().begin(), o.vertices().end(), [](double v) { return std::isfinite(v); });
+    if (!finite) return "obstacle " + std::to_string(o.id()) + " has a coordinate that is not finite";
+  }
+  for (const auto& t : h.targets()) {
+    if (!std::isfinite(t.x() + t.y() + t.body_radius())) {
+      return "target " + std::to_string(t.id()) + " has a coordinate that is not finite";
+    }
   }
   return "";
 }
@@ -172,6 +180,12 @@ std::string check_step(const recording::Step& s, const RecordingHeader& h, const
   }
   const auto moving = std::count_if(h.obstacles.begin(), h.obstacles.end(), [](const auto& o) { return o.moving; });
   if (s.obstacles_size() != 2 * moving) return "step " + std::to_string(s.step()) + " has the wrong obstacle count";
+  const auto finite = [](const auto& values) {
+    return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
+  };
+  if (!finite(s.targets()) || !finite(s.obstacles())) {
+    return "step " + std::to_string(s.step()) + " has a target or obstacle position that is not finite";
+  }
   if (s.owner_runs_size() % 2 != 0) return "step " + std::to_string(s.step()) + " has a cut owner map";
   std::uint64_t covered = 0;
   for (int i = 1; i < s.owner_runs_size(); i += 2) {
@@ -277,7 +291,12 @@ std::size_t RecordingTail::poll(Recording& into) {
     offset_ = 0;
     pending_.clear();
   }
-  pending_ += read_file(path_, offset_ + pending_.size());
+  return feed(read_file(path_, offset_ + pending_.size()), into);
+}
+
+std::size_t RecordingTail::feed(const std::string& bytes, Recording& into) {
+  if (broken_) return 0;
+  pending_ += bytes;
   std::uint64_t at = 0;
   std::size_t added = 0;
   recording::Frame frame;
@@ -323,16 +342,20 @@ std::size_t RecordingTail::poll(Recording& into) {
 }
 
 Recording read_recording(const std::string& path) {
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw RecordingError("recording " + path + ": cannot be read: " + errno_text());
-  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw RecordingError("recording " + path + ": cannot be read: " + errno_text());
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return parse_recording(bytes.str(), path);
+}
+
+Recording parse_recording(const std::string& bytes, const std::string& name) {
   Recording rec;
-  RecordingTail tail(path);
-  tail.poll(rec);
-  if (!tail.header_read()) throw RecordingError("recording " + path + ": no complete header: not a recording");
+  RecordingTail tail(name);
+  tail.feed(bytes, rec);
+  if (!tail.header_read()) throw RecordingError("recording " + name + ": no complete header: not a recording");
   if (!tail.broken() && !rec.summary_json) {
-    rec.warning = "recording " + path + ": ends at step " +
+    rec.warning = "recording " + name + ": ends at step " +
                   (rec.steps.empty() ? std::string("none") : std::to_string(rec.steps.back().step)) +
                   " without a summary (the run did not end, or the file is cut)";
   }

@@ -152,10 +152,18 @@ class ReplayState {
 /// @throws RecordingError if the file cannot be read or has no valid header.
 Recording read_recording(const std::string& path);
 
+/// The same, of the bytes of a recording; `name` names it in messages.
+/// @throws RecordingError if the bytes have no valid header.
+Recording parse_recording(const std::string& bytes, const std::string& name);
+
 /// Reads a recording that is still being written, a frame at a time (the live view).
 class RecordingTail {
  public:
   explicit RecordingTail(std::string path) : path_(std::move(path)) {}
+  /// Reads the frames that `bytes` complete (they follow those fed before) into `into`.
+  /// @returns the number of step frames added.
+  /// @throws RecordingError if the first frame is not a valid header.
+  std::size_t feed(const std::string& bytes, Recording& into);
   /// Reads the frames completed since the last call into `into` (the header first). A
   /// frame not yet complete waits for the next call; a corrupt one ends the tail (and
   /// sets into.warning). A file written anew from its start (a resumed world) is read
