@@ -22,7 +22,9 @@ add_executable(swarm_unit_tests
 )
 target_link_libraries(swarm_unit_tests PRIVATE swarm_agent_core swarm_world_core swarm_scenario_io swarm_idl swarm_deploy swarm_render_core swarm_view
                       GTest::gtest_main)
-target_link_libraries(swarm_unit_tests PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+target_link_libraries(swarm_unit_tests PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json protobuf::libprotobuf)
+# The recording's generated Protobuf classes, to write hostile frames.
+target_include_directories(swarm_unit_tests PRIVATE ${PROJECT_BINARY_DIR}/idl/proto)
 target_compile_options(swarm_unit_tests PRIVATE ${SWARM_WARNINGS})
 include(GoogleTest)
 gtest_discover_tests(swarm_unit_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)

@@ -1,7 +1,6 @@
 // swarm_world: the simulator process. Runs one mission in lockstep with the agents over
 // DDS and writes the ground-truth summary.
 #include <CLI/CLI.hpp>
-#include <unistd.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -11,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <thread>
 #include <iostream>
 
@@ -86,11 +86,12 @@ int main(int argc, char** argv) {
     options.resume_path = resume;
     options.record_path = record;
     options.record_every = record_every;
+    std::optional<swarm::TemporaryRecording> temporary;  // outlives the view that reads it
     std::unique_ptr<swarm::ViewServer> view;
     if (http_port >= 0) {
       if (options.record_path.empty()) {
-        options.record_path = (std::filesystem::temp_directory_path() /
-                               ("swarm_world_" + std::to_string(getpid()) + "_view.pb")).string();
+        temporary.emplace("swarm_world_view_");
+        options.record_path = temporary->path();
       }
       std::filesystem::remove(options.record_path);
       view = std::make_unique<swarm::ViewServer>(
@@ -124,10 +125,8 @@ int main(int argc, char** argv) {
     int code = 0;
     if (mission.termination.require_full_coverage && !summary.full_coverage) code = 3;
     if (mission.trapping.enabled && mission.trapping.hold_steps > 0 && !summary.time_to_trap) code = 3;
-    if (view) {
-      std::this_thread::sleep_for(std::chrono::seconds(1));  // the page gets the last frames and the summary
-      if (record.empty()) std::filesystem::remove(options.record_path);
-    }
+    if (view) std::this_thread::sleep_for(std::chrono::seconds(1));  // the page gets the last frames and the summary
+    temporary.reset();  // exit_without_teardown skips destructors
     swarm::dds::exit_without_teardown(code);
   } catch (const swarm::RecordingError& e) {
     spdlog::error("{}", e.what());

@@ -45,8 +45,8 @@ class KillRequests {
     }
     std::lock_guard lock(mutex_);
     pending_.push_back(id);
-    return "killing robot " + std::to_string(id) + "'s agent (SIGKILL): the world declares it lost once its lease "
-           "expires (about 1 s), and the others take over";
+    return "killing robot " + std::to_string(id) + "'s agent (SIGKILL, if its process still runs): the world "
+           "declares it lost once its lease expires (about 1 s), and the others take over";
   }
   std::vector<int> take() {
     std::lock_guard lock(mutex_);
@@ -156,10 +156,17 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   // The live view reads the run's recording as it grows: --record's file, or a temporary one.
-  const bool temporary_recording = live_view && record.empty();
-  if (temporary_recording) {
-    record = (std::filesystem::temp_directory_path() / ("swarm_launch_" + std::to_string(getpid()) + "_view.pb")).string();
+  std::optional<swarm::TemporaryRecording> temporary;
+  if (live_view && record.empty()) {
+    try {
+      temporary.emplace("swarm_launch_view_");
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+      return kError;
+    }
+    record = temporary->path();
   }
+  if (inproc && step_period_ms > 0) spdlog::warn("--step-period-ms {}: an --inproc run is not paced", step_period_ms);
   if (step_period_ms < 0) step_period_ms = live_view && !inproc ? 20 : 0;
   KillRequests kill_requests(mission.robots.count);
   std::unique_ptr<swarm::ViewServer> view;
@@ -171,12 +178,6 @@ int main(int argc, char** argv) {
       return kBadInput;
     }
   }
-  struct RemoveOnExit {
-    std::string path;
-    ~RemoveOnExit() {
-      if (!path.empty()) std::filesystem::remove(path);
-    }
-  } const remove_recording{temporary_recording ? record : std::string()};
 
   try {
     swarm::ProgressBar bar(!quiet, mission.robots.count, mission.termination.max_steps);
@@ -230,8 +231,7 @@ int main(int argc, char** argv) {
       }
     }
     bar.finish();
-    if (view) linger(*view, view_linger_s);
-    std::cout << "Summary (" << summary.driver << ")\n" << swarm::to_table(summary);
+    std::cout << "Summary (" << summary.driver << ")\n" << swarm::to_table(summary) << std::flush;
     if (!summary_json.empty()) {
       std::ofstream out(summary_json);
       out << json_text;
@@ -240,6 +240,7 @@ int main(int argc, char** argv) {
         return kError;
       }
     }
+    if (view) linger(*view, view_linger_s);
     if (mission.termination.require_full_coverage && !summary.full_coverage) {
       spdlog::error("run failed: coverage {:.2f}% after {} steps (the scenario requires full coverage)",
                     summary.coverage_pct, summary.steps);

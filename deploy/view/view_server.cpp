@@ -3,8 +3,12 @@
 #include <spdlog/spdlog.h>
 
 #include <sys/socket.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -30,11 +34,46 @@ double r3(double v) { return std::round(v * 1000.0) / 1000.0; }
 /// The header a kill request must carry (the page sends it).
 constexpr const char* kKillHeader = "X-Swarm-View";
 
+/// Frames in one "steps" event at most (a replay's first batch is sent in parts).
+constexpr std::size_t kMaxBatch = 500;
+/// Worker threads: each open page holds one for its stream.
+constexpr std::size_t kWorkers = 32;
+
+/// One server-sent event; every line of `data` gets its "data: " prefix.
 std::string sse(const char* event, const std::string& data) {
-  return std::string("event: ") + event + "\ndata: " + data + "\n\n";
+  std::string out = std::string("event: ") + event + "\n";
+  std::size_t from = 0;
+  for (;;) {
+    const auto end = data.find('\n', from);
+    out += "data: " + data.substr(from, end == std::string::npos ? std::string::npos : end - from) + "\n";
+    if (end == std::string::npos) break;
+    from = end + 1;
+  }
+  return out + "\n";
+}
+
+/// The host part of a Host header ("127.0.0.1:8765" -> "127.0.0.1", "[::1]:80" -> "::1").
+std::string host_of(const std::string& header) {
+  if (!header.empty() && header.front() == '[') return header.substr(1, header.find(']') - 1);
+  return header.substr(0, header.find(':'));
 }
 
 }  // namespace
+
+TemporaryRecording::TemporaryRecording(const std::string& prefix) {
+  std::string pattern = (std::filesystem::temp_directory_path() / (prefix + "XXXXXX")).string();
+  if (!::mkdtemp(pattern.data())) {
+    throw std::runtime_error("live view: cannot make a folder for the recording in " +
+                             std::filesystem::temp_directory_path().string() + ": " + std::strerror(errno));
+  }
+  dir_ = pattern;
+  path_ = (std::filesystem::path(dir_) / "run.pb").string();
+}
+
+TemporaryRecording::~TemporaryRecording() {
+  std::error_code ec;
+  std::filesystem::remove_all(dir_, ec);
+}
 
 std::string header_json(const RecordingHeader& h) {
   Json obstacles = Json::array();
@@ -88,22 +127,12 @@ std::string step_json(const RecordedStep& s) {
   }
   Json j{{"step", s.step},     {"robots", robots},  {"visits", s.visits}, {"targets", flat_targets},
          {"obstacles", flat_obstacles}, {"events", events}, {"covered", s.covered_cells}};
-  if (s.owners) {
-    // Run-length: owner, count, owner, count, ...
-    Json runs = Json::array();
-    const auto& owners = *s.owners;
-    for (std::size_t c = 0; c < owners.size();) {
-      std::size_t end = c;
-      while (end < owners.size() && owners[end] == owners[c]) ++end;
-      runs.insert(runs.end(), {owners[c], end - c});
-      c = end;
-    }
-    j["owner_runs"] = runs;
-  }
+  if (!s.owner_runs.empty()) j["owner_runs"] = s.owner_runs;  // owner, count, owner, count, ...
   return j.dump();
 }
 
 ViewServer::ViewServer(ViewOptions options) : options_(std::move(options)), server_(std::make_unique<httplib::Server>()) {
+  server_->new_task_queue = [] { return new httplib::ThreadPool(kWorkers); };
   install_routes();
   // SO_REUSEADDR only: httplib's default also sets SO_REUSEPORT, with which a second
   // server on a taken port would bind too and share its connections.
@@ -127,7 +156,10 @@ ViewServer::ViewServer(ViewOptions options) : options_(std::move(options)), serv
 }
 
 ViewServer::~ViewServer() {
-  stopping_ = true;
+  {
+    std::lock_guard lock(mutex_);  // a stream between its check and its wait would miss the wake-up
+    stopping_ = true;
+  }
   changed_.notify_all();
   server_->stop();
   if (http_thread_.joinable()) http_thread_.join();
@@ -145,24 +177,42 @@ void ViewServer::tail_loop() {
   RecordingTail tail(options_.recording_path);
   Recording rec;
   std::size_t converted = 0;
+  bool header_done = false;
+  bool summary_done = false;
   while (!stopping_) {
+    std::string problem;
     try {
       tail.poll(rec);
-    } catch (const RecordingError& e) {
-      std::lock_guard lock(mutex_);
-      if (warning_.empty()) spdlog::error("live view: {}", e.what());
-      warning_ = e.what();
+    } catch (const std::exception& e) {  // a foreign file, or one too big to hold
+      problem = e.what();
     }
+    // JSON outside the lock: the streams go on meanwhile.
+    std::vector<std::string> fresh;
+    for (; converted < rec.steps.size(); ++converted) fresh.push_back(step_json(rec.steps[converted]));
+    std::string header;
+    if (!header_done && tail.header_read()) header = header_json(rec.header);
+    std::string summary;
+    if (!summary_done && rec.summary_json) {
+      try {
+        summary = Json::parse(*rec.summary_json).dump();  // one line, for one "data:" line
+      } catch (const Json::exception& e) {
+        summary = "{}";
+        problem = std::string("the recorded summary is not JSON: ") + e.what();
+      }
+    }
+    if (problem.empty()) problem = rec.warning;
     {
       std::lock_guard lock(mutex_);
-      if (tail.header_read() && header_.empty()) header_ = header_json(rec.header);
-      for (; converted < rec.steps.size(); ++converted) steps_.push_back(step_json(rec.steps[converted]));
-      if (rec.summary_json && summary_.empty()) summary_ = *rec.summary_json;
-      if (!rec.warning.empty() && warning_.empty()) {
-        warning_ = rec.warning;
+      if (!header.empty()) header_ = header;
+      steps_.insert(steps_.end(), std::make_move_iterator(fresh.begin()), std::make_move_iterator(fresh.end()));
+      if (!summary.empty()) summary_ = summary;
+      if (!problem.empty() && warning_ != problem) {
+        warning_ = problem;
         spdlog::warn("live view: {}", warning_);
       }
     }
+    header_done = header_done || !header.empty();
+    summary_done = summary_done || !summary.empty();
     changed_.notify_all();
     // Frames are kept as JSON only: the recording's own steps would be a second copy.
     if (!rec.steps.empty()) rec.steps.erase(rec.steps.begin(), rec.steps.end() - 1);
@@ -172,6 +222,17 @@ void ViewServer::tail_loop() {
 }
 
 void ViewServer::install_routes() {
+  // A page of another site, its name rebound to this address (DNS rebinding), names its
+  // own host: only the addresses this server answers to are served.
+  server_->set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    const std::string host = host_of(req.get_header_value("Host"));
+    if (host == "127.0.0.1" || host == "localhost" || host == "::1" || host == options_.host) {
+      return httplib::Server::HandlerResponse::Unhandled;
+    }
+    res.status = 403;
+    res.set_content("this live view answers to " + options_.host + " and the loopback names only", "text/plain");
+    return httplib::Server::HandlerResponse::Handled;
+  });
   server_->Get("/", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(view_assets::kIndexHtml, "text/html; charset=utf-8");
   });
@@ -205,12 +266,13 @@ void ViewServer::install_routes() {
     auto next = std::make_shared<std::size_t>(from);
     auto header_sent = std::make_shared<bool>(false);
     auto summary_sent = std::make_shared<bool>(false);
-    res.set_chunked_content_provider("text/event-stream", [this, next, header_sent, summary_sent](
+    auto warning_sent = std::make_shared<std::string>();
+    res.set_chunked_content_provider("text/event-stream", [this, next, header_sent, summary_sent, warning_sent](
                                                               std::size_t, httplib::DataSink& sink) {
       std::unique_lock lock(mutex_);
       changed_.wait_for(lock, kHeartbeat, [&] {
         return stopping_ || (!*header_sent && !header_.empty()) || steps_.size() > *next ||
-               (!*summary_sent && !summary_.empty());
+               (!*summary_sent && !summary_.empty()) || *warning_sent != warning_;
       });
       if (stopping_) return false;
       std::string out;
@@ -221,11 +283,16 @@ void ViewServer::install_routes() {
                                  .dump());
         *header_sent = true;
       }
+      if (*warning_sent != warning_) {
+        out += sse("warning", Json(warning_).dump());
+        *warning_sent = warning_;
+      }
       if (*header_sent && steps_.size() > *next) {
+        const std::size_t end = std::min(steps_.size(), *next + kMaxBatch);
         std::string batch = "[";
-        for (std::size_t i = *next; i < steps_.size(); ++i) batch += (i > *next ? "," : "") + steps_[i];
+        for (std::size_t i = *next; i < end; ++i) batch += (i > *next ? "," : "") + steps_[i];
         out += sse("steps", batch + "]");
-        *next = steps_.size();
+        *next = end;
       }
       if (*header_sent && !*summary_sent && !summary_.empty() && *next == steps_.size()) {
         out += sse("summary", summary_);
@@ -249,8 +316,8 @@ void ViewServer::install_routes() {
     if (!options_.kill) {
       res.status = 501;
       res.set_content(Json{{"ok", false},
-                           {"message", "no kill here: only a mission started with swarm_launch --view can kill its "
-                                       "agents"}}
+                           {"message", "no kill here: this view has no agent processes to kill (swarm_world --http, "
+                                       "swarm_render --replay, or swarm_launch --view --inproc)"}}
                           .dump(),
                       "application/json");
       return;

@@ -33,6 +33,22 @@ struct ViewOptions {
   std::function<std::string(int id)> kill;
 };
 
+/// A file for the recording a live view reads when no --record is given: in a fresh
+/// folder only this user can enter (mkdtemp), both removed at destruction.
+class TemporaryRecording {
+ public:
+  /// @throws std::runtime_error if the folder cannot be made.
+  explicit TemporaryRecording(const std::string& prefix);
+  ~TemporaryRecording();
+  TemporaryRecording(const TemporaryRecording&) = delete;
+  TemporaryRecording& operator=(const TemporaryRecording&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string dir_;
+  std::string path_;
+};
+
 /// JSON of a recording's header and of one step, as the page reads them.
 std::string header_json(const RecordingHeader& h);
 std::string step_json(const RecordedStep& s);

@@ -24,7 +24,13 @@ constexpr std::uint32_t kFormatVersion = 1;
 constexpr std::uint32_t kMaxFrameBytes = 64u << 20;
 /// Limits a header must keep (beyond them it is not one of ours).
 constexpr std::uint32_t kMaxRobots = 1024;
-constexpr std::uint64_t kMaxCells = 1u << 24;
+/// 4 M cells: a 2300 x 2300 m field at R = 0.8 m.
+constexpr std::uint64_t kMaxCells = 1u << 22;
+/// Steps beyond this are not of a run (2^31: no arithmetic on them overflows).
+constexpr std::uint32_t kMaxStep = 1u << 31;
+/// The writer writes a frame early once this many visits and events wait, so a frame
+/// stays far below kMaxFrameBytes whatever --record-every is.
+constexpr std::size_t kMaxPending = 1u << 20;
 
 std::string errno_text() { return std::strerror(errno); }
 
@@ -158,6 +164,7 @@ RecordingHeader from_proto(const recording::Header& h) {
 
 /// Why `s` cannot follow `previous` in a recording of `h` (empty if it can).
 std::string check_step(const recording::Step& s, const RecordingHeader& h, const std::vector<RecordedStep>& previous) {
+  if (s.step() >= kMaxStep) return "step " + std::to_string(s.step()) + " beyond any run";
   if (!previous.empty() && s.step() <= previous.back().step) {
     return "step " + std::to_string(s.step()) + " after step " + std::to_string(previous.back().step);
   }
@@ -186,11 +193,16 @@ std::string check_step(const recording::Step& s, const RecordingHeader& h, const
   if (!finite(s.targets()) || !finite(s.obstacles())) {
     return "step " + std::to_string(s.step()) + " has a target or obstacle position that is not finite";
   }
+  for (const auto& e : s.events()) {
+    if (!recording::Event::Kind_IsValid(e.kind())) return "step " + std::to_string(s.step()) + " has an unknown event";
+    if (e.robot() < -1 || e.robot() >= h.robots) return "step " + std::to_string(s.step()) + " has an event of no robot";
+  }
   if (s.owner_runs_size() % 2 != 0) return "step " + std::to_string(s.step()) + " has a cut owner map";
   std::uint64_t covered = 0;
   for (int i = 1; i < s.owner_runs_size(); i += 2) {
     if (s.owner_runs(i - 1) >= static_cast<std::uint32_t>(h.robots)) return "an owner out of range";
     covered += s.owner_runs(i);
+    if (covered > cells) break;
   }
   if (s.owner_runs_size() > 0 && covered != cells) return "step " + std::to_string(s.step()) + " has a cut owner map";
   if (previous.empty() && s.owner_runs_size() == 0) return "the first step has no owner map";
@@ -211,13 +223,7 @@ RecordedStep from_proto(const recording::Step& s) {
     out.events.push_back(
         RecordedEvent{static_cast<RecordedEvent::Kind>(e.kind()), e.step(), e.robot(), e.other(), e.text()});
   }
-  if (s.owner_runs_size() > 0) {
-    std::vector<RobotId> owners;
-    for (int i = 1; i < s.owner_runs_size(); i += 2) {
-      owners.insert(owners.end(), s.owner_runs(i), static_cast<RobotId>(s.owner_runs(i - 1)));
-    }
-    out.owners = std::move(owners);
-  }
+  out.owner_runs.assign(s.owner_runs().begin(), s.owner_runs().end());
   out.covered_cells = static_cast<int>(s.covered_cells());
   return out;
 }
@@ -259,8 +265,18 @@ void ReplayState::apply(const RecordedStep& step) {
     if (visits_[c]++ == 0) ++covered_;
     ++total_visits_;
   }
-  if (step.owners && step.owners->size() == owners_.size()) owners_ = *step.owners;
-  if (!full_step_ && covered_ == header_->free_cells) full_step_ = step.step;
+  // The reader checked that the runs make up the grid; stay in it whatever they say.
+  std::size_t c = 0;
+  for (std::size_t i = 1; i < step.owner_runs.size() && c < owners_.size(); i += 2) {
+    const std::size_t end = std::min<std::size_t>(owners_.size(), c + step.owner_runs[i]);
+    std::fill(owners_.begin() + static_cast<std::ptrdiff_t>(c), owners_.begin() + static_cast<std::ptrdiff_t>(end),
+              static_cast<RobotId>(step.owner_runs[i - 1]));
+    c = end;
+  }
+  if (!full_step_ && covered_ == header_->free_cells) {
+    full_step_ = step.step;
+    if (current_) before_full_ = current_->step;
+  }
   current_ = &step;
 }
 
@@ -286,8 +302,7 @@ std::size_t RecordingTail::poll(Recording& into) {
   if (size < offset_ + pending_.size()) {
     // Written anew from the start (a resumed world replays its checkpoint): the same
     // frames again, as the run is a pure function of its mission; skip those read.
-    skip_ = frames_read_;
-    frames_read_ = 0;
+    skip_ = frames_taken_;
     offset_ = 0;
     pending_.clear();
   }
@@ -304,7 +319,6 @@ std::size_t RecordingTail::feed(const std::string& bytes, Recording& into) {
     frame.Clear();
     const FrameRead r = read_delimited(pending_, at, frame, kMaxFrameBytes);
     if (r == FrameRead::kEnd || r == FrameRead::kCut) break;
-    if (r == FrameRead::kOk) ++frames_read_;
     if (r == FrameRead::kOk && skip_ > 0) {
       --skip_;
       continue;
@@ -317,6 +331,7 @@ std::size_t RecordingTail::feed(const std::string& bytes, Recording& into) {
       if (!why.empty()) throw RecordingError("recording " + path_ + ": " + why);
       into.header = from_proto(frame.header());
       header_read_ = true;
+      ++frames_taken_;
       continue;
     }
     if (why.empty() && frame.has_step()) why = check_step(frame.step(), into.header, into.steps);
@@ -335,6 +350,7 @@ std::size_t RecordingTail::feed(const std::string& bytes, Recording& into) {
     } else if (frame.has_summary()) {
       into.summary_json = frame.summary().json();
     }
+    ++frames_taken_;
   }
   offset_ += at;
   pending_.erase(0, at);
@@ -367,15 +383,20 @@ RunRecorder::RunRecorder(const std::string& path, const WorldSim& sim, Step ever
   if (every == 0) throw RecordingError("recording " + path + ": --record-every must be at least 1");
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw RecordingError("recording " + path + ": cannot be written: " + errno_text());
-  recording::Frame frame;
-  *frame.mutable_header() = to_proto(sim, every, mission_args);
-  std::string bytes;
-  append_delimited(bytes, frame);
-  write(bytes);
-  modes_.assign(sim.robots().size(), AgentMode::kSearching);
-  alive_.assign(sim.robots().size(), true);
-  collect(sim);
-  write_step(sim);
+  try {
+    recording::Frame frame;
+    *frame.mutable_header() = to_proto(sim, every, mission_args);
+    std::string bytes;
+    append_delimited(bytes, frame);
+    write(bytes);
+    modes_.assign(sim.robots().size(), AgentMode::kSearching);
+    alive_.assign(sim.robots().size(), true);
+    collect(sim);
+    write_step(sim);
+  } catch (...) {
+    ::close(fd_);  // the destructor does not run for a half-built recorder
+    throw;
+  }
 }
 
 RunRecorder::~RunRecorder() {
@@ -387,7 +408,7 @@ void RunRecorder::record(const WorldSim& sim, const std::vector<std::optional<Ve
     if (commands[i]) modes_[i] = commands[i]->mode;
   }
   collect(sim);
-  if (sim.step() % every_ == 0 || sim.done()) write_step(sim);
+  if (sim.step() % every_ == 0 || sim.done() || visits_.size() + events_.size() > kMaxPending) write_step(sim);
 }
 
 void RunRecorder::write_current(const WorldSim& sim) {

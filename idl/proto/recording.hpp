@@ -99,8 +99,10 @@ struct RecordedStep {
   std::vector<Vec2> targets;
   std::vector<Vec2> obstacles;
   std::vector<RecordedEvent> events;
-  /// The owner of every cell, when it changed since the previous recorded step.
-  std::optional<std::vector<RobotId>> owners;
+  /// The owner of every cell when it changed since the previous recorded step, run-length
+  /// coded (owner, count, owner, count, ... in cell order; the counts make up the grid);
+  /// empty: unchanged.
+  std::vector<std::uint32_t> owner_runs;
   /// Free cells visited at least once so far (ground truth).
   int covered_cells = 0;
 };
@@ -117,7 +119,10 @@ struct Recording {
 /// The state of a recorded run at one of its steps, rebuilt from the frames up to it.
 class ReplayState {
  public:
+  /// Keeps a reference to `header`, and current() points into the recording's steps:
+  /// the recording must outlive the state, its steps unchanged.
   explicit ReplayState(const RecordingHeader& header);
+  explicit ReplayState(RecordingHeader&&) = delete;
   /// Applies the next recorded step (steps in recording order).
   void apply(const RecordedStep& step);
   /// The last applied step (nothing before the first).
@@ -133,8 +138,10 @@ class ReplayState {
   double coverage_pct() const;
   double recovered_rate_pct() const;
   double redundancy() const;
-  /// The first applied step at which every free cell was covered.
+  /// The first applied step at which every free cell was covered, and the applied step
+  /// before it: full coverage came in (before, step] (one step apart with --record-every 1).
   std::optional<Step> full_coverage_step() const { return full_step_; }
+  std::optional<Step> step_before_full_coverage() const { return before_full_; }
 
  private:
   const RecordingHeader* header_;
@@ -145,6 +152,7 @@ class ReplayState {
   int covered_ = 0;
   std::uint64_t total_visits_ = 0;
   std::optional<Step> full_step_;
+  std::optional<Step> before_full_;
 };
 
 /// Reads a recording up to its last good frame: a cut or corrupt tail is dropped and
@@ -178,8 +186,9 @@ class RecordingTail {
   std::string path_;
   std::uint64_t offset_ = 0;
   std::string pending_;
-  /// Frames read so far, and frames to skip after the file was written anew.
-  std::size_t frames_read_ = 0;
+  /// Frames taken into the recording so far (the header included), and frames to skip
+  /// while the file, written anew, repeats them.
+  std::size_t frames_taken_ = 0;
   std::size_t skip_ = 0;
   bool header_read_ = false;
   bool broken_ = false;

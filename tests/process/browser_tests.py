@@ -106,6 +106,7 @@ PAGE_STATE = """
 const c = document.getElementById('field');
 return {step: document.getElementById('step').textContent, drawn: Number(c.dataset.robotsDrawn),
         canvas_step: Number(c.dataset.step), updates: Number(c.dataset.updates || 0),
+        finished: c.dataset.finished === '1',
         live: document.getElementById('live').textContent, events: document.getElementById('events').textContent,
         message: document.getElementById('message').textContent, mode: document.getElementById('mode').textContent};
 """
@@ -200,9 +201,11 @@ def replay_in_browser(a):
         browser.open(read_url(serve))
         wait_for(browser, "replay mode", lambda s: s["mode"] == "replay", 20)
         browser.click("#speed option[value='30']")
-        end = wait_for(browser, "the run's last step", lambda s: s["drawn"] == 5 and s["step"] == last, 30)
-        browser.js("const s = document.getElementById('seek'); s.value = '0'; s.dispatchEvent(new Event('input'));"
-                   "document.getElementById('play').click();")  # pause at the start
+        end = wait_for(browser, "the run's last step", lambda s: s["drawn"] == 5 and s["step"] == last and s["finished"], 30)
+        # Paused at the end of a finished run (the button offers "play"); seek to the start.
+        wait_for(browser, "the play button", lambda s: browser.js("return document.getElementById('play').textContent")
+                 == "play", 10)
+        browser.js("const s = document.getElementById('seek'); s.value = '0'; s.dispatchEvent(new Event('input'));")
         start = wait_for(browser, "step 0 after seeking back", lambda s: s["step"] == "0", 10)
         browser.screenshot(os.path.join(a.artifacts, "replay.png"))
         print(f"replay: played to step {end['step']}, sought back to step {start['step']}")

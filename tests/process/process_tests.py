@@ -669,6 +669,18 @@ def record_and_render(r):
         fail(f"swarm_render of a cut recording: exit code {p.returncode}\n{p.stderr}")
     require_in_log(p.stderr, "without a summary")
     require_in_log(p.stdout, "no summary recorded")
+    # Every 7th step of a run that goes on past full coverage (trapping): full coverage
+    # falls between two frames, and the metrics still agree.
+    sparse = os.path.join(r.tmp, "sparse.pb")
+    rc, log, _, _ = r.run(["--scenario", r.scenario("trap_8.pbtxt"), "--inproc", "--record", sparse,
+                           "--record-every", "7"])
+    if rc != 0:
+        fail(f"trap_8 --record-every 7: exit code {rc}\n{log}")
+    p = subprocess.run([render, sparse, "--out", os.path.join(r.tmp, "sparse"), "--video", "none", "--format", "png",
+                        "--every", "50", "--no-sheet"], capture_output=True, text=True, timeout=60)
+    if p.returncode != 0:
+        fail(f"swarm_render of a sparse recording: exit code {p.returncode}\n{p.stdout}\n{p.stderr}")
+    require_in_log(p.stdout, ": the same")
     bad = os.path.join(r.tmp, "bad.pb")
     with open(bad, "w") as f:
         f.write("this is not a recording\n" * 20)
@@ -870,7 +882,10 @@ def main():
         fail(f"unknown test {a.test}; known: {', '.join(tests)}")
     runner = Runner(a.bin_dir, a.scenarios)
     runner.json_out = a.json
-    tests[a.test](runner)
+    try:
+        tests[a.test](runner)
+    finally:
+        shutil.rmtree(runner.tmp, ignore_errors=True)
 
 
 if __name__ == "__main__":

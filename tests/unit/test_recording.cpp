@@ -3,13 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cmath>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <sstream>
 
 #include "deploy/inproc_driver.hpp"
+#include "idl/proto/delimited.hpp"
 #include "idl/proto/recording.hpp"
 #include "idl/proto/scenario_loader.hpp"
+#include "recording.pb.h"
 
 namespace swarm {
 namespace {
@@ -95,7 +99,7 @@ TEST_F(RecordingTest, ReplaysToTheSameSummary) {
   // The failure, its changed partition and the detection are in the frames.
   int failures = 0, detections = 0, owner_maps = 0;
   for (const auto& step : rec.steps) {
-    owner_maps += step.owners ? 1 : 0;
+    owner_maps += step.owner_runs.empty() ? 0 : 1;
     for (const auto& e : step.events) {
       failures += e.kind == RecordedEvent::Kind::kFailure ? 1 : 0;
       detections += e.kind == RecordedEvent::Kind::kDetection ? 1 : 0;
@@ -188,6 +192,54 @@ TEST_F(RecordingTest, ATailGoesOnPastWhatItReadWhenTheFileIsWrittenAnew) {
   ASSERT_EQ(rec.steps.size(), full.steps.size());
   for (std::size_t i = 0; i < rec.steps.size(); ++i) EXPECT_EQ(rec.steps[i].step, full.steps[i].step);
   std::filesystem::remove(again);
+}
+
+/// The recording at `path` with step frame `k` (0: the first step frame) changed by
+/// `edit`, as bytes.
+template <typename Edit>
+std::string with_step_edited(const std::string& path, int k, Edit edit) {
+  const std::string bytes = file_bytes(path);
+  std::string out;
+  std::uint64_t at = 0;
+  recording::Frame frame;
+  int step_frames = 0;
+  while (read_delimited(bytes, at, frame, 1u << 26) == FrameRead::kOk) {
+    if (frame.has_step() && step_frames++ == k) edit(*frame.mutable_step());
+    append_delimited(out, frame);
+    frame.Clear();
+  }
+  return out;
+}
+
+TEST_F(RecordingTest, HostileFramesEndTheReadingWithTheirReasonAndKeepWhatCameBefore) {
+  struct Case {
+    const char* why;
+    std::function<void(recording::Step&)> edit;
+  };
+  const std::vector<Case> cases{
+      {"unknown event", [](recording::Step& s) { s.add_events()->set_kind(static_cast<recording::Event::Kind>(99)); }},
+      {"event of no robot", [](recording::Step& s) { s.add_events()->set_robot(4); }},
+      {"not finite", [](recording::Step& s) { s.set_targets(0, std::nan("")); }},
+      {"cut owner map", [](recording::Step& s) {
+         s.add_owner_runs(0);
+         s.add_owner_runs(1u << 30);  // a huge run: never expanded
+       }},
+      {"after step", [](recording::Step& s) { s.set_step(3); }},
+      {"beyond any run", [](recording::Step& s) { s.set_step(3000000000u); }},
+      {"visits cell", [](recording::Step& s) { s.add_visits(1u << 28); }},
+      {"lists 5 robots", [](recording::Step& s) { *s.add_robots() = s.robots(0); }},
+      {"unknown mode", [](recording::Step& s) { s.mutable_robots(0)->set_mode(9); }},
+  };
+  const std::size_t k = 10;
+  for (const auto& c : cases) {
+    const Recording rec = parse_recording(with_step_edited(*path_, static_cast<int>(k), c.edit), "edited");
+    EXPECT_NE(rec.warning.find(c.why), std::string::npos) << c.why << ": " << rec.warning;
+    EXPECT_EQ(rec.steps.size(), k) << c.why;
+    EXPECT_FALSE(rec.summary_json) << c.why;
+    ReplayState replay(rec.header);
+    for (const auto& step : rec.steps) replay.apply(step);
+    EXPECT_EQ(replay.current()->step, k - 1);
+  }
 }
 
 TEST(Recording, EveryKStepsKeepsEveryVisitAndEvent) {

@@ -74,9 +74,7 @@ Recording known_recording() {
               RecordedRobot{Pose2{Vec2(7.2, 5.1), 1.0}, AgentMode::kTrapping, true},
               RecordedRobot{Pose2{Vec2(5.5, 1.5), 0.0}, AgentMode::kFailed, false}};
   s.visits = {0, 0, 0, 0, 1};
-  std::vector<RobotId> owners(80, 0);
-  for (int c = 0; c < 80; ++c) owners[static_cast<std::size_t>(c)] = c % 10 >= 5 ? 1 : 0;
-  s.owners = owners;
+  for (int row = 0; row < 8; ++row) s.owner_runs.insert(s.owner_runs.end(), {0, 5, 1, 5});
   s.covered_cells = 2;
   rec.steps.push_back(s);
   return rec;

@@ -70,6 +70,11 @@ TEST(ViewServer, StreamsTheHeaderTheStepsAndTheSummaryOfARecordingAsItIsWritten)
   }
   ASSERT_EQ(steps.size(), static_cast<std::size_t>(s.steps) + 1);
   for (std::size_t i = 0; i < steps.size(); ++i) EXPECT_EQ(steps[i], static_cast<int>(i));
+  // The summary is one data line of JSON, the run's.
+  const auto at = text.find("event: summary\ndata: ") + std::string("event: summary\ndata: ").size();
+  const auto summary = nlohmann::json::parse(text.substr(at, text.find('\n', at) - at));
+  EXPECT_EQ(summary.at("steps"), s.steps);
+  EXPECT_EQ(summary.at("covered_cells"), s.covered_cells);
 
   httplib::Client client("127.0.0.1", view.port());
   const auto page = client.Get("/");
@@ -98,6 +103,20 @@ TEST(ViewServer, StreamsTheHeaderTheStepsAndTheSummaryOfARecordingAsItIsWritten)
   const auto bad_from = client.Get("/api/stream?from=x");
   ASSERT_TRUE(bad_from);
   EXPECT_EQ(bad_from->status, 400);
+  // A page whose name was rebound to this address names its own host: refused.
+  const auto rebound = client.Get("/api/status", httplib::Headers{{"Host", "evil.example:8765"}});
+  ASSERT_TRUE(rebound);
+  EXPECT_EQ(rebound->status, 403);
+  // A stream from frame 5 on starts there.
+  httplib::Client later("127.0.0.1", view.port());
+  later.set_read_timeout(10, 0);
+  std::string tail;
+  later.Get("/api/stream?from=5", [&](const char* data, std::size_t n) {
+    tail.append(data, n);
+    return tail.find("event: summary") == std::string::npos;
+  });
+  const auto first = tail.find("event: steps\ndata: [") + std::string("event: steps\ndata: [").size();
+  EXPECT_EQ(nlohmann::json::parse(tail.substr(first, tail.find("},{", first) + 1 - first)).at("step"), 5);
   std::filesystem::remove(path);
 }
 

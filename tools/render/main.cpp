@@ -4,6 +4,10 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <csignal>
@@ -13,6 +17,7 @@
 #include <filesystem>
 #include <iostream>
 #include <set>
+#include <sstream>
 
 #include "deploy/view/view_server.hpp"
 #include "tools/render/core/picture.hpp"
@@ -46,10 +51,45 @@ std::vector<Step> parse_steps(const std::string& text, Step last) {
 /// The index of the last recorded step at or before `step` (recordings of --record-every
 /// hold every K-th step).
 std::size_t index_at(const swarm::Recording& rec, Step step) {
-  std::size_t i = 0;
-  while (i + 1 < rec.steps.size() && rec.steps[i + 1].step <= step) ++i;
-  return i;
+  const auto after = std::upper_bound(rec.steps.begin(), rec.steps.end(), step,
+                                      [](Step s, const swarm::RecordedStep& r) { return s < r.step; });
+  return after == rec.steps.begin() ? 0 : static_cast<std::size_t>(after - rec.steps.begin() - 1);
 }
+
+/// The recorded indices of --every N: for each multiple of N up to the last step, the
+/// last recorded step at or before it (one pass over the recording).
+std::set<std::size_t> every_n(const swarm::Recording& rec, Step n) {
+  std::set<std::size_t> out;
+  for (std::size_t i = 0; i < rec.steps.size(); ++i) {
+    const std::uint64_t from = rec.steps[i].step;
+    const std::uint64_t to = i + 1 < rec.steps.size() ? rec.steps[i + 1].step : from + 1;  // exclusive
+    const std::uint64_t multiple = (from + n - 1) / n * n;  // the first multiple at or after `from`
+    if (multiple < to) out.insert(i);
+  }
+  return out;
+}
+
+/// Runs `argv` (no shell) and waits. @returns its exit status, or -1 if it cannot start.
+int run_program(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// Removes a folder when it goes out of scope (the video's frames, also on an error).
+struct RemoveDirectory {
+  fs::path path;
+  ~RemoveDirectory() {
+    std::error_code ec;
+    if (!path.empty()) fs::remove_all(path, ec);
+  }
+};
 
 std::string step_name(Step step) {
   char text[32];
@@ -58,7 +98,13 @@ std::string step_name(Step step) {
 }
 
 bool on_path(const std::string& program) {
-  return std::system(("command -v " + program + " > /dev/null 2>&1").c_str()) == 0;
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "");
+  std::string dir;
+  while (std::getline(dirs, dir, ':')) {
+    if (!dir.empty() && ::access((fs::path(dir) / program).c_str(), X_OK) == 0) return true;
+  }
+  return false;
 }
 
 std::atomic<bool> g_interrupted{false};  // only for the signal handler
@@ -152,10 +198,8 @@ int main(int argc, char** argv) {
     // What to draw at which recorded index.
     std::set<std::size_t> picture_at;
     for (Step s : steps_text.empty() ? std::vector<Step>{} : parse_steps(steps_text, last)) picture_at.insert(index_at(rec, s));
-    if (every > 0) {
-      for (Step s = 0; s <= last; s += every) picture_at.insert(index_at(rec, s));
-    }
-    const std::vector<Step> sheet_steps{0, last / 3, 2 * last / 3, last};
+    if (every > 0) picture_at.merge(every_n(rec, every));
+    const std::vector<Step> sheet_steps{0, last / 3, static_cast<Step>(2ULL * last / 3), last};
     if (steps_text.empty() && every == 0) {
       for (Step s : sheet_steps) picture_at.insert(index_at(rec, s));
     }
@@ -175,6 +219,7 @@ int main(int argc, char** argv) {
       for (std::size_t f = 0; f < n; ++f) frame_at.insert(f * (rec.steps.size() - 1) / std::max<std::size_t>(1, n - 1));
     }
     const fs::path frames_dir = fs::path(out_dir) / ".frames";
+    const RemoveDirectory remove_frames{want_video ? frames_dir : fs::path()};
     if (want_video) fs::create_directories(frames_dir);
 
     swarm::ReplayState state(rec.header);
@@ -212,22 +257,27 @@ int main(int argc, char** argv) {
       for (const auto& f : formats) swarm::render::write_run_plots(rec, out_dir, f);
       std::cout << "wrote coverage." << formats.front() << " and visits." << formats.front() << "\n";
     }
-    swarm::render::report_against_summary(rec, state, std::cout);
+    const bool same = swarm::render::report_against_summary(rec, state, std::cout);
     if (want_video) {
       const std::string out = (fs::path(out_dir) / ("run." + video_ext)).string();
-      const std::string input = (frames_dir / "frame_%05d.png").string();
       // Even frame sizes for yuv420p (H.264); a palette for a GIF.
-      const std::string filter = video_ext == "gif" ? "-vf \"split[a][b];[a]palettegen[p];[b][p]paletteuse\""
-                                                    : "-vf \"pad=ceil(iw/2)*2:ceil(ih/2)*2\" -pix_fmt yuv420p";
-      const std::string command = "ffmpeg -loglevel error -y -framerate " + std::to_string(fps) + " -i '" + input +
-                                  "' " + filter + " '" + out + "'";
-      const int rc = std::system(command.c_str());
-      fs::remove_all(frames_dir);
+      std::vector<std::string> command{"ffmpeg", "-loglevel", "error", "-y", "-framerate", std::to_string(fps), "-i",
+                                       (frames_dir / "frame_%05d.png").string(), "-vf"};
+      if (video_ext == "gif") {
+        command.insert(command.end(), {"split[a][b];[a]palettegen[p];[b][p]paletteuse", out});
+      } else {
+        command.insert(command.end(), {"pad=ceil(iw/2)*2:ceil(ih/2)*2", "-pix_fmt", "yuv420p", out});
+      }
+      const int rc = run_program(command);
       if (rc != 0) {
-        spdlog::error("ffmpeg failed (exit {}): {}", rc, command);
+        spdlog::error("ffmpeg failed (exit {}) making {}", rc, out);
         return 1;
       }
       std::cout << "wrote " << out << " (" << frame_number << " frames at " << fps << " fps)\n";
+    }
+    if (!same) {
+      spdlog::error("{}: the metrics rebuilt from the frames differ from the recorded summary", recording_path);
+      return 1;
     }
     return 0;
   } catch (const swarm::RecordingError& e) {

@@ -41,7 +41,11 @@ function connect() {
     view.finished = true;
     view.summary = JSON.parse(e.data);
     source.close();
+    $("field").dataset.finished = "1";
     $("mode").textContent = view.mode === "replay" ? "replay" : "run ended";
+  });
+  source.addEventListener("warning", (e) => {
+    $("message").textContent = JSON.parse(e.data);
   });
   source.onerror = () => {
     source.close();
@@ -286,6 +290,10 @@ function frame(time) {
     view.position = last;
   } else if (view.playing) {
     view.position = Math.min(last, view.position + (dt * Number($("speed").value)) / Math.max(1, view.header.every));
+    if (view.position >= last && view.finished) {
+      view.playing = false;  // at the end of a finished run
+      $("play").textContent = "play";
+    }
   }
   const target = Math.max(0, Math.min(last, Math.floor(view.position)));
   if (target === view.shown && !view.dirty) return;

@@ -101,7 +101,7 @@ void draw_series(cairo_t* cr, const Axes& axes, const Series& s, double bar_px) 
 }  // namespace
 
 std::vector<double> nice_ticks(double lo, double hi, int count) {
-  if (!(hi > lo) || count < 1) return {lo};
+  if (!(hi > lo) || !std::isfinite(hi - lo) || count < 1) return {lo};
   const double raw = (hi - lo) / count;
   const double decade = std::pow(10.0, std::floor(std::log10(raw)));
   double step = decade;
@@ -109,8 +109,12 @@ std::vector<double> nice_ticks(double lo, double hi, int count) {
     step = f * decade;
     if (step >= raw) break;
   }
+  // By index, not by adding steps: no drift, and a bounded count whatever the range.
+  const double first = std::ceil(lo / step - 1e-9);
+  const double last = std::floor(hi / step + 1e-9);
   std::vector<double> ticks;
-  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step; t += step) ticks.push_back(t);
+  for (double k = first; k <= last && ticks.size() < 100; k += 1.0) ticks.push_back(k * step);
+  if (ticks.empty()) ticks.push_back(lo);
   return ticks;
 }
 

@@ -71,12 +71,24 @@ bool report_against_summary(const Recording& rec, const ReplayState& state, std:
     out << "no summary recorded (the run did not end): nothing to compare\n";
     return true;
   }
-  const RunSummary s = summary_from_json(*rec.summary_json);
+  RunSummary s;
+  try {
+    s = summary_from_json(*rec.summary_json);
+  } catch (const std::exception& e) {
+    out << "the recorded summary cannot be read: " << e.what() << "\n";
+    return false;
+  }
+  // With --record-every K, full coverage came between two recorded steps.
+  const auto full = state.full_coverage_step();
+  const bool full_agrees =
+      !s.steps_to_full_coverage
+          ? !full
+          : full && *s.steps_to_full_coverage <= static_cast<std::int64_t>(*full) &&
+                (!state.step_before_full_coverage() ||
+                 *s.steps_to_full_coverage > static_cast<std::int64_t>(*state.step_before_full_coverage()));
   const bool same = s.covered_cells == state.covered_cells() &&
                     std::abs(s.recovered_rate_pct - state.recovered_rate_pct()) < 1e-9 &&
-                    std::abs(s.redundancy - state.redundancy()) < 1e-9 &&
-                    (!s.steps_to_full_coverage ||
-                     state.full_coverage_step() == static_cast<Step>(*s.steps_to_full_coverage));
+                    std::abs(s.redundancy - state.redundancy()) < 1e-9 && full_agrees;
   std::snprintf(line, sizeof line, "recorded summary: coverage %.2f %%, re-covered %.3f %%, redundancy %.4f: %s",
                 s.coverage_pct, s.recovered_rate_pct, s.redundancy, same ? "the same" : "DIFFERENT");
   out << line << "\n";

@@ -13,7 +13,7 @@ namespace swarm::render {
 void write_run_plots(const Recording& rec, const std::string& dir, const std::string& ext);
 
 /// Prints the metrics rebuilt from the frames (`state`: every step applied) beside the
-/// recorded summary's. @returns false if they differ.
+/// recorded summary's. @returns false if they differ (or the summary is unreadable).
 bool report_against_summary(const Recording& rec, const ReplayState& state, std::ostream& out);
 
 /// The plot beside a table of scripts/bench: the panels of its JSON's "plots" (title,
