@@ -213,6 +213,7 @@ void WorldNode::resume() {
                           read.mission + "' (" + std::to_string(read.robots) + " robots), this one runs with '" +
                           options_.mission_args + "' (" + std::to_string(mission_.robots.count) + " robots)");
   }
+  start_recording();  // only once the checkpoint is known good: the old recording stays otherwise
   for (const auto& decided : read.steps) {
     if (sim_.done()) break;
     apply(decided);
@@ -224,6 +225,11 @@ void WorldNode::resume() {
   // out before this world speaks.
   const auto lease_end = Clock::now() + kParticipantLease;
   while (Clock::now() < lease_end && !stop_requested_) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+}
+
+void WorldNode::start_recording() {
+  if (options_.record_path.empty()) return;
+  recorder_ = std::make_unique<RunRecorder>(options_.record_path, sim_, options_.record_every, options_.mission_args);
 }
 
 void WorldNode::admit_returning(Step k, JournalStep& decided) {
@@ -298,14 +304,14 @@ void WorldNode::journal(Step k, const JournalStep& decided) {
 
 RunSummary WorldNode::run() {
   const auto t0 = Clock::now();
-  if (!options_.record_path.empty()) {
-    recorder_ = std::make_unique<RunRecorder>(options_.record_path, sim_, options_.record_every, options_.mission_args);
-  }
   if (!options_.resume_path.empty()) {
     resume();
-  } else if (!options_.checkpoint_path.empty()) {
-    journal_ = std::make_unique<CommandJournalWriter>(options_.checkpoint_path, options_.mission_args,
-                                                      mission_.robots.count);
+  } else {
+    start_recording();
+    if (!options_.checkpoint_path.empty()) {
+      journal_ = std::make_unique<CommandJournalWriter>(options_.checkpoint_path, options_.mission_args,
+                                                        mission_.robots.count);
+    }
   }
   wait_for_agents();
   notify_declared_dead(sim_.step());  // a resumed world: notices that fell due before

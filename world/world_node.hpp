@@ -68,6 +68,9 @@ class WorldNode {
   /// Replays options_.resume_path into the simulation and opens the journal to go on.
   /// @throws CheckpointError if the checkpoint is unreadable or of another mission.
   void resume();
+  /// Opens the recording (options_.record_path) at the current step, if one is asked for.
+  /// @throws RecordingError if it cannot be written.
+  void start_recording();
   /// Records the commands applied at step `k` in the journal (written every
   /// checkpoint_every steps).
   void journal(Step k, const JournalStep& decided);
