@@ -676,11 +676,19 @@ def record_and_render(r):
                            "--record-every", "7"])
     if rc != 0:
         fail(f"trap_8 --record-every 7: exit code {rc}\n{log}")
-    p = subprocess.run([render, sparse, "--out", os.path.join(r.tmp, "sparse"), "--video", "none", "--format", "png",
-                        "--every", "50", "--no-sheet"], capture_output=True, text=True, timeout=60)
+    p = subprocess.run([render, sparse, "--out", os.path.join(r.tmp, "sparse"), "--video", "gif" if has_ffmpeg else "none",
+                        "--format", "png", "--every", "50", "--no-sheet"], capture_output=True, text=True, timeout=60)
     if p.returncode != 0:
         fail(f"swarm_render of a sparse recording: exit code {p.returncode}\n{p.stdout}\n{p.stderr}")
     require_in_log(p.stdout, ": the same")
+    if has_ffmpeg:
+        with open(os.path.join(r.tmp, "sparse", "run.gif"), "rb") as f:
+            if f.read(6) not in (b"GIF87a", b"GIF89a"):
+                fail("run.gif is not a GIF")
+    # Steps 50 and 100 are not recorded: the last recorded before them are 49 and 98.
+    for name in ("step_000000.png", "step_000049.png", "step_000098.png"):
+        if not os.path.exists(os.path.join(r.tmp, "sparse", name)):
+            fail(f"--every 50 did not draw {name} (files: {sorted(os.listdir(os.path.join(r.tmp, 'sparse')))})")
     bad = os.path.join(r.tmp, "bad.pb")
     with open(bad, "w") as f:
         f.write("this is not a recording\n" * 20)
