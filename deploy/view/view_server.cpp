@@ -52,6 +52,12 @@ std::string sse(const char* event, const std::string& data) {
   return out + "\n";
 }
 
+/// A JSON reply {"ok": ..., "message": ...} of the kill route.
+void reply(httplib::Response& res, int status, bool ok, const std::string& message) {
+  res.status = status;
+  res.set_content(Json{{"ok", ok}, {"message", message}}.dump(), "application/json");
+}
+
 /// The host part of a Host header ("127.0.0.1:8765" -> "127.0.0.1", "[::1]:80" -> "::1").
 std::string host_of(const std::string& header) {
   if (!header.empty() && header.front() == '[') return header.substr(1, header.find(']') - 1);
@@ -307,31 +313,20 @@ void ViewServer::install_routes() {
     // A custom header: another site's page in the user's browser cannot send it without
     // a CORS preflight, which this server never grants.
     if (req.get_header_value(kKillHeader) != "1") {
-      res.status = 403;
-      res.set_content(Json{{"ok", false}, {"message", std::string("the kill needs the header ") + kKillHeader + ": 1"}}
-                          .dump(),
-                      "application/json");
-      return;
+      return reply(res, 403, false, std::string("the kill needs the header ") + kKillHeader + ": 1");
     }
     if (!options_.kill) {
-      res.status = 501;
-      res.set_content(Json{{"ok", false},
-                           {"message", "no kill here: this view has no agent processes to kill (swarm_world --http, "
-                                       "swarm_render --replay, or swarm_launch --view --inproc)"}}
-                          .dump(),
-                      "application/json");
-      return;
+      return reply(res, 501, false,
+                   "no kill here: this view has no agent processes to kill (swarm_world --http, swarm_render "
+                   "--replay, or swarm_launch --view --inproc)");
     }
     int robot = -1;
     try {
       robot = std::stoi(req.get_param_value("robot"));
     } catch (const std::exception&) {
-      res.status = 400;
-      res.set_content(Json{{"ok", false}, {"message", "bad 'robot': expected a robot id"}}.dump(), "application/json");
-      return;
+      return reply(res, 400, false, "bad 'robot': expected a robot id");
     }
-    const std::string message = options_.kill(robot);
-    res.set_content(Json{{"ok", true}, {"message", message}}.dump(), "application/json");
+    reply(res, 200, true, options_.kill(robot));
   });
 }
 

@@ -164,47 +164,45 @@ RecordingHeader from_proto(const recording::Header& h) {
 
 /// Why `s` cannot follow `previous` in a recording of `h` (empty if it can).
 std::string check_step(const recording::Step& s, const RecordingHeader& h, const std::vector<RecordedStep>& previous) {
-  if (s.step() >= kMaxStep) return "step " + std::to_string(s.step()) + " beyond any run";
+  const std::string at = "step " + std::to_string(s.step());
+  if (s.step() >= kMaxStep) return at + " beyond any run";
   if (!previous.empty() && s.step() <= previous.back().step) {
-    return "step " + std::to_string(s.step()) + " after step " + std::to_string(previous.back().step);
+    return at + " after step " + std::to_string(previous.back().step);
   }
-  if (s.robots_size() != h.robots) return "step " + std::to_string(s.step()) + " lists " +
-                                          std::to_string(s.robots_size()) + " robots";
+  if (s.robots_size() != h.robots) return at + " lists " + std::to_string(s.robots_size()) + " robots";
   const auto cells = static_cast<std::uint32_t>(h.cols * h.rows);
   for (std::uint32_t c : s.visits()) {
-    if (c >= cells) return "step " + std::to_string(s.step()) + " visits cell " + std::to_string(c);
+    if (c >= cells) return at + " visits cell " + std::to_string(c);
   }
   for (const auto& r : s.robots()) {
     if (!std::isfinite(r.x()) || !std::isfinite(r.y()) || !std::isfinite(r.heading())) {
-      return "step " + std::to_string(s.step()) + " has a robot pose that is not finite";
+      return at + " has a robot pose that is not finite";
     }
-    if (r.mode() > static_cast<std::uint32_t>(AgentMode::kFailed)) {
-      return "step " + std::to_string(s.step()) + " has an unknown mode";
-    }
+    if (r.mode() > static_cast<std::uint32_t>(AgentMode::kFailed)) return at + " has an unknown mode";
   }
   if (s.targets_size() != 2 * static_cast<int>(h.targets.size())) {
-    return "step " + std::to_string(s.step()) + " lists " + std::to_string(s.targets_size() / 2) + " targets";
+    return at + " lists " + std::to_string(s.targets_size() / 2) + " targets";
   }
   const auto moving = std::count_if(h.obstacles.begin(), h.obstacles.end(), [](const auto& o) { return o.moving; });
-  if (s.obstacles_size() != 2 * moving) return "step " + std::to_string(s.step()) + " has the wrong obstacle count";
+  if (s.obstacles_size() != 2 * moving) return at + " has the wrong obstacle count";
   const auto finite = [](const auto& values) {
     return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
   };
   if (!finite(s.targets()) || !finite(s.obstacles())) {
-    return "step " + std::to_string(s.step()) + " has a target or obstacle position that is not finite";
+    return at + " has a target or obstacle position that is not finite";
   }
   for (const auto& e : s.events()) {
-    if (!recording::Event::Kind_IsValid(e.kind())) return "step " + std::to_string(s.step()) + " has an unknown event";
-    if (e.robot() < -1 || e.robot() >= h.robots) return "step " + std::to_string(s.step()) + " has an event of no robot";
+    if (!recording::Event::Kind_IsValid(e.kind())) return at + " has an unknown event";
+    if (e.robot() < -1 || e.robot() >= h.robots) return at + " has an event of no robot";
   }
-  if (s.owner_runs_size() % 2 != 0) return "step " + std::to_string(s.step()) + " has a cut owner map";
+  if (s.owner_runs_size() % 2 != 0) return at + " has a cut owner map";
   std::uint64_t covered = 0;
   for (int i = 1; i < s.owner_runs_size(); i += 2) {
     if (s.owner_runs(i - 1) >= static_cast<std::uint32_t>(h.robots)) return "an owner out of range";
     covered += s.owner_runs(i);
     if (covered > cells) break;
   }
-  if (s.owner_runs_size() > 0 && covered != cells) return "step " + std::to_string(s.step()) + " has a cut owner map";
+  if (s.owner_runs_size() > 0 && covered != cells) return at + " has a cut owner map";
   if (previous.empty() && s.owner_runs_size() == 0) return "the first step has no owner map";
   return "";
 }
@@ -443,17 +441,14 @@ void RunRecorder::collect(const WorldSim& sim) {
     events_.push_back(RecordedEvent{Kind::kDetection, static_cast<Step>(d.step), d.robot_id, d.target_id, ""});
   }
   // Contacts are events when they begin (as the summary counts them).
-  for (const auto& pair : sim.robot_contacts()) {
-    if (!robot_contacts_.count(pair)) events_.push_back(RecordedEvent{Kind::kRobotContact, k, pair.first, pair.second, ""});
-  }
-  for (const auto& pair : sim.target_contacts()) {
-    if (!target_contacts_.count(pair)) events_.push_back(RecordedEvent{Kind::kTargetContact, k, pair.first, pair.second, ""});
-  }
-  for (const auto& pair : sim.obstacle_contacts()) {
-    if (!obstacle_contacts_.count(pair)) {
-      events_.push_back(RecordedEvent{Kind::kObstacleContact, k, pair.first, pair.second, ""});
+  auto began = [&](const auto& now, const auto& before, Kind kind) {
+    for (const auto& [robot, other] : now) {
+      if (!before.count({robot, other})) events_.push_back(RecordedEvent{kind, k, robot, other, ""});
     }
-  }
+  };
+  began(sim.robot_contacts(), robot_contacts_, Kind::kRobotContact);
+  began(sim.target_contacts(), target_contacts_, Kind::kTargetContact);
+  began(sim.obstacle_contacts(), obstacle_contacts_, Kind::kObstacleContact);
   robot_contacts_ = sim.robot_contacts();
   target_contacts_ = sim.target_contacts();
   obstacle_contacts_ = sim.obstacle_contacts();

@@ -7,13 +7,12 @@
 #include <fstream>
 
 #include "idl/proto/command_journal.hpp"
+#include "tests/unit/test_files.hpp"
 
 namespace swarm {
 namespace {
 
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("swarm_test_" + std::to_string(::getpid()) + "_" + name)).string();
-}
+using test::temp_path;
 
 JournalStep commands_of(double k) {
   JournalStep d;

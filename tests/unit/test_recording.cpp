@@ -14,6 +14,7 @@
 #include "idl/proto/recording.hpp"
 #include "idl/proto/scenario_loader.hpp"
 #include "recording.pb.h"
+#include "tests/unit/test_files.hpp"
 
 namespace swarm {
 namespace {
@@ -28,33 +29,10 @@ MissionConfig busy_mission() {
                            "failure { robot: 1 step: 40 }", "termination { max_steps: 4000 }"});
 }
 
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("swarm_test_" + std::to_string(::getpid()) + "_" + name)).string();
-}
-
-std::string file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void write_bytes(const std::string& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << bytes;
-}
-
-/// Runs `mission` in-process, recording to `path`; returns the summary.
-RunSummary record_run(const MissionConfig& mission, const std::string& path, Step every) {
-  std::unique_ptr<RunRecorder> recorder;
-  {
-    const WorldSim start(mission);
-    recorder = std::make_unique<RunRecorder>(path, start, every, "--test");
-  }
-  const RunSummary s = run_inproc(mission, {}, [&](const WorldSim& w, const auto& c) { recorder->record(w, c); });
-  recorder->finish(s);
-  return s;
-}
+using test::file_bytes;
+using test::record_run;
+using test::temp_path;
+using test::write_bytes;
 
 class RecordingTest : public ::testing::Test {
  protected:

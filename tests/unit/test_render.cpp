@@ -14,14 +14,13 @@
 #include "idl/proto/scenario_loader.hpp"
 #include "tools/render/core/picture.hpp"
 #include "tools/render/core/plot.hpp"
+#include "tests/unit/test_files.hpp"
 #include "tools/render/core/run_plots.hpp"
 
 namespace swarm::render {
 namespace {
 
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("swarm_render_" + std::to_string(::getpid()) + "_" + name)).string();
-}
+using test::temp_path;
 
 /// A decoded PNG.
 class Png {
@@ -118,13 +117,7 @@ TEST(Render, TheRobotsOfARecordedRunAreDrawnAtTheirRecordedPositions) {
   const MissionConfig mission = default_scenario({"field { width: 16 height: 12 } robots { count: 5 } seed: 9",
                                                   "failure { robot: 3 step: 30 }"});
   const std::string path = temp_path("run.pb");
-  std::unique_ptr<RunRecorder> recorder;
-  {
-    const WorldSim start(mission);
-    recorder = std::make_unique<RunRecorder>(path, start, 1, "--test");
-  }
-  const RunSummary s = run_inproc(mission, {}, [&](const WorldSim& w, const auto& c) { recorder->record(w, c); });
-  recorder->finish(s);
+  (void)test::record_run(mission, path);
   const Recording rec = read_recording(path);
   ReplayState state(rec.header);
   Trails trails;

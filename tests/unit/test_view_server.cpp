@@ -10,15 +10,14 @@
 #include "deploy/inproc_driver.hpp"
 #include "deploy/view/view_server.hpp"
 #include "idl/proto/scenario_loader.hpp"
+#include "tests/unit/test_files.hpp"
 // After Eigen: httplib brings <resolv.h>, whose macro _res breaks Eigen's headers.
 #include <httplib.h>
 
 namespace swarm {
 namespace {
 
-std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("swarm_view_" + std::to_string(::getpid()) + "_" + name)).string();
-}
+using test::temp_path;
 
 /// The server-sent events of /api/stream until `until` has appeared (or 10 s).
 std::string read_stream(int port, const std::string& until) {
@@ -47,13 +46,7 @@ TEST(ViewServer, StreamsTheHeaderTheStepsAndTheSummaryOfARecordingAsItIsWritten)
   EXPECT_EQ(view.url(), "http://127.0.0.1:" + std::to_string(view.port()) + "/");
 
   const MissionConfig mission = default_scenario({"field { width: 12 height: 10 } robots { count: 3 }"});
-  std::unique_ptr<RunRecorder> recorder;
-  {
-    const WorldSim start(mission);
-    recorder = std::make_unique<RunRecorder>(path, start, 1, "--test");
-  }
-  const RunSummary s = run_inproc(mission, {}, [&](const WorldSim& w, const auto& c) { recorder->record(w, c); });
-  recorder->finish(s);
+  const RunSummary s = test::record_run(mission, path);
 
   const std::string text = read_stream(view.port(), "event: summary");
   ASSERT_NE(text.find("event: header"), std::string::npos) << text.substr(0, 300);

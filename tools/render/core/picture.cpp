@@ -217,19 +217,18 @@ void draw_legend(cairo_t* cr, const FieldView& view, const RecordingHeader& h, d
     });
     y += 18.0;
   }
-  entry(y, trail_steps > 0 ? "trajectory (last " + std::to_string(trail_steps) + " steps)" : "trajectory", [&](const Vec2& p) {
-    set_colour(cr, kPalette[0]);
-    cairo_set_line_width(cr, 1.5);
-    line(cr, p - Vec2(8.0, 0.0), p + Vec2(8.0, 0.0));
-    cairo_stroke(cr);
-  });
+  auto dash_of = [&](const Rgb& colour) {
+    return [&cr, colour](const Vec2& p) {
+      set_colour(cr, colour);
+      cairo_set_line_width(cr, 1.5);
+      line(cr, p - Vec2(8.0, 0.0), p + Vec2(8.0, 0.0));
+      cairo_stroke(cr);
+    };
+  };
+  entry(y, trail_steps > 0 ? "trajectory (last " + std::to_string(trail_steps) + " steps)" : "trajectory",
+        dash_of(kPalette[0]));
   y += 18.0;
-  entry(y, "Voronoi cell border", [&](const Vec2& p) {
-    set_colour(cr, kVoronoi);
-    cairo_set_line_width(cr, 1.5);
-    line(cr, p - Vec2(8.0, 0.0), p + Vec2(8.0, 0.0));
-    cairo_stroke(cr);
-  });
+  entry(y, "Voronoi cell border", dash_of(kVoronoi));
   y += 18.0;
   entry(y, "obstacle", [&](const Vec2& p) {
     set_colour(cr, obstacle_colour());
