@@ -496,6 +496,11 @@ AgentNodeStats AgentNode::run() {
     command.replica_digest(core_.coverage().digest());
     command_writer_->write(&command);
   }
+  stats_.samples_taken = {{dds::sensing_topic(static_cast<int>(self_)), sensing_inbox_.taken()},
+                          {dds::kRobotStateTopic, state_inbox_.taken()},
+                          {dds::kCoverageTopic, coverage_inbox_.taken()},
+                          {dds::kTargetsTopic, targets_inbox_.taken()},
+                          {dds::kSnapshotTopic, snapshot_inbox_.taken()}};
   return stats_;
 }
 

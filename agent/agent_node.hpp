@@ -38,6 +38,8 @@ struct AgentNodeStats {
   bool world_finished = false;
   /// The world ended the run (finished or aborted) before this agent stopped.
   bool run_ended = false;
+  /// Samples this agent's readers took, per topic.
+  dds::TakenByTopic samples_taken;
 };
 
 class AgentNode {

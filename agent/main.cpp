@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   double world_timeout_s = 120.0;
   std::string log_level = "warn";
   bool rejoin = false;
+  std::string stats_json;
   app.add_option("--id", id, "this robot's id, 0 .. robots-1")->required()->check(CLI::Range(0, 999));
   app.add_option("--qos", qos_file, "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
   app.add_option("--world-timeout", world_timeout_s, "seconds without sensing before giving up")
@@ -29,6 +30,7 @@ int main(int argc, char** argv) {
                "this process takes over a robot declared dead (killed or stopped): at its scheduled return "
                "(--restart, --stop), else once the world takes it back on request, it takes the shared state from a "
                "peer and carries on");
+  app.add_option("--stats-json", stats_json, "at the end, write the samples this process took per topic here (JSON)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   CLI11_PARSE(app, argc, argv);
@@ -51,6 +53,7 @@ int main(int argc, char** argv) {
     const swarm::AgentNodeStats stats = node.run();
     spdlog::info("agent {}: ended at step {}, {} rejected samples, {} peer wait timeouts", id, stats.last_step,
                  stats.rejected_samples, stats.peer_wait_timeouts);
+    if (!stats_json.empty()) swarm::dds::write_process_stats(stats_json, "agent " + std::to_string(id), stats.samples_taken);
     // 0 only when the world ended the run; stopped by a signal before that: 130.
     if (!stats.run_ended) return 130;
     // Declared dead while the others go on: leave the way DDS expects (the node's

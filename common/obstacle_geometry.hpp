@@ -31,6 +31,13 @@ struct Shape {
 /// Squared distance (m^2) from `p` to the segment a -> b.
 double squared_distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b);
 
+/// Smallest distance (m) between two points that move linearly over the same interval,
+/// one from `a_from` to `a_to`, the other from `b_from` to `b_to` (two robots, or a robot
+/// and a target, during one step): the distance of the origin to the segment that their
+/// relative position sweeps. Contacts and sensing "within the step" use it, so two bodies
+/// that pass through each other between step ends are not missed.
+double closest_approach(const Vec2& a_from, const Vec2& a_to, const Vec2& b_from, const Vec2& b_to);
+
 /// True when `p` lies inside the shape or on its boundary.
 bool contains(const Shape& s, const Vec2& p);
 

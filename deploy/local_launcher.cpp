@@ -281,6 +281,10 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
   if (pipe2(pipe_fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
 
   std::vector<Child> children;
+  int restarted_agents = 0;
+  auto stats_file = [&plan](const std::string& name) {
+    return (std::filesystem::path(plan.stats_dir) / (name + ".json")).string();
+  };
   auto args_for = [&](const std::string& binary) {
     std::vector<std::string> a{(std::filesystem::path(plan.bin_dir) / binary).string()};
     a.insert(a.end(), plan.mission_args.begin(), plan.mission_args.end());
@@ -292,6 +296,10 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
   auto start_rejoining = [&](Child& c, int robot, const char* why) {
     auto agent_args = args_for("swarm_agent");
     agent_args.insert(agent_args.end(), {"--id", std::to_string(robot), "--rejoin"});
+    if (!plan.stats_dir.empty()) {
+      agent_args.insert(agent_args.end(), {"--stats-json", stats_file("agent_" + std::to_string(robot) + "_" +
+                                                                      std::to_string(++restarted_agents))});
+    }
     try {
       c = Child{"swarm_agent " + std::to_string(robot) + " (" + why + ")", spawn(agent_args, -1)};
     } catch (const std::exception& e) {
@@ -307,11 +315,13 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
     world_args.insert(world_args.end(), plan.world_args.begin(), plan.world_args.end());
     world_args.insert(world_args.end(), {"--progress-lines", "--summary-json", summary_path.string()});
     if (plan.kill_world_at) world_args.insert(world_args.end(), {"--checkpoint", checkpoint_path.string()});
+    if (!plan.stats_dir.empty()) world_args.insert(world_args.end(), {"--stats-json", stats_file("world")});
     children.push_back(Child{"swarm_world", spawn(world_args, pipe_fds[1])});
     result.world_pid = children.back().pid;
     for (int i = 0; i < plan.robots; ++i) {
       auto agent_args = args_for("swarm_agent");
       agent_args.insert(agent_args.end(), {"--id", std::to_string(i)});
+      if (!plan.stats_dir.empty()) agent_args.insert(agent_args.end(), {"--stats-json", stats_file("agent_" + std::to_string(i))});
       children.push_back(Child{"swarm_agent " + std::to_string(i), spawn(agent_args, -1)});
       result.agent_pids.push_back(children.back().pid);
       spdlog::debug("started swarm_agent {} as pid {}", i, children.back().pid);
@@ -404,6 +414,7 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
       try {
         auto world_args = args_for("swarm_world");
         world_args.insert(world_args.end(), plan.world_args.begin(), plan.world_args.end());
+        if (!plan.stats_dir.empty()) world_args.insert(world_args.end(), {"--stats-json", stats_file("world")});
         restart_world(children[0], pipe_fds[0], checkpoint_path.string(), world_args, summary_path.string());
         result.world_restarts.push_back(world_step);
         result.world_pid = children[0].pid;

@@ -45,6 +45,10 @@ struct LocalLaunchPlan {
   /// SIGKILL the world once it reports this step, and start it again at once from its
   /// checkpoint (swarm_world --resume): the run goes on as if nothing happened.
   std::optional<Step> kill_world_at;
+  /// When set, a folder where every child writes what its readers took per topic and
+  /// its context switches at its end (--stats-json): world.json, agent_<i>.json, and
+  /// agent_<i>_<pid>.json for an agent started again.
+  std::string stats_dir;
 };
 
 struct LocalLaunchResult {

@@ -42,7 +42,13 @@ foreach(name five_agents_full_coverage same_seed_same_summary multiprocess_equal
                    --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
   set_tests_properties(process.${name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 endforeach()
+# The video of swarm_render; needs ffmpeg, says "skipped" (exit 77) without it.
+add_test(NAME process.render_video
+         COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} render_video --bin-dir $<TARGET_FILE_DIR:swarm_launch>
+                 --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
+set_tests_properties(process.render_video PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 # Cuts of 10 s and 60 s; needs root and ip netns, says "skipped" (exit 77) otherwise.
+# A skipped test is listed at the end of scripts/test, and fails the run in CI (CI=true).
 add_test(NAME process.partition_heals
          COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} partition_heals --bin-dir $<TARGET_FILE_DIR:swarm_launch>
                  --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
@@ -71,6 +77,11 @@ add_test(NAME bench.speed_tiny
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/bench speed --robots 4 --steps 100 --repeat 1
                  --bin-dir $<TARGET_FILE_DIR:swarm_launch> --out ${CMAKE_CURRENT_BINARY_DIR}/bench_speed_tiny.json)
 set_tests_properties(bench.speed_tiny PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+
+# The README's result tables are made from bench/results/*.json (scripts/bench readme):
+# this fails when a table and its file disagree, a file is missing, or the files are of
+# different commits.
+add_test(NAME bench.readme_tables_match_results COMMAND ${PROJECT_SOURCE_DIR}/scripts/bench readme --check)
 
 # libFuzzer targets (configure with clang and -DSWARM_FUZZ=ON: scripts/fuzz does this in
 # build-fuzz/). In the regular build, ctest runs scripts/fuzz --quick, a short bounded run.

@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
   std::string http_host = "127.0.0.1";
   app.add_option("--qos", qos_file, "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
+  std::string stats_json;
+  app.add_option("--stats-json", stats_json, "at the end, write the samples this process took per topic here (JSON)");
   app.add_flag("--progress-lines", machine_progress, "print 'progress STEP PCT LIVE' lines on stdout (for the launcher)");
   app.add_option("--discovery-timeout", discovery_timeout_s, "seconds to wait for all agents")->check(CLI::PositiveNumber);
   app.add_option("--step-period-ms", step_period_ms,
@@ -118,6 +120,7 @@ int main(int argc, char** argv) {
       }
     }
     if (!machine_progress) std::cout << swarm::to_table(summary);
+    if (!stats_json.empty()) swarm::dds::write_process_stats(stats_json, "world", node.samples_taken());
     if (node.stopped()) {
       spdlog::error("the run was stopped at step {} before its end", summary.steps);
       return 130;

@@ -62,6 +62,10 @@ class WorldNode {
   void stop() { stop_requested_ = true; }
   /// True if run() ended because stop() was called.
   bool stopped() const { return stop_requested_; }
+  /// Samples this world's readers took so far, per topic.
+  dds::TakenByTopic samples_taken() const {
+    return {{dds::kCommandTopic, commands_inbox_.taken()}, {dds::kRobotStateTopic, liveliness_watch_.taken()}};
+  }
 
  private:
   void wait_for_agents();

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <filesystem>
@@ -83,6 +84,31 @@ void linger(const swarm::ViewServer& view, double seconds) {
   }
 }
 
+/// Gathers the children's --stats-json files of `dir` into one JSON file at `out`:
+/// {"processes": [...]}, sorted by process name. @returns false (and logs) on failure.
+bool write_process_stats(const std::string& dir, const std::string& out_path) {
+  std::vector<nlohmann::json> processes;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    std::ifstream in(entry.path());
+    try {
+      processes.push_back(nlohmann::json::parse(in));
+    } catch (const nlohmann::json::exception& e) {
+      spdlog::error("--process-stats: {} is not valid JSON: {}", entry.path().string(), e.what());
+      return false;
+    }
+  }
+  std::sort(processes.begin(), processes.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
+    return a.value("process", "") < b.value("process", "");
+  });
+  std::ofstream out(out_path);
+  out << nlohmann::json{{"processes", processes}}.dump(1) << '\n';
+  if (!out) {
+    spdlog::error("cannot write the process statistics to {}", out_path);
+    return false;
+  }
+  return true;
+}
+
 enum ExitCode { kOk = 0, kError = 1, kBadInput = 2, kIncomplete = 3, kRunFailed = 4, kInterrupted = 130 };
 
 }  // namespace
@@ -109,6 +135,10 @@ int main(int argc, char** argv) {
   int step_period_ms = -1;
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
   app.add_option("--processes-json", processes_json, "write the PIDs of the world and agent processes to this file");
+  std::string process_stats;
+  app.add_option("--process-stats", process_stats,
+                 "write, per process of the mission, the samples its readers took per topic and its context "
+                 "switches and CPU time (JSON; not with --inproc)");
   app.add_flag("--inproc", inproc, "run agents and world in this process, without DDS (same result)");
   app.add_option("--bin-dir", bin_dir, "folder of swarm_world and swarm_agent (default: beside swarm_launch)")
       ->check(CLI::ExistingDirectory);
@@ -166,6 +196,10 @@ int main(int argc, char** argv) {
     }
     record = temporary->path();
   }
+  if (inproc && !process_stats.empty()) {
+    spdlog::error("--process-stats: an --inproc run has no processes to count");
+    return kBadInput;
+  }
   if (inproc && step_period_ms > 0) spdlog::warn("--step-period-ms {}: an --inproc run is not paced", step_period_ms);
   if (step_period_ms < 0) step_period_ms = live_view && !inproc ? 20 : 0;
   KillRequests kill_requests(mission.robots.count);
@@ -212,7 +246,13 @@ int main(int argc, char** argv) {
       if (step_period_ms > 0) plan.world_args.insert(plan.world_args.end(), {"--step-period-ms", std::to_string(step_period_ms)});
       if (view) plan.take_kill_requests = [&kill_requests] { return kill_requests.take(); };
       if (!qos_file.empty()) plan.child_args.insert(plan.child_args.end(), {"--qos", qos_file});
+      std::optional<swarm::TemporaryRecording> stats_dir;  // a fresh folder, removed at the end
+      if (!process_stats.empty()) {
+        stats_dir.emplace("swarm_launch_stats_");
+        plan.stats_dir = stats_dir->dir();
+      }
       const auto result = swarm::launch_local(plan, progress, g_interrupted);
+      if (stats_dir && !write_process_stats(stats_dir->dir(), process_stats)) return kError;
       bar.finish();
       if (!result.failure.empty()) {
         spdlog::error("run failed: {}", result.failure);

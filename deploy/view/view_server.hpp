@@ -43,6 +43,8 @@ class TemporaryRecording {
   TemporaryRecording(const TemporaryRecording&) = delete;
   TemporaryRecording& operator=(const TemporaryRecording&) = delete;
   const std::string& path() const { return path_; }
+  /// The fresh folder itself (other temporary files of a run may go there too).
+  const std::string& dir() const { return dir_; }
 
  private:
   std::string dir_;

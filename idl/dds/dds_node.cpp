@@ -1,5 +1,9 @@
 #include "idl/dds/dds_node.hpp"
 
+#include <sys/resource.h>
+
+#include <fstream>
+
 #include "swarm.h"
 
 #include <cstdio>
@@ -101,6 +105,27 @@ fdds::DataReader* Participant::reader(fdds::Topic* topic, const std::string& pro
   return r;
 }
 
+bool write_process_stats(const std::string& path, const std::string& process, const TakenByTopic& taken) {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  std::ofstream out(path, std::ios::trunc);
+  // Topic and process names are the project's own (letters, digits, '/', '_', ' '): no
+  // escaping needed.
+  out << "{\"process\": \"" << process << "\", \"samples_taken\": {";
+  bool first = true;
+  for (const auto& [topic, count] : taken) {
+    out << (first ? "" : ", ") << '"' << topic << "\": " << count;
+    first = false;
+  }
+  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  out << "}, \"voluntary_context_switches\": " << usage.ru_nvcsw << ", \"involuntary_context_switches\": "
+      << usage.ru_nivcsw << ", \"user_s\": " << seconds(usage.ru_utime) << ", \"system_s\": " << seconds(usage.ru_stime)
+      << ", \"max_rss_kb\": " << usage.ru_maxrss << "}\n";
+  out.flush();
+  if (!out) spdlog::error("cannot write the process statistics to {}", path);
+  return static_cast<bool>(out);
+}
+
 int matched_readers(fdds::DataWriter* writer) {
   fdds::PublicationMatchedStatus status;
   writer->get_publication_matched_status(status);
@@ -117,6 +142,7 @@ void LivelinessWatch::on_data_available(fdds::DataReader* reader) {
   swarm_dds::RobotState sample;
   fdds::SampleInfo info;
   while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    if (info.valid_data) ++taken_;
     if (!info.valid_data || sample.robot_id() >= robots_) continue;
     std::lock_guard<std::mutex> lock(mutex_);
     // The first writer of a robot speaks for it (a forged sample from another writer

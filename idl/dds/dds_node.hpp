@@ -160,10 +160,13 @@ class LivelinessWatch : public eprosima::fastdds::dds::DataReaderListener {
   /// The latest step a present writer of robot `robot` announced (a restarted agent
   /// announces the step it is back from once it is ready), if any.
   std::optional<std::uint32_t> announced_step(int robot) const;
+  /// robot_state samples with data taken so far.
+  std::uint64_t taken() const { return taken_; }
 
  private:
   int robots_;
   Waker* waker_;
+  std::atomic<std::uint64_t> taken_{0};
   mutable std::mutex mutex_;
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, int> robot_of_writer_;
   std::vector<std::pair<eprosima::fastrtps::rtps::InstanceHandle_t, double>> expired_;
@@ -202,6 +205,7 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
       queue_.push_back(Received<T>{sample, info.publication_handle});
       ++got;
     }
+    taken_ += got;
     if (got > 0) waker_.notify(got);
   }
 
@@ -228,6 +232,10 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
     return out;
   }
 
+  /// Samples with data this reader took so far (valid or not by the node's checks): the
+  /// deliveries the benchmarks count.
+  std::uint64_t taken() const { return taken_; }
+
   /// Everything received since the last drain, in arrival order.
   std::vector<Received<T>> drain() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -238,10 +246,21 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
 
  private:
   Waker& waker_;
+  std::atomic<std::uint64_t> taken_{0};
   std::mutex mutex_;
   std::vector<Received<T>> queue_;
   std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> gone_;
 };
+
+/// Samples taken per topic name, of one process.
+using TakenByTopic = std::map<std::string, std::uint64_t>;
+
+/// Writes what one process took per topic and what it cost, as JSON, to `path` (for
+/// swarm_launch --process-stats): {"process": ..., "samples_taken": {topic: count},
+/// "voluntary_context_switches", "involuntary_context_switches", "user_s", "system_s",
+/// "max_rss_kb"}, the latter of all the process's threads so far (getrusage).
+/// @returns false (and logs) if the file cannot be written.
+bool write_process_stats(const std::string& path, const std::string& process, const TakenByTopic& taken);
 
 /// A participant with one publisher and one subscriber; owns every entity it creates
 /// and deletes them in its destructor.

@@ -148,27 +148,40 @@ struct MissionOptions {
     return out;
   }
 
-  /// The scenario with the overrides applied.
-  /// @throws ScenarioError if the file is invalid or an override conflicts with it.
-  MissionConfig load() const {
-    std::vector<std::string> overrides = set;
-    for (const auto& k : kills) overrides.push_back(kill_override(k));
-    for (const auto& k : stops) overrides.push_back(stop_override(k));
-    for (const auto& k : hardware_failures) overrides.push_back(hardware_failure_override(k));
-    for (const auto& r : restarts) overrides.push_back(restart_override(r));
-    if (random_kills >= 0) overrides.push_back("random_failures { count: " + std::to_string(random_kills) + " }");
-    MissionConfig m = scenario.empty() ? default_scenario(overrides) : load_scenario_file(scenario, overrides);
-    if (robots > 0) {
-      if (!m.robots.positions.empty() && static_cast<int>(m.robots.positions.size()) != robots) {
-        throw ScenarioError("--robots " + std::to_string(robots) + " conflicts with the " +
-                            std::to_string(m.robots.positions.size()) + " start positions listed in " + scenario);
-      }
-      m.robots.count = robots;
+  /// The options as scenario text, in the order they are merged over the file: --set,
+  /// the failures, then the options of single fields (so those win over --set).
+  /// @throws ScenarioError naming the option if a failure option is malformed.
+  std::vector<ScenarioOverride> overrides() const {
+    std::vector<ScenarioOverride> out = set_overrides(set);
+    for (const auto& k : kills) out.push_back({kill_override(k), "--kill " + k});
+    for (const auto& k : stops) out.push_back({stop_override(k), "--stop " + k});
+    for (const auto& k : hardware_failures) out.push_back({hardware_failure_override(k), "--fail " + k});
+    for (const auto& r : restarts) out.push_back({restart_override(r), "--restart " + r});
+    if (random_kills >= 0) {
+      out.push_back({"random_failures { count: " + std::to_string(random_kills) + " }",
+                     "--random-kills " + std::to_string(random_kills)});
     }
-    if (seed >= 0) m.seed = static_cast<std::uint64_t>(seed);
-    if (!controller.empty()) m.controller.name = controller;
-    if (max_steps > 0) m.termination.max_steps = max_steps;
-    if (domain >= 0) m.lockstep.domain_id = domain;
+    if (robots > 0) out.push_back({"robots { count: " + std::to_string(robots) + " }", "--robots " + std::to_string(robots)});
+    if (seed >= 0) out.push_back({"seed: " + std::to_string(seed), "--seed " + std::to_string(seed)});
+    if (!controller.empty()) {
+      if (controller.find_first_of("\"\\\n") != std::string::npos) {
+        throw ScenarioError("--controller '" + controller + "': not a controller name");
+      }
+      out.push_back({"controller { name: \"" + controller + "\" }", "--controller " + controller});
+    }
+    if (max_steps > 0) {
+      out.push_back({"termination { max_steps: " + std::to_string(max_steps) + " }", "--max-steps " + std::to_string(max_steps)});
+    }
+    if (domain >= 0) out.push_back({"lockstep { domain_id: " + std::to_string(domain) + " }", "--domain " + std::to_string(domain)});
+    return out;
+  }
+
+  /// The scenario with the overrides applied, checked as a whole once all are merged.
+  /// @throws ScenarioError if the file is invalid or an override conflicts with it; an
+  ///         error in a field an option set names that option.
+  MissionConfig load() const {
+    const std::vector<ScenarioOverride> all = overrides();
+    MissionConfig m = scenario.empty() ? default_scenario_with(all) : load_scenario_file(scenario, all);
     expand_random_failures(m);
     validate_mission(m);
     return m;

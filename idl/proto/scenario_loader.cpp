@@ -7,6 +7,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <memory>
 #include <random>
 #include <set>
 #include <sstream>
@@ -36,13 +37,24 @@ class CollectErrors final : public pb::io::ErrorCollector {
   std::string first_;
 };
 
-/// Names fields by their path in the file ("robots.position[3].x") and finds their line.
+/// Where scenario text came from: the file, or a command-line option merged over it.
+struct TextSource {
+  /// The file's path, or the option as typed ("--set '...'", "--kill 3@500").
+  std::string name;
+  bool is_file = false;
+  /// This source's text parsed alone, and where its fields are (lines of the file).
+  scenario::Scenario msg;
+  pb::TextFormat::ParseInfoTree tree;
+};
+
+/// Names fields by their path ("robots.position[3].x") and by where their value came
+/// from: the file and line, or the command-line option that set it.
 class Validator {
  public:
-  /// @param note appended to every error (names the --set overrides, if any)
-  Validator(const scenario::Scenario& msg, const pb::TextFormat::ParseInfoTree& tree, std::string source,
-            std::string note)
-      : root_(msg), tree_(tree), source_(std::move(source)), note_(std::move(note)) {}
+  /// @param sources the file first, then the options in the order they were merged
+  /// @param note appended to errors of fields from the file (names the options applied)
+  Validator(const std::vector<std::unique_ptr<TextSource>>& sources, std::string note)
+      : sources_(sources), note_(std::move(note)) {}
 
   /// One step of a path: a field name and the index for repeated fields (-1 otherwise).
   struct Step {
@@ -51,11 +63,14 @@ class Validator {
   };
 
   [[noreturn]] void fail(const std::vector<Step>& path, const std::string& what) const {
+    std::vector<Step> local = path;
+    const TextSource& from = origin(local);
     std::string name;
-    for (const auto& s : path) {
+    for (const auto& s : local) {
       name += (name.empty() ? "" : ".") + s.field + (s.index >= 0 ? "[" + std::to_string(s.index) + "]" : "");
     }
-    throw ScenarioError(source_ + ":" + line_of(path) + ": field '" + name + "': " + what + note_);
+    if (!from.is_file) throw ScenarioError(from.name + ": field '" + name + "': " + what);
+    throw ScenarioError(from.name + ":" + line_of(from, local) + ": field '" + name + "': " + what + note_);
   }
 
   void range(const std::vector<Step>& path, double value, double lo, double hi, bool lo_open = false) const {
@@ -68,9 +83,51 @@ class Validator {
   }
 
  private:
-  std::string line_of(const std::vector<Step>& path) const {
-    const pb::Message* msg = &root_;
-    const pb::TextFormat::ParseInfoTree* tree = &tree_;
+  /// The source that set the field at `path` of the merged scenario (the last one that
+  /// has it; the file when none does), with `path` made local to it: merging appends
+  /// repeated elements, so element i of the merged list is element i - (elements of the
+  /// sources before) of one source.
+  const TextSource& origin(std::vector<Step>& path) const {
+    struct Candidate {
+      const TextSource* source;
+      const pb::Message* msg;
+    };
+    std::vector<Candidate> at;
+    for (const auto& s : sources_) at.push_back({s.get(), &s->msg});
+    for (auto& step : path) {
+      const pb::FieldDescriptor* f = at.front().msg->GetDescriptor()->FindFieldByName(step.field);
+      if (!f) break;
+      const bool message = f->type() == pb::FieldDescriptor::TYPE_MESSAGE;
+      std::vector<Candidate> next;
+      if (f->is_repeated()) {
+        int index = step.index;
+        for (const auto& c : at) {
+          const int n = c.msg->GetReflection()->FieldSize(*c.msg, f);
+          if (index >= 0 && index < n) {
+            step.index = index;
+            next.push_back({c.source, message ? &c.msg->GetReflection()->GetRepeatedMessage(*c.msg, f, index) : c.msg});
+            break;
+          }
+          index -= n;
+        }
+      } else {
+        for (const auto& c : at) {
+          if (!c.msg->GetReflection()->HasField(*c.msg, f)) continue;
+          next.push_back({c.source, message ? &c.msg->GetReflection()->GetMessage(*c.msg, f) : c.msg});
+        }
+      }
+      if (next.empty()) break;  // a default value: the nearest source that has its parent
+      at = std::move(next);
+      if (!message) break;
+    }
+    return *at.back().source;
+  }
+
+  /// The line of the field at `path` (local to the file) in the file, or its nearest
+  /// parent's; "?" when the file has neither.
+  static std::string line_of(const TextSource& file, const std::vector<Step>& path) {
+    const pb::Message* msg = &file.msg;
+    const pb::TextFormat::ParseInfoTree* tree = &file.tree;
     int line = -1;
     for (std::size_t i = 0; i < path.size() && msg && tree; ++i) {
       const pb::FieldDescriptor* f = msg->GetDescriptor()->FindFieldByName(path[i].field);
@@ -90,9 +147,7 @@ class Validator {
     return line >= 0 ? std::to_string(line + 1) : "?";
   }
 
-  const scenario::Scenario& root_;
-  const pb::TextFormat::ParseInfoTree& tree_;
-  std::string source_;
+  const std::vector<std::unique_ptr<TextSource>>& sources_;
   std::string note_;
 };
 
@@ -332,45 +387,62 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
 
 }  // namespace
 
-MissionConfig parse_scenario(const std::string& text, const std::string& source,
-                             const std::vector<std::string>& overrides) {
-  scenario::Scenario msg;
-  pb::TextFormat::Parser parser;
-  CollectErrors errors(source);
-  pb::TextFormat::ParseInfoTree tree;
-  parser.RecordErrorsTo(&errors);
-  parser.WriteLocationsTo(&tree);
-  if (!parser.ParseFromString(text, &msg)) {
-    throw ScenarioError(errors.first().empty() ? source + ": cannot parse scenario" : errors.first());
-  }
-  std::string note;
-  for (const std::string& o : overrides) {
-    const std::string name = "--set '" + o + "'";
-    pb::TextFormat::Parser merger;
-    CollectErrors merge_errors(name);
-    merger.RecordErrorsTo(&merge_errors);
-    if (!merger.MergeFromString(o, &msg)) {
-      throw ScenarioError(merge_errors.first().empty() ? name + ": cannot parse" : merge_errors.first());
+MissionConfig parse_scenario_with(const std::string& text, const std::string& source,
+                                  const std::vector<ScenarioOverride>& overrides) {
+  std::vector<std::unique_ptr<TextSource>> sources;
+  auto parse_into = [&sources](const std::string& what, const std::string& name, bool is_file) {
+    auto src = std::make_unique<TextSource>();
+    src->name = name;
+    src->is_file = is_file;
+    pb::TextFormat::Parser parser;
+    CollectErrors errors(name);
+    parser.RecordErrorsTo(&errors);
+    parser.WriteLocationsTo(&src->tree);
+    if (!parser.ParseFromString(what, &src->msg)) {
+      throw ScenarioError(errors.first().empty() ? name + ": cannot parse" + (is_file ? " scenario" : "") : errors.first());
     }
-    note += (note.empty() ? " (after " : ", ") + name;
+    sources.push_back(std::move(src));
+  };
+  parse_into(text, source, true);
+  scenario::Scenario msg = sources.front()->msg;
+  std::string note;
+  for (const ScenarioOverride& o : overrides) {
+    parse_into(o.text, o.option, false);
+    msg.MergeFrom(sources.back()->msg);
+    note += (note.empty() ? " (after " : ", ") + o.option;
   }
   if (!note.empty()) note += ")";
-  // Line numbers refer to the file (for a field that --set changed: its line in the file,
-  // if it has one); the note lists the --set options.
-  Validator validator(msg, tree, source, note);
+  // Every check runs once all options are merged: a field is named by the option that set
+  // it, or by its line in the file (the note then lists the options applied).
+  Validator validator(sources, note);
   return convert(msg, validator);
 }
 
-MissionConfig load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
+MissionConfig parse_scenario(const std::string& text, const std::string& source,
+                             const std::vector<std::string>& overrides) {
+  return parse_scenario_with(text, source, set_overrides(overrides));
+}
+
+std::vector<ScenarioOverride> set_overrides(const std::vector<std::string>& snippets) {
+  std::vector<ScenarioOverride> out;
+  for (const auto& s : snippets) out.push_back(ScenarioOverride{s, "--set '" + s + "'"});
+  return out;
+}
+
+MissionConfig load_scenario_file(const std::string& path, const std::vector<ScenarioOverride>& overrides) {
   std::ifstream in(path);
   if (!in) throw ScenarioError(path + ": cannot open scenario file");
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw ScenarioError(path + ": read error");
-  return parse_scenario(text.str(), path, overrides);
+  return parse_scenario_with(text.str(), path, overrides);
 }
 
 MissionConfig default_scenario(const std::vector<std::string>& overrides) {
+  return default_scenario_with(set_overrides(overrides));
+}
+
+MissionConfig default_scenario_with(const std::vector<ScenarioOverride>& overrides) {
   static const char* const kDefault = R"pb(
     name: "default"
     seed: 1
@@ -381,7 +453,7 @@ MissionConfig default_scenario(const std::vector<std::string>& overrides) {
     termination { max_steps: 20000 }
     lockstep { domain_id: 0 exchange_period: 10 }
   )pb";
-  return parse_scenario(kDefault, "<built-in default scenario>", overrides);
+  return parse_scenario_with(kDefault, "<built-in default scenario>", overrides);
 }
 
 void expand_random_failures(MissionConfig& mission) {

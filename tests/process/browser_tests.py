@@ -108,8 +108,24 @@ return {step: document.getElementById('step').textContent, drawn: Number(c.datas
         canvas_step: Number(c.dataset.step), updates: Number(c.dataset.updates || 0),
         finished: c.dataset.finished === '1',
         live: document.getElementById('live').textContent, events: document.getElementById('events').textContent,
-        message: document.getElementById('message').textContent, mode: document.getElementById('mode').textContent};
+        message: document.getElementById('message').textContent, mode: document.getElementById('mode').textContent,
+        canvas_box: (() => { const r = c.getBoundingClientRect();
+                             return [r.left, r.top, r.right, r.bottom, window.innerWidth, window.innerHeight]; })()};
 """
+
+# The server batches frames into at most 20 updates a second (kTailPeriod of 50 ms in
+# deploy/view/view_server.cpp);
+# with a step every 30 ms there is always a frame to send, so a healthy page gets about 20.
+UPDATES_PER_S_CAP = 20.0
+UPDATES_PER_S_LOW = 15.0
+
+
+def check_fits(state, what):
+    """The whole canvas lies inside the window (1100 x 800 here), nothing cut off."""
+    left, top, right, bottom, width, height = state["canvas_box"]
+    if left < 0 or top < 0 or right > width or bottom > height:
+        fail(f"{what}: the field ({left:.0f}, {top:.0f}) - ({right:.0f}, {bottom:.0f}) does not fit the window "
+             f"{width} x {height}")
 
 
 def wait_for(browser, what, predicate, timeout):
@@ -162,18 +178,25 @@ def live_view_in_browser(a):
         url = read_url(launch)
         browser.open(url)
         first = wait_for(browser, "6 robots and a step past 0", lambda s: s["drawn"] == 6 and s["canvas_step"] > 0, 40)
-        time.sleep(2.0)
+        check_fits(first, "live view")
+        t0 = time.monotonic()
+        time.sleep(3.0)
         second = browser.js(PAGE_STATE)
+        elapsed = time.monotonic() - t0
         if not (int(second["step"]) > int(first["step"]) and second["canvas_step"] > first["canvas_step"]):
             fail(f"the step shown did not advance: {first['step']} then {second['step']}")
-        rate = (second["updates"] - first["updates"]) / 2.0
+        rate = (second["updates"] - first["updates"]) / elapsed
+        # One update more than the cap allows can fall into the window's edges.
+        if not UPDATES_PER_S_LOW <= rate <= UPDATES_PER_S_CAP + 1.0 / elapsed:
+            fail(f"{rate:.1f} updates per second over {elapsed:.1f} s; expected {UPDATES_PER_S_LOW:.0f} to "
+                 f"{UPDATES_PER_S_CAP:.0f} (the server's cap, with a frame always waiting)")
         browser.screenshot(os.path.join(a.artifacts, "live_view.png"))
         browser.click('#kill-robot option[value="2"]')
         browser.click("#kill")
         after = wait_for(browser, "robot 2 failed and 5 live robots",
                          lambda s: s["live"].startswith("5 /") and "robot 2 failed (lost)" in s["events"], 30)
         browser.screenshot(os.path.join(a.artifacts, "live_view_after_kill.png"))
-        print(f"live view: {first['drawn']} robots drawn, step {first['step']} -> {second['step']} in 2 s, "
+        print(f"live view: {first['drawn']} robots drawn, step {first['step']} -> {second['step']} in {elapsed:.1f} s, "
               f"{rate:.1f} updates per second; after the kill at step {after['step']}: live {after['live']}; "
               f"page said: {after['message']!r}; screenshots in {a.artifacts}")
     finally:

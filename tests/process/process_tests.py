@@ -629,9 +629,9 @@ SKIPPED = 77  # ctest SKIP_RETURN_CODE
 
 def record_and_render(r):
     """5 agent processes record their run (--record): the recording replays to the
-    summary the launcher printed, swarm_render draws it (pictures, sheet, plots, and a video
-    when ffmpeg is installed); a cut copy is drawn up to its last frame with a warning, and
-    a file that is no recording is refused by name."""
+    summary the launcher printed, swarm_render draws it (pictures, sheet, plots; the video is
+    render_video's); a cut copy is drawn up to its last frame with a warning, and a file
+    that is no recording is refused by name."""
     domain = 74
     shm_before = shm_files()
     record = os.path.join(r.tmp, "run.pb")
@@ -641,15 +641,14 @@ def record_and_render(r):
     check_clean(domain, shm_before)
     render = os.path.join(os.path.dirname(r.launch), "swarm_render")
     out = os.path.join(r.tmp, "pictures")
-    has_ffmpeg = shutil.which("ffmpeg") is not None
-    p = subprocess.run([render, record, "--out", out, "--steps", "0,40,end", "--video", "mp4" if has_ffmpeg else "none"],
+    p = subprocess.run([render, record, "--out", out, "--steps", "0,40,end", "--video", "none"],
                        capture_output=True, text=True, timeout=120)
     if p.returncode != 0:
         fail(f"swarm_render exit code {p.returncode}\n{p.stdout}\n{p.stderr}")
     require_in_log(p.stdout, "recorded summary", ": the same")
     last = summary["steps"]
     wanted = ["step_000000.png", "step_000040.svg", f"step_{last:06d}.png", "sheet.png", "sheet.svg", "coverage.png",
-              "visits.png"] + (["run.mp4"] if has_ffmpeg else [])
+              "visits.png"]
     for name in wanted:
         path = os.path.join(out, name)
         if not os.path.exists(path) or os.path.getsize(path) < 1000:
@@ -676,15 +675,11 @@ def record_and_render(r):
                            "--record-every", "7"])
     if rc != 0:
         fail(f"trap_8 --record-every 7: exit code {rc}\n{log}")
-    p = subprocess.run([render, sparse, "--out", os.path.join(r.tmp, "sparse"), "--video", "gif" if has_ffmpeg else "none",
+    p = subprocess.run([render, sparse, "--out", os.path.join(r.tmp, "sparse"), "--video", "none",
                         "--format", "png", "--every", "50", "--no-sheet"], capture_output=True, text=True, timeout=60)
     if p.returncode != 0:
         fail(f"swarm_render of a sparse recording: exit code {p.returncode}\n{p.stdout}\n{p.stderr}")
     require_in_log(p.stdout, ": the same")
-    if has_ffmpeg:
-        with open(os.path.join(r.tmp, "sparse", "run.gif"), "rb") as f:
-            if f.read(6) not in (b"GIF87a", b"GIF89a"):
-                fail("run.gif is not a GIF")
     # Steps 50 and 100 are not recorded: the last recorded before them are 49 and 98.
     for name in ("step_000000.png", "step_000049.png", "step_000098.png"):
         if not os.path.exists(os.path.join(r.tmp, "sparse", name)):
@@ -695,8 +690,36 @@ def record_and_render(r):
     p = subprocess.run([render, bad, "--out", os.path.join(r.tmp, "bad")], capture_output=True, text=True, timeout=30)
     if p.returncode != 2 or bad not in p.stderr:
         fail(f"a file that is no recording: exit code {p.returncode} (2 expected), stderr {p.stderr!r}")
-    print(f"recorded {os.path.getsize(record)} bytes for {last} steps; rendered {len(wanted)} files"
-          + ("" if has_ffmpeg else " (no ffmpeg: no video)"))
+    print(f"recorded {os.path.getsize(record)} bytes for {last} steps; rendered {len(wanted)} files")
+
+
+def render_video(r):
+    """swarm_render's videos through ffmpeg: an MP4 of a recorded small_5 run and a GIF of
+    a trap_8 run recorded every 7th step. Skipped (exit 77) where ffmpeg is not installed
+    (scripts/setup --test installs it; in CI a skip fails the run)."""
+    if shutil.which("ffmpeg") is None:
+        skip("ffmpeg is not installed (Debian package ffmpeg; scripts/setup --test installs it)")
+    render = os.path.join(os.path.dirname(r.launch), "swarm_render")
+    for scenario, every, video, magic in (("small_5.pbtxt", "1", "mp4", (b"ftyp",)),
+                                          ("trap_8.pbtxt", "7", "gif", (b"GIF87a", b"GIF89a"))):
+        record = os.path.join(r.tmp, f"{video}.pb")
+        rc, log, _, _ = r.run(["--scenario", r.scenario(scenario), "--inproc", "--record", record,
+                               "--record-every", every])
+        if rc != 0:
+            fail(f"{scenario} --record: exit code {rc}\n{log}")
+        out = os.path.join(r.tmp, video)
+        p = subprocess.run([render, record, "--out", out, "--video", video, "--format", "png", "--steps", "end",
+                            "--no-sheet"], capture_output=True, text=True, timeout=120)
+        if p.returncode != 0:
+            fail(f"swarm_render --video {video}: exit code {p.returncode}\n{p.stdout}\n{p.stderr}")
+        path = os.path.join(out, f"run.{video}")
+        if not os.path.exists(path) or os.path.getsize(path) < 1000:
+            fail(f"swarm_render --video {video} wrote no run.{video} (files: {sorted(os.listdir(out))})")
+        with open(path, "rb") as f:
+            head = f.read(12)
+        if not any(m in head for m in magic):
+            fail(f"run.{video} does not start like a {video} file: {head!r}")
+        print(f"{scenario}: run.{video}, {os.path.getsize(path)} bytes")
 
 
 def skip(why):
@@ -789,14 +812,21 @@ def partition_heals(r):
     Needs root and ip netns; skipped otherwise."""
     if os.geteuid() != 0:
         skip("the partition test needs root (it creates network namespaces)")
+    for tool, package in (("ip", "iproute2"), ("sysctl", "procps")):
+        if shutil.which(tool) is None:
+            skip(f"{tool} is not installed (Debian package {package}; scripts/setup --test installs it)")
     if subprocess.run(["ip", "netns", "list"], capture_output=True).returncode != 0:
         skip("ip netns is not available")
     net = Partition()
     try:
         net.up()
-    except (subprocess.CalledProcessError, FileNotFoundError, RuntimeError) as e:
+    except subprocess.CalledProcessError as e:
         net.down()
-        skip(f"cannot create network namespaces: {getattr(e, 'stderr', e)}")
+        skip(f"cannot create network namespaces: {e.stderr}")
+    except RuntimeError as e:
+        # The namespaces exist but their links never came up: that is a failure.
+        net.down()
+        fail(str(e))
     domain = 70
     qos = os.path.join(r.tmp, "partition_qos.xml")
     partition_qos(qos)
@@ -885,7 +915,7 @@ def main():
                                      world_kill_and_resume, resume_refuses_bad_checkpoints,
                                      unscheduled_kill_is_taken_over, unscheduled_stop_is_declared_lost,
                                      stopped_until_the_end_is_no_failure, agent_restart_rejoins,
-                                     partition_heals, rejoin_by_hand, record_and_render)}
+                                     partition_heals, rejoin_by_hand, record_and_render, render_video)}
     if a.test not in tests:
         fail(f"unknown test {a.test}; known: {', '.join(tests)}")
     runner = Runner(a.bin_dir, a.scenarios)

@@ -155,6 +155,54 @@ TEST(WorldPlacement, RandomStartsKeepClearOfEachOtherAndOfTargetsExplicitOnesMay
   }
 }
 
+TEST(ObstacleGeometry, ClosestApproachOfTwoPointsMovingLinearly) {
+  // Head-on through each other: they meet half-way.
+  EXPECT_NEAR(closest_approach({0.0, 0.0}, {2.0, 0.0}, {2.0, 0.0}, {0.0, 0.0}), 0.0, 1e-12);
+  // Side by side at the same velocity: always 1 m apart.
+  EXPECT_NEAR(closest_approach({0.0, 0.0}, {2.0, 0.0}, {0.0, 1.0}, {2.0, 1.0}), 1.0, 1e-12);
+  // One still, the other passing 0.5 m off it.
+  EXPECT_NEAR(closest_approach({0.0, 0.0}, {0.0, 0.0}, {-1.0, 0.5}, {1.0, 0.5}), 0.5, 1e-12);
+  // Approaching but not yet past the closest point: at the end of the interval.
+  EXPECT_NEAR(closest_approach({0.0, 0.0}, {0.0, 0.0}, {3.0, 0.0}, {2.0, 0.0}), 2.0, 1e-12);
+  // Crossing paths at right angles, b a little late: the relative position goes from
+  // (1, -0.75) to (-1, 1.25), nearest the origin at t = 0.4375, at (0.125, 0.125).
+  EXPECT_NEAR(closest_approach({-1.0, 0.0}, {1.0, 0.0}, {0.0, -0.75}, {0.0, 1.25}), std::hypot(0.125, 0.125), 1e-12);
+}
+
+TEST(WorldContacts, RobotsThatPassThroughEachOtherWithinAStepCollide) {
+  MissionConfig m = obstacle_mission();
+  m.obstacles.clear();
+  m.robots.count = 2;
+  m.robots.positions = {Vec2(4.5, 5.0), Vec2(5.5, 5.0)};  // 1 m apart, bodies 0.05 m
+  WorldSim world(m);
+  // They swap places in one step: 1 m apart at both ends, through each other half-way.
+  world.advance({VelocityCommand{Vec2(1.0, 0.0)}, VelocityCommand{Vec2(-1.0, 0.0)}});
+  EXPECT_NEAR((world.robots()[0].pose.position - world.robots()[1].pose.position).norm(), 1.0, 1e-9);
+  EXPECT_EQ(world.summary().robot_collisions, 1);
+  EXPECT_EQ(world.robot_contacts().size(), 1u);
+  // Apart again: the contact is over, and it counted once.
+  world.advance({VelocityCommand{Vec2(1.0, 0.0)}, VelocityCommand{Vec2(-1.0, 0.0)}});
+  EXPECT_TRUE(world.robot_contacts().empty());
+  EXPECT_EQ(world.summary().robot_collisions, 1);
+  // Passing side by side 0.2 m apart (more than two bodies) is no contact.
+  MissionConfig side = m;
+  side.robots.positions = {Vec2(4.5, 5.0), Vec2(5.5, 5.2)};
+  WorldSim passing(side);
+  passing.advance({VelocityCommand{Vec2(1.0, 0.0)}, VelocityCommand{Vec2(-1.0, 0.0)}});
+  EXPECT_EQ(passing.summary().robot_collisions, 0);
+}
+
+TEST(WorldContacts, ARobotThatDrivesThroughATargetWithinAStepCollides) {
+  MissionConfig m = obstacle_mission();
+  m.obstacles.clear();
+  m.robots.positions = {Vec2(4.4, 5.0)};
+  m.targets.push_back(TargetSpec{3, Vec2(5.0, 5.0), 0.1, MotionSpec{}});
+  WorldSim world(m);
+  world.advance({VelocityCommand{Vec2(1.0, 0.0)}});  // ends 0.4 m beyond the target's centre
+  EXPECT_GT((world.robots()[0].pose.position - Vec2(5.0, 5.0)).norm(), 0.15);
+  EXPECT_EQ(world.summary().target_collisions, 1);
+}
+
 TEST(WorldObstacles, CellsWithTheirCentreInAStaticObstacleAreNotFree) {
   const MissionConfig m = obstacle_mission();
   WorldSim world(m);

@@ -214,3 +214,65 @@ TEST(Scenario, RandomFailuresAreAPureFunctionOfTheSeedAndSpareListedRobots) {
 
 }  // namespace
 }  // namespace swarm
+
+#include "tests/unit/test_files.hpp"
+
+namespace swarm {
+namespace {
+
+/// The error of loading `options`, or "accepted".
+std::string load_error(const MissionOptions& options) {
+  try {
+    options.load();
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(MissionOptions, OptionsAreCheckedOnlyOnceAllAreApplied) {
+  const std::string file = test::temp_path("ten_robots.pbtxt");
+  test::write_bytes(file, "name: 'ten'\nrobots {\n  count: 10\n}\nfailure { robot: 9 step: 100 }\n");
+  MissionOptions o;
+  o.scenario = file;
+  o.robots = 12;
+  o.kills = {"11@1500"};  // robot 11 exists once --robots 12 is applied
+  EXPECT_EQ(load_error(o), "accepted");
+  EXPECT_EQ(o.load().robots.count, 12);
+  // A robot outside the mission: the error names the option that asked for it, not a line.
+  o.kills = {"3@5", "12@1500"};
+  const std::string e = load_error(o);
+  EXPECT_EQ(e.rfind("--kill 12@1500: field 'failure[0].robot': must be in [0, 11]", 0), 0u) << e;
+  EXPECT_EQ(e.find(":?:"), std::string::npos) << e;
+  // A field of the file that no longer fits names its line, and the options applied.
+  o.kills.clear();
+  o.robots = 5;
+  const std::string f = load_error(o);
+  EXPECT_NE(f.find(file + ":5: field 'failure[0].robot': must be in [0, 4]"), std::string::npos) << f;
+  EXPECT_NE(f.find("(after --robots 5)"), std::string::npos) << f;
+  // Options of single fields name themselves too.
+  o.robots = 0;
+  o.max_steps = 0;
+  o.set = {"termination { max_steps: 0 }"};
+  EXPECT_NE(load_error(o).find("--set 'termination { max_steps: 0 }': field 'termination.max_steps'"), std::string::npos)
+      << load_error(o);
+  o.set.clear();
+  o.controller = "nope";
+  EXPECT_NE(load_error(o).find("--controller nope: field 'controller.name': unknown controller 'nope'"), std::string::npos)
+      << load_error(o);
+  std::filesystem::remove(file);
+}
+
+TEST(MissionOptions, RobotsConflictingWithListedStartsNameTheOption) {
+  const std::string file = test::temp_path("two_starts.pbtxt");
+  test::write_bytes(file, "robots {\n  position { x: 1 y: 1 }\n  position { x: 2 y: 2 }\n}\n");
+  MissionOptions o;
+  o.scenario = file;
+  o.robots = 3;
+  EXPECT_NE(load_error(o).find("--robots 3: field 'robots.count': is 3 but 2 positions are listed"), std::string::npos)
+      << load_error(o);
+  std::filesystem::remove(file);
+}
+
+}  // namespace
+}  // namespace swarm

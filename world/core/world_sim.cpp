@@ -387,13 +387,17 @@ void WorldSim::apply_failures() {
 }
 
 double WorldSim::closest_approach(std::size_t robot, std::size_t target) const {
-  const Vec2 end = targets_[target].position() - robots_[robot].pose.position;
-  if (robots_before_.empty()) return end.norm();
-  // Relative position moves linearly from `start` to `end` over the step.
-  const Vec2 start = targets_before_[target] - robots_before_[robot];
-  const Vec2 d = end - start;
-  const double t = d.squaredNorm() > 0.0 ? std::clamp(-start.dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
-  return (start + t * d).norm();
+  const Vec2& robot_now = robots_[robot].pose.position;
+  const Vec2& target_now = targets_[target].position();
+  if (robots_before_.empty()) return (target_now - robot_now).norm();
+  return swarm::closest_approach(robots_before_[robot], robot_now, targets_before_[target], target_now);
+}
+
+double WorldSim::closest_robot_approach(std::size_t a, std::size_t b) const {
+  const Vec2& a_now = robots_[a].pose.position;
+  const Vec2& b_now = robots_[b].pose.position;
+  if (robots_before_.empty()) return (b_now - a_now).norm();
+  return swarm::closest_approach(robots_before_[a], a_now, robots_before_[b], b_now);
 }
 
 void WorldSim::move_targets() {
@@ -481,13 +485,16 @@ void WorldSim::update_traps() {
 }
 
 void WorldSim::update_contacts() {
-  const double d2 = 4.0 * mission_.robots.body_radius * mission_.robots.body_radius;
+  // Robot-robot and robot-target contacts count at the closest approach within the step
+  // (both moving linearly), not at its end: a step is up to V = 1.13 m long and contact is
+  // within two body radii, so bodies could otherwise pass through each other unseen.
+  const double touch = 2.0 * mission_.robots.body_radius;
   std::set<std::pair<RobotId, RobotId>> now;
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     if (!robots_[i].alive) continue;
     for (std::size_t j = i + 1; j < robots_.size(); ++j) {
       if (!robots_[j].alive) continue;
-      if ((robots_[i].pose.position - robots_[j].pose.position).squaredNorm() < d2) {
+      if (closest_robot_approach(i, j) < touch) {
         const auto pair = std::make_pair(robots_[i].id, robots_[j].id);
         if (!contacts_.count(pair)) ++robot_collisions_;  // a contact counts once, when it begins
         now.insert(pair);
@@ -495,12 +502,13 @@ void WorldSim::update_contacts() {
     }
   }
   contacts_.swap(now);
-  // Robot-target contacts: centres closer than the two body radii.
+  // Robot-target contacts: centres closer than the two body radii at some time of the step.
   std::set<std::pair<RobotId, int>> touching;
   for (std::size_t k = 0; k < targets_.size(); ++k) {
     const double reach = mission_.robots.body_radius + mission_.targets[k].body_radius;
-    for (const auto& r : robots_) {
-      if (!r.alive || (r.pose.position - targets_[k].position()).squaredNorm() >= reach * reach) continue;
+    for (std::size_t i = 0; i < robots_.size(); ++i) {
+      const RobotTruth& r = robots_[i];
+      if (!r.alive || closest_approach(i, k) >= reach) continue;
       const auto pair = std::make_pair(r.id, targets_[k].id);
       if (!target_contacts_.count(pair)) ++target_collisions_;
       touching.insert(pair);

@@ -93,7 +93,9 @@ class WorldSim {
   const std::vector<RobotFailure>& failures() const { return failures_; }
   /// First detections of targets so far, in order.
   const std::vector<TargetDetection>& detections() const { return detections_; }
-  /// Pairs in contact now: robot-robot (lower id first), robot-target, robot-obstacle.
+  /// Pairs in contact during the last step: robot-robot (lower id first) and robot-target
+  /// at their closest approach within the step, robot-obstacle at its end (the world stops
+  /// a robot where its body first touches an obstacle).
   const std::set<std::pair<RobotId, RobotId>>& robot_contacts() const { return contacts_; }
   const std::set<std::pair<RobotId, int>>& target_contacts() const { return target_contacts_; }
   const std::set<std::pair<RobotId, int>>& obstacle_contacts() const { return obstacle_contacts_; }
@@ -138,6 +140,8 @@ class WorldSim {
   /// Smallest distance (m) between robot i and target k during the last step (both
   /// moving linearly), or now at step 0: "came within R" for sensing and detection.
   double closest_approach(std::size_t robot, std::size_t target) const;
+  /// Smallest distance (m) between robots a and b during the last step, or now at step 0.
+  double closest_robot_approach(std::size_t a, std::size_t b) const;
   void update_traps();
   /// Drops the robots whose scheduled failure is at the current step.
   void apply_failures();

@@ -9,7 +9,9 @@ const OBSTACLE = [140, 69, 18];
 const TRAIL_COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
                        "#bcbd22", "#17becf"];
 const TRAIL_STEPS = 300;
-const MAX_CANVAS = 720;
+// The field is drawn as large as the window allows beside the side panel, within these (px).
+const MAX_CANVAS = 1400;
+const MIN_CANVAS = 240;
 
 const view = {
   header: null, mode: "live", canKill: false, frames: [], finished: false, summary: null,
@@ -58,10 +60,7 @@ function setUp(header, mode, canKill) {
   view.mode = mode;
   view.canKill = canKill;
   const [w, h] = header.field;
-  view.scale = MAX_CANVAS / Math.max(w, h);
-  const canvas = $("field");
-  canvas.width = Math.ceil(w * view.scale);
-  canvas.height = Math.ceil(h * view.scale);
+  fitCanvas();
   $("mission").textContent = `${header.scenario}: ${header.robots} robots, ${header.controller}, seed ${header.seed}, ` +
                              `field ${w} x ${h} m`;
   $("mode").textContent = mode === "replay" ? "replay" : "live";
@@ -73,6 +72,26 @@ function setUp(header, mode, canKill) {
   view.cellsCanvas.height = header.rows;
   resetReplay();
 }
+
+/// Sizes the canvas so that the whole field fits the window: below the header, beside the
+/// side panel (or above it, when the panel wrapped under the canvas).
+function fitCanvas() {
+  if (!view.header) return;
+  const [w, h] = view.header.field;
+  const canvas = $("field"), aside = document.querySelector("aside");
+  const margin = 16;  // the body's margin and the canvas border, with some room
+  const top = canvas.getBoundingClientRect().top + window.scrollY;
+  const besidePanel = window.innerWidth - aside.getBoundingClientRect().width - 3 * margin;
+  const width = Math.max(MIN_CANVAS, Math.min(MAX_CANVAS, besidePanel));
+  const height = Math.max(MIN_CANVAS, Math.min(MAX_CANVAS, window.innerHeight - top - margin));
+  view.scale = Math.min(width / w, height / h);
+  canvas.width = Math.floor(w * view.scale);
+  canvas.height = Math.floor(h * view.scale);
+  view.bordersPath = null;  // in pixels of the old scale
+  view.dirty = true;
+}
+
+window.addEventListener("resize", fitCanvas);
 
 function resetReplay() {
   const h = view.header;
