@@ -219,7 +219,19 @@ def malformed_scenario(r):
     p = subprocess.run([r.launch, "--robots", "0"], capture_output=True, text=True, timeout=30)
     if p.returncode == 0 or "--robots" not in p.stdout + p.stderr:
         fail(f"--robots 0 accepted: {p.returncode} {p.stderr!r}")
-    print("ok: malformed scenarios and options rejected with file, line and field")
+    # Options are checked once all of them are applied: robot 11 exists with --robots 12
+    # (paper_e1 lists 10), and robot 12 does not, which the error says naming the option.
+    e1 = r.scenario("paper_e1.pbtxt")
+    p = subprocess.run([r.launch, "-q", "--inproc", "--scenario", e1, "--robots", "12", "--kill", "11@5",
+                        "--max-steps", "20"], capture_output=True, text=True, timeout=60)
+    if p.returncode not in (0, 3):
+        fail(f"--robots 12 --kill 11@5 refused: exit {p.returncode}, {p.stderr!r}")
+    p = subprocess.run([r.launch, "-q", "--inproc", "--scenario", e1, "--robots", "12", "--kill", "12@5"],
+                       capture_output=True, text=True, timeout=60)
+    want = "--kill 12@5: field 'failure[0].robot': must be in [0, 11]"
+    if p.returncode != 2 or want not in p.stderr or ":?:" in p.stderr:
+        fail(f"--robots 12 --kill 12@5: exit {p.returncode} (2 expected), message {p.stderr!r} (wanted {want!r})")
+    print("ok: malformed scenarios and options rejected with file, line and field, or the option")
 
 
 def ctrl_c_cleans_up(r):
