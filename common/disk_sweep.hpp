@@ -1,5 +1,5 @@
 #pragma once
-/// Coverage by a moving sensing disk (SPEC.md): a robot covers a cell when the cell's
+/// Coverage by a moving sensing disk (docs/spec.md): a robot covers a cell when the cell's
 /// centre lies within R of it; a path is sampled at most R/2 apart; a visit is the
 /// moment the disk newly contains a cell's centre.
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-/// The coverage grid of SPEC.md: square cells of side L = R*sqrt(2) laid from the
+/// The coverage grid of docs/spec.md: square cells of side L = R*sqrt(2) laid from the
 /// field's lower-left corner; a partial cell at the far edges counts if its centre lies
 /// inside the field.
 #include <numbers>
@@ -20,7 +20,7 @@ class Grid {
   int cell_count() const { return cols_ * rows_; }
   /// Cell side L (m).
   double cell_length() const { return length_; }
-  /// The sensing range R = L / sqrt(2) the grid is laid for (m, SPEC.md).
+  /// The sensing range R = L / sqrt(2) the grid is laid for (m, docs/spec.md).
   double sensing_range() const { return length_ / std::numbers::sqrt2; }
   const FieldSpec& field() const { return field_; }
 

@@ -83,7 +83,7 @@ struct RobotsSpec {
   double placement_margin = 0.0;
   /// Body radius (m); centres closer than twice this are a collision.
   double body_radius = 0.05;
-  /// Speed limit (m per step); 0 means one grid length per step (SPEC.md).
+  /// Speed limit (m per step); 0 means one grid length per step (docs/spec.md).
   double max_speed = 0.0;
   /// Range (m) of the collision-avoidance sensing of robots and target bodies; 0: auto
   /// (MissionConfig::proximity_range()).
@@ -253,7 +253,7 @@ struct MissionConfig {
   RandomFailuresSpec random_failures;
   std::vector<RestartSpec> restarts;
 
-  /// Grid length L = R * sqrt(2) (m), SPEC.md.
+  /// Grid length L = R * sqrt(2) (m), docs/spec.md.
   double grid_length() const { return sensing_range * std::sqrt(2.0); }
   /// Steps between coverage exchanges after resolving "auto" (0): max(10, ceil(N / 2))
   /// for N robots, so the N (N - 1) deltas of an exchange cost at most about 2 N

@@ -1,5 +1,5 @@
 #pragma once
-/// The summary of one run, with the metric names of SPEC.md.
+/// The summary of one run, with the metric names of docs/spec.md.
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -15,7 +15,7 @@ struct TargetDetection {
   int robot_id = -1;
 };
 
-/// Trapping measures of one target at the end of a run (SPEC.md).
+/// Trapping measures of one target at the end of a run (docs/spec.md).
 struct TargetTrap {
   int target_id = 0;
   /// Robots the target should get: floor(n / nr), plus one for the lowest ids.
@@ -40,7 +40,7 @@ struct RobotFailure {
   /// Search: free cells of the robot's Voronoi cell (among the start positions, the
   /// partition the agents search by) still uncovered at the failure.
   int cells_left = 0;
-  /// Search: takeover_steps of SPEC.md, steps from the failure until every one of those
+  /// Search: takeover_steps of docs/spec.md, steps from the failure until every one of those
   /// cells is covered; empty if that never happened.
   std::optional<std::int64_t> takeover_steps;
 };
@@ -106,7 +106,7 @@ struct RunSummary {
   std::map<int, double> detection_latency_s;
 };
 
-/// JSON text of a summary (keys of SPEC.md; not-applicable metrics are null).
+/// JSON text of a summary (keys of docs/spec.md; not-applicable metrics are null).
 std::string to_json(const RunSummary& s, int indent = 2);
 /// Reads a summary written by to_json.
 /// @throws std::runtime_error naming the first missing or mistyped key.

@@ -20,7 +20,7 @@ struct Pose2 {
   double heading = 0.0;
 };
 
-/// Operating mode of an agent (ARCHITECTURE.md robot_state).
+/// Operating mode of an agent (robot_state, idl/dds/swarm.idl).
 enum class AgentMode : std::uint8_t { kSearching = 0, kLeading = 1, kTrapping = 2, kFinished = 3, kFailed = 4 };
 
 /// Velocity command in the mission frame (m per step).

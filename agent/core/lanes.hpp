@@ -22,7 +22,7 @@
 /// A cell centre that comes within R of a robot off its own lane line (on a neighbouring
 /// lane, or while travelling) has not had its lane's strip sensed around it, so the agent
 /// does not count it (LaneSweep): the lane is still swept there later. The world's
-/// ground truth still counts every centre (SPEC.md), and area_sensed_pct shows whether the
+/// ground truth still counts every centre (docs/spec.md), and area_sensed_pct shows whether the
 /// area was really sensed.
 #include <vector>
 
@@ -36,7 +36,7 @@ class Lanes {
   /// @param enabled false: no lanes, steer to cell centres (the paper's rule)
   /// @param range sensing range R (m)
   /// @throws std::invalid_argument if the grid's cell length is not sqrt(2) R, for which
-  ///         the lane height is made (SPEC.md)
+  ///         the lane height is made (docs/spec.md)
   Lanes(const Grid& grid, bool enabled, double range);
 
   bool enabled() const { return !spans_.empty(); }

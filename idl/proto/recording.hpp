@@ -133,7 +133,7 @@ class ReplayState {
   const std::vector<RobotId>& owners() const { return owners_; }
   bool free(CellIndex c) const { return free_[c] != 0; }
   int covered_cells() const { return covered_; }
-  /// The metrics of SPEC.md, recomputed from the visits (to check a recording against its
+  /// The metrics of docs/spec.md, recomputed from the visits (to check a recording against its
   /// summary): % covered, % of free cells visited twice or more, redundancy.
   double coverage_pct() const;
   double recovered_rate_pct() const;

@@ -1,4 +1,4 @@
-// Coverage replica (CRDT merge), disk sweep and the ground-truth metrics of SPEC.md.
+// Coverage replica (CRDT merge), disk sweep and the ground-truth metrics of docs/spec.md.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 #pragma once
 /// Ground truth of the area a swarm has actually sensed, as opposed to the cell centres
-/// SPEC.md counts. A controller can reach every cell centre while leaving parts of the
+/// docs/spec.md counts. A controller can reach every cell centre while leaving parts of the
 /// field outside every sensing disk (a target there would never be seen); this measure
 /// shows it. The field is sampled on a raster of points, `points_per_cell` per cell side,
 /// and a point is sensed once it lies within R of a robot's path: the swept capsule of

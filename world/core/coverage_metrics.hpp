@@ -1,5 +1,5 @@
 #pragma once
-/// Ground-truth coverage bookkeeping and the metrics of SPEC.md, computed from the true
+/// Ground-truth coverage bookkeeping and the metrics of docs/spec.md, computed from the true
 /// robot paths only.
 #include <cstdint>
 #include <optional>

@@ -181,7 +181,7 @@ WorldSim::WorldSim(const MissionConfig& mission)
     obstacles_.push_back(ObstacleTruth{o.id, start, MovingState{start.centre, o.motion.velocity, 0}});
     obstacle_shapes_.push_back(start);
     if (o.motion.moving()) continue;
-    // Static obstacles: cells whose centre lies inside are not free (SPEC.md), and their
+    // Static obstacles: cells whose centre lies inside are not free (docs/spec.md), and their
     // area needs no sensing.
     for (CellIndex c = 0; c < static_cast<CellIndex>(grid_.cell_count()); ++c) {
       if (contains(start, grid_.centre(c))) metrics_.block(c);

@@ -1,6 +1,6 @@
 #pragma once
 /// The simulator's ground truth: robots (holonomic, speed-limited, with bodies), targets,
-/// sensing and every metric of SPEC.md. One call of advance() is one world step.
+/// sensing and every metric of docs/spec.md. One call of advance() is one world step.
 #include <optional>
 #include <set>
 #include <utility>
