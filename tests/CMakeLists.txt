@@ -19,6 +19,7 @@ add_executable(swarm_unit_tests
   unit/test_recording.cpp
   unit/test_render.cpp
   unit/test_view_server.cpp
+  unit/test_agent_parts.cpp
 )
 target_link_libraries(swarm_unit_tests PRIVATE swarm_agent_core swarm_world_core swarm_scenario_io swarm_idl swarm_deploy swarm_render_core swarm_view
                       GTest::gtest_main)

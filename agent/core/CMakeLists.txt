@@ -11,6 +11,10 @@ add_library(swarm_agent_core STATIC
   lanes.cpp
   apf_controller.cpp
   obstacle_map.cpp
+  target_tracker.cpp
+  membership.cpp
+  health_monitor.cpp
+  work_area.cpp
 )
 target_include_directories(swarm_agent_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_agent_core PUBLIC swarm_common Eigen3::Eigen PRIVATE CGAL::CGAL)

@@ -1,0 +1,180 @@
+#include "agent/core/work_area.hpp"
+
+#include <algorithm>
+#include <iterator>
+#include <limits>
+#include <utility>
+
+#include "common/cell_owners.hpp"
+
+namespace swarm {
+
+WorkArea::WorkArea(const Grid& grid, RobotId self, std::size_t robots)
+    : grid_(grid), self_(self), robots_(robots), blocked_(grid.cell_count(), 0) {}
+
+void WorkArea::partition(const std::vector<Vec2>& sites, const CoverageReplica& coverage) {
+  owner_ = nearest_site_of_cells(grid_, sites);
+  sites_ = sites;
+  own_cell_.assign(owner_.size(), 0);
+  for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
+  count_work(coverage);
+  // No assignment yet: the own cell, whatever the sharing.
+  work_in(self_, {}, coverage, false);
+}
+
+void WorkArea::restore(const std::vector<RobotId>& owner, const std::vector<Vec2>& sites,
+                       const std::vector<CellIndex>& blocked, const std::vector<int>& works_in,
+                       const CoverageReplica& coverage) {
+  sites_ = sites;
+  owner_ = owner;
+  own_cell_.assign(owner_.size(), 0);
+  for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
+  assignment_.works_in = works_in;
+  // The obstacle map regroups the hits at the next exchange; until then the sender's
+  // blocked cells hold.
+  blocked_cells_ = blocked;
+  for (CellIndex c : blocked_cells_) {
+    blocked_[c] = 1;
+    if (!coverage.covered(c)) ++blocked_uncovered_;
+  }
+  count_work(coverage);
+}
+
+void WorkArea::count_newly_covered(CellIndex c) {
+  if (!owner_.empty()) {
+    CellWork& w = cell_work_[owner_[c]];
+    --w.remaining;
+    uncovered_sum_[owner_[c]] -= grid_.centre(c);
+  }
+  if (!own_cell_.empty() && own_cell_[c]) --own_uncovered_;
+  if (!work_mask_.empty() && work_mask_[c]) --work_uncovered_;
+}
+
+void WorkArea::count_newly_open(CellIndex c) {
+  if (!owner_.empty()) {
+    CellWork& w = cell_work_[owner_[c]];
+    ++w.remaining;
+    uncovered_sum_[owner_[c]] += grid_.centre(c);
+  }
+  if (!own_cell_.empty() && own_cell_[c]) ++own_uncovered_;
+  if (!work_mask_.empty() && work_mask_[c]) ++work_uncovered_;
+}
+
+void WorkArea::note_covered(CellIndex c) {
+  if (blocked_[c]) {
+    --blocked_uncovered_;  // it counted as done already
+  } else {
+    count_newly_covered(c);
+  }
+}
+
+void WorkArea::set_blocked(const std::vector<CellIndex>& cells, const CoverageReplica& coverage) {
+  std::vector<CellIndex> gone, added;
+  std::set_difference(blocked_cells_.begin(), blocked_cells_.end(), cells.begin(), cells.end(), std::back_inserter(gone));
+  std::set_difference(cells.begin(), cells.end(), blocked_cells_.begin(), blocked_cells_.end(), std::back_inserter(added));
+  blocked_cells_ = cells;
+  for (CellIndex c : added) {
+    blocked_[c] = 1;
+    if (coverage.covered(c)) continue;
+    ++blocked_uncovered_;
+    count_newly_covered(c);
+  }
+  for (CellIndex c : gone) {
+    blocked_[c] = 0;
+    if (coverage.covered(c)) continue;
+    --blocked_uncovered_;
+    count_newly_open(c);
+  }
+}
+
+void WorkArea::count_work(const CoverageReplica& coverage) {
+  own_uncovered_ = 0;
+  cell_work_.assign(robots_, CellWork{});
+  uncovered_sum_.assign(cell_work_.size(), Vec2(0.0, 0.0));
+  for (std::size_t c = 0; c < owner_.size(); ++c) {
+    if (done(static_cast<CellIndex>(c), coverage)) continue;
+    if (own_cell_[c]) ++own_uncovered_;
+    ++cell_work_[owner_[c]].remaining;
+    uncovered_sum_[owner_[c]] += grid_.centre(static_cast<CellIndex>(c));
+  }
+}
+
+void WorkArea::work_in(int owner, const std::vector<std::optional<Vec2>>& positions, const CoverageReplica& coverage,
+                       bool share_work) {
+  works_in_ = owner;
+  if (owner == self_ && (assignment_.works_in.empty() || !share_work)) {
+    work_mask_ = own_cell_;
+    work_uncovered_ = own_uncovered_;
+    return;
+  }
+  work_mask_.assign(owner_.size(), 0);
+  work_uncovered_ = 0;
+  if (owner != cell_mask_owner_) {
+    cell_mask_owner_ = owner;
+    cell_mask_.assign(owner_.size(), 0);
+    for (std::size_t c = 0; c < owner_.size(); ++c) cell_mask_[c] = owner_[c] == owner ? 1 : 0;
+  }
+  if (owner < 0) return;
+  // The robots working this Voronoi cell split its uncovered grid cells by nearness, so
+  // an owner and its helpers do not sweep the same part (ties: lowest id).
+  std::vector<std::pair<RobotId, Vec2>> workers;
+  for (std::size_t i = 0; i < assignment_.works_in.size(); ++i) {
+    if (assignment_.works_in[i] == owner && positions[i]) workers.emplace_back(static_cast<RobotId>(i), *positions[i]);
+  }
+  for (std::size_t c = 0; c < owner_.size(); ++c) {
+    if (owner_[c] != owner || done(static_cast<CellIndex>(c), coverage)) continue;
+    const Vec2 centre = grid_.centre(static_cast<CellIndex>(c));
+    RobotId nearest = self_;
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& [id, p] : workers) {
+      const double d = (p - centre).squaredNorm();
+      if (d < best) {
+        best = d;
+        nearest = id;
+      }
+    }
+    if (nearest == self_) {
+      work_mask_[c] = 1;
+      ++work_uncovered_;
+    }
+  }
+}
+
+void WorkArea::rebalance(const std::vector<std::optional<Vec2>>& positions, const HelpCosts& costs,
+                         const std::vector<bool>& busy, const CoverageReplica& coverage, bool share_work) {
+  for (std::size_t j = 0; j < cell_work_.size(); ++j) {
+    CellWork& w = cell_work_[j];
+    w.centroid = w.remaining > 0 ? Vec2(uncovered_sum_[j] / static_cast<double>(w.remaining)) : Vec2(0.0, 0.0);
+  }
+  assignment_ = assign_help(cell_work_, positions, costs, assignment_, busy);
+  if (!share_work) return;
+  const int target = assignment_.works_in[self_];
+  int workers = 0;
+  for (int w : assignment_.works_in) workers += target >= 0 && w == target ? 1 : 0;
+  // Re-split whenever the cell is shared (the workers move); keep the mask otherwise.
+  if (target != works_in_ || workers > 1 || shared_last_) work_in(target, positions, coverage, share_work);
+  shared_last_ = workers > 1;
+}
+
+void WorkArea::hand_over(RobotId dead, const std::vector<bool>& retired,
+                         const std::vector<std::optional<Vec2>>& positions, const CoverageReplica& coverage,
+                         bool share_work) {
+  if (owner_.empty()) return;
+  // Every agent holds the same sites and the same retired robots at this step: the same
+  // new owners.
+  if (!hand_over_cells(owner_, grid_, sites_, dead, retired)) return;
+  for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
+  count_work(coverage);
+  cell_mask_owner_ = -2;  // rebuild the mask of the cell worked in
+  work_in(works_in_ == static_cast<int>(dead) ? self_ : works_in_, positions, coverage, share_work);
+}
+
+SearchArea WorkArea::search_area(bool share_work, bool roam_when_done) const {
+  if (work_uncovered_ == 0 && works_in_ >= 0 && cell_mask_owner_ == works_in_ && cell_work_[works_in_].remaining > 0) {
+    // Its share of a split cell is done before the next exchange: help with the rest.
+    return SearchArea{&cell_mask_, cell_work_[works_in_].remaining, false, roam_when_done, &blocked_, blocked_uncovered_};
+  }
+  return SearchArea{&work_mask_, work_uncovered_, !share_work, roam_when_done, &blocked_, blocked_uncovered_};
+}
+
+}  // namespace swarm

@@ -1,0 +1,115 @@
+#pragma once
+/// Where one robot searches, apart from the rest of the agent: the Voronoi partition of
+/// the start positions (a dead robot's cells handed over, with repartition_on_failure),
+/// the cells the obstacle map holds blocked (they count as done), the uncovered cells of
+/// every robot's Voronoi cell with the sum of their centres (what work sharing weighs),
+/// and the area this robot works in now: its own cell, or its share of a cell it helps.
+///
+/// In lockstep every agent updates it from the same replica at the same steps, so all
+/// hold the same partition and the same assignment (assign_help, work_sharing.hpp). The
+/// replica is passed in where a count needs it; the area keeps no pointer to it.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "agent/core/controller.hpp"
+#include "agent/core/coverage_replica.hpp"
+#include "agent/core/work_sharing.hpp"
+#include "common/grid.hpp"
+
+namespace swarm {
+
+class WorkArea {
+ public:
+  /// `robots` robots, of which this one is `self`; nothing partitioned yet.
+  WorkArea(const Grid& grid, RobotId self, std::size_t robots);
+
+  /// The partition of `sites` (m, by robot id): each grid cell goes to the robot whose
+  /// site is nearest (ties: the lower id); this robot then works its own cell.
+  void partition(const std::vector<Vec2>& sites, const CoverageReplica& coverage);
+  /// The partition, blocked cells and assignment of a peer's snapshot (ReplicaSnapshot).
+  /// Its work counts must come out as the snapshot's (check remaining()); the sums of the
+  /// uncovered centres are then set to the sender's, to the last bit.
+  void restore(const std::vector<RobotId>& owner, const std::vector<Vec2>& sites, const std::vector<CellIndex>& blocked,
+               const std::vector<int>& works_in, const CoverageReplica& coverage);
+  void set_uncovered_sum(RobotId j, const Vec2& sum) { uncovered_sum_[j] = sum; }
+  bool partitioned() const { return !own_cell_.empty(); }
+
+  /// A cell got its first visit: the counts go down unless it was blocked already.
+  void note_covered(CellIndex c);
+  /// Makes `cells` (increasing) the blocked cells, adjusting the counts.
+  void set_blocked(const std::vector<CellIndex>& cells, const CoverageReplica& coverage);
+
+  /// Hands robot `dead`'s cells to the live robot (not `retired`) with the nearest start,
+  /// as every agent does at the same step; this robot goes back to its own cell if it
+  /// worked in the dead one. No effect before partition().
+  void hand_over(RobotId dead, const std::vector<bool>& retired, const std::vector<std::optional<Vec2>>& positions,
+                 const CoverageReplica& coverage, bool share_work);
+  /// Recomputes the work-sharing assignment (at exchange steps, when the replicas agree)
+  /// and, with `share_work`, the area this robot works in.
+  /// @param positions every robot's last known position (m), this one's included
+  /// @param busy robots trapping or dead: they neither work nor help
+  void rebalance(const std::vector<std::optional<Vec2>>& positions, const HelpCosts& costs,
+                 const std::vector<bool>& busy, const CoverageReplica& coverage, bool share_work);
+
+  /// Works in robot `owner`'s cell (-1: none): the whole own cell, or the share of a
+  /// split cell (its uncovered cells nearest this robot among the robots the assignment
+  /// puts there, by `positions`; ties: the lowest id).
+  void work_in(int owner, const std::vector<std::optional<Vec2>>& positions, const CoverageReplica& coverage,
+               bool share_work);
+
+  /// What the controller searches: the cells of this robot's share, or, once its share
+  /// of a split cell is done before the next exchange, the rest of that cell.
+  SearchArea search_area(bool share_work, bool roam_when_done) const;
+
+  const std::vector<RobotId>& owner() const { return owner_; }
+  const std::vector<Vec2>& sites() const { return sites_; }
+  const std::vector<std::uint8_t>& blocked() const { return blocked_; }
+  const std::vector<CellIndex>& blocked_cells() const { return blocked_cells_; }
+  /// Blocked cells not covered (they count as done).
+  int blocked_uncovered() const { return blocked_uncovered_; }
+  /// Uncovered cells of robot j's Voronoi cell, and the sum of their centres (m).
+  int remaining(RobotId j) const { return cell_work_[j].remaining; }
+  const Vec2& uncovered_sum(RobotId j) const { return uncovered_sum_[j]; }
+  int own_uncovered() const { return own_uncovered_; }
+  /// Owner id of the cell this robot works in now (itself, a robot it helps, or -1).
+  int works_in() const { return works_in_; }
+  /// The assignment of the last rebalance (per robot: the owner of the cell it works in).
+  const HelpAssignment& assignment() const { return assignment_; }
+
+ private:
+  bool done(CellIndex c, const CoverageReplica& coverage) const { return coverage.covered(c) || blocked_[c] != 0; }
+  /// A cell needs no visit any more (covered, or blocked): the counts go down.
+  void count_newly_covered(CellIndex c);
+  /// The reverse: a cell no longer blocked and not covered needs a visit again.
+  void count_newly_open(CellIndex c);
+  /// Uncovered cells per Voronoi cell and in the own cell, from the replica.
+  void count_work(const CoverageReplica& coverage);
+  Grid grid_;
+  RobotId self_;
+  std::size_t robots_;
+  /// Voronoi owner of every grid cell, and the robots' start positions (the sites).
+  std::vector<RobotId> owner_;
+  std::vector<Vec2> sites_;
+  std::vector<std::uint8_t> own_cell_;
+  int own_uncovered_ = 0;
+  std::vector<CellIndex> blocked_cells_;
+  std::vector<std::uint8_t> blocked_;
+  int blocked_uncovered_ = 0;
+  /// Uncovered cells per Voronoi cell (by owner) and the sum of their centres.
+  std::vector<CellWork> cell_work_;
+  std::vector<Vec2> uncovered_sum_;
+  HelpAssignment assignment_;
+  /// The cell worked in (owner id, -1: none) and the mask and uncovered count of this
+  /// robot's share of it.
+  int works_in_ = -1;
+  std::vector<std::uint8_t> work_mask_;
+  int work_uncovered_ = 0;
+  /// The work area was split with other robots at the last rebalance.
+  bool shared_last_ = false;
+  /// Mask of the whole Voronoi cell worked in (owner cell_mask_owner_).
+  std::vector<std::uint8_t> cell_mask_;
+  int cell_mask_owner_ = -2;
+};
+
+}  // namespace swarm

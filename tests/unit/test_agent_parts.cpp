@@ -1,0 +1,256 @@
+// The parts AgentCore is wired from, each alone: the target tracker, the membership and
+// the health monitor.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "agent/core/health_monitor.hpp"
+#include "agent/core/membership.hpp"
+#include "agent/core/target_tracker.hpp"
+#include "agent/core/work_area.hpp"
+
+namespace swarm {
+namespace {
+
+const FieldSpec kField{50.0, 40.0};
+
+TEST(TargetTracker, KeepsTheEarliestReportWhateverTheOrder) {
+  const TargetReport early{9, 3, 5, Vec2(1.0, 1.0)};
+  const TargetReport tie{9, 1, 5, Vec2(1.1, 1.0)};
+  const TargetReport late{9, 0, 8, Vec2(2.0, 1.0)};
+  TargetTracker a(0, kField), b(0, kField);
+  EXPECT_TRUE(a.merge_report(late));
+  EXPECT_FALSE(a.merge_report(early));
+  EXPECT_FALSE(a.merge_report(tie));
+  for (const auto& r : {tie, early, late}) b.merge_report(r);
+  EXPECT_EQ(a.known().at(9).reporter, 1);  // step 5, lowest reporter
+  EXPECT_EQ(b.known().at(9).reporter, 1);
+  EXPECT_EQ(a.known().at(9).step, 5u);
+}
+
+TEST(TargetTracker, SharedSightingsAreTheTwoLatestStepsAndPredictAtTheirVelocity) {
+  TargetTracker t(0, kField);
+  t.merge_sighting(TargetReport{4, 2, 10, Vec2(10.0, 10.0)});
+  t.merge_sighting(TargetReport{4, 1, 20, Vec2(12.0, 10.0)});
+  t.merge_sighting(TargetReport{4, 3, 30, Vec2(14.0, 11.0)});
+  t.merge_sighting(TargetReport{4, 0, 30, Vec2(14.0, 12.0)});  // same step, lower reporter wins
+  ASSERT_EQ(t.shared().at(4).size(), 2u);
+  EXPECT_EQ(t.shared().at(4).begin()->first, 20u);
+  EXPECT_EQ(t.last_shared(4).reporter, 0);
+  // (14, 12) - (12, 10) over 10 steps.
+  EXPECT_NEAR(t.shared_velocity(4).x(), 0.2, 1e-12);
+  EXPECT_NEAR(t.shared_velocity(4).y(), 0.2, 1e-12);
+  EXPECT_NEAR(t.predicted(4, 40).x(), 16.0, 1e-12);
+  // At most kMaxPredictionSteps ahead, and never out of the field.
+  EXPECT_NEAR(t.predicted(4, 30 + 500).x(), 14.0 + 0.2 * 100, 1e-9);
+  t.merge_sighting(TargetReport{5, 0, 30, Vec2(49.0, 39.0)});
+  t.merge_sighting(TargetReport{5, 0, 31, Vec2(49.5, 39.5)});
+  EXPECT_EQ(t.predicted(5, 100).x(), kField.width);
+  EXPECT_EQ(t.predicted(5, 100).y(), kField.height);
+}
+
+TEST(TargetTracker, OwnSightingsGoIntoTheDeltaFirstAndLatestAndLead) {
+  TargetTracker t(2, kField);
+  t.observe(7, Vec2(5.0, 5.0), {TargetOffset{1, Vec2(0.5, 0.0)}}, {});
+  EXPECT_TRUE(t.leading());
+  EXPECT_EQ(t.seen_now(1)->x(), 5.5);
+  t.observe(8, Vec2(5.0, 5.0), {TargetOffset{1, Vec2(0.6, 0.0)}}, {});
+  EXPECT_NEAR(t.velocity(1).x(), 0.1, 1e-12);  // its own two readings
+  const auto reports = t.take_reports();
+  ASSERT_EQ(reports.size(), 1u);  // reported once, at its first sighting
+  EXPECT_EQ(reports[0].step, 7u);
+  CoverageDelta d;
+  t.add_own_sightings(d);
+  ASSERT_EQ(d.sightings.size(), 2u);  // the first and the latest
+  EXPECT_EQ(d.sightings[0].step, 7u);
+  EXPECT_EQ(d.sightings[1].step, 8u);
+  EXPECT_EQ(t.last_shared(1).step, 8u);  // merged here too, as the peers will
+  CoverageDelta next;
+  t.add_own_sightings(next);
+  EXPECT_TRUE(next.sightings.empty());
+  t.observe(9, Vec2(5.0, 5.0), {}, {});
+  EXPECT_FALSE(t.seen_now(1));
+}
+
+TEST(TargetTracker, BodiesGetTheirVelocityFromTwoReadings) {
+  TargetTracker t(0, kField);
+  t.observe(1, Vec2(1.0, 1.0), {}, {TargetOffset{3, Vec2(1.0, 0.0)}});
+  ASSERT_EQ(t.bodies().size(), 1u);
+  EXPECT_FALSE(t.bodies()[0].velocity);
+  t.observe(2, Vec2(1.5, 1.0), {}, {TargetOffset{3, Vec2(0.6, 0.0)}});
+  ASSERT_TRUE(t.bodies()[0].velocity);
+  EXPECT_NEAR(t.bodies()[0].velocity->x(), 0.1, 1e-12);  // from 2.0 to 2.1
+  EXPECT_NEAR(t.velocity(3).x(), 0.1, 1e-12);
+}
+
+TEST(TargetTracker, ALostTargetIsSearchedForUntilANewerSighting) {
+  TargetTracker t(0, kField);
+  t.merge_sighting(TargetReport{6, 1, 100, Vec2(20.0, 20.0)});
+  t.merge_sighting(TargetReport{6, 1, 110, Vec2(21.0, 20.0)});  // 0.1 m per step
+  const Vec2 predicted = t.predicted(6, 200);
+  // Not yet: seen 20 steps ago.
+  EXPECT_FALSE(t.search_if_lost(6, 130, predicted, predicted, 1.5));
+  // Unseen for 40 steps but far from where it should be: it goes there first.
+  EXPECT_FALSE(t.search_if_lost(6, 150, predicted + Vec2(5.0, 0.0), predicted, 1.5));
+  const auto search = t.search_if_lost(6, 150, predicted, predicted, 1.5);
+  ASSERT_TRUE(search);
+  EXPECT_EQ(search->centre, Vec2(21.0, 20.0));
+  EXPECT_NEAR(search->radius, TargetTracker::kMinSearchRadius, 1e-12);  // 0.1 x 40 < 5
+  // It keeps searching wherever it is, with a growing radius...
+  const auto later = t.search_if_lost(6, 200, Vec2(0.0, 0.0), predicted, 1.5);
+  ASSERT_TRUE(later);
+  EXPECT_NEAR(later->radius, 0.1 * 90, 1e-9);
+  // ...until someone sees it again.
+  t.merge_sighting(TargetReport{6, 2, 205, Vec2(25.0, 20.0)});
+  EXPECT_FALSE(t.search_if_lost(6, 206, Vec2(0.0, 0.0), t.predicted(6, 206), 1.5));
+}
+
+TEST(Membership, DeathsInIdOrderRevivalsAndOldIncarnations) {
+  Membership m(4);
+  std::vector<RobotId> died;
+  const auto record = [&](RobotId j) { died.push_back(j); };
+  m.set_live({0, 1, 2, 3}, 5, record);
+  EXPECT_TRUE(died.empty());
+  m.set_live({0, 2}, 10, record);
+  EXPECT_EQ(died, (std::vector<RobotId>{1, 3}));
+  EXPECT_TRUE(m.dead(1));
+  EXPECT_EQ(m.dead_count(), 2u);
+  EXPECT_EQ(*m.dead_since(3), 10u);
+  m.retire(1);
+  m.retire(3);
+  EXPECT_TRUE(m.retired(3));
+  m.set_live({0, 2, 3}, 40, record);  // robot 3 is back: a new incarnation
+  EXPECT_FALSE(m.dead(3));
+  EXPECT_FALSE(m.retired(3));
+  EXPECT_EQ(m.dead_count(), 1u);
+  ASSERT_EQ(m.past_deaths(3).size(), 1u);
+  EXPECT_EQ(m.past_deaths(3)[0], (Membership::Death{10, 40}));
+  // Its claims for steps it was dead come from its old incarnation.
+  EXPECT_EQ(m.dead_at(3, 25), std::optional<Step>(10));
+  EXPECT_FALSE(m.dead_at(3, 40));
+  EXPECT_FALSE(m.dead_at(3, 9));
+  EXPECT_EQ(m.dead_at(1, 500), std::optional<Step>(10));
+  EXPECT_EQ(died.size(), 2u);  // nobody new died
+  // A robot already retired (disabled) that dies is not retired again.
+  m.retire(0);
+  m.set_live({2, 3}, 50, record);
+  EXPECT_EQ(died.size(), 2u);
+  EXPECT_TRUE(m.dead(0));
+}
+
+TEST(Membership, RestoreTakesAPeersView) {
+  Membership m(3);
+  m.restore(1, true, Step{12}, {{3, 8}});
+  EXPECT_TRUE(m.dead(1));
+  EXPECT_TRUE(m.retired(1));
+  EXPECT_EQ(m.dead_count(), 1u);
+  EXPECT_EQ(m.dead_at(1, 5), std::optional<Step>(3));
+  m.restore(1, false, std::nullopt, {});
+  EXPECT_EQ(m.dead_count(), 0u);
+}
+
+TEST(HealthMonitor, MotorsFailAfterTenCommandedStepsWithoutMotion) {
+  HealthMonitor h;
+  for (int k = 0; k < HealthMonitor::kMotorFailureSteps - 1; ++k) h.observe_motion(Vec2(0.5, 0.0), Vec2(1, 1), Vec2(1, 1));
+  EXPECT_FALSE(h.disabled());
+  h.observe_motion(Vec2(0.5, 0.0), Vec2(1, 1), Vec2(1.2, 1));  // it moved: the count starts again
+  for (int k = 0; k < HealthMonitor::kMotorFailureSteps - 1; ++k) h.observe_motion(Vec2(0.5, 0.0), Vec2(1, 1), Vec2(1, 1));
+  EXPECT_FALSE(h.disabled());
+  // Holding still on purpose is no failure.
+  HealthMonitor resting;
+  for (int k = 0; k < 50; ++k) resting.observe_motion(Vec2(0.0, 0.0), Vec2(1, 1), Vec2(1, 1));
+  EXPECT_FALSE(resting.disabled());
+  h.observe_motion(Vec2(0.5, 0.0), Vec2(1, 1), Vec2(1, 1));
+  EXPECT_TRUE(h.disabled());
+}
+
+TEST(HealthMonitor, BlindAfterTwoExchangesWithAPeerBesideItUnseen) {
+  HealthMonitor h;
+  const std::vector<std::optional<Vec2>> positions{Vec2(0.0, 0.0), Vec2(1.0, 0.0), Vec2(30.0, 0.0)};
+  const std::vector<Step> steps{10, 10, 10};
+  const std::vector<bool> out{false, false, false};
+  const std::vector<RangeBearing> sees_1{RangeBearing{1, 1.0, 0.0}};
+  h.check_sensor(0, 10, Vec2(0.0, 0.0), positions, steps, out, sees_1, 2.0);
+  EXPECT_FALSE(h.disabled());
+  // Robot 1 beside it, by its own delta of this step, and not sensed: twice is blind.
+  h.check_sensor(0, 10, Vec2(0.0, 0.0), positions, steps, out, {}, 2.0);
+  EXPECT_FALSE(h.disabled());
+  // A peer whose position is of another step, or out of the search, does not count.
+  h.check_sensor(0, 11, Vec2(0.0, 0.0), positions, steps, out, {}, 2.0);
+  h.check_sensor(0, 10, Vec2(0.0, 0.0), positions, steps, {false, true, false}, {}, 2.0);
+  EXPECT_FALSE(h.disabled());
+  h.check_sensor(0, 10, Vec2(0.0, 0.0), positions, steps, out, {}, 2.0);
+  EXPECT_TRUE(h.disabled());
+}
+
+TEST(WorkArea, CountsFollowVisitsBlockedCellsAndHandOvers) {
+  const Grid grid(FieldSpec{10.0, 10.0}, 1.0);  // 10 x 10 cells of 1 m
+  CoverageReplica coverage(2, grid.cell_count());
+  WorkArea area(grid, 0, 2);
+  EXPECT_FALSE(area.partitioned());
+  area.partition({Vec2(2.0, 5.0), Vec2(8.0, 5.0)}, coverage);  // the west half is robot 0's
+  ASSERT_TRUE(area.partitioned());
+  EXPECT_EQ(area.remaining(0), 50);
+  EXPECT_EQ(area.remaining(1), 50);
+  EXPECT_EQ(area.own_uncovered(), 50);
+  EXPECT_EQ(area.works_in(), 0);
+  EXPECT_NEAR(area.uncovered_sum(0).x() / 50.0, 2.5, 1e-12);  // the centroid of columns 0..4
+  // A visit: the counts and the sum of centres go down.
+  const CellIndex west = grid.index(1, 1);
+  coverage.add_visit(0, west);
+  area.note_covered(west);
+  EXPECT_EQ(area.remaining(0), 49);
+  EXPECT_EQ(area.own_uncovered(), 49);
+  EXPECT_NEAR(area.uncovered_sum(0).x(), 125.0 - 1.5, 1e-9);
+  // A blocked cell counts as done; its first visit later changes no work count.
+  const CellIndex blocked = grid.index(2, 2);
+  area.set_blocked({blocked}, coverage);
+  EXPECT_EQ(area.remaining(0), 48);
+  EXPECT_EQ(area.blocked_uncovered(), 1);
+  coverage.add_visit(0, blocked);
+  area.note_covered(blocked);
+  EXPECT_EQ(area.blocked_uncovered(), 0);
+  EXPECT_EQ(area.remaining(0), 48);
+  // No longer blocked, but covered meanwhile: still done.
+  area.set_blocked({}, coverage);
+  EXPECT_EQ(area.remaining(0), 48);
+  // Robot 1 dies: its cells are robot 0's, the only live robot left.
+  area.hand_over(1, {false, true}, {Vec2(2.0, 5.0), std::nullopt}, coverage, false);
+  EXPECT_EQ(area.remaining(0), 98);
+  EXPECT_EQ(area.remaining(1), 0);
+  EXPECT_EQ(area.own_uncovered(), 98);
+  const SearchArea search = area.search_area(false, false);
+  EXPECT_EQ(search.own_uncovered, 98);
+  EXPECT_TRUE(search.elsewhere_when_done);  // no sharing: the paper's line 10
+  EXPECT_EQ((*search.own_cell)[grid.index(9, 9)], 1);
+}
+
+TEST(WorkArea, AHelperTakesTheCellsNearestItOfTheCellItJoins) {
+  const Grid grid(FieldSpec{10.0, 4.0}, 1.0);
+  CoverageReplica coverage(2, grid.cell_count());
+  // Robot 1's own cell (the east half) is all covered: it helps robot 0.
+  WorkArea helper(grid, 1, 2);
+  helper.partition({Vec2(2.5, 2.0), Vec2(7.5, 2.0)}, coverage);
+  for (int col = 5; col < 10; ++col) {
+    for (int row = 0; row < 4; ++row) {
+      coverage.add_visit(1, grid.index(col, row));
+      helper.note_covered(grid.index(col, row));
+    }
+  }
+  EXPECT_EQ(helper.own_uncovered(), 0);
+  const std::vector<std::optional<Vec2>> positions{Vec2(0.5, 2.0), Vec2(4.5, 2.0)};
+  HelpCosts costs;
+  costs.min_work_per_travel = 1.0;
+  helper.rebalance(positions, costs, {false, false}, coverage, true);
+  EXPECT_EQ(helper.works_in(), 0);
+  // The cells of robot 0's half nearer robot 1 (at x = 4.5) than robot 0 (x = 0.5):
+  // columns 3 and 4, 8 cells.
+  const SearchArea search = helper.search_area(true, false);
+  EXPECT_EQ(search.own_uncovered, 8);
+  EXPECT_EQ((*search.own_cell)[grid.index(4, 0)], 1);
+  EXPECT_EQ((*search.own_cell)[grid.index(2, 0)], 0);
+  EXPECT_FALSE(search.elsewhere_when_done);
+}
+
+}  // namespace
+}  // namespace swarm
