@@ -86,7 +86,7 @@ void linger(const swarm::ViewServer& view, double seconds) {
 
 /// Gathers the children's --stats-json files of `dir` into one JSON file at `out`:
 /// {"processes": [...]}, sorted by process name. @returns false (and logs) on failure.
-bool write_process_stats(const std::string& dir, const std::string& out_path) {
+bool gather_process_stats(const std::string& dir, const std::string& out_path) {
   std::vector<nlohmann::json> processes;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     std::ifstream in(entry.path());
@@ -252,7 +252,7 @@ int main(int argc, char** argv) {
         plan.stats_dir = stats_dir->dir();
       }
       const auto result = swarm::launch_local(plan, progress, g_interrupted);
-      if (stats_dir && !write_process_stats(stats_dir->dir(), process_stats)) return kError;
+      if (stats_dir && !gather_process_stats(stats_dir->dir(), process_stats)) return kError;
       bar.finish();
       if (!result.failure.empty()) {
         spdlog::error("run failed: {}", result.failure);

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -108,19 +109,16 @@ fdds::DataReader* Participant::reader(fdds::Topic* topic, const std::string& pro
 bool write_process_stats(const std::string& path, const std::string& process, const TakenByTopic& taken) {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  std::ofstream out(path, std::ios::trunc);
-  // Topic and process names are the project's own (letters, digits, '/', '_', ' '): no
-  // escaping needed.
-  out << "{\"process\": \"" << process << "\", \"samples_taken\": {";
-  bool first = true;
-  for (const auto& [topic, count] : taken) {
-    out << (first ? "" : ", ") << '"' << topic << "\": " << count;
-    first = false;
-  }
   const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
-  out << "}, \"voluntary_context_switches\": " << usage.ru_nvcsw << ", \"involuntary_context_switches\": "
-      << usage.ru_nivcsw << ", \"user_s\": " << seconds(usage.ru_utime) << ", \"system_s\": " << seconds(usage.ru_stime)
-      << ", \"max_rss_kb\": " << usage.ru_maxrss << "}\n";
+  const nlohmann::json stats{{"process", process},
+                             {"samples_taken", taken},
+                             {"voluntary_context_switches", usage.ru_nvcsw},
+                             {"involuntary_context_switches", usage.ru_nivcsw},
+                             {"user_s", seconds(usage.ru_utime)},
+                             {"system_s", seconds(usage.ru_stime)},
+                             {"max_rss_kb", usage.ru_maxrss}};
+  std::ofstream out(path, std::ios::trunc);
+  out << stats.dump() << '\n';
   out.flush();
   if (!out) spdlog::error("cannot write the process statistics to {}", path);
   return static_cast<bool>(out);

@@ -230,11 +230,27 @@ std::string load_error(const MissionOptions& options) {
   return "accepted";
 }
 
+/// A scenario file in the temporary folder, removed with this object.
+struct ScenarioFile {
+  ScenarioFile(const std::string& name, const std::string& text) : path(test::temp_path(name)) {
+    test::write_bytes(path, text);
+  }
+  ~ScenarioFile() { std::filesystem::remove(path); }
+  ScenarioFile(const ScenarioFile&) = delete;
+  ScenarioFile& operator=(const ScenarioFile&) = delete;
+  /// Options that load this file.
+  MissionOptions options() const {
+    MissionOptions o;
+    o.scenario = path;
+    return o;
+  }
+  const std::string path;
+};
+
 TEST(MissionOptions, OptionsAreCheckedOnlyOnceAllAreApplied) {
-  const std::string file = test::temp_path("ten_robots.pbtxt");
-  test::write_bytes(file, "name: 'ten'\nrobots {\n  count: 10\n}\nfailure { robot: 9 step: 100 }\n");
-  MissionOptions o;
-  o.scenario = file;
+  const ScenarioFile scenario("ten_robots.pbtxt", "name: 'ten'\nrobots {\n  count: 10\n}\nfailure { robot: 9 step: 100 }\n");
+  const std::string& file = scenario.path;
+  MissionOptions o = scenario.options();
   o.robots = 12;
   o.kills = {"11@1500"};  // robot 11 exists once --robots 12 is applied
   EXPECT_EQ(load_error(o), "accepted");
@@ -260,18 +276,14 @@ TEST(MissionOptions, OptionsAreCheckedOnlyOnceAllAreApplied) {
   o.controller = "nope";
   EXPECT_NE(load_error(o).find("--controller nope: field 'controller.name': unknown controller 'nope'"), std::string::npos)
       << load_error(o);
-  std::filesystem::remove(file);
 }
 
 TEST(MissionOptions, RobotsConflictingWithListedStartsNameTheOption) {
-  const std::string file = test::temp_path("two_starts.pbtxt");
-  test::write_bytes(file, "robots {\n  position { x: 1 y: 1 }\n  position { x: 2 y: 2 }\n}\n");
-  MissionOptions o;
-  o.scenario = file;
+  const ScenarioFile scenario("two_starts.pbtxt", "robots {\n  position { x: 1 y: 1 }\n  position { x: 2 y: 2 }\n}\n");
+  MissionOptions o = scenario.options();
   o.robots = 3;
   EXPECT_NE(load_error(o).find("--robots 3: field 'robots.count': is 3 but 2 positions are listed"), std::string::npos)
       << load_error(o);
-  std::filesystem::remove(file);
 }
 
 }  // namespace
