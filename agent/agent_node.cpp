@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <stdexcept>
 
 #include "idl/proto/snapshot_codec.hpp"
@@ -21,13 +22,17 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
       coverage_inbox_(waker_),
       targets_inbox_(waker_),
       snapshot_inbox_(waker_),
+      peer_watch_(mission.robots.count, &waker_, true),
       participant_(mission.lockstep.domain_id, "swarm_agent_" + std::to_string(id), dds::agent_participant_id(id)) {
   using namespace swarm_dds;
   sensing_reader_ = participant_.reader(participant_.topic<SensingPubSubType>(dds::sensing_topic(id)), "world_reader",
                                         &sensing_inbox_);
   auto* state_topic = participant_.topic<RobotStatePubSubType>(dds::kRobotStateTopic);
   auto* coverage_topic = participant_.topic<CoveragePubSubType>(dds::kCoverageTopic);
-  state_reader_ = participant_.reader(state_topic, "agent_alive_reader", &state_inbox_);
+  // In wall-clock mode the robot_state leases are the membership (run_wall).
+  state_reader_ = participant_.reader(state_topic, "agent_alive_reader",
+                                      mission.clock.wall() ? static_cast<eprosima::fastdds::dds::DataReaderListener*>(&peer_watch_)
+                                                           : &state_inbox_);
   coverage_reader_ = participant_.reader(coverage_topic, "agent_reader", &coverage_inbox_);
   auto* targets_topic = participant_.topic<TargetReportPubSubType>(dds::kTargetsTopic);
   targets_reader_ = participant_.reader(targets_topic, "agent_reader", &targets_inbox_);
@@ -136,7 +141,9 @@ void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, std::vector<Value>& defer
   constexpr std::size_t kMaxDeferred = 4096;
   Step world_step = stats_.last_step;
   for (const auto& s : pending_sensing_) world_step = std::max<Step>(world_step, s.step());
-  const Step horizon = world_step + 2 * static_cast<Step>(mission_.exchange_period()) + 1;
+  // Wall-clock mode: steps are each robot's own count, with no common horizon.
+  const Step horizon = mission_.clock.wall() ? std::numeric_limits<Step>::max()
+                                             : world_step + 2 * static_cast<Step>(mission_.exchange_period()) + 1;
   std::vector<Value> waiting;
   waiting.swap(deferred);
   for (const Value& value : waiting) {
@@ -221,6 +228,44 @@ void AgentNode::drain_peers() {
     Step& latest = peer_delta_step_[delta.robot];
     latest = std::max(latest, delta.step);
   });
+}
+
+// Wall-clock mode (run_wall, agent/agent_node_wall.cpp); here beside drain_valid.
+void AgentNode::drain_peers_wall() {
+  const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+  // The watch checked which writer speaks for which robot.
+  for (const dds::Announcement& a : peer_watch_.drain()) {
+    swarm_dds::RobotState sample;
+    sample.robot_id(static_cast<std::uint16_t>(a.robot));
+    sample.step(a.step);
+    sample.x(a.x);
+    sample.y(a.y);
+    sample.theta(a.theta);
+    sample.mode(a.mode);
+    auto checked = dds::from_sample(sample, limits_);
+    if (!checked.value) {
+      reject("robot_state", checked.error);
+      continue;
+    }
+    if (checked.value->robot == self_) continue;
+    initial_states_[checked.value->robot] = *checked.value;
+    if (core_.partitioned()) {
+      try {
+        core_.take_in(*checked.value);
+      } catch (const std::invalid_argument& e) {
+        reject("robot_state", e.what());
+      }
+    }
+  }
+  drain_valid(targets_inbox_, deferred_targets_, targets_binding_, "targets", [&](const TargetReport& report) {
+    core_.merge_target(report);
+  });
+  drain_valid(coverage_inbox_, deferred_deltas_, coverage_binding_, "coverage", [&](const CoverageDelta& delta) {
+    if (delta.robot == self_) return;  // our own delta, already counted
+    if (!delta_link_->receive(delta, now)) ++stats_.link_dropped;
+  });
+  // Merged whenever they come, in any order, duplicated or not: counters only rise (max).
+  for (const CoverageDelta& delta : delta_link_->deliver(now)) core_.merge(delta);
 }
 
 template <class Missing>
@@ -408,6 +453,16 @@ Step AgentNode::rejoin(Step back) {
 }
 
 AgentNodeStats AgentNode::run() {
+  AgentNodeStats stats = mission_.clock.wall() ? run_wall() : run_lockstep();
+  stats.samples_taken = {{dds::sensing_topic(static_cast<int>(self_)), sensing_inbox_.taken()},
+                         {dds::kRobotStateTopic, mission_.clock.wall() ? peer_watch_.taken() : state_inbox_.taken()},
+                         {dds::kCoverageTopic, coverage_inbox_.taken()},
+                         {dds::kTargetsTopic, targets_inbox_.taken()},
+                         {dds::kSnapshotTopic, snapshot_inbox_.taken()}};
+  return stats;
+}
+
+AgentNodeStats AgentNode::run_lockstep() {
   std::optional<Step> last;
   if (options_.rejoin) {
     std::optional<Step> back = mission_.rejoin_of(self_);
@@ -496,11 +551,6 @@ AgentNodeStats AgentNode::run() {
     command.replica_digest(core_.coverage().digest());
     command_writer_->write(&command);
   }
-  stats_.samples_taken = {{dds::sensing_topic(static_cast<int>(self_)), sensing_inbox_.taken()},
-                          {dds::kRobotStateTopic, state_inbox_.taken()},
-                          {dds::kCoverageTopic, coverage_inbox_.taken()},
-                          {dds::kTargetsTopic, targets_inbox_.taken()},
-                          {dds::kSnapshotTopic, snapshot_inbox_.taken()}};
   return stats_;
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "agent/core/agent_core.hpp"
+#include "common/link_model.hpp"
 #include "common/mission.hpp"
 #include "idl/dds/convert.hpp"
 #include "idl/dds/dds_node.hpp"
@@ -40,6 +41,14 @@ struct AgentNodeStats {
   bool run_ended = false;
   /// Samples this agent's readers took, per topic.
   dds::TakenByTopic samples_taken;
+  /// Wall-clock mode: control periods, those in which the newest sensing was stale (the
+  /// agent commanded zero), those that began late (the previous one overran), samples the
+  /// simulated link dropped (LinkSpec), and the deltas written.
+  std::int64_t periods = 0;
+  std::int64_t stale_periods = 0;
+  std::int64_t late_periods = 0;
+  std::int64_t link_dropped = 0;
+  std::int64_t deltas_written = 0;
 };
 
 class AgentNode {
@@ -50,7 +59,8 @@ class AgentNode {
   AgentNode(const AgentNode&) = delete;
   AgentNode& operator=(const AgentNode&) = delete;
 
-  /// Runs until the world ends the mission or stop() is called.
+  /// Runs until the world ends the mission or stop() is called: in lockstep, or on the
+  /// wall clock (clock { mode: WALL }, run_wall).
   /// @throws std::runtime_error if the world goes silent for world_timeout_s.
   AgentNodeStats run();
   /// Asks run() to return (thread- and signal-safe).
@@ -111,6 +121,22 @@ class AgentNode {
   /// ones; counts and logs the bad ones. @returns true once restored.
   bool restore_from_inbox(Step after);
 
+  AgentNodeStats run_lockstep();
+  /// The wall-clock loop (agent/agent_node_wall.cpp): every control period it acts on the
+  /// newest sensing, merges whatever came from its peers, writes its delta every
+  /// exchange_period periods, and never waits for anyone.
+  AgentNodeStats run_wall();
+  /// Wall-clock mode: takes the newest valid sensing frame (through the simulated link)
+  /// into newest_sensing_. @returns the phase of the world's frames if it ended the run.
+  void take_newest_sensing();
+  /// Wall-clock mode: peers' starts (take_in), deltas and targets, through the link.
+  void drain_peers_wall();
+  /// Wall-clock mode: the robots alive now by their leases (self, and peers whose start
+  /// is known and whose robot_state lease runs).
+  std::vector<RobotId> live_by_lease() const;
+  /// Writes a command for step `k` (checked write; zero velocity when `command` is none).
+  void write_command(Step k, const VelocityCommand& command);
+
   MissionConfig mission_;
   RobotId self_;
   AgentNodeOptions options_;
@@ -124,6 +150,8 @@ class AgentNode {
   dds::Inbox<swarm_dds::Coverage> coverage_inbox_;
   dds::Inbox<swarm_dds::TargetReport> targets_inbox_;
   dds::Inbox<swarm_dds::Snapshot> snapshot_inbox_;
+  /// Wall-clock mode: the robot_state listener (starts and leases of the peers).
+  dds::LivelinessWatch peer_watch_;
   dds::Participant participant_;
   eprosima::fastdds::dds::DataReader* sensing_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* state_reader_ = nullptr;
@@ -149,6 +177,15 @@ class AgentNode {
   std::vector<TargetReport> deferred_targets_;
   std::vector<CoverageDelta> deferred_deltas_;
   bool resync_due_ = false;
+  /// Wall-clock mode: the newest sensing frame and when it came (steady clock); the
+  /// simulated link of sensing and of the peers' deltas; the robots live last period.
+  std::optional<swarm_dds::Sensing> newest_sensing_;
+  Clock::time_point newest_sensing_at_{};
+  std::optional<LinkModel<swarm_dds::Sensing>> sensing_link_;
+  std::optional<LinkModel<CoverageDelta>> delta_link_;
+  std::vector<RobotId> live_last_;
+  /// The counts of the last delta written (each change goes out twice).
+  std::vector<std::pair<CellIndex, std::uint16_t>> previous_delta_counts_;
 
   AgentNodeStats stats_;
   std::atomic<bool> stop_requested_{false};

@@ -16,6 +16,11 @@ namespace swarm {
 struct FieldSpec {
   double width = 300.0;
   double height = 300.0;
+  /// `p` lies in the field (its boundary included).
+  template <class Point>
+  bool contains(const Point& p) const {
+    return p.x() >= 0.0 && p.x() <= width && p.y() >= 0.0 && p.y() <= height;
+  }
 };
 
 /// Parameters of the bacterial-chemotaxis controller (paper Eqs. 2-7, Algorithm 1).
@@ -173,6 +178,52 @@ struct LockstepSpec {
   int peer_timeout_ms = 0;
 };
 
+/// How the processes keep time (scenario.proto Clock).
+struct ClockSpec {
+  /// kLockstep: the world hands out every step and waits for the commands (deterministic).
+  /// kWall: every process runs free on its own monotonic clock (docs/robot-bridge.md).
+  enum class Mode { kLockstep, kWall };
+  Mode mode = Mode::kLockstep;
+  /// Control rate (Hz) in kWall: a step is one period of 1 / rate_hz s.
+  double rate_hz = 20.0;
+  /// Sensing or commands older than this (s) are stale: the agent commands zero, the
+  /// robot holds still.
+  double stale_after_s = 0.5;
+  /// The agent partitions with the peers heard of this long (s) after its first sensing.
+  double startup_s = 3.0;
+  bool wall() const { return mode == Mode::kWall; }
+  /// The control period (s).
+  double period_s() const { return 1.0 / rate_hz; }
+  /// Periods a command may end up applied for: its own, one more for a lost or late
+  /// sensing frame or command, one for the jitter of two free-running clocks, and the
+  /// link's latency (the agent keeps clear of its neighbours over all of them).
+  template <class Link>
+  Step hold_periods(const Link& link) const {
+    return 3 + static_cast<Step>(std::ceil(link.latency_ms / 1000.0 * rate_hz));
+  }
+  /// stale_after_s in whole periods (at least 1).
+  Step stale_steps() const { return static_cast<Step>(std::max(1.0, std::ceil(stale_after_s * rate_hz))); }
+};
+
+/// Measurement noise of the wall-clock world's sensing (Gaussian sigmas; 0: none).
+struct NoiseSpec {
+  /// m on the reported position, rad on the heading.
+  double odometry_sigma = 0.0;
+  double heading_sigma = 0.0;
+  /// m on robot and target ranges, rad on their bearings.
+  double range_sigma = 0.0;
+  double bearing_sigma = 0.0;
+  bool any() const { return odometry_sigma > 0.0 || heading_sigma > 0.0 || range_sigma > 0.0 || bearing_sigma > 0.0; }
+};
+
+/// A simulated radio in wall-clock mode: samples dropped with probability loss_pct / 100
+/// at their receiver and delivered latency_ms late.
+struct LinkSpec {
+  double latency_ms = 0.0;
+  double loss_pct = 0.0;
+  bool any() const { return latency_ms > 0.0 || loss_pct > 0.0; }
+};
+
 /// A scheduled failure: robot `robot` fails at the start of step `step` (the world drops
 /// it from then on). kKill: the launcher kills its agent process with SIGKILL; kStop: it
 /// stops it (SIGSTOP) and lets it go on (SIGCONT) `stop_steps` steps later, when the agent
@@ -252,6 +303,9 @@ struct MissionConfig {
   /// Drawn into `failures` once the seed and robot count are final (mission options).
   RandomFailuresSpec random_failures;
   std::vector<RestartSpec> restarts;
+  ClockSpec clock;
+  NoiseSpec noise;
+  LinkSpec link;
 
   /// Grid length L = R * sqrt(2) (m), docs/spec.md.
   double grid_length() const { return sensing_range * std::sqrt(2.0); }
@@ -297,9 +351,12 @@ struct MissionConfig {
   /// at which no two robots can meet unseen, 2 max_speed + robot_clearance (two robots
   /// farther apart end a step at least robot_clearance apart; closer ones see each other
   /// and each takes at most half the gap), and at least R.
+  /// On the wall clock a command may hold for ClockSpec::hold_periods steps: robots that
+  /// far apart must see each other.
   double proximity_range() const {
     if (robots.proximity_range > 0.0) return robots.proximity_range;
-    return std::max(sensing_range, 2.0 * max_speed() + robot_clearance());
+    const double steps = clock.wall() ? static_cast<double>(clock.hold_periods(link)) : 1.0;
+    return std::max(sensing_range, 2.0 * steps * max_speed() + robot_clearance());
   }
 };
 

@@ -20,6 +20,7 @@ add_executable(swarm_unit_tests
   unit/test_render.cpp
   unit/test_view_server.cpp
   unit/test_agent_parts.cpp
+  unit/test_coordination.cpp
 )
 target_link_libraries(swarm_unit_tests PRIVATE swarm_agent_core swarm_world_core swarm_scenario_io swarm_idl swarm_deploy swarm_render_core swarm_view
                       GTest::gtest_main)
@@ -40,6 +41,14 @@ foreach(name five_agents_full_coverage same_seed_same_summary multiprocess_equal
         stopped_until_the_end_is_no_failure agent_restart_rejoins rejoin_by_hand record_and_render)
   add_test(NAME process.${name}
            COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
+                   --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
+  set_tests_properties(process.${name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+endforeach()
+# The wall-clock mode (tests/process/wall_tests.py).
+set(WALL_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/wall_tests.py)
+foreach(name wall_8_agents_full_coverage wall_10_percent_loss wall_slow_agent_stalls_nobody)
+  add_test(NAME process.${name}
+           COMMAND ${Python3_EXECUTABLE} ${WALL_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
                    --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
   set_tests_properties(process.${name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 endforeach()

@@ -27,7 +27,8 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
       limits_(dds::limits_of(mission, static_cast<std::uint32_t>(sim_.grid().cell_count()))),
       commands_inbox_(waker_),
       liveliness_watch_(mission.robots.count, &waker_),
-      participant_(mission.lockstep.domain_id, "swarm_world", dds::world_participant_id()) {
+      participant_(mission.lockstep.domain_id, "swarm_world", dds::world_participant_id()),
+      noise_rng_(make_stream(mission.seed, kWorldStream ^ 0x4E4F495345ULL)) {
   for (int i = 0; i < mission_.robots.count; ++i) {
     auto* topic = participant_.topic<swarm_dds::SensingPubSubType>(dds::sensing_topic(i));
     sensing_writers_.push_back(participant_.writer(topic, "world_writer"));
@@ -44,6 +45,18 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
 }
 
 void WorldNode::wait_for_agents() {
+  if (!agents_matched_within_timeout()) {
+    const auto live = sim_.live_robots();
+    int sensing = 0;
+    for (RobotId i : live) sensing += dds::matched_readers(sensing_writers_[i]) > 0 ? 1 : 0;
+    throw std::runtime_error("discovery timed out after " + std::to_string(options_.discovery_timeout_s) +
+                             " s: " + std::to_string(dds::matched_writers(command_reader_)) + " of " +
+                             std::to_string(live.size()) + " command writers and " + std::to_string(sensing) +
+                             " sensing readers matched");
+  }
+}
+
+bool WorldNode::agents_matched_within_timeout() {
   const auto deadline = Clock::now() + std::chrono::duration<double>(options_.discovery_timeout_s);
   // Every live robot's agent (all of them at the start; a resumed world may have dead ones).
   const auto live = sim_.live_robots();
@@ -57,17 +70,11 @@ void WorldNode::wait_for_agents() {
   };
   while (!all_matched()) {
     if (stop_requested_) throw std::runtime_error("stopped while waiting for agents");
-    if (Clock::now() > deadline) {
-      int sensing = 0;
-      for (RobotId i : live) sensing += dds::matched_readers(sensing_writers_[i]) > 0 ? 1 : 0;
-      throw std::runtime_error("discovery timed out after " + std::to_string(options_.discovery_timeout_s) +
-                               " s: " + std::to_string(dds::matched_writers(command_reader_)) + " of " +
-                               std::to_string(n) + " command writers and " + std::to_string(sensing) +
-                               " sensing readers matched");
-    }
+    if (Clock::now() > deadline) return false;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   spdlog::debug("world: all {} agents matched", n);
+  return true;
 }
 
 void WorldNode::notify_declared_dead(std::optional<Step> now) {
@@ -90,7 +97,7 @@ void WorldNode::publish_step(dds::Phase phase) {
   const auto back = sim_.returning_at(sim_.step() + 1);
   const std::vector<std::uint16_t> joining(back.begin(), back.end());
   for (RobotId i : live) {
-    swarm_dds::Sensing s = dds::to_sample(sim_.sense(i), live);
+    swarm_dds::Sensing s = dds::to_sample(mission_.clock.wall() ? noisy_sensing(i) : sim_.sense(i), live);
     s.phase(static_cast<uint8_t>(phase));
     s.joining(joining);
     sensing_writers_[i]->write(&s);
@@ -103,22 +110,29 @@ void WorldNode::publish_step(dds::Phase phase) {
   tick_writer_->write(&tick);
 }
 
-void WorldNode::file_command(const dds::Received<swarm_dds::Command>& received, Step k,
-                             const std::vector<bool>& expected, StepCommands& commands) {
-  const auto& sample = received.sample;
-  auto checked = dds::from_sample(sample, limits_);
+std::optional<std::pair<Step, VelocityCommand>> WorldNode::checked_command(const dds::Received<swarm_dds::Command>& received) {
+  auto checked = dds::from_sample(received.sample, limits_);
   if (!checked.value) {
     ++rejected_samples_;
     spdlog::warn("world: rejected a command sample: {}", checked.error);
-    return;
+    return std::nullopt;
   }
-  const auto& [step, command] = *checked.value;
-  const RobotId id = sample.robot_id();
-  if (const std::string why = command_binding_.claim(received.writer, static_cast<int>(id)); !why.empty()) {
+  const int id = received.sample.robot_id();
+  if (const std::string why = command_binding_.claim(received.writer, id); !why.empty()) {
     ++rejected_samples_;
     spdlog::warn("world: rejected a command sample: {}", why);
-    return;
+    return std::nullopt;
   }
+  return *checked.value;
+}
+
+void WorldNode::file_command(const dds::Received<swarm_dds::Command>& received, Step k,
+                             const std::vector<bool>& expected, StepCommands& commands) {
+  const auto& sample = received.sample;
+  const auto checked = checked_command(received);
+  if (!checked) return;
+  const auto& [step, command] = *checked;
+  const RobotId id = sample.robot_id();
   agent_rejected_[id] = std::max(agent_rejected_[id], static_cast<std::int64_t>(sample.rejected_samples()));
   if (step < k) return;  // late duplicate of an earlier step
   if (step > k && step <= k + kEarlyCommandSteps && expected[id]) {
@@ -302,7 +316,9 @@ void WorldNode::journal(Step k, const JournalStep& decided) {
   if ((k + 1) % options_.checkpoint_every == 0) journal_->flush();
 }
 
-RunSummary WorldNode::run() {
+RunSummary WorldNode::run() { return mission_.clock.wall() ? run_wall() : run_lockstep(); }
+
+RunSummary WorldNode::run_lockstep() {
   const auto t0 = Clock::now();
   if (!options_.resume_path.empty()) {
     resume();

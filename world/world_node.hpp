@@ -11,7 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "common/link_model.hpp"
 #include "common/mission.hpp"
+#include "common/rng.hpp"
 #include "common/summary.hpp"
 #include "idl/dds/convert.hpp"
 #include "idl/dds/dds_node.hpp"
@@ -55,8 +57,9 @@ class WorldNode {
   /// @throws std::runtime_error if an entity cannot be created.
   WorldNode(const MissionConfig& mission, WorldNodeOptions options);
 
-  /// Waits for the agents, runs the mission in lockstep to its end and returns the
-  /// summary (ground truth). @throws std::runtime_error if discovery times out.
+  /// Waits for the agents, runs the mission to its end and returns the summary (ground
+  /// truth): in lockstep, or on the wall clock (clock { mode: WALL }, run_wall).
+  /// @throws std::runtime_error if discovery times out (lockstep).
   RunSummary run();
   /// Asks run() to end after the current step (thread- and signal-safe).
   void stop() { stop_requested_ = true; }
@@ -68,6 +71,19 @@ class WorldNode {
   }
 
  private:
+  RunSummary run_lockstep();
+  /// The wall-clock world (world/world_node_wall.cpp): every period of 1 / rate_hz s it
+  /// integrates the newest command each robot sent (none, or one older than
+  /// stale_after_s: the robot holds still, as a robot's watchdog would), publishes the
+  /// sensing with the scenario's noise, and never waits for an agent.
+  RunSummary run_wall();
+  /// Wall-clock mode: files the commands that came (through the simulated link) as each
+  /// robot's newest, by step.
+  void take_newest_commands(double now_s);
+  /// The sensing of robot `i` with the scenario's noise (NoiseSpec).
+  SensingFrame noisy_sensing(RobotId i);
+  /// Waits until every agent matched, at most discovery_timeout_s. @returns false on timeout.
+  bool agents_matched_within_timeout();
   void wait_for_agents();
   /// Replays options_.resume_path into the simulation and opens the journal to go on.
   /// @throws CheckpointError if the checkpoint is unreadable or of another mission.
@@ -86,6 +102,9 @@ class WorldNode {
   /// most `timeout`; a robot that sent none in time has no value. A robot whose lease
   /// expired is not waited for: without a command it is lost.
   JournalStep collect_commands(Step k, const std::vector<RobotId>& live, std::chrono::steady_clock::duration timeout);
+  /// The step and command of a received sample if it is valid and from the writer that
+  /// speaks for its robot; counts and logs a rejection otherwise.
+  std::optional<std::pair<Step, VelocityCommand>> checked_command(const dds::Received<swarm_dds::Command>& received);
   /// Validates one received command and files it: for step `k` into `commands`, for a
   /// later step (within the agents' history) into early_commands_; counts a rejection.
   void file_command(const dds::Received<swarm_dds::Command>& received, Step k, const std::vector<bool>& expected,
@@ -139,6 +158,11 @@ class WorldNode {
   std::map<RobotId, Step> lost_since_;
   /// Restarted robots whose agent did not come back in time: not waited for.
   std::vector<bool> no_show_;
+  /// Wall-clock mode: each robot's newest command and its step; the simulated link of the
+  /// commands; the noise stream.
+  std::vector<std::optional<std::pair<Step, VelocityCommand>>> newest_commands_;
+  std::optional<LinkModel<dds::Received<swarm_dds::Command>>> command_link_;
+  RandomStream noise_rng_;
 };
 
 }  // namespace swarm

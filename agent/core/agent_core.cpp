@@ -1,5 +1,7 @@
 #include "agent/core/agent_core.hpp"
 
+#include "agent/core/bc_controller.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <iterator>
@@ -69,6 +71,15 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
                                 std::to_string(mission.robots.count) + ")");
   }
   peer_hit_steps_.assign(static_cast<std::size_t>(mission.robots.count), 0);
+  wall_ = mission.clock.wall();
+  sites_.assign(static_cast<std::size_t>(mission.robots.count), Vec2(0.0, 0.0));
+  site_known_.assign(static_cast<std::size_t>(mission.robots.count), false);
+}
+
+bool AgentCore::exchange_now() const {
+  if (!last_) return false;
+  if (wall_) return (frames_ - 1) % exchange_period_ == 0;
+  return exchange_due(last_->step);
 }
 
 void AgentCore::record_visits(const std::vector<CellIndex>& cells) {
@@ -81,7 +92,7 @@ void AgentCore::record_visits(const std::vector<CellIndex>& cells) {
 
 void AgentCore::observe(const SensingFrame& sensing) {
   if (sensing.robot != self_) throw std::invalid_argument("agent: sensing for another robot");
-  if (last_ && sensing.step != last_->step + 1) {
+  if (last_ && (wall_ ? sensing.step <= last_->step : sensing.step != last_->step + 1)) {
     throw std::invalid_argument("agent: sensing step " + std::to_string(sensing.step) + " after " +
                                 std::to_string(last_->step));
   }
@@ -96,6 +107,7 @@ void AgentCore::observe(const SensingFrame& sensing) {
   }
   pose_ = pose;
   last_ = sensing;
+  ++frames_;
   // Free rays only matter while the robot holds hits (they drop those of obstacles that
   // moved away); an open field costs nothing.
   if (!sensing.obstacles.empty() || own_hits_) {
@@ -127,13 +139,60 @@ void AgentCore::partition(const std::vector<PeerState>& initial_states) {
     seen[s.robot] = true;
   }
   for (std::size_t i = 0; i < n; ++i) {
-    if (!seen[i]) throw std::invalid_argument("agent: no initial state of robot " + std::to_string(i));
+    if (!seen[i] && (!wall_ || i == self_)) {
+      throw std::invalid_argument("agent: no initial state of robot " + std::to_string(i));
+    }
   }
-  cell_polygon_ = bounded_voronoi_cells(sites, mission_.field)[self_];
-  work_.partition(sites, coverage_);
   positions_.assign(n, std::nullopt);
   position_steps_.assign(n, 0);
   for (const auto& st : initial_states) positions_[st.robot] = st.pose.position;
+  if (!wall_) {
+    cell_polygon_ = bounded_voronoi_cells(sites, mission_.field)[self_];
+    work_.partition(sites, coverage_);
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!seen[i]) continue;
+    if (!mission_.field.contains(sites[i])) {
+      throw std::invalid_argument("agent: robot " + std::to_string(i) + "'s start lies outside the field");
+    }
+    sites_[i] = sites[i];
+    site_known_[i] = true;
+  }
+  work_.partition(sites, coverage_);  // every cell owned, then reassigned among the known
+  assign_owners();
+}
+
+void AgentCore::take_in(const PeerState& state) {
+  if (!wall_) throw std::logic_error("agent: take_in() is for the wall-clock mode");
+  const auto n = static_cast<std::size_t>(mission_.robots.count);
+  if (state.robot >= n) throw std::invalid_argument("agent: start of unknown robot " + std::to_string(state.robot));
+  if (!state.pose.position.allFinite() || !mission_.field.contains(state.pose.position)) {
+    throw std::invalid_argument("agent: robot " + std::to_string(state.robot) + "'s start lies outside the field");
+  }
+  if (site_known_[state.robot] && sites_[state.robot] == state.pose.position) return;
+  sites_[state.robot] = state.pose.position;
+  site_known_[state.robot] = true;
+  if (!positions_[state.robot]) positions_[state.robot] = state.pose.position;
+  if (work_.partitioned()) assign_owners();
+}
+
+void AgentCore::assign_owners() {
+  const auto n = static_cast<std::size_t>(mission_.robots.count);
+  std::vector<bool> excluded(n, false);
+  const bool repartition = mission_.controller.bc.repartition_on_failure;
+  for (std::size_t i = 0; i < n; ++i) {
+    excluded[i] = !site_known_[i] || (repartition && members_.retired(static_cast<RobotId>(i)));
+  }
+  work_.assign_owners(sites_, excluded, positions_, coverage_, mission_.controller.bc.share_work);
+  std::vector<Vec2> known;
+  std::size_t own_index = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!site_known_[i]) continue;
+    if (i == self_) own_index = known.size();
+    known.push_back(sites_[i]);
+  }
+  if (site_known_[self_]) cell_polygon_ = bounded_voronoi_cells(known, mission_.field)[own_index];
 }
 
 void AgentCore::rebalance() {
@@ -199,7 +258,7 @@ ControllerOutput AgentCore::decide() {
   in.obstacle_offsets = localization_->offsets(last_->obstacles, pose_);
   in.obstacle_clearance = obstacle_clearance_;
   in.coverage = &coverage_;
-  const bool exchange_step = exchange_due(last_->step);
+  const bool exchange_step = exchange_now();
   if (exchange_step) check_sensor();
   // After the exchange every agent holds the same hits: the same blocked cells.
   if (exchange_step && obstacle_map_.update()) work_.set_blocked(obstacle_map_.blocked_cells(), coverage_);
@@ -225,6 +284,16 @@ ControllerOutput AgentCore::decide() {
     return still;
   }
   ControllerOutput out = controller_->step(in, rng_);
+  if (wall_) {
+    // On the wall clock a command may be applied for several periods (a lost or late
+    // sensing frame or command: the robot keeps its last one until its watchdog): keep
+    // the half-gap to every neighbour over that many periods.
+    const double periods = static_cast<double>(mission_.clock.hold_periods(mission_.link));
+    std::vector<Vec2> offsets;
+    offsets.reserve(in.robots.size());
+    for (const SensedRobot& r : in.robots) offsets.push_back(r.offset);
+    out.command.velocity = keep_clearance(Vec2(periods * out.command.velocity), offsets, robot_clearance_) / periods;
+  }
   last_command_ = out.command.velocity;
   out.command.mode = mode();
   return out;
@@ -232,7 +301,10 @@ ControllerOutput AgentCore::decide() {
 
 void AgentCore::set_live(const std::vector<RobotId>& live) {
   // A robot back has its position with its first delta, and work at the next exchange.
+  const std::vector<bool> retired_before = members_.retired();
   members_.set_live(live, last_ ? std::optional<Step>(last_->step) : std::nullopt, [this](RobotId j) { retire(j); });
+  // Wall-clock mode: a robot back (its lease runs again) gets its cells back.
+  if (wall_ && work_.partitioned() && members_.retired() != retired_before) assign_owners();
 }
 
 ReplicaSnapshot AgentCore::snapshot(RobotId joiner) const {
@@ -349,7 +421,9 @@ void AgentCore::retire(RobotId j) {
   if (j < positions_.size()) positions_[j].reset();
   // Reassign now, as every agent does at this same step, so nobody waits for it.
   if (trapping_ && last_) reassign_targets();
-  if (mission_.controller.bc.repartition_on_failure) {
+  if (wall_) {
+    if (work_.partitioned()) assign_owners();
+  } else if (mission_.controller.bc.repartition_on_failure) {
     work_.hand_over(j, members_.retired(), positions_, coverage_, mission_.controller.bc.share_work);
   }
 }

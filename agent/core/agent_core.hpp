@@ -40,11 +40,24 @@ class AgentCore {
   void observe(const SensingFrame& sensing);
   /// The state to announce for the last observed step.
   PeerState state() const;
-  /// Builds the Voronoi partition from every robot's initial state (own included).
+  /// Builds the Voronoi partition from every robot's initial state (own included). In
+  /// wall-clock mode robots not heard of yet may be missing (they own no cells until
+  /// take_in), but this robot's own state must be there.
   /// @throws std::invalid_argument if a robot's state is missing or outside the field.
   void partition(const std::vector<PeerState>& initial_states);
   /// True if step k is an exchange step (coverage deltas go out and come in).
   bool exchange_due(Step k) const { return k % static_cast<Step>(exchange_period_) == 0; }
+  /// True if the last observed frame is an exchange: in lockstep exchange_due of its step;
+  /// in wall-clock mode every exchange_period-th frame observed (steps may have gaps).
+  bool exchange_now() const;
+  /// Wall-clock mode: a robot heard of after partition() (its announced start `state`),
+  /// or a robot's new announcement (a new process of it): its site is the latest
+  /// announcement, and the cells are assigned anew (WorkArea::assign_owners).
+  /// @throws std::invalid_argument for an unknown robot or a site outside the field,
+  ///         std::logic_error in lockstep.
+  void take_in(const PeerState& state);
+  /// Wall-clock mode: the robots whose start this agent knows (its own included).
+  const std::vector<bool>& site_known() const { return site_known_; }
   /// Own coverage counters raised since the last exchange (`full_state`: all of them, for
   /// peers that may have missed earlier deltas).
   CoverageDelta take_delta(bool full_state = false);
@@ -90,6 +103,8 @@ class AgentCore {
   bool field_done() const { return coverage_.covered_cells() + work_.blocked_uncovered() == coverage_.cell_count(); }
   const VoronoiCell& voronoi_cell() const { return cell_polygon_; }
   int own_uncovered() const { return work_.own_uncovered(); }
+  /// The partition, the work counts and the area worked in, as this agent holds them.
+  const WorkArea& work_area() const { return work_; }
   /// Owner id of the cell this robot works in now (itself, a robot it helps, or -1).
   int works_in() const { return work_.works_in(); }
 
@@ -105,8 +120,20 @@ class AgentCore {
   /// The mission expects more targets than the swarm knows (trapping.expected_targets).
   bool targets_missing() const;
 
+  /// Wall-clock mode: cells go to the nearest site among the robots heard of and not
+  /// retired, recomputed from scratch on every change (docs/coordination.md).
+  void assign_owners();
+
   MissionConfig mission_;
   RobotId self_;
+  /// clock { mode: WALL }: steps may have gaps, exchanges are counted in frames, and the
+  /// partition follows the roster (assign_owners) instead of handing cells over.
+  bool wall_ = false;
+  /// Frames observed (wall-clock mode counts exchanges by them).
+  std::int64_t frames_ = 0;
+  /// Wall-clock mode: the sites (start positions) announced so far, by robot id.
+  std::vector<Vec2> sites_;
+  std::vector<bool> site_known_;
   Grid grid_;
   int exchange_period_;
   std::unique_ptr<Controller> controller_;

@@ -169,6 +169,23 @@ void WorkArea::hand_over(RobotId dead, const std::vector<bool>& retired,
   work_in(works_in_ == static_cast<int>(dead) ? self_ : works_in_, positions, coverage, share_work);
 }
 
+void WorkArea::assign_owners(const std::vector<Vec2>& sites, const std::vector<bool>& excluded,
+                             const std::vector<std::optional<Vec2>>& positions, const CoverageReplica& coverage,
+                             bool share_work) {
+  if (owner_.empty()) return;
+  if (std::all_of(excluded.begin(), excluded.end(), [](bool e) { return e; })) return;
+  sites_ = sites;
+  for (std::size_t c = 0; c < owner_.size(); ++c) {
+    owner_[c] = *nearest_site(sites_, grid_.centre(static_cast<CellIndex>(c)), &excluded);
+    own_cell_[c] = owner_[c] == self_ ? 1 : 0;
+  }
+  count_work(coverage);
+  cell_mask_owner_ = -2;  // rebuild the mask of the cell worked in
+  const bool owner_gone = works_in_ < 0 || static_cast<std::size_t>(works_in_) >= excluded.size() ||
+                          excluded[static_cast<std::size_t>(works_in_)];
+  work_in(owner_gone ? self_ : works_in_, positions, coverage, share_work);
+}
+
 SearchArea WorkArea::search_area(bool share_work, bool roam_when_done) const {
   if (work_uncovered_ == 0 && works_in_ >= 0 && cell_mask_owner_ == works_in_ && cell_work_[works_in_].remaining > 0) {
     // Its share of a split cell is done before the next exchange: help with the rest.

@@ -45,6 +45,14 @@ class WorkArea {
   /// worked in the dead one. No effect before partition().
   void hand_over(RobotId dead, const std::vector<bool>& retired, const std::vector<std::optional<Vec2>>& positions,
                  const CoverageReplica& coverage, bool share_work);
+  /// The wall-clock rule (docs/coordination.md): every grid cell goes to the nearest
+  /// site not `excluded` (robots not heard of, or out of the search), whatever happened
+  /// before, so agents that hold the same sites and the same excluded robots hold the same
+  /// owners. This robot goes back to its own cell if the one it worked in lost its owner.
+  /// Changes nothing if every site is excluded. Before partition(): no effect.
+  void assign_owners(const std::vector<Vec2>& sites, const std::vector<bool>& excluded,
+                     const std::vector<std::optional<Vec2>>& positions, const CoverageReplica& coverage,
+                     bool share_work);
   /// Recomputes the work-sharing assignment (at exchange steps, when the replicas agree)
   /// and, with `share_work`, the area this robot works in.
   /// @param positions every robot's last known position (m), this one's included

@@ -196,6 +196,11 @@ int main(int argc, char** argv) {
     }
     record = temporary->path();
   }
+  if (inproc && mission.clock.wall()) {
+    spdlog::error("--inproc: the wall-clock mode (clock {{ mode: WALL }}, --clock wall) runs processes on their own "
+                  "clocks; run it without --inproc");
+    return kBadInput;
+  }
   if (inproc && !process_stats.empty()) {
     spdlog::error("--process-stats: an --inproc run has no processes to count");
     return kBadInput;

@@ -136,6 +136,11 @@ int matched_writers(fdds::DataReader* reader) {
   return status.current_count;
 }
 
+namespace {
+/// Announcements a LivelinessWatch keeps between two drains (a flood beyond is dropped).
+constexpr std::size_t kMaxKeptAnnouncements = 4096;
+}  // namespace
+
 void LivelinessWatch::on_data_available(fdds::DataReader* reader) {
   swarm_dds::RobotState sample;
   fdds::SampleInfo info;
@@ -150,6 +155,10 @@ void LivelinessWatch::on_data_available(fdds::DataReader* reader) {
       present_.insert(info.publication_handle);
       auto [it, first] = announced_.try_emplace(info.publication_handle, sample.step());
       if (!first) it->second = std::max(it->second, sample.step());
+      if (keep_samples_ && samples_.size() < kMaxKeptAnnouncements) {
+        samples_.push_back(Announcement{sample.robot_id(), sample.step(), sample.x(), sample.y(), sample.theta(),
+                                        sample.mode(), info.publication_handle});
+      }
     }
   }
   if (waker_ != nullptr) waker_->notify_now();
@@ -203,6 +212,16 @@ std::map<int, double> LivelinessWatch::lost_now() const {
     if (it != robot_of_writer_.end() && expired_now_.count(writer) == 0) lost.erase(it->second);
   }
   return lost;
+}
+
+std::set<int> LivelinessWatch::alive_now() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::set<int> alive;
+  for (const auto& writer : present_) {
+    const auto it = robot_of_writer_.find(writer);
+    if (it != robot_of_writer_.end() && expired_now_.count(writer) == 0) alive.insert(it->second);
+  }
+  return alive;
 }
 
 std::map<int, double> LivelinessWatch::lost_at_s() const {

@@ -138,13 +138,34 @@ class WriterBinding {
   std::map<int, eprosima::fastrtps::rtps::InstanceHandle_t> writer_of_robot_;
 };
 
+/// One robot_state sample as a LivelinessWatch keeps it (keep_samples), with its writer.
+struct Announcement {
+  int robot = 0;
+  std::uint32_t step = 0;
+  double x = 0.0, y = 0.0, theta = 0.0;
+  std::uint8_t mode = 0;
+  eprosima::fastrtps::rtps::InstanceHandle_t writer;
+};
+
 /// A robot_state reader's listener for observers: which writer is which robot (from its
 /// samples) and when each writer's liveliness lease expired (steady clock). It only
 /// copies data out; ids are checked against `robots`.
 class LivelinessWatch : public eprosima::fastdds::dds::DataReaderListener {
  public:
-  /// `waker` (optional) is woken when a lease expires.
-  explicit LivelinessWatch(int robots, Waker* waker = nullptr) : robots_(robots), waker_(waker) {}
+  /// `waker` (optional) is woken when a lease expires; with `keep_samples` the samples
+  /// wait for drain() (a wall-clock agent reads its peers' starts from them).
+  explicit LivelinessWatch(int robots, Waker* waker = nullptr, bool keep_samples = false)
+      : robots_(robots), waker_(waker), keep_samples_(keep_samples) {}
+  /// The samples received since the last call (keep_samples only): those of valid ids
+  /// from the writer that speaks for the robot (WriterBinding, released when it leaves).
+  std::vector<Announcement> drain() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<Announcement> out;
+    out.swap(samples_);
+    return out;
+  }
+  /// Robots with a present writer whose lease runs now.
+  std::set<int> alive_now() const;
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override;
   void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
                              const eprosima::fastdds::dds::LivelinessChangedStatus& status) override;
@@ -166,8 +187,10 @@ class LivelinessWatch : public eprosima::fastdds::dds::DataReaderListener {
  private:
   int robots_;
   Waker* waker_;
+  bool keep_samples_;
   std::atomic<std::uint64_t> taken_{0};
   mutable std::mutex mutex_;
+  std::vector<Announcement> samples_;
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, int> robot_of_writer_;
   std::vector<std::pair<eprosima::fastrtps::rtps::InstanceHandle_t, double>> expired_;
   /// Writers whose lease is expired now, and since when.

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,13 @@ inline std::string restart_override(const std::string& spec) {
   return "restart" + restart.substr(std::string("failure").size());
 }
 
+/// A number as text that reads back to the same double.
+inline std::string number_text(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
 struct MissionOptions {
   std::string scenario;
   int robots = 0;
@@ -88,6 +96,9 @@ struct MissionOptions {
   std::vector<std::string> restarts;
   /// K robots die at seeded random steps (random_failures { count: K }).
   int random_kills = -1;
+  /// "lockstep" or "wall" (clock { mode }), and the wall-clock rate (Hz).
+  std::string clock;
+  double rate_hz = 0.0;
 
   void add_to(CLI::App& app) {
     app.add_option("--scenario", scenario, "scenario file (.pbtxt); default: the built-in default mission")
@@ -121,6 +132,12 @@ struct MissionOptions {
                    "K robots (none of those of --kill) die at steps drawn from the seed, uniform in the "
                    "scenario's random_failures window (default steps 1..1000)")
         ->check(CLI::Range(0, 100000));
+    app.add_option("--clock", clock,
+                   "lockstep: the world hands out each step and waits for every command (deterministic); wall: "
+                   "every process runs free on its own clock, as on robots (overrides the scenario)")
+        ->check(CLI::IsMember({"lockstep", "wall"}));
+    app.add_option("--rate", rate_hz, "control rate (Hz) of the wall-clock mode (overrides the scenario)")
+        ->check(CLI::Range(0.5, 1000.0));
   }
 
   /// The arguments that reproduce these options in a child process.
@@ -138,6 +155,8 @@ struct MissionOptions {
     for (const auto& k : hardware_failures) a.insert(a.end(), {"--fail", k});
     for (const auto& r : restarts) a.insert(a.end(), {"--restart", r});
     if (random_kills >= 0) a.insert(a.end(), {"--random-kills", std::to_string(random_kills)});
+    if (!clock.empty()) a.insert(a.end(), {"--clock", clock});
+    if (rate_hz > 0.0) a.insert(a.end(), {"--rate", number_text(rate_hz)});
     return a;
   }
 
@@ -173,6 +192,10 @@ struct MissionOptions {
       out.push_back({"termination { max_steps: " + std::to_string(max_steps) + " }", "--max-steps " + std::to_string(max_steps)});
     }
     if (domain >= 0) out.push_back({"lockstep { domain_id: " + std::to_string(domain) + " }", "--domain " + std::to_string(domain)});
+    if (!clock.empty()) {
+      out.push_back({std::string("clock { mode: ") + (clock == "wall" ? "WALL" : "LOCKSTEP") + " }", "--clock " + clock});
+    }
+    if (rate_hz > 0.0) out.push_back({"clock { rate_hz: " + number_text(rate_hz) + " }", "--rate " + number_text(rate_hz)});
     return out;
   }
 

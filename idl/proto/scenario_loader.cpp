@@ -382,6 +382,42 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
   v.range({{"lockstep"}, {"command_timeout_ms"}}, ls.command_timeout_ms(), 10, 600000);
   m.lockstep.peer_timeout_ms = ls.peer_timeout_ms();
   v.range({{"lockstep"}, {"peer_timeout_ms"}}, ls.peer_timeout_ms(), 0, 600000);
+
+  const auto& clock = s.clock();
+  m.clock.mode = clock.mode() == scenario::Clock::WALL ? ClockSpec::Mode::kWall : ClockSpec::Mode::kLockstep;
+  m.clock.rate_hz = clock.rate_hz();
+  v.range({{"clock"}, {"rate_hz"}}, clock.rate_hz(), 0.5, 1000.0);
+  m.clock.stale_after_s = clock.stale_after_s();
+  v.range({{"clock"}, {"stale_after_s"}}, clock.stale_after_s(), 0.0, 60.0, true);
+  m.clock.startup_s = clock.startup_s();
+  v.range({{"clock"}, {"startup_s"}}, clock.startup_s(), 0.0, 600.0);
+  const auto& noise = s.noise();
+  m.noise = NoiseSpec{noise.odometry_sigma(), noise.heading_sigma(), noise.range_sigma(), noise.bearing_sigma()};
+  v.range({{"noise"}, {"odometry_sigma"}}, noise.odometry_sigma(), 0.0, 10.0);
+  v.range({{"noise"}, {"heading_sigma"}}, noise.heading_sigma(), 0.0, 3.2);
+  v.range({{"noise"}, {"range_sigma"}}, noise.range_sigma(), 0.0, 10.0);
+  v.range({{"noise"}, {"bearing_sigma"}}, noise.bearing_sigma(), 0.0, 3.2);
+  m.link = LinkSpec{s.link().latency_ms(), s.link().loss_pct()};
+  v.range({{"link"}, {"latency_ms"}}, s.link().latency_ms(), 0.0, 10000.0);
+  v.range({{"link"}, {"loss_pct"}}, s.link().loss_pct(), 0.0, 100.0);
+  if (!m.clock.wall()) {
+    // Lockstep runs are a pure function of scenario and seed: no simulated radio there.
+    if (s.has_noise()) v.fail({{"noise"}}, "applies to clock { mode: WALL } only");
+    if (s.has_link()) v.fail({{"link"}}, "applies to clock { mode: WALL } only");
+  } else {
+    // In wall-clock mode a robot is taken over when its lease expires and rejoins when
+    // it comes back, with no world to declare it dead or to admit it.
+    for (int i = 0; i < s.failure_size(); ++i) {
+      if (s.failure(i).kind() == scenario::Failure::STOP) {
+        v.fail({{"failure", i}, {"kind"}}, "STOP is a lockstep failure; in wall-clock mode stop the process (SIGSTOP) "
+                                           "and it rejoins when its lease runs again");
+      }
+    }
+    if (s.restart_size() > 0) {
+      v.fail({{"restart", 0}}, "restarts are scheduled in lockstep only; in wall-clock mode a new process of the robot "
+                               "rejoins by itself");
+    }
+  }
   return m;
 }
 

@@ -912,30 +912,36 @@ def partition_heals(r):
           f"{s['coverage_pct']:.1f} % covered")
 
 
-def main():
+def run_named(tests):
+    """Runs the test named on the command line (NAME --bin-dir DIR --scenarios DIR
+    [--json FILE]) among `tests` (functions taking a Runner)."""
     ap = argparse.ArgumentParser()
     ap.add_argument("test")
     ap.add_argument("--bin-dir", required=True)
     ap.add_argument("--scenarios", required=True)
     ap.add_argument("--json", help="write the test's numbers here (partition_heals)")
     a = ap.parse_args()
-    tests = {f.__name__: f for f in (five_agents_full_coverage, same_seed_same_summary, multiprocess_equals_inproc,
-                                     malformed_scenario, ctrl_c_cleans_up, crashed_agent_fails_the_run,
-                                     timeout_fails_the_run, busy_domain_is_refused, trapping_8_agents,
-                                     kill_during_trapping, obstacles_6_agents, kill_during_search,
-                                     hostile_samples_are_rejected, stop_during_search,
-                                     world_kill_and_resume, resume_refuses_bad_checkpoints,
-                                     unscheduled_kill_is_taken_over, unscheduled_stop_is_declared_lost,
-                                     stopped_until_the_end_is_no_failure, agent_restart_rejoins,
-                                     partition_heals, rejoin_by_hand, record_and_render, render_video)}
-    if a.test not in tests:
-        fail(f"unknown test {a.test}; known: {', '.join(tests)}")
+    by_name = {f.__name__: f for f in tests}
+    if a.test not in by_name:
+        fail(f"unknown test {a.test}; known: {', '.join(by_name)}")
     runner = Runner(a.bin_dir, a.scenarios)
     runner.json_out = a.json
     try:
-        tests[a.test](runner)
+        by_name[a.test](runner)
     finally:
         shutil.rmtree(runner.tmp, ignore_errors=True)
+
+
+def main():
+    run_named((five_agents_full_coverage, same_seed_same_summary, multiprocess_equals_inproc,
+               malformed_scenario, ctrl_c_cleans_up, crashed_agent_fails_the_run,
+               timeout_fails_the_run, busy_domain_is_refused, trapping_8_agents,
+               kill_during_trapping, obstacles_6_agents, kill_during_search,
+               hostile_samples_are_rejected, stop_during_search,
+               world_kill_and_resume, resume_refuses_bad_checkpoints,
+               unscheduled_kill_is_taken_over, unscheduled_stop_is_declared_lost,
+               stopped_until_the_end_is_no_failure, agent_restart_rejoins,
+               partition_heals, rejoin_by_hand, record_and_render, render_video))
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@
 
 #include <set>
 
+#include "idl/proto/mission_options.hpp"
 #include "idl/proto/scenario_loader.hpp"
 
 namespace swarm {
@@ -284,6 +285,56 @@ TEST(MissionOptions, RobotsConflictingWithListedStartsNameTheOption) {
   o.robots = 3;
   EXPECT_NE(load_error(o).find("--robots 3: field 'robots.count': is 3 but 2 positions are listed"), std::string::npos)
       << load_error(o);
+}
+
+}  // namespace
+}  // namespace swarm
+
+namespace swarm {
+namespace {
+
+TEST(Scenario, WallClockModeAndItsRadioAreCheckedWhereTheyAreSet) {
+  const auto m = parse_scenario("clock { mode: WALL rate_hz: 50 }\nlink { loss_pct: 5 latency_ms: 50 }\n"
+                                "noise { range_sigma: 0.02 }", "x");
+  EXPECT_TRUE(m.clock.wall());
+  EXPECT_EQ(m.clock.rate_hz, 50.0);
+  EXPECT_EQ(m.link.loss_pct, 5.0);
+  EXPECT_EQ(m.noise.range_sigma, 0.02);
+  // Commands may hold 3 periods and the latency (50 ms: 3 periods at 50 Hz): robots that far apart see each other.
+  EXPECT_EQ(m.clock.hold_periods(m.link), 6);
+  EXPECT_NEAR(m.proximity_range(), 2.0 * 6 * m.max_speed() + m.robot_clearance(), 1e-12);
+  EXPECT_FALSE(default_scenario().clock.wall());
+  // Lockstep stays a pure function of scenario and seed: no simulated radio there.
+  const auto noisy = error_of("name: 'x'\nnoise { range_sigma: 0.1 }\n");
+  EXPECT_NE(noisy.find("bad.pbtxt:2"), std::string::npos) << noisy;
+  EXPECT_NE(noisy.find("WALL } only"), std::string::npos) << noisy;
+  const auto rate = error_of("clock {\n  mode: WALL\n  rate_hz: 0\n}\n");
+  EXPECT_NE(rate.find("bad.pbtxt:3"), std::string::npos) << rate;
+  EXPECT_NE(rate.find("clock.rate_hz"), std::string::npos) << rate;
+  EXPECT_NE(error_of("clock { mode: WALL }\nlink { loss_pct: 101 }").find("link.loss_pct"), std::string::npos);
+  const auto stop = error_of("clock { mode: WALL }\nrobots { count: 4 }\nfailure { robot: 1 step: 5 kind: STOP stop_steps: 9 }");
+  EXPECT_NE(stop.find("bad.pbtxt:3"), std::string::npos) << stop;
+  EXPECT_NE(stop.find("SIGSTOP"), std::string::npos) << stop;
+}
+
+TEST(Scenario, ClockOptionsOverrideTheScenarioAndNameThemselves) {
+  MissionOptions options;
+  options.clock = "wall";
+  options.rate_hz = 12.5;
+  const MissionConfig m = options.load();
+  EXPECT_TRUE(m.clock.wall());
+  EXPECT_EQ(m.clock.rate_hz, 12.5);
+  const auto args = options.to_args();
+  EXPECT_NE(std::find(args.begin(), args.end(), "--clock"), args.end());
+  options.set = {"noise { odometry_sigma: 0.01 }"};
+  options.clock = "lockstep";
+  options.rate_hz = 0.0;
+  try {
+    options.load();
+    ADD_FAILURE() << "noise in lockstep accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
