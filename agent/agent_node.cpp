@@ -23,7 +23,11 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
       targets_inbox_(waker_),
       snapshot_inbox_(waker_),
       peer_watch_(mission.robots.count, &waker_, true),
-      participant_(mission.lockstep.domain_id, "swarm_agent_" + std::to_string(id), dds::agent_participant_id(id)) {
+      estop_inbox_(waker_),
+      participant_(mission.lockstep.domain_id, "swarm_agent_" + std::to_string(id), dds::agent_participant_id(id)),
+      // On the wall clock the robot's sensing may come from its bridge instead of the world.
+      sensing_binding_(mission.clock.wall() ? dds::WriterBinding::Speaker::kWorldOrBridge
+                                            : dds::WriterBinding::Speaker::kWorld) {
   using namespace swarm_dds;
   sensing_reader_ = participant_.reader(participant_.topic<SensingPubSubType>(dds::sensing_topic(id)), "world_reader",
                                         &sensing_inbox_);
@@ -39,6 +43,9 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
   targets_writer_ = participant_.writer(targets_topic, "agent_writer");
   state_writer_ = participant_.writer(state_topic, "agent_alive_writer");
   coverage_writer_ = participant_.writer(coverage_topic, "agent_writer");
+  if (mission.clock.wall()) {
+    participant_.reader(participant_.topic<swarm_dds::EStopPubSubType>(dds::kEStopTopic), "estop_reader", &estop_inbox_);
+  }
   // Snapshot endpoints come when needed (every endpoint costs discovery traffic with each
   // peer): the writer at the first hand-over, the reader when this agent rejoins.
   liveliness_thread_ = std::thread([this] { assert_liveliness_loop(); });

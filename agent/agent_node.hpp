@@ -49,6 +49,7 @@ struct AgentNodeStats {
   std::int64_t late_periods = 0;
   std::int64_t link_dropped = 0;
   std::int64_t deltas_written = 0;
+  std::int64_t estop_periods = 0;
 };
 
 class AgentNode {
@@ -150,8 +151,12 @@ class AgentNode {
   dds::Inbox<swarm_dds::Coverage> coverage_inbox_;
   dds::Inbox<swarm_dds::TargetReport> targets_inbox_;
   dds::Inbox<swarm_dds::Snapshot> snapshot_inbox_;
-  /// Wall-clock mode: the robot_state listener (starts and leases of the peers).
+  /// Wall-clock mode: the robot_state listener (starts and leases of the peers), and the
+  /// swarm's e-stop (while it holds, the agent commands zero and does not decide, so it
+  /// takes the stop for no motor failure).
   dds::LivelinessWatch peer_watch_;
+  dds::Inbox<swarm_dds::EStop> estop_inbox_;
+  bool estop_ = false;
   dds::Participant participant_;
   eprosima::fastdds::dds::DataReader* sensing_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* state_reader_ = nullptr;
@@ -164,7 +169,7 @@ class AgentNode {
   eprosima::fastdds::dds::DataReader* snapshot_reader_ = nullptr;
   eprosima::fastdds::dds::DataWriter* snapshot_writer_ = nullptr;
   /// Which writer speaks for which robot, per topic (sensing: the world's, for self).
-  dds::WriterBinding sensing_binding_{dds::WriterBinding::Speaker::kWorld};
+  dds::WriterBinding sensing_binding_;
   dds::WriterBinding state_binding_, coverage_binding_, targets_binding_, snapshot_binding_;
   std::vector<swarm_dds::Sensing> pending_sensing_;
   std::map<RobotId, PeerState> initial_states_;
@@ -180,6 +185,8 @@ class AgentNode {
   /// Wall-clock mode: the newest sensing frame and when it came (steady clock); the
   /// simulated link of sensing and of the peers' deltas; the robots live last period.
   std::optional<swarm_dds::Sensing> newest_sensing_;
+  /// Frames that came before the newest since the last period (observed before it).
+  std::vector<swarm_dds::Sensing> passed_sensing_;
   Clock::time_point newest_sensing_at_{};
   std::optional<LinkModel<swarm_dds::Sensing>> sensing_link_;
   std::optional<LinkModel<CoverageDelta>> delta_link_;

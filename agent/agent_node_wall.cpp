@@ -18,6 +18,8 @@ namespace {
 /// (the simulated link drops it at the receiver, where DDS cannot repair it) is made up
 /// within this many exchanges.
 constexpr std::int64_t kFullDeltaEvery = 4;
+/// Frames kept to observe before the newest (a period seldom brings more than two).
+constexpr std::size_t kMaxPassedFrames = 64;
 
 /// The union of two lists of (cell, count), cells increasing, with the higher count of a
 /// cell in both.
@@ -72,6 +74,14 @@ void AgentNode::take_newest_sensing() {
     // A frame of the end of the run is taken whatever its step (a restarted world counts anew).
     const bool ending = s.phase() != static_cast<std::uint8_t>(dds::Phase::kRunning);
     if (newest_sensing_ && s.step() <= newest_sensing_->step() && !ending) continue;
+    // Frames older than the newest are still observed, in order: the robot's path runs
+    // through them (its coverage), though it acts on the newest only.
+    if (newest_sensing_ && !ending && newest_sensing_->phase() == static_cast<std::uint8_t>(dds::Phase::kRunning)) {
+      passed_sensing_.push_back(std::move(*newest_sensing_));
+      // While the agent does not observe (an e-stop), only the latest frames matter: a gap
+      // then counts as one (the robot held still).
+      if (passed_sensing_.size() > kMaxPassedFrames) passed_sensing_.erase(passed_sensing_.begin());
+    }
     newest_sensing_ = std::move(s);
     newest_sensing_at_ = Clock::now();
   }
@@ -133,6 +143,17 @@ AgentNodeStats AgentNode::run_wall() {
       }
       continue;
     }
+    for (const auto& received : estop_inbox_.drain()) {
+      if (received.sample.stop() != estop_) {
+        spdlog::warn("agent {}: e-stop {} at step {}", self_, received.sample.stop() ? "on" : "off", k);
+      }
+      estop_ = received.sample.stop();
+    }
+    if (estop_) {
+      ++stats_.estop_periods;
+      write_command(k, VelocityCommand{});
+      continue;
+    }
     if (last_observed && k <= *last_observed) continue;  // nothing new: the last command stands
     auto checked = dds::from_sample(sample, limits_);
     if (!checked.value || sample.robot_id() != self_) {
@@ -140,6 +161,14 @@ AgentNodeStats AgentNode::run_wall() {
       newest_sensing_.reset();
       continue;
     }
+    for (const auto& passed : passed_sensing_) {
+      if (last_observed && passed.step() <= *last_observed) continue;
+      auto earlier = dds::from_sample(passed, limits_);
+      if (!earlier.value || passed.robot_id() != self_) continue;  // the newest one's check says why
+      core_.observe(earlier.value->first);
+      last_observed = passed.step();
+    }
+    passed_sensing_.clear();
     const auto& [frame, world_live] = *checked.value;
     core_.observe(frame);
     last_observed = k;

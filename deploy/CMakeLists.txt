@@ -9,4 +9,5 @@ target_link_libraries(swarm_deploy PUBLIC swarm_common swarm_agent_core swarm_wo
 target_compile_options(swarm_deploy PRIVATE ${SWARM_WARNINGS})
 
 add_subdirectory(view)
+add_subdirectory(bridge)
 add_subdirectory(launch)

@@ -311,12 +311,13 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
     return true;
   };
   try {
-    auto world_args = args_for("swarm_world");
+    const char* world_binary = plan.bridges ? "swarm_observe" : "swarm_world";
+    auto world_args = args_for(world_binary);
     world_args.insert(world_args.end(), plan.world_args.begin(), plan.world_args.end());
     world_args.insert(world_args.end(), {"--progress-lines", "--summary-json", summary_path.string()});
     if (plan.kill_world_at) world_args.insert(world_args.end(), {"--checkpoint", checkpoint_path.string()});
     if (!plan.stats_dir.empty()) world_args.insert(world_args.end(), {"--stats-json", stats_file("world")});
-    children.push_back(Child{"swarm_world", spawn(world_args, pipe_fds[1])});
+    children.push_back(Child{world_binary, spawn(world_args, pipe_fds[1])});
     result.world_pid = children.back().pid;
     for (int i = 0; i < plan.robots; ++i) {
       auto agent_args = args_for("swarm_agent");
@@ -325,6 +326,13 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
       children.push_back(Child{"swarm_agent " + std::to_string(i), spawn(agent_args, -1)});
       result.agent_pids.push_back(children.back().pid);
       spdlog::debug("started swarm_agent {} as pid {}", i, children.back().pid);
+    }
+    // Bridges after the agents: children[1 + i] stays robot i's agent.
+    for (int i = 0; plan.bridges && i < plan.robots; ++i) {
+      auto bridge_args = args_for("swarm_bridge_sim");
+      bridge_args.insert(bridge_args.end(), {"--id", std::to_string(i)});
+      children.push_back(Child{"swarm_bridge_sim " + std::to_string(i), spawn(bridge_args, -1)});
+      result.bridge_pids.push_back(children.back().pid);
     }
   } catch (const std::exception& e) {
     close(pipe_fds[0]);
@@ -438,7 +446,8 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
                      c.name, c.pid, world_step);
       }
       // Declared dead while its process lived: a new process rejoins in its place.
-      if (!c.running && !c.end_expected() && WIFEXITED(c.status) && WEXITSTATUS(c.status) == kExitToRejoin) {
+      const bool agent = i <= static_cast<std::size_t>(plan.robots);
+      if (agent && !c.running && !c.end_expected() && WIFEXITED(c.status) && WEXITSTATUS(c.status) == kExitToRejoin) {
         if (!start_rejoining(c, static_cast<int>(i) - 1, "rejoining")) break;
         spdlog::info("swarm_agent {} was declared dead; started pid {} to rejoin at step {}", i - 1, c.pid, world_step);
         continue;
@@ -480,7 +489,7 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
     const int status = children[i].status;
     // A robot the world declared dead may end any way (one stopped by hand and left
     // stopped gets SIGTERM from stop_all): its end is no failure of the run.
-    const bool may_end_any_way = dead.count(static_cast<int>(i) - 1) > 0;
+    const bool may_end_any_way = i <= static_cast<std::size_t>(plan.robots) && dead.count(static_cast<int>(i) - 1) > 0;
     if (!children[i].end_expected() && !may_end_any_way &&
         !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
       result.failure = children[i].name + " (pid " + std::to_string(children[i].pid) + ") ended with " +
@@ -496,7 +505,9 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
     result.summary_json = text.str();
   }
   std::filesystem::remove(summary_path);
-  if (result.failure.empty() && !result.summary_json) result.failure = "swarm_world wrote no summary";
+  if (result.failure.empty() && !result.summary_json) {
+    result.failure = std::string(plan.bridges ? "swarm_observe" : "swarm_world") + " wrote no summary";
+  }
   return result;
 }
 

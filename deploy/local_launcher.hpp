@@ -1,6 +1,6 @@
 #pragma once
-/// Runs a mission as separate processes on this host: one swarm_world and N swarm_agent
-/// children, their progress read from the world, the summary collected from its JSON.
+/// Runs a mission as separate processes on this host: one swarm_world (or, with robot
+/// bridges, swarm_observe and N swarm_bridge_sim) and N swarm_agent children, their progress read from the world, the summary collected from its JSON.
 /// Every child is stopped and the shared-memory files of dead participants removed at
 /// the end, on failure and on interruption.
 #include <sys/types.h>
@@ -49,6 +49,9 @@ struct LocalLaunchPlan {
   /// its context switches at its end (--stats-json): world.json, agent_<i>.json, and
   /// agent_<i>_<pid>.json for an agent started again.
   std::string stats_dir;
+  /// No simulator: swarm_observe referees the run from the true poses, and each robot is
+  /// a swarm_bridge_sim process beside its agent (wall-clock missions only).
+  bool bridges = false;
 };
 
 struct LocalLaunchResult {
@@ -60,6 +63,8 @@ struct LocalLaunchResult {
   int world_exit_code = -1;
   pid_t world_pid = -1;
   std::vector<pid_t> agent_pids;
+  /// With LocalLaunchPlan::bridges: robot i's swarm_bridge_sim.
+  std::vector<pid_t> bridge_pids;
   /// Robot -> when its agent got SIGKILL (s on the steady clock every process shares).
   std::map<int, double> killed_at_s;
   /// Robot -> pid of its restarted agent.

@@ -21,8 +21,9 @@ add_executable(swarm_unit_tests
   unit/test_view_server.cpp
   unit/test_agent_parts.cpp
   unit/test_coordination.cpp
+  unit/test_bridge.cpp
 )
-target_link_libraries(swarm_unit_tests PRIVATE swarm_agent_core swarm_world_core swarm_scenario_io swarm_idl swarm_deploy swarm_render_core swarm_view
+target_link_libraries(swarm_unit_tests PRIVATE swarm_bridge swarm_agent_core swarm_world_core swarm_scenario_io swarm_idl swarm_deploy swarm_render_core swarm_view
                       GTest::gtest_main)
 target_link_libraries(swarm_unit_tests PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json protobuf::libprotobuf)
 # The recording's generated Protobuf classes, to write hostile frames.
@@ -49,6 +50,14 @@ set(WALL_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/wall_tests.py)
 foreach(name wall_8_agents_full_coverage wall_10_percent_loss wall_slow_agent_stalls_nobody)
   add_test(NAME process.${name}
            COMMAND ${Python3_EXECUTABLE} ${WALL_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
+                   --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
+  set_tests_properties(process.${name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+endforeach()
+# Robot bridges, no world (tests/process/bridge_tests.py).
+set(BRIDGE_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/bridge_tests.py)
+foreach(name bridges_8_agents_full_coverage bridges_10_percent_loss bridge_watchdog_and_estop)
+  add_test(NAME process.${name}
+           COMMAND ${Python3_EXECUTABLE} ${BRIDGE_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
                    --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
   set_tests_properties(process.${name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 endforeach()

@@ -26,6 +26,7 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
       sim_(mission),
       limits_(dds::limits_of(mission, static_cast<std::uint32_t>(sim_.grid().cell_count()))),
       commands_inbox_(waker_),
+      estop_inbox_(waker_),
       liveliness_watch_(mission.robots.count, &waker_),
       participant_(mission.lockstep.domain_id, "swarm_world", dds::world_participant_id()),
       noise_rng_(make_stream(mission.seed, kWorldStream ^ 0x4E4F495345ULL)) {
@@ -42,6 +43,9 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
                                         "agent_reader", &commands_inbox_);
   state_reader_ = participant_.reader(participant_.topic<swarm_dds::RobotStatePubSubType>(dds::kRobotStateTopic),
                                       "agent_alive_reader", &liveliness_watch_);
+  if (mission_.clock.wall()) {
+    participant_.reader(participant_.topic<swarm_dds::EStopPubSubType>(dds::kEStopTopic), "estop_reader", &estop_inbox_);
+  }
 }
 
 void WorldNode::wait_for_agents() {

@@ -131,6 +131,9 @@ class WorldNode {
   // The listener outlives the participant (see AgentNode).
   dds::Waker waker_;
   dds::Inbox<swarm_dds::Command> commands_inbox_;
+  /// Wall-clock mode: the swarm's e-stop (every robot holds still while it is on).
+  dds::Inbox<swarm_dds::EStop> estop_inbox_;
+  bool estop_ = false;
   /// The agents' robot_state writers carry their liveliness: when each lease expired.
   dds::LivelinessWatch liveliness_watch_;
   dds::Participant participant_;

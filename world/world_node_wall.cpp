@@ -92,9 +92,17 @@ RunSummary WorldNode::run_wall() {
       next = now + period;
     }
     take_newest_commands(seconds_of(now));
+    for (const auto& received : estop_inbox_.drain()) {
+      if (received.sample.stop() != estop_) {
+        spdlog::warn("world: e-stop {} at step {}{}{}", received.sample.stop() ? "on" : "off", sim_.step(),
+                     received.sample.reason().empty() ? "" : ": ", received.sample.reason());
+      }
+      estop_ = received.sample.stop();
+    }
     const Step k = sim_.step();
     StepCommands commands(static_cast<std::size_t>(mission_.robots.count));
     for (RobotId i : sim_.live_robots()) {
+      if (estop_) break;  // every robot holds still
       const auto& newest = newest_commands_[i];
       if (newest && newest->first + stale >= k) commands[i] = newest->second;  // else: the watchdog holds it still
     }

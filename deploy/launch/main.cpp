@@ -133,6 +133,11 @@ int main(int argc, char** argv) {
   std::string view_host = "127.0.0.1";
   double view_linger_s = 2.0;
   int step_period_ms = -1;
+  bool bridges = false;
+  app.add_flag("--bridges", bridges,
+               "no simulator: each robot is a swarm_bridge_sim process (a simulated differential-drive robot "
+               "behind the robot seam, docs/robot-bridge.md) beside its agent, and swarm_observe computes coverage "
+               "from their true poses; needs --clock wall");
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
   app.add_option("--processes-json", processes_json, "write the PIDs of the world and agent processes to this file");
   std::string process_stats;
@@ -201,6 +206,12 @@ int main(int argc, char** argv) {
                   "clocks; run it without --inproc");
     return kBadInput;
   }
+  if (bridges && (!mission.clock.wall() || inproc || live_view || !record.empty() || kill_world_at ||
+                  !process_stats.empty())) {
+    spdlog::error("--bridges: runs on the wall clock (--clock wall), without --inproc, --view, --record, "
+                  "--kill-world and --process-stats (there is no world process)");
+    return kBadInput;
+  }
   if (inproc && !process_stats.empty()) {
     spdlog::error("--process-stats: an --inproc run has no processes to count");
     return kBadInput;
@@ -244,6 +255,7 @@ int main(int argc, char** argv) {
       plan.kills = mission.failures;
       for (const auto& r : mission.restarts) plan.restarts.push_back(swarm::RestartSpec{r.robot, static_cast<int>(mission.rejoin_step(r))});
       plan.kill_world_at = kill_world_at;
+      plan.bridges = bridges;
       plan.child_args = {"--log-level", log_level};
       if (!record.empty()) {
         plan.world_args = {"--record", record, "--record-every", std::to_string(record_every)};
@@ -272,7 +284,9 @@ int main(int argc, char** argv) {
       json_text = swarm::to_json(summary) + "\n";
       if (!processes_json.empty()) {
         std::ofstream out(processes_json);
-        out << nlohmann::json{{"world_pid", result.world_pid}, {"agent_pids", result.agent_pids}}.dump() << '\n';
+        out << nlohmann::json{{"world_pid", result.world_pid}, {"agent_pids", result.agent_pids},
+                              {"bridge_pids", result.bridge_pids}}.dump()
+            << '\n';
       }
     }
     bar.finish();

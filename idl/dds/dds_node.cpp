@@ -246,11 +246,21 @@ int participant_id_of(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) 
 }
 
 std::string WriterBinding::claim(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, int robot) {
-  const int expected = speaker_ == Speaker::kWorld ? world_participant_id() : agent_participant_id(robot);
-  if (expected >= 0 && participant_id_of(writer) != expected) {
-    return "a writer of participant " + std::to_string(participant_id_of(writer)) + " speaks for robot " +
-           std::to_string(robot) + ", whose " + (speaker_ == Speaker::kWorld ? "world" : "agent") + " is participant " +
-           std::to_string(expected);
+  const int world = world_participant_id(), agent = agent_participant_id(robot), bridge = bridge_participant_id(robot);
+  const int id = participant_id_of(writer);
+  bool allowed = true;
+  std::string who;
+  switch (speaker_) {
+    case Speaker::kAgent: allowed = agent < 0 || id == agent; who = "agent is participant " + std::to_string(agent); break;
+    case Speaker::kWorld: allowed = id == world; who = "world is participant " + std::to_string(world); break;
+    case Speaker::kBridge: allowed = bridge < 0 || id == bridge; who = "bridge is participant " + std::to_string(bridge); break;
+    case Speaker::kWorldOrBridge:
+      allowed = id == world || bridge < 0 || id == bridge;
+      who = "world is participant " + std::to_string(world) + " and bridge " + std::to_string(bridge);
+      break;
+  }
+  if (!allowed) {
+    return "a writer of participant " + std::to_string(id) + " speaks for robot " + std::to_string(robot) + ", whose " + who;
   }
   const auto by_writer = robot_of_writer_.find(writer);
   if (by_writer != robot_of_writer_.end()) {

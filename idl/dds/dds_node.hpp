@@ -108,6 +108,15 @@ class Waker {
 /// port scheme allows 0..119 per domain); -1 (automatic) beyond.
 inline int world_participant_id() { return 0; }
 inline int agent_participant_id(int robot_id) { return robot_id + 1 <= 119 ? robot_id + 1 : -1; }
+/// Robot bridges on one host (swarm_bridge_sim): 60 + i for robots 0..58, whose agents
+/// keep 1..59; the observer takes the world's id (it stands in for the world).
+inline constexpr int kFirstBridgeParticipantId = 60;
+inline int bridge_participant_id(int robot_id) {
+  return robot_id + kFirstBridgeParticipantId <= 119 && robot_id + 1 < kFirstBridgeParticipantId
+             ? robot_id + kFirstBridgeParticipantId
+             : -1;
+}
+inline int observer_participant_id() { return world_participant_id(); }
 
 /// The RTPS participant id a writer belongs to (bytes 8..11 of its GUID prefix, which
 /// Fast DDS 2.9 fills with the participant id, little-endian).
@@ -122,8 +131,9 @@ int participant_id_of(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
 /// thread.
 class WriterBinding {
  public:
-  /// Whose participant writes the robots' samples on this topic.
-  enum class Speaker { kAgent, kWorld };
+  /// Whose participant writes the robots' samples on this topic: robot i's agent, the
+  /// world, robot i's bridge, or (sensing) the world or robot i's bridge.
+  enum class Speaker { kAgent, kWorld, kBridge, kWorldOrBridge };
   explicit WriterBinding(Speaker speaker = Speaker::kAgent) : speaker_(speaker) {}
 
   /// @returns empty if `writer` may speak for `robot` (binding both on first use), else why not
@@ -356,6 +366,8 @@ inline constexpr const char* kCoverageTopic = "swarm/coverage";
 inline constexpr const char* kTargetsTopic = "swarm/targets";
 inline constexpr const char* kEventsTopic = "swarm/events";
 inline constexpr const char* kSnapshotTopic = "swarm/snapshot";
+inline constexpr const char* kTruthTopic = "swarm/truth";
+inline constexpr const char* kEStopTopic = "swarm/estop";
 
 /// Run phase carried by tick and sensing.
 /// kDeclaredDead: the last frame a robot gets once the world declared it dead (its

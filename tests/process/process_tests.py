@@ -45,7 +45,7 @@ def processes_on_domain(domain):
         if not argv or not argv[0]:
             continue
         exe = os.path.basename(argv[0].decode())
-        if exe not in ("swarm_agent", "swarm_world"):
+        if exe not in ("swarm_agent", "swarm_world", "swarm_bridge_sim", "swarm_observe", "swarm_estop"):
             continue
         args = [a.decode() for a in argv]
         if "--domain" in args and args[args.index("--domain") + 1] == str(domain):

@@ -3,6 +3,7 @@ add_library(swarm_world_core STATIC
   world_sim.cpp
   coverage_metrics.cpp
   area_sensing.cpp
+  referee.cpp
 )
 target_include_directories(swarm_world_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_world_core PUBLIC swarm_common)

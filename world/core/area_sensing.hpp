@@ -14,6 +14,9 @@
 
 namespace swarm {
 
+/// Raster points per cell side for the area-sensed measure of a run: L / 8 apart.
+inline constexpr double kAreaPointsPerCell = 8.0;
+
 class AreaSensing {
  public:
   /// @param field the field (m)

@@ -12,9 +12,6 @@
 namespace swarm {
 namespace {
 
-/// Raster points per cell side for the area-sensed measure (AreaSensing): L / 8 apart.
-constexpr double kAreaPointsPerCell = 8.0;
-
 double wrap_angle(double a) {
   while (a > std::numbers::pi) a -= 2.0 * std::numbers::pi;
   while (a <= -std::numbers::pi) a += 2.0 * std::numbers::pi;

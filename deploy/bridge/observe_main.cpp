@@ -1,0 +1,206 @@
+// swarm_observe: the passive referee of a mission without a simulator. It reads the true
+// poses the robots' bridges report (swarm/truth, as motion capture on a test field would),
+// computes the ground-truth metrics of docs/spec.md with world/core's Referee once per
+// period, publishes the run's ticks (their phase ends the run for the bridges and so the
+// agents), and writes the summary.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "common/stop_on_signal.hpp"
+#include "common/summary.hpp"
+#include "idl/dds/dds_node.hpp"
+#include "idl/proto/mission_options.hpp"
+#include "swarmPubSubTypes.h"
+#include "world/core/referee.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// The end of the run is told for this long (s) before the observer exits.
+constexpr double kEndNoticeS = 1.0;
+/// A true pose this far (m) outside the field is a bad sample, not a robot.
+constexpr double kFieldMargin = 1.0;
+
+struct Loop {
+  std::atomic<bool> stop_requested{false};
+  void stop() { stop_requested = true; }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"swarm_observe: ground truth of a mission from the true poses the robot bridges report"};
+  swarm::MissionOptions mission_options;
+  mission_options.add_to(app);
+  std::string qos_file, summary_json, log_level = "warn";
+  bool progress_lines = false;
+  double discovery_timeout_s = 60.0;
+  app.add_option("--qos", qos_file, "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
+  app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
+  app.add_flag("--progress-lines", progress_lines, "print 'progress STEP PCT LIVE' lines on stdout (for the launcher)");
+  app.add_option("--discovery-timeout", discovery_timeout_s, "seconds to wait for every robot's first pose")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_default_logger(spdlog::stderr_color_mt("observe"));
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  try {
+    const swarm::MissionConfig mission = mission_options.load();
+    if (!mission.clock.wall()) {
+      spdlog::error("swarm_observe referees wall-clock missions: give --clock wall (or clock {{ mode: WALL }})");
+      return 2;
+    }
+    swarm::Referee referee(mission);
+    swarm::dds::quiet_fastdds_log();
+    swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
+    swarm::dds::Waker waker;
+    swarm::dds::Inbox<swarm_dds::RobotTruth> truths(waker);
+    swarm::dds::Participant participant(mission.lockstep.domain_id, "swarm_observe", swarm::dds::observer_participant_id());
+    auto* truth_reader =
+        participant.reader(participant.topic<swarm_dds::RobotTruthPubSubType>(swarm::dds::kTruthTopic), "truth_reader", &truths);
+    // The e-stop, to check that it holds: a robot that still moves two periods after it
+    // came (one for the bridges to take it, one for this observer's sampling) breaks it.
+    swarm::dds::Inbox<swarm_dds::EStop> estops(waker);
+    participant.reader(participant.topic<swarm_dds::EStopPubSubType>(swarm::dds::kEStopTopic), "estop_reader", &estops);
+    bool estop = false;
+    swarm::Step estop_since = 0;
+    std::int64_t moves_in_estop = 0;
+    std::vector<std::optional<swarm::Vec2>> previous;
+    auto* tick_writer = participant.writer(participant.topic<swarm_dds::TickPubSubType>(swarm::dds::kTickTopic), "world_writer");
+    Loop loop;
+    const swarm::StopOnSignal<Loop> stop_on_signal(loop);
+
+    const int n = mission.robots.count;
+    std::vector<std::optional<swarm::Vec2>> latest(static_cast<std::size_t>(n));
+    // What each robot reported since the last period, in order, and the step of its last report.
+    std::vector<std::vector<swarm::Vec2>> reported(static_cast<std::size_t>(n));
+    std::vector<std::optional<std::uint32_t>> last_step(static_cast<std::size_t>(n));
+    std::int64_t rejected = 0;
+    auto drain = [&] {
+      for (const auto& received : truths.drain()) {
+        const auto& t = received.sample;
+        const bool inside = std::isfinite(t.x()) && std::isfinite(t.y()) && t.x() >= -kFieldMargin &&
+                            t.y() >= -kFieldMargin && t.x() <= mission.field.width + kFieldMargin &&
+                            t.y() <= mission.field.height + kFieldMargin;
+        if (t.robot_id() >= n || !inside) {
+          ++rejected;
+          spdlog::warn("observe: rejected a true pose of robot {} at ({}, {})", t.robot_id(), t.x(), t.y());
+          continue;
+        }
+        // A restarted bridge counts its periods anew: its first report restarts the order.
+        auto& step = last_step[t.robot_id()];
+        if (step && t.step() <= *step && t.step() > 1) continue;  // a duplicate or out of order
+        step = t.step();
+        latest[t.robot_id()] = swarm::Vec2(t.x(), t.y());
+        reported[t.robot_id()].push_back(*latest[t.robot_id()]);
+      }
+    };
+    auto publish = [&](swarm::Step k, swarm::dds::Phase phase) {
+      swarm_dds::Tick tick;
+      tick.step(static_cast<std::uint32_t>(k));
+      tick.phase(static_cast<std::uint8_t>(phase));
+      tick.coverage_pct(100.0 * referee.coverage().covered_cells() / std::max(1, referee.coverage().free_cells()));
+      std::vector<std::uint16_t> live;
+      for (int i = 0; i < n; ++i) {
+        if (latest[static_cast<std::size_t>(i)]) live.push_back(static_cast<std::uint16_t>(i));
+      }
+      tick.live_robots(live);
+      if (!tick_writer->write(&tick)) spdlog::error("observe: tick write failed");
+    };
+    // The run starts once every robot reported where it is.
+    const auto deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(discovery_timeout_s));
+    while (!loop.stop_requested &&
+           std::count_if(latest.begin(), latest.end(), [](const auto& p) { return p.has_value(); }) < n) {
+      if (Clock::now() > deadline) {
+        spdlog::error("observe: not every robot reported its pose within {} s ({} truth writers matched)",
+                      discovery_timeout_s, swarm::dds::matched_writers(truth_reader));
+        return 1;
+      }
+      const auto seen = waker.generation();
+      drain();
+      waker.wait_after(seen, deadline);
+    }
+    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(mission.clock.period_s()));
+    const auto t_start = Clock::now();
+    swarm::Step k = 0;
+    auto next = t_start;
+    while (!loop.stop_requested && !referee.done()) {
+      std::this_thread::sleep_until(next);
+      next = std::max(next + period, Clock::now());
+      drain();
+      for (const auto& received : estops.drain()) {
+        if (received.sample.stop() && !estop) estop_since = k;
+        if (received.sample.stop() != estop) spdlog::info("observe: e-stop {} at step {}", received.sample.stop() ? "on" : "off", k);
+        estop = received.sample.stop();
+      }
+      if (estop && k >= estop_since + 2 && !previous.empty()) {
+        for (std::size_t i = 0; i < latest.size(); ++i) {
+          if (latest[i] && previous[i] && (*latest[i] - *previous[i]).norm() > 1e-9) {
+            ++moves_in_estop;
+            spdlog::error("observe: robot {} moved during the e-stop (step {})", i, k);
+          }
+        }
+      }
+      previous = latest;
+      referee.observe(k, reported);
+      for (auto& r : reported) r.clear();
+      publish(k, swarm::dds::Phase::kRunning);
+      if (progress_lines) {
+        std::cout << "progress " << k << ' ' << 100.0 * referee.coverage().covered_cells() / std::max(1, referee.coverage().free_cells()) << ' ' << n << '\n' << std::flush;
+      }
+      ++k;
+      if (k % (10 * static_cast<swarm::Step>(mission.clock.rate_hz)) == 0) {
+        // Every 10 s: where the field is still open (what a stalled run is waiting for).
+        std::string open;
+        const swarm::Grid grid(mission.field, mission.grid_length());
+        int listed = 0;
+        for (swarm::CellIndex c = 0; c < static_cast<swarm::CellIndex>(grid.cell_count()) && listed < 8; ++c) {
+          if (!referee.coverage().free(c) || referee.coverage().visits(c) > 0) continue;
+          const swarm::Vec2 p = grid.centre(c);
+          open += " (" + std::to_string(p.x()).substr(0, 5) + ", " + std::to_string(p.y()).substr(0, 5) + ")";
+          ++listed;
+        }
+        spdlog::info("observe: step {}: {} of {} cells covered; uncovered cell centres:{}", k,
+                     referee.coverage().covered_cells(), referee.coverage().free_cells(), open);
+      }
+    }
+    const auto t_end = Clock::now();
+    const auto phase = loop.stop_requested ? swarm::dds::Phase::kAborted : swarm::dds::Phase::kFinished;
+    const auto notice_end = Clock::now() + std::chrono::duration<double>(kEndNoticeS);
+    while (Clock::now() < notice_end) {
+      publish(k, phase);
+      std::this_thread::sleep_for(period);
+    }
+    spdlog::info("observe: robot moves during an e-stop: {}", moves_in_estop);
+    swarm::RunSummary s = referee.summary();
+    s.driver = "bridges";
+    s.rejected_samples = rejected + static_cast<std::int64_t>(swarm::dds::undecodable_payloads().load());
+    s.wall_s = std::chrono::duration<double>(t_end - t_start).count();
+    s.steps_per_s = s.wall_s > 0.0 ? static_cast<double>(s.steps) / s.wall_s : 0.0;
+    if (!summary_json.empty()) {
+      std::ofstream out(summary_json);
+      out << swarm::to_json(s) << '\n';
+    } else {
+      std::cout << swarm::to_table(s) << std::flush;
+    }
+    if (loop.stop_requested) return 130;
+    swarm::dds::exit_without_teardown(0);
+  } catch (const swarm::ScenarioError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("observe: {}", e.what());
+    return 1;
+  }
+}

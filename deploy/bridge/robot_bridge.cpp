@@ -1,0 +1,138 @@
+#include "deploy/bridge/robot_bridge.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace swarm::bridge {
+
+RobotBridge::RobotBridge(const MissionConfig& mission, RobotId robot, double watchdog_s)
+    : mission_(mission),
+      robot_(robot),
+      watchdog_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(watchdog_s))),
+      limits_(dds::limits_of(mission, 0)),
+      commands_(waker_),
+      estops_(waker_),
+      truths_(waker_),
+      ticks_(waker_),
+      participant_(mission.lockstep.domain_id, "swarm_bridge_" + std::to_string(robot), dds::bridge_participant_id(robot)) {
+  if (robot >= mission.robots.count) {
+    throw std::invalid_argument("bridge: robot id " + std::to_string(robot) + " out of range (robots: " +
+                                std::to_string(mission.robots.count) + ")");
+  }
+  using namespace swarm_dds;
+  sensing_writer_ = participant_.writer(participant_.topic<SensingPubSubType>(dds::sensing_topic(robot)), "world_writer");
+  participant_.reader(participant_.topic<CommandPubSubType>(dds::kCommandTopic), "agent_reader", &commands_);
+  participant_.reader(participant_.topic<EStopPubSubType>(dds::kEStopTopic), "estop_reader", &estops_);
+  auto* truth_topic = participant_.topic<RobotTruthPubSubType>(dds::kTruthTopic);
+  truth_writer_ = participant_.writer(truth_topic, "truth_writer");
+  participant_.reader(truth_topic, "truth_reader", &truths_);
+  participant_.reader(participant_.topic<TickPubSubType>(dds::kTickTopic), "world_reader", &ticks_);
+}
+
+void RobotBridge::drain() {
+  for (const auto& writer : commands_.drain_gone()) command_binding_.release(writer);
+  for (const auto& received : commands_.drain()) {
+    if (received.sample.robot_id() != robot_) continue;  // another robot's
+    auto checked = dds::from_sample(received.sample, limits_);
+    if (!checked.value) {
+      ++stats_.rejected_samples;
+      spdlog::warn("bridge {}: rejected a command: {}", robot_, checked.error);
+      continue;
+    }
+    if (const std::string why = command_binding_.claim(received.writer, robot_); !why.empty()) {
+      ++stats_.rejected_samples;
+      spdlog::warn("bridge {}: rejected a command: {}", robot_, why);
+      continue;
+    }
+    const auto& [step, command] = *checked.value;
+    // A command for a period this bridge has not sensed yet is forged or of another run.
+    if (static_cast<std::int64_t>(step) > stats_.sensing_written) {
+      ++stats_.rejected_samples;
+      spdlog::warn("bridge {}: rejected a command for period {}, the robot is at period {}", robot_, step,
+                   stats_.sensing_written);
+      continue;
+    }
+    if (newest_command_step_ && step < *newest_command_step_) continue;  // late, and overtaken
+    newest_command_step_ = step;
+    newest_command_ = std::make_pair(command.velocity, Clock::now());
+    ++stats_.commands_taken;
+  }
+  for (const auto& received : estops_.drain()) {
+    const bool stop = received.sample.stop();
+    if (stop != estop_) {
+      spdlog::warn("bridge {}: e-stop {}{}{}", robot_, stop ? "on" : "off", received.sample.reason().empty() ? "" : ": ",
+                   received.sample.reason());
+    }
+    estop_ = stop;
+  }
+  for (const auto& received : truths_.drain()) {
+    const auto& t = received.sample;
+    if (t.robot_id() == robot_ || t.robot_id() >= mission_.robots.count) continue;
+    if (!std::isfinite(t.x()) || !std::isfinite(t.y()) || !std::isfinite(t.theta())) {
+      ++stats_.rejected_samples;
+      continue;
+    }
+    peers_[t.robot_id()] = {Pose2{Vec2(t.x(), t.y()), t.theta()}, Clock::now()};
+  }
+  for (const auto& received : ticks_.drain()) {
+    if (received.sample.phase() <= static_cast<std::uint8_t>(dds::Phase::kAborted)) {
+      phase_ = static_cast<dds::Phase>(received.sample.phase());
+    }
+  }
+}
+
+void RobotBridge::publish_sensing(const SensingFrame& frame, const std::vector<RobotId>& live, dds::Phase phase) {
+  swarm_dds::Sensing s = dds::to_sample(frame, live);
+  s.phase(static_cast<std::uint8_t>(phase));
+  if (!sensing_writer_->write(&s)) spdlog::error("bridge {}: sensing write failed", robot_);
+  ++stats_.sensing_written;
+}
+
+Vec2 RobotBridge::command_now() {
+  drain();
+  if (estop_) {
+    ++stats_.estop_periods;
+    return Vec2(0.0, 0.0);
+  }
+  if (!newest_command_ || Clock::now() - newest_command_->second > watchdog_) {
+    ++stats_.watchdog_periods;
+    if (!watchdog_holding_ && newest_command_) {
+      spdlog::warn("bridge {}: watchdog: no command for {:.3f} s, the robot holds still", robot_,
+                   std::chrono::duration<double>(Clock::now() - newest_command_->second).count());
+    }
+    watchdog_holding_ = true;
+    return Vec2(0.0, 0.0);
+  }
+  if (watchdog_holding_) spdlog::info("bridge {}: commands again, the robot moves", robot_);
+  watchdog_holding_ = false;
+  return newest_command_->first;
+}
+
+bool RobotBridge::estopped() {
+  drain();
+  return estop_;
+}
+
+void RobotBridge::publish_truth(Step step, const Pose2& pose) {
+  swarm_dds::RobotTruth t;
+  t.robot_id(robot_);
+  t.step(static_cast<std::uint32_t>(step));
+  t.x(pose.position.x());
+  t.y(pose.position.y());
+  t.theta(pose.heading);
+  if (!truth_writer_->write(&t)) spdlog::error("bridge {}: truth write failed", robot_);
+}
+
+const std::map<RobotId, std::pair<Pose2, RobotBridge::Clock::time_point>>& RobotBridge::peer_truths() {
+  drain();
+  return peers_;
+}
+
+dds::Phase RobotBridge::run_phase() {
+  drain();
+  return phase_;
+}
+
+}  // namespace swarm::bridge

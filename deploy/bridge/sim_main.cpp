@@ -1,0 +1,148 @@
+// swarm_bridge_sim: an example robot bridge, one process per robot as on robot computers,
+// with its own model of a differential-drive robot and no swarm_world anywhere. It turns
+// the agent's velocity into wheel speeds within the robot's limits, integrates them (with
+// odometry noise), makes its neighbour readings from the true poses the other bridges
+// report (a stand-in for range sensing), and holds the robot still when commands stop or
+// the swarm is e-stopped. docs/robot-bridge.md is the contract it follows.
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <thread>
+
+#include "common/rng.hpp"
+#include "common/stop_on_signal.hpp"
+#include "deploy/bridge/diff_drive.hpp"
+#include "deploy/bridge/robot_bridge.hpp"
+#include "idl/proto/mission_options.hpp"
+#include "world/core/world_sim.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Periods the bridge goes on reporting the end of the run before it exits (its agent
+/// must read it).
+constexpr int kEndPeriods = 20;
+/// A peer's true pose older than this (s) is no neighbour reading any more.
+constexpr double kPeerFreshS = 1.0;
+
+double wrapped(double a) {
+  const double w = std::remainder(a, 2.0 * M_PI);
+  return w <= -M_PI ? w + 2.0 * M_PI : w;
+}
+
+/// Stops the loop from a signal handler (StopOnSignal needs an object with stop()).
+struct Loop {
+  std::atomic<bool> stop_requested{false};
+  void stop() { stop_requested = true; }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"swarm_bridge_sim: a simulated differential-drive robot behind the robot seam (one per robot)"};
+  swarm::MissionOptions mission_options;
+  mission_options.add_to(app);
+  int id = -1;
+  std::string qos_file;
+  std::string log_level = "warn";
+  app.add_option("--id", id, "this robot's id, 0 .. robots-1")->required()->check(CLI::Range(0, 999));
+  app.add_option("--qos", qos_file, "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_default_logger(spdlog::stderr_color_mt("bridge" + std::to_string(id)));
+  spdlog::set_level(spdlog::level::from_str(log_level));
+  try {
+    const swarm::MissionConfig mission = mission_options.load();
+    if (!mission.clock.wall()) {
+      spdlog::error("swarm_bridge_sim runs on the wall clock: give --clock wall (or clock {{ mode: WALL }})");
+      return 2;
+    }
+    if (id >= mission.robots.count) {
+      spdlog::error("--id {} out of range: the mission has {} robots", id, mission.robots.count);
+      return 2;
+    }
+    swarm::dds::quiet_fastdds_log();
+    swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
+    const auto robot = static_cast<swarm::RobotId>(id);
+    const double period_s = mission.clock.period_s();
+    // The robot stops when commands stop: as soon as a command is stale, and never later
+    // than the periods the agent kept it clear of the others for.
+    const double watchdog_s =
+        std::min(mission.clock.stale_after_s, static_cast<double>(mission.clock.hold_periods(mission.link)) * period_s);
+    swarm::bridge::RobotBridge bridge(mission, robot, watchdog_s);
+    Loop loop;
+    const swarm::StopOnSignal<Loop> stop_on_signal(loop);
+
+    swarm::bridge::DiffDriveLimits limits;
+    limits.wheel_base = std::max(0.02, 2.0 * mission.robots.body_radius);
+    const double top_speed = mission.max_speed() / period_s;  // m/s
+    limits.max_wheel_speed = 1.5 * top_speed;                  // room to turn at full speed
+    limits.turn_gain = 0.8 / period_s;                         // 80 % of the heading error per period
+    swarm::Pose2 truth{swarm::initial_positions(mission)[robot], 0.0};
+    swarm::Pose2 odometry = truth;
+    auto rng = swarm::make_stream(mission.seed, robot ^ 0x4252494447450000ULL);
+    auto gauss = [&rng](double sigma) { return sigma > 0.0 ? std::normal_distribution<double>(0.0, sigma)(rng) : 0.0; };
+    const auto& noise = mission.noise;
+
+    swarm::Step step = 0;
+    int end_periods = 0;
+    auto next = Clock::now();
+    while (!loop.stop_requested) {
+      std::this_thread::sleep_until(next);
+      next = std::max(next + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s)),
+                      Clock::now());
+      const swarm::dds::Phase phase = bridge.run_phase();
+      const swarm::Vec2 v = bridge.command_now() / period_s;  // m per period -> m/s
+      const auto wheels = swarm::bridge::wheel_speeds_for(v, truth.heading, limits);
+      const swarm::Pose2 free_motion = swarm::bridge::integrate(truth, wheels, limits.wheel_base, period_s);
+      // The field's edge stops the robot (a wall), and its wheels with it.
+      truth = free_motion;
+      truth.position = truth.position.cwiseMax(swarm::Vec2(0.0, 0.0)).cwiseMin(swarm::Vec2(mission.field.width, mission.field.height));
+      // Odometry: the same wheels, each read with noise (odometry_sigma m per period).
+      const double wheel_noise = noise.odometry_sigma / period_s;
+      odometry = swarm::bridge::integrate(
+          odometry, {wheels.left + gauss(wheel_noise), wheels.right + gauss(wheel_noise)}, limits.wheel_base, period_s);
+      odometry.position += truth.position - free_motion.position;
+      ++step;
+      bridge.publish_truth(step, truth);
+      swarm::SensingFrame frame;
+      frame.robot = robot;
+      frame.step = step;
+      frame.odometry = odometry;
+      std::vector<swarm::RobotId> live{robot};
+      const auto now = Clock::now();
+      for (const auto& [peer, seen] : bridge.peer_truths()) {
+        if (std::chrono::duration<double>(now - seen.second).count() > kPeerFreshS) continue;
+        live.push_back(peer);
+        const swarm::Vec2 d = seen.first.position - truth.position;
+        const double range = d.norm();
+        if (range > mission.proximity_range()) continue;
+        frame.neighbours.push_back(swarm::RangeBearing{
+            static_cast<int>(peer), std::max(0.0, range + gauss(noise.range_sigma)),
+            wrapped(std::atan2(d.y(), d.x()) - truth.heading + gauss(noise.bearing_sigma))});
+      }
+      std::sort(live.begin(), live.end());
+      bridge.publish_sensing(frame, live, phase);
+      if (phase != swarm::dds::Phase::kRunning && ++end_periods >= kEndPeriods) break;
+    }
+    const auto& s = bridge.stats();
+    spdlog::info("bridge {}: {} periods, {} commands, watchdog held it {} periods, e-stop {} periods, {} rejected", id,
+                 step, s.commands_taken, s.watchdog_periods, s.estop_periods, s.rejected_samples);
+    if (loop.stop_requested) return 130;
+    swarm::dds::exit_without_teardown(0);
+  } catch (const swarm::ScenarioError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("bridge {}: {}", id, e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,99 @@
+#include "world/core/referee.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "common/obstacle_geometry.hpp"
+
+namespace swarm {
+Referee::Referee(const MissionConfig& mission)
+    : mission_(mission),
+      grid_(mission.field, mission.grid_length()),
+      metrics_(grid_),
+      area_(mission.field, mission.grid_length() / kAreaPointsPerCell, mission.sensing_range),
+      last_(static_cast<std::size_t>(mission.robots.count)),
+      last_of_period_(static_cast<std::size_t>(mission.robots.count)) {
+  if (!mission.obstacles.empty() || !mission.targets.empty()) {
+    throw std::invalid_argument("the referee of reported poses takes missions without obstacles and targets (robot "
+                                "bridges do not simulate them); this one has " +
+                                std::to_string(mission.obstacles.size()) + " obstacles and " +
+                                std::to_string(mission.targets.size()) + " targets");
+  }
+  for (int i = 0; i < mission.robots.count; ++i) sweeps_.emplace_back(grid_, mission.sensing_range);
+}
+
+void Referee::observe(Step step, const std::vector<std::vector<Vec2>>& reported) {
+  if (reported.size() != last_.size()) {
+    throw std::invalid_argument("referee: " + std::to_string(reported.size()) + " paths for " +
+                                std::to_string(last_.size()) + " robots");
+  }
+  if (step_ && step <= *step_) throw std::invalid_argument("referee: step " + std::to_string(step) + " not after " + std::to_string(*step_));
+  for (std::size_t i = 0; i < reported.size(); ++i) {
+    if (reported[i].empty() && last_[i]) ++silent_;  // held still, or its reports did not come
+    for (const Vec2& p : reported[i]) {
+      if (!last_[i]) {
+        metrics_.add_visits(sweeps_[i].place(p));
+        area_.sweep(p, p);
+      } else {
+        metrics_.add_visits(sweeps_[i].move(*last_[i], p));
+        area_.sweep(*last_[i], p);
+      }
+      last_[i] = p;
+    }
+  }
+  const double touch = 2.0 * mission_.robots.body_radius;
+  std::set<std::pair<int, int>> now;
+  for (std::size_t i = 0; i < last_.size(); ++i) {
+    if (!last_[i]) continue;
+    for (std::size_t j = i + 1; j < last_.size(); ++j) {
+      if (!last_[j]) continue;
+      const Vec2& a_from = last_of_period_[i] ? *last_of_period_[i] : *last_[i];
+      const Vec2& b_from = last_of_period_[j] ? *last_of_period_[j] : *last_[j];
+      if (closest_approach(a_from, *last_[i], b_from, *last_[j]) < touch) {
+        const auto pair = std::make_pair(static_cast<int>(i), static_cast<int>(j));
+        if (!contacts_.count(pair)) ++robot_collisions_;
+        now.insert(pair);
+      }
+    }
+  }
+  contacts_.swap(now);
+  last_of_period_ = last_;
+  metrics_.end_step(step);
+  step_ = step;
+  if (!area_at_full_pct_ && metrics_.full()) area_at_full_pct_ = area_.sensed_pct();
+}
+
+bool Referee::done() const {
+  if (mission_.termination.stop_on_full_coverage && metrics_.full()) return true;
+  return step_ && *step_ >= static_cast<Step>(mission_.termination.max_steps);
+}
+
+RunSummary Referee::summary() const {
+  RunSummary s;
+  s.scenario = mission_.name;
+  s.controller = mission_.controller.name;
+  s.robots = mission_.robots.count;
+  s.seed = mission_.seed;
+  s.free_cells = metrics_.free_cells();
+  s.covered_cells = metrics_.covered_cells();
+  s.coverage_pct = s.free_cells ? 100.0 * s.covered_cells / s.free_cells : 100.0;
+  s.recovered_rate_pct = metrics_.recovered_rate_pct();
+  s.redundancy = metrics_.redundancy();
+  s.area_sensed_pct = area_at_full_pct_.value_or(area_.sensed_pct());
+  s.one_cell_per_step_ref = metrics_.one_cell_per_step_ref(s.robots);
+  if (auto full = metrics_.steps_to_full_coverage()) {
+    s.steps_to_full_coverage = *full;
+    s.efficiency = *full > 0 ? static_cast<double>(s.one_cell_per_step_ref) / *full : 1.0;
+  }
+  s.full_coverage = metrics_.full();
+  s.robot_collisions = robot_collisions_;
+  s.collisions = robot_collisions_;
+  s.steps = step_.value_or(0);
+  s.silent_robot_steps = silent_;
+  int live = 0;
+  for (const auto& p : last_) live += p ? 1 : 0;
+  s.live_robots = live;
+  return s;
+}
+
+}  // namespace swarm
