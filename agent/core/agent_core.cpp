@@ -102,8 +102,10 @@ void AgentCore::observe(const SensingFrame& sensing) {
   }
   // On the wall clock a frame may be lost: across the gap the robot's path is unknown, and
   // a straight line could pass cells it never sensed, so only its new place counts.
-  if (!last_ || sensing.step != last_->step + 1) {
+  if (!last_) {
     record_visits(sweep_.place(pose.position));
+  } else if (sensing.step != last_->step + 1) {
+    record_visits(sweep_.jump(pose.position));
   } else {
     record_visits(sweep_.move(pose_.position, pose.position));
   }

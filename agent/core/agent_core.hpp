@@ -33,6 +33,11 @@ class AgentCore {
  public:
   /// @throws std::invalid_argument for a bad robot id or an unknown controller.
   AgentCore(const MissionConfig& mission, RobotId self);
+  /// Its parts hold pointers into it (the sweep into the lanes and the grid).
+  AgentCore(const AgentCore&) = delete;
+  AgentCore& operator=(const AgentCore&) = delete;
+  AgentCore(AgentCore&&) = delete;
+  AgentCore& operator=(AgentCore&&) = delete;
 
   RobotId id() const { return self_; }
   /// Ingests the sensing of one step: own pose, own coverage along the odometry path.

@@ -92,6 +92,12 @@ const std::vector<CellIndex>& LaneSweep::place(const Vec2& p) {
   return visits_;
 }
 
+const std::vector<CellIndex>& LaneSweep::jump(const Vec2& p) {
+  visits_.clear();
+  sample(p);
+  return visits_;
+}
+
 void LaneSweep::sample(const Vec2& p) {
   scratch_.clear();
   cells_in_disk(*grid_, p, radius_, scratch_);

@@ -92,6 +92,9 @@ class LaneSweep {
 
   /// Places the disk at `p` (start of a run). @returns the counted cells.
   const std::vector<CellIndex>& place(const Vec2& p);
+  /// Puts the disk at `p` without a path to it (a lost frame between): counts the cells
+  /// it contains there that it did not contain before. @returns the counted cells.
+  const std::vector<CellIndex>& jump(const Vec2& p);
   /// Moves the disk along from -> to, at the samples of DiskSweep::move.
   /// @returns the counted cells.
   const std::vector<CellIndex>& move(const Vec2& from, const Vec2& to);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <deque>
 #include <random>
 
 #include "agent/core/agent_core.hpp"
@@ -41,7 +42,7 @@ std::vector<PeerState> states_of(const std::vector<RobotId>& ids) {
 }
 
 /// Every uncovered, unblocked cell lies in exactly one agent's search area.
-void expect_one_robot_per_uncovered_cell(const std::vector<AgentCore>& cores) {
+void expect_one_robot_per_uncovered_cell(const std::deque<AgentCore>& cores) {
   const auto& coverage = cores.front().coverage();
   std::vector<int> holders(coverage.cell_count(), 0);
   for (const auto& core : cores) {
@@ -81,7 +82,7 @@ TEST(WorkAreaWallRule, OwnersAreTheNearestIncludedSiteWhateverHappenedBefore) {
 
 TEST(WallCoordination, ReplicasThatDisagreeConvergeToOneRobotPerUncoveredCell) {
   const MissionConfig m = wall_mission(4);
-  std::vector<AgentCore> cores;
+  std::deque<AgentCore> cores;
   for (RobotId i = 0; i < 4; ++i) cores.emplace_back(m, i);
   for (RobotId i = 0; i < 4; ++i) cores[i].observe(frame_at(i, 0, kStarts[i]));
   // Different rosters at the start-up deadline.
@@ -133,7 +134,7 @@ TEST(WallCoordination, ReplicasThatDisagreeConvergeToOneRobotPerUncoveredCell) {
 
 TEST(WallCoordination, ARobotWhoseLeaseExpiresIsTakenOverAndGetsItsCellsBackWhenItReturns) {
   const MissionConfig m = wall_mission(4);
-  std::vector<AgentCore> cores;
+  std::deque<AgentCore> cores;
   for (RobotId i = 0; i < 4; ++i) cores.emplace_back(m, i);
   for (RobotId i = 0; i < 4; ++i) {
     cores[i].observe(frame_at(i, 0, kStarts[i]));
@@ -167,6 +168,20 @@ TEST(WallCoordination, StepsMayHaveGapsButNotGoBack) {
   strict.observe(frame_at(0, 0, kStarts[0]));
   EXPECT_THROW(strict.observe(frame_at(0, 2, kStarts[0])), std::invalid_argument);
   EXPECT_THROW(strict.take_in(states_of({1}).front()), std::logic_error);
+}
+
+TEST(WallCoordination, AcrossALostFrameOnlyTheNewPlaceCounts) {
+  const MissionConfig m = wall_mission(2);
+  const Grid grid(m.field, m.grid_length());
+  const CellIndex between = *grid.cell_at(Vec2(7.0, 2.0));
+  AgentCore gap(m, 0), steady(m, 0);
+  gap.observe(frame_at(0, 4, Vec2(2.0, 2.0)));
+  gap.observe(frame_at(0, 9, Vec2(12.0, 2.0)));  // frames 5..8 lost: the path is unknown
+  steady.observe(frame_at(0, 4, Vec2(2.0, 2.0)));
+  steady.observe(frame_at(0, 5, Vec2(12.0, 2.0)));
+  EXPECT_FALSE(gap.coverage().covered(between));
+  EXPECT_TRUE(steady.coverage().covered(between));
+  EXPECT_TRUE(gap.coverage().covered(*grid.cell_at(Vec2(12.0, 2.0))));
 }
 
 TEST(WallCoordination, AStartOutsideTheFieldIsRefused) {
