@@ -137,6 +137,7 @@ AgentNodeStats AgentNode::run_wall() {
     if (now - newest_sensing_at_ > stale_after) {
       // Sensing stopped or comes late: a robot must not move on what it saw long ago.
       ++stats_.stale_periods;
+      core_.hold();
       write_command(k, VelocityCommand{});
       if (now - newest_sensing_at_ > std::chrono::duration<double>(options_.world_timeout_s)) {
         throw std::runtime_error("no sensing for " + std::to_string(options_.world_timeout_s) + " s");
@@ -151,6 +152,8 @@ AgentNodeStats AgentNode::run_wall() {
     }
     if (estop_) {
       ++stats_.estop_periods;
+      core_.hold();
+      passed_sensing_.clear();  // the robot stands: the next frame is where it stood
       write_command(k, VelocityCommand{});
       continue;
     }

@@ -45,6 +45,10 @@ struct SensingFrame {
   std::vector<RangeBearing> target_bodies;
   /// The rays of the robot's proximity ring that hit an obstacle within their reach.
   std::vector<ObstacleReading> obstacles;
+  /// Wall clock: the step of this robot's command it moved by in the period before this
+  /// frame (0: none; held still). The commands the agent sent after it are still on
+  /// their way, and the agent plans from where they will take the robot.
+  Step applied_command_step = 0;
 };
 
 /// What an agent announces about itself.

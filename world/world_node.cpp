@@ -101,7 +101,9 @@ void WorldNode::publish_step(dds::Phase phase) {
   const auto back = sim_.returning_at(sim_.step() + 1);
   const std::vector<std::uint16_t> joining(back.begin(), back.end());
   for (RobotId i : live) {
-    swarm_dds::Sensing s = dds::to_sample(mission_.clock.wall() ? noisy_sensing(i) : sim_.sense(i), live);
+    SensingFrame frame = mission_.clock.wall() ? noisy_sensing(i) : sim_.sense(i);
+    if (i < applied_steps_.size()) frame.applied_command_step = applied_steps_[i];
+    swarm_dds::Sensing s = dds::to_sample(frame, live);
     s.phase(static_cast<uint8_t>(phase));
     s.joining(joining);
     sensing_writers_[i]->write(&s);

@@ -164,6 +164,8 @@ class WorldNode {
   /// Wall-clock mode: each robot's newest command and its step; the simulated link of the
   /// commands; the noise stream.
   std::vector<std::optional<std::pair<Step, VelocityCommand>>> newest_commands_;
+  /// The step of each robot's command applied in the last period (0: none).
+  std::vector<Step> applied_steps_;
   std::optional<LinkModel<dds::Received<swarm_dds::Command>>> command_link_;
   RandomStream noise_rng_;
 };

@@ -69,6 +69,7 @@ RunSummary WorldNode::run_wall() {
   }
   start_recording();
   newest_commands_.assign(static_cast<std::size_t>(mission_.robots.count), std::nullopt);
+  applied_steps_.assign(static_cast<std::size_t>(mission_.robots.count), 0);
   command_link_.emplace(mission_.link, mission_.seed, kWorldStream);
   // Robots whose agent is not up yet hold still; the run does not wait for them forever.
   if (!agents_matched_within_timeout()) {
@@ -101,10 +102,14 @@ RunSummary WorldNode::run_wall() {
     }
     const Step k = sim_.step();
     StepCommands commands(static_cast<std::size_t>(mission_.robots.count));
+    std::fill(applied_steps_.begin(), applied_steps_.end(), 0);
     for (RobotId i : sim_.live_robots()) {
       if (estop_) break;  // every robot holds still
       const auto& newest = newest_commands_[i];
-      if (newest && newest->first + stale >= k) commands[i] = newest->second;  // else: the watchdog holds it still
+      if (newest && newest->first + stale >= k) {
+        commands[i] = newest->second;
+        applied_steps_[i] = newest->first;
+      }  // else: the watchdog holds it still
     }
     sim_.advance(commands);
     if (recorder_) recorder_->record(sim_, commands);

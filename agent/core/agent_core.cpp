@@ -16,6 +16,8 @@ namespace {
 /// steps are dropped (ObstacleMap::set_hit_lifetime): long enough that a robot going
 /// round a static obstacle keeps the hits of its far side.
 constexpr Step kMovingObstacleHitLifetime = 150;
+/// Wall clock: commands counted on their way at most (the latency of a few periods).
+constexpr std::size_t kMaxInFlight = 8;
 
 }  // namespace
 
@@ -254,6 +256,17 @@ ControllerOutput AgentCore::decide() {
   ControllerInput in;
   in.step = last_->step;
   in.pose = pose_;
+  if (wall_) {
+    // Plan from where the commands still on their way will have taken the robot when this
+    // one applies (a Smith predictor): without it a late command overshoots, and robots
+    // circle the cells they aim for.
+    // A robot that held still (0) took none of them: they were stale, or it was stopped.
+    std::erase_if(in_flight_, [&](const auto& c) {
+      return last_->applied_command_step == 0 || c.first <= last_->applied_command_step;
+    });
+    for (const auto& [step, velocity] : in_flight_) in.pose.position += velocity;
+    in.pose.position = in.pose.position.cwiseMax(Vec2(0.0, 0.0)).cwiseMin(Vec2(mission_.field.width, mission_.field.height));
+  }
   in.target_bodies = targets_.bodies();
   in.target_speed_limit = target_speed_limit_;
   in.obstacle_speed_limit = obstacle_speed_limit_;
@@ -263,13 +276,18 @@ ControllerOutput AgentCore::decide() {
   in.obstacle_clearance = obstacle_clearance_;
   in.coverage = &coverage_;
   const bool exchange_step = exchange_now();
-  if (exchange_step) check_sensor();
+  // A blind sensor shows against a peer's position of this very step; on the wall clock
+  // the robots' steps are their own counts, so no peer's is this one's.
+  if (exchange_step && !wall_) check_sensor();
   // After the exchange every agent holds the same hits: the same blocked cells.
   if (exchange_step && obstacle_map_.update()) work_.set_blocked(obstacle_map_.blocked_cells(), coverage_);
   if (exchange_step) rebalance();
   update_trapping(exchange_step);
   in.trap = trap_goal();
-  const auto robot_offsets = localization_->offsets(last_->neighbours, pose_);
+  auto robot_offsets = localization_->offsets(last_->neighbours, pose_);
+  // Wall clock: the others as seen from where this robot will be (its commands on the way).
+  const Vec2 ahead = in.pose.position - pose_.position;
+  for (auto& offset : robot_offsets) offset -= ahead;
   const int target = trap_target();
   for (std::size_t i = 0; i < robot_offsets.size(); ++i) {
     const RangeBearing& n = last_->neighbours[i];
@@ -299,8 +317,18 @@ ControllerOutput AgentCore::decide() {
     out.command.velocity = keep_clearance(Vec2(periods * out.command.velocity), offsets, robot_clearance_) / periods;
   }
   last_command_ = out.command.velocity;
+  if (wall_) {
+    in_flight_.emplace_back(last_->step, out.command.velocity);
+    // A robot that never reports what it applied must not grow this without bound.
+    if (in_flight_.size() > kMaxInFlight) in_flight_.erase(in_flight_.begin());
+  }
   out.command.mode = mode();
   return out;
+}
+
+void AgentCore::hold() {
+  last_command_ = Vec2(0.0, 0.0);
+  in_flight_.clear();
 }
 
 void AgentCore::set_live(const std::vector<RobotId>& live) {

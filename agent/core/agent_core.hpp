@@ -87,6 +87,10 @@ class AgentCore {
   void restore(const ReplicaSnapshot& snapshot);
   /// Decides the command for the last observed step.
   ControllerOutput decide();
+  /// Wall clock: the agent commanded zero without deciding (an e-stop, stale sensing): the
+  /// robot's last command is zero and none is on its way, so standing still is no sign of
+  /// failed motors.
+  void hold();
 
   /// Targets first seen by this robot since the last call (to publish on `targets`).
   std::vector<TargetReport> take_target_reports() { return targets_.take_reports(); }
@@ -179,6 +183,9 @@ class AgentCore {
   /// At an exchange step: the peers' positions of this very step against what it sensed.
   void check_sensor();
   Vec2 last_command_{0.0, 0.0};
+  /// Wall clock: the commands sent (step, velocity) not yet known applied; the robot will
+  /// have moved by those after applied_command_step when the next command applies.
+  std::vector<std::pair<Step, Vec2>> in_flight_;
   /// Centre distances (m) kept from neighbours, targets and obstacle surfaces (bodies and a margin).
   double robot_clearance_ = 0.0;
   double target_clearance_ = 0.0;

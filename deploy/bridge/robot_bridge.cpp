@@ -84,7 +84,9 @@ void RobotBridge::drain() {
 }
 
 void RobotBridge::publish_sensing(const SensingFrame& frame, const std::vector<RobotId>& live, dds::Phase phase) {
-  swarm_dds::Sensing s = dds::to_sample(frame, live);
+  SensingFrame reported = frame;
+  reported.applied_command_step = applied_step_;
+  swarm_dds::Sensing s = dds::to_sample(reported, live);
   s.phase(static_cast<std::uint8_t>(phase));
   if (!sensing_writer_->write(&s)) spdlog::error("bridge {}: sensing write failed", robot_);
   ++stats_.sensing_written;
@@ -92,6 +94,7 @@ void RobotBridge::publish_sensing(const SensingFrame& frame, const std::vector<R
 
 Vec2 RobotBridge::command_now() {
   drain();
+  applied_step_ = 0;
   if (estop_) {
     ++stats_.estop_periods;
     return Vec2(0.0, 0.0);
@@ -107,6 +110,7 @@ Vec2 RobotBridge::command_now() {
   }
   if (watchdog_holding_) spdlog::info("bridge {}: commands again, the robot moves", robot_);
   watchdog_holding_ = false;
+  applied_step_ = *newest_command_step_;
   return newest_command_->first;
 }
 

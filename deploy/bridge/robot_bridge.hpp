@@ -75,6 +75,8 @@ class RobotBridge {
   dds::WriterBinding command_binding_;
   std::optional<std::pair<Vec2, Clock::time_point>> newest_command_;
   std::optional<Step> newest_command_step_;
+  /// The step of the command command_now() returned last (0: it returned zero).
+  Step applied_step_ = 0;
   bool estop_ = false;
   /// The watchdog holds the robot still now (logged when that changes).
   bool watchdog_holding_ = false;

@@ -114,6 +114,7 @@ swarm_dds::Sensing to_sample(const SensingFrame& frame, const std::vector<RobotI
   s.target_bodies(to_readings(frame.target_bodies));
   s.obstacles(to_obstacle_readings(frame.obstacles));
   s.live_robots(std::vector<uint16_t>(live_robots.begin(), live_robots.end()));
+  s.applied_command_step(static_cast<std::uint32_t>(frame.applied_command_step));
   return s;
 }
 
@@ -130,6 +131,12 @@ Checked<std::pair<SensingFrame, std::vector<RobotId>>> from_sample(const swarm_d
   frame.step = s.step();
   frame.odometry.position = Vec2(s.x(), s.y());
   frame.odometry.heading = s.theta();
+  if (s.applied_command_step() > s.step()) {
+    out.error = "applied command of step " + std::to_string(s.applied_command_step()) + " after the frame's step " +
+                std::to_string(s.step());
+    return out;
+  }
+  frame.applied_command_step = s.applied_command_step();
   if (out.error = from_readings(s.neighbours(), limits, "neighbours", frame.neighbours); !out.error.empty()) return out;
   if (out.error = from_readings(s.targets(), limits, "targets", frame.targets); !out.error.empty()) return out;
   if (out.error = from_readings(s.target_bodies(), limits, "target_bodies", frame.target_bodies); !out.error.empty()) {

@@ -184,6 +184,24 @@ TEST(WallCoordination, AcrossALostFrameOnlyTheNewPlaceCounts) {
   EXPECT_TRUE(gap.coverage().covered(*grid.cell_at(Vec2(12.0, 2.0))));
 }
 
+TEST(WallCoordination, AnEStopIsNoMotorFailure) {
+  // Robot 0 decides (it wants to move), then stands for 20 frames: with hold() each period
+  // (the agent commanded zero, an e-stop) it stays well; without, its motors count as failed.
+  for (const bool held : {true, false}) {
+    const MissionConfig m = wall_mission(2);
+    AgentCore core(m, 0);
+    core.observe(frame_at(0, 1, kStarts[0]));
+    core.partition(states_of({0, 1}));
+    core.set_live({0, 1});
+    ASSERT_GT(core.decide().command.velocity.norm(), 0.0);
+    for (Step k = 2; k < 22; ++k) {
+      if (held) core.hold();
+      core.observe(frame_at(0, k, kStarts[0]));
+    }
+    EXPECT_EQ(core.mode() == AgentMode::kFailed, !held) << (held ? "held" : "not held");
+  }
+}
+
 TEST(WallCoordination, AStartOutsideTheFieldIsRefused) {
   const MissionConfig m = wall_mission(2);
   AgentCore core(m, 0);
