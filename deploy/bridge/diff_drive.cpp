@@ -10,7 +10,10 @@ WheelSpeeds wheel_speeds_for(const Vec2& v, double theta, const DiffDriveLimits&
   if (speed < 1e-12) return {};
   const Vec2 heading(std::cos(theta), std::sin(theta));
   const double error = std::atan2(heading.x() * v.y() - heading.y() * v.x(), heading.dot(v));
-  const double forward = std::max(0.0, heading.dot(v));
+  // Forward only when nearly aligned: a robot driving off its command's direction could
+  // close on a neighbour the agent kept clear of (its clearance holds for the commanded
+  // displacement), so beyond kMaxDriveError it turns in place first.
+  const double forward = std::abs(error) <= kMaxDriveError ? heading.dot(v) : 0.0;
   const double omega = limits.turn_gain * error;
   WheelSpeeds w{forward - omega * limits.wheel_base / 2.0, forward + omega * limits.wheel_base / 2.0};
   const double top = std::max(std::abs(w.left), std::abs(w.right));

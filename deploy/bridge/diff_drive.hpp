@@ -5,6 +5,9 @@
 
 namespace swarm::bridge {
 
+/// Heading error (rad) beyond which the robot turns in place instead of driving.
+inline constexpr double kMaxDriveError = 0.8;
+
 struct DiffDriveLimits {
   /// Distance between the wheels (m).
   double wheel_base = 0.1;
@@ -22,7 +25,7 @@ struct WheelSpeeds {
 
 /// The wheel speeds that follow the agent's velocity `v` (m/s, mission frame) from
 /// heading `theta` (rad): turn toward v at turn_gain, drive along the heading by v's
-/// component on it (never backwards: a command behind the robot turns it first), and
+/// component on it once within kMaxDriveError of v (never backwards, never far off it), and
 /// scale both wheels down together so neither exceeds its limit (the turn is kept).
 WheelSpeeds wheel_speeds_for(const Vec2& v, double theta, const DiffDriveLimits& limits);
 
