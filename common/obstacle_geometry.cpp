@@ -39,13 +39,17 @@ double squared_distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) 
   return (p - (a + t * ab)).squaredNorm();
 }
 
-double closest_approach(const Vec2& a_from, const Vec2& a_to, const Vec2& b_from, const Vec2& b_to) {
+Approach closest_approach_at(const Vec2& a_from, const Vec2& a_to, const Vec2& b_from, const Vec2& b_to) {
   const Vec2 start = b_from - a_from;
   const Vec2 end = b_to - a_to;
   // The relative position moves linearly from `start` to `end`.
   const Vec2 d = end - start;
   const double t = d.squaredNorm() > 0.0 ? std::clamp(-start.dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
-  return (start + t * d).norm();
+  return Approach{t, (start + t * d).norm()};
+}
+
+double closest_approach(const Vec2& a_from, const Vec2& a_to, const Vec2& b_from, const Vec2& b_to) {
+  return closest_approach_at(a_from, a_to, b_from, b_to).distance;
 }
 
 Shape Shape::circle(const Vec2& centre, double radius) {

@@ -38,6 +38,13 @@ double squared_distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b);
 /// that pass through each other between step ends are not missed.
 double closest_approach(const Vec2& a_from, const Vec2& a_to, const Vec2& b_from, const Vec2& b_to);
 
+/// closest_approach, and when: the fraction (0..1) of the interval at which it happens.
+struct Approach {
+  double fraction = 0.0;
+  double distance = 0.0;
+};
+Approach closest_approach_at(const Vec2& a_from, const Vec2& a_to, const Vec2& b_from, const Vec2& b_to);
+
 /// True when `p` lies inside the shape or on its boundary.
 bool contains(const Shape& s, const Vec2& p);
 

@@ -29,6 +29,14 @@ using Clock = std::chrono::steady_clock;
 constexpr double kEndNoticeS = 1.0;
 /// A true pose this far (m) outside the field is a bad sample, not a robot.
 constexpr double kFieldMargin = 1.0;
+/// Contacts are checked this many periods behind the clock: the robots' reports of an
+/// instant have come by then.
+constexpr double kContactLagPeriods = 3.0;
+
+/// Now on the clock of the reports' source timestamps (s since the epoch).
+double system_now_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
 
 struct Loop {
   std::atomic<bool> stop_requested{false};
@@ -83,7 +91,7 @@ int main(int argc, char** argv) {
     const int n = mission.robots.count;
     std::vector<std::optional<swarm::Vec2>> latest(static_cast<std::size_t>(n));
     // What each robot reported since the last period, in order, and the step of its last report.
-    std::vector<std::vector<swarm::Vec2>> reported(static_cast<std::size_t>(n));
+    std::vector<std::vector<swarm::TimedPosition>> reported(static_cast<std::size_t>(n));
     std::vector<std::optional<std::uint32_t>> last_step(static_cast<std::size_t>(n));
     std::int64_t rejected = 0;
     auto drain = [&] {
@@ -102,7 +110,7 @@ int main(int argc, char** argv) {
         if (step && t.step() <= *step && t.step() > 1) continue;  // a duplicate or out of order
         step = t.step();
         latest[t.robot_id()] = swarm::Vec2(t.x(), t.y());
-        reported[t.robot_id()].push_back(*latest[t.robot_id()]);
+        reported[t.robot_id()].push_back(swarm::TimedPosition{received.source_time_s, *latest[t.robot_id()]});
       }
     };
     auto publish = [&](swarm::Step k, swarm::dds::Phase phase) {
@@ -153,7 +161,10 @@ int main(int argc, char** argv) {
         }
       }
       previous = latest;
-      referee.observe(k, reported);
+      for (const swarm::Contact& c : referee.observe(k, reported, system_now_s() - kContactLagPeriods * mission.clock.period_s())) {
+        spdlog::warn("observe: robots {} and {} touch {:.3f} m apart (centres) at ({:.2f}, {:.2f}) and ({:.2f}, {:.2f}), "
+                     "step {}", c.a, c.b, c.distance, c.a_at.x(), c.a_at.y(), c.b_at.x(), c.b_at.y(), k);
+      }
       for (auto& r : reported) r.clear();
       publish(k, swarm::dds::Phase::kRunning);
       if (progress_lines) {
@@ -183,6 +194,8 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(period);
     }
     spdlog::info("observe: robot moves during an e-stop: {}", moves_in_estop);
+    spdlog::info("observe: closest approach of two robots: {:.3f} m (centres; they touch under {:.3f} m)",
+                 referee.contacts().closest_distance(), 2.0 * mission.robots.body_radius);
     swarm::RunSummary s = referee.summary();
     s.driver = "bridges";
     s.rejected_samples = rejected + static_cast<std::int64_t>(swarm::dds::undecodable_payloads().load());

@@ -119,14 +119,21 @@ bool RobotBridge::estopped() {
   return estop_;
 }
 
-void RobotBridge::publish_truth(Step step, const Pose2& pose) {
+void RobotBridge::publish_truth(Step step, const Pose2& pose, double ahead_s) {
   swarm_dds::RobotTruth t;
   t.robot_id(robot_);
   t.step(static_cast<std::uint32_t>(step));
   t.x(pose.position.x());
   t.y(pose.position.y());
   t.theta(pose.heading);
-  if (!truth_writer_->write(&t)) spdlog::error("bridge {}: truth write failed", robot_);
+  const auto holds_at = std::chrono::system_clock::now().time_since_epoch() +
+                        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(ahead_s));
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(holds_at).count();
+  const eprosima::fastrtps::Time_t stamp(static_cast<std::int32_t>(ns / 1000000000), static_cast<std::uint32_t>(ns % 1000000000));
+  if (truth_writer_->write_w_timestamp(&t, eprosima::fastrtps::rtps::c_InstanceHandle_Unknown, stamp) !=
+      eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    spdlog::error("bridge {}: truth write failed", robot_);
+  }
 }
 
 const std::map<RobotId, std::pair<Pose2, RobotBridge::Clock::time_point>>& RobotBridge::peer_truths() {

@@ -48,8 +48,10 @@ class RobotBridge {
   Vec2 command_now();
   /// The swarm's e-stop holds (the latest e-stop sample said stop).
   bool estopped();
-  /// Reports the robot's true pose (motion capture; swarm_bridge_sim's own state).
-  void publish_truth(Step step, const Pose2& pose);
+  /// Reports the robot's true pose (motion capture; swarm_bridge_sim's own state), which
+  /// it holds `ahead_s` after now: the sample's source timestamp says when (the observer
+  /// checks contacts at instants of that clock).
+  void publish_truth(Step step, const Pose2& pose, double ahead_s = 0.0);
   /// The latest true pose of every other robot that reports one, with when it came.
   const std::map<RobotId, std::pair<Pose2, Clock::time_point>>& peer_truths();
   /// The phase of the observer's latest tick (running if none came yet).

@@ -112,7 +112,8 @@ int main(int argc, char** argv) {
           odometry, {wheels.left + gauss(wheel_noise), wheels.right + gauss(wheel_noise)}, limits.wheel_base, period_s);
       odometry.position += truth.position - free_motion.position;
       ++step;
-      bridge.publish_truth(step, truth);
+      // The pose it reaches at the end of this period's motion, stamped with that time.
+      bridge.publish_truth(step, truth, period_s);
       swarm::SensingFrame frame;
       frame.robot = robot;
       frame.step = step;

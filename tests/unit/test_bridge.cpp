@@ -58,20 +58,74 @@ TEST(Referee, SweepsThroughEveryReportedPoseAndCountsContactsOnce) {
   const MissionConfig m = field_of(4.0, 1.0, 2);
   Referee r(m);
   // Robot 0 drives along y = 0.5 in three reports within one period; robot 1 is not heard of yet.
-  r.observe(0, {{Vec2(0.2, 0.5)}, {}});
-  r.observe(1, {{Vec2(1.5, 0.5), Vec2(2.5, 0.5), Vec2(3.8, 0.5)}, {}});
+  r.observe(0, {{{0.0, Vec2(0.2, 0.5)}}, {}}, 0.0);
+  r.observe(1, {{{0.1, Vec2(1.5, 0.5)}, {0.2, Vec2(2.5, 0.5)}, {0.3, Vec2(3.8, 0.5)}}, {}}, 0.3);
   EXPECT_TRUE(r.coverage().full());
   EXPECT_EQ(*r.coverage().steps_to_full_coverage(), 1u);
   EXPECT_TRUE(r.done());
   // Two robots swapping places within a period meet once.
   Referee c(field_of(4.0, 4.0, 2));
-  c.observe(0, {{Vec2(1.0, 2.0)}, {Vec2(3.0, 2.0)}});
-  c.observe(1, {{Vec2(3.0, 2.0)}, {Vec2(1.0, 2.0)}});
-  c.observe(2, {{}, {}});
+  c.observe(0, {{{0.0, Vec2(1.0, 2.0)}}, {{0.0, Vec2(3.0, 2.0)}}}, 0.0);
+  const auto met = c.observe(1, {{{1.0, Vec2(3.0, 2.0)}}, {{1.0, Vec2(1.0, 2.0)}}}, 1.0);
+  ASSERT_EQ(met.size(), 1u);
+  EXPECT_NEAR(met[0].t_s, 0.5, 1e-12);
+  EXPECT_NEAR(met[0].distance, 0.0, 1e-12);
+  EXPECT_TRUE(c.observe(2, {{}, {}}, 2.0).empty());
   EXPECT_EQ(c.summary().robot_collisions, 1);
   EXPECT_EQ(c.summary().silent_robot_steps, 2);
-  EXPECT_THROW(c.observe(2, {{}, {}}), std::invalid_argument);
-  EXPECT_THROW(c.observe(3, {{}}), std::invalid_argument);
+  EXPECT_THROW(c.observe(2, {{}, {}}, 2.0), std::invalid_argument);
+  EXPECT_THROW(c.observe(3, {{}}, 3.0), std::invalid_argument);
+}
+
+TEST(ContactWatch, RobotsOnClocksOutOfPhaseTouchOnlyWhenTheyMeet) {
+  // Robot 0 crosses x = 2 at t = 1 s going east; robot 1 crosses the same point at t = 1.5 s
+  // going north, 0.5 m per 0.5 s: they are never closer than 0.35 m. Compared period by
+  // period (robot 0's report of t = 1.2 beside robot 1's of t = 1.7) they would seem to meet.
+  ContactWatch w(2, 0.1);
+  for (int k = 0; k <= 10; ++k) {
+    const double t0 = 0.2 * k, t1 = 0.2 * k + 0.5;
+    w.report(0, {t0, Vec2(2.0 + (t0 - 1.0), 2.0)});
+    w.report(1, {t1, Vec2(2.0, 2.0 + (t1 - 1.5))});
+  }
+  EXPECT_TRUE(w.advance(1.0).empty());
+  EXPECT_TRUE(w.advance(2.5).empty());
+  EXPECT_EQ(w.contacts(), 0);
+  // Closest approach of the two (relative velocity (1, -1) m/s): at t = 1.25 s, 0.5/sqrt(2) m.
+  ContactWatch near(2, 0.36);
+  for (int k = 0; k <= 10; ++k) {
+    const double t0 = 0.2 * k, t1 = 0.2 * k + 0.5;
+    near.report(0, {t0, Vec2(2.0 + (t0 - 1.0), 2.0)});
+    near.report(1, {t1, Vec2(2.0, 2.0 + (t1 - 1.5))});
+  }
+  const auto met = near.advance(2.5);
+  ASSERT_EQ(met.size(), 1u);
+  EXPECT_NEAR(met[0].t_s, 1.25, 1e-9);
+  EXPECT_NEAR(met[0].distance, 0.5 / std::sqrt(2.0), 1e-9);
+}
+
+TEST(ContactWatch, AStandingRobotIsWhereItLastReportedAndAContactCountsOncePerMeeting) {
+  ContactWatch w(2, 0.1);
+  w.report(0, {0.0, Vec2(0.0, 0.0)});  // then silent: it stands there (a dead robot)
+  w.report(1, {0.0, Vec2(1.0, 0.0)});
+  w.report(1, {1.0, Vec2(0.05, 0.0)});
+  EXPECT_EQ(w.advance(1.0).size(), 1u);
+  w.report(1, {2.0, Vec2(0.0, 0.05)});  // still touching: the same contact
+  EXPECT_TRUE(w.advance(2.0).empty());
+  w.report(1, {3.0, Vec2(1.0, 0.0)});  // leaves within this check
+  EXPECT_TRUE(w.advance(3.0).empty());
+  w.report(1, {4.0, Vec2(2.0, 0.0)});
+  EXPECT_TRUE(w.advance(4.0).empty());  // apart for a whole check
+  w.report(1, {5.0, Vec2(0.0, 0.0)});
+  EXPECT_EQ(w.advance(5.0).size(), 1u);  // a second meeting
+  EXPECT_EQ(w.contacts(), 2);
+  // Before its first report a robot is nowhere; reports out of order are ignored.
+  ContactWatch late(2, 0.1);
+  late.report(0, {0.0, Vec2(0.0, 0.0)});
+  late.report(1, {2.0, Vec2(3.0, 0.0)});
+  late.report(1, {1.0, Vec2(0.0, 0.0)});
+  EXPECT_TRUE(late.advance(2.0).empty());
+  EXPECT_THROW(late.report(2, {3.0, Vec2(0.0, 0.0)}), std::invalid_argument);
+  EXPECT_THROW(ContactWatch(2, 0.0), std::invalid_argument);
 }
 
 TEST(Referee, RefusesMissionsItCannotReferee) {

@@ -12,7 +12,7 @@ Referee::Referee(const MissionConfig& mission)
       metrics_(grid_),
       area_(mission.field, mission.grid_length() / kAreaPointsPerCell, mission.sensing_range),
       last_(static_cast<std::size_t>(mission.robots.count)),
-      last_of_period_(static_cast<std::size_t>(mission.robots.count)) {
+      contacts_(mission.robots.count, 2.0 * mission.robots.body_radius) {
   if (!mission.obstacles.empty() || !mission.targets.empty()) {
     throw std::invalid_argument("the referee of reported poses takes missions without obstacles and targets (robot "
                                 "bridges do not simulate them); this one has " +
@@ -22,7 +22,8 @@ Referee::Referee(const MissionConfig& mission)
   for (int i = 0; i < mission.robots.count; ++i) sweeps_.emplace_back(grid_, mission.sensing_range);
 }
 
-void Referee::observe(Step step, const std::vector<std::vector<Vec2>>& reported) {
+std::vector<Contact> Referee::observe(Step step, const std::vector<std::vector<TimedPosition>>& reported,
+                                     double contacts_until_s) {
   if (reported.size() != last_.size()) {
     throw std::invalid_argument("referee: " + std::to_string(reported.size()) + " paths for " +
                                 std::to_string(last_.size()) + " robots");
@@ -30,7 +31,8 @@ void Referee::observe(Step step, const std::vector<std::vector<Vec2>>& reported)
   if (step_ && step <= *step_) throw std::invalid_argument("referee: step " + std::to_string(step) + " not after " + std::to_string(*step_));
   for (std::size_t i = 0; i < reported.size(); ++i) {
     if (reported[i].empty() && last_[i]) ++silent_;  // held still, or its reports did not come
-    for (const Vec2& p : reported[i]) {
+    for (const auto& [t_s, p] : reported[i]) {
+      contacts_.report(static_cast<int>(i), TimedPosition{t_s, p});
       if (!last_[i]) {
         metrics_.add_visits(sweeps_[i].place(p));
         area_.sweep(p, p);
@@ -41,26 +43,10 @@ void Referee::observe(Step step, const std::vector<std::vector<Vec2>>& reported)
       last_[i] = p;
     }
   }
-  const double touch = 2.0 * mission_.robots.body_radius;
-  std::set<std::pair<int, int>> now;
-  for (std::size_t i = 0; i < last_.size(); ++i) {
-    if (!last_[i]) continue;
-    for (std::size_t j = i + 1; j < last_.size(); ++j) {
-      if (!last_[j]) continue;
-      const Vec2& a_from = last_of_period_[i] ? *last_of_period_[i] : *last_[i];
-      const Vec2& b_from = last_of_period_[j] ? *last_of_period_[j] : *last_[j];
-      if (closest_approach(a_from, *last_[i], b_from, *last_[j]) < touch) {
-        const auto pair = std::make_pair(static_cast<int>(i), static_cast<int>(j));
-        if (!contacts_.count(pair)) ++robot_collisions_;
-        now.insert(pair);
-      }
-    }
-  }
-  contacts_.swap(now);
-  last_of_period_ = last_;
   metrics_.end_step(step);
   step_ = step;
   if (!area_at_full_pct_ && metrics_.full()) area_at_full_pct_ = area_.sensed_pct();
+  return contacts_.advance(contacts_until_s);
 }
 
 bool Referee::done() const {
@@ -86,8 +72,8 @@ RunSummary Referee::summary() const {
     s.efficiency = *full > 0 ? static_cast<double>(s.one_cell_per_step_ref) / *full : 1.0;
   }
   s.full_coverage = metrics_.full();
-  s.robot_collisions = robot_collisions_;
-  s.collisions = robot_collisions_;
+  s.robot_collisions = contacts_.contacts();
+  s.collisions = s.robot_collisions;
   s.steps = step_.value_or(0);
   s.silent_robot_steps = silent_;
   int live = 0;

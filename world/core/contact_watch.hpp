@@ -1,0 +1,67 @@
+#pragma once
+/// Contacts of robots that report their true poses on their own clocks (robot bridges,
+/// motion capture): each robot's path is the straight line between two of its stamped
+/// reports, the robot stands at its last report until the next one (a dead robot stays
+/// where it died), and two robots touch when their centres come closer than a distance
+/// at some instant. Checking the instant, not the period, keeps the count true when the
+/// robots' clocks are out of phase: a robot that crosses where another was a moment ago
+/// touches nothing.
+#include <limits>
+#include <optional>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include "common/types.hpp"
+
+namespace swarm {
+
+/// A position (m, mission frame) at a time (s, of one clock for all reporters).
+struct TimedPosition {
+  double t_s = 0.0;
+  Vec2 position{0.0, 0.0};
+};
+
+/// Two robots closer than the touch distance: where a contact began.
+struct Contact {
+  int a = 0, b = 0;
+  /// When (s) and how close (m, centre to centre) they came, and where they were then.
+  double t_s = 0.0;
+  double distance = 0.0;
+  Vec2 a_at{0.0, 0.0}, b_at{0.0, 0.0};
+};
+
+class ContactWatch {
+ public:
+  /// @param touch centre distance (m) under which two robots touch
+  /// @throws std::invalid_argument for robots < 1 or touch <= 0
+  ContactWatch(int robots, double touch);
+
+  /// Robot `robot` was at `at`. Reports of one robot come in time order; an older one
+  /// than its last is ignored (a duplicate, or one overtaken).
+  /// @throws std::invalid_argument for a robot out of range
+  void report(int robot, const TimedPosition& at);
+
+  /// Checks every pair from the last check up to `until_s` (give reports time to arrive:
+  /// a report older than the last check only shapes the path after it).
+  /// @return the contacts that began: a pair counts again only after a check in which it
+  ///         did not touch
+  std::vector<Contact> advance(double until_s);
+
+  int contacts() const { return contacts_; }
+  /// The smallest centre distance (m) of two robots checked so far (infinite: none yet).
+  double closest_distance() const { return closest_distance_; }
+
+ private:
+  /// Robot `i`'s position at `t`, if it has reported by then (the first report: it exists).
+  bool position_at(std::size_t i, double t, Vec2& out) const;
+
+  double touch_;
+  std::vector<std::vector<TimedPosition>> paths_;
+  std::optional<double> checked_until_;
+  std::set<std::pair<int, int>> touching_;
+  int contacts_ = 0;
+  double closest_distance_ = std::numeric_limits<double>::infinity();
+};
+
+}  // namespace swarm
