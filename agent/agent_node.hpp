@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "agent/core/agent_core.hpp"
+#include "agent/replica_trace.hpp"
 #include "common/link_model.hpp"
 #include "common/mission.hpp"
 #include "idl/dds/convert.hpp"
@@ -27,6 +28,8 @@ struct AgentNodeOptions {
   /// not): at its scheduled return (MissionConfig::rejoins), else when the world takes it
   /// back on request, it takes the shared state from a peer's snapshot and carries on.
   bool rejoin = false;
+  /// Wall clock: write the replica's covered cells here whenever they grow (ReplicaTrace).
+  std::string replica_trace;
 };
 
 /// Counters of one agent's run, logged at the end.
@@ -193,6 +196,7 @@ class AgentNode {
   std::vector<RobotId> live_last_;
   /// The counts of the last delta written (each change goes out twice).
   std::vector<std::pair<CellIndex, std::uint16_t>> previous_delta_counts_;
+  std::optional<ReplicaTrace> replica_trace_;
 
   AgentNodeStats stats_;
   std::atomic<bool> stop_requested_{false};

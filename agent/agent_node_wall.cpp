@@ -46,6 +46,10 @@ double seconds_of(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(t.time_since_epoch()).count();
 }
 
+double system_now_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
 }  // namespace
 
 void AgentNode::write_command(Step k, const VelocityCommand& command) {
@@ -105,6 +109,7 @@ AgentNodeStats AgentNode::run_wall() {
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(mission_.clock.period_s()));
   const auto stale_after =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(mission_.clock.stale_after_s));
+  if (!options_.replica_trace.empty()) replica_trace_.emplace(options_.replica_trace, self_);
   const auto started = Clock::now();
   std::optional<Clock::time_point> startup_deadline;
   std::optional<Step> last_observed;
@@ -120,6 +125,7 @@ AgentNodeStats AgentNode::run_wall() {
     ++stats_.periods;
     take_newest_sensing();
     drain_peers_wall();
+    if (replica_trace_) replica_trace_->record(system_now_s(), stats_.last_step, core_.coverage());
     if (!newest_sensing_) {
       if (now - started > std::chrono::duration<double>(options_.world_timeout_s)) {
         throw std::runtime_error("no sensing for " + std::to_string(options_.world_timeout_s) + " s");
@@ -225,6 +231,7 @@ AgentNodeStats AgentNode::run_wall() {
       ++stats_.deltas_written;
     }
     write_command(k, core_.decide().command);
+    if (replica_trace_) replica_trace_->record(system_now_s(), k, core_.coverage());
   }
   stats_.link_dropped += static_cast<std::int64_t>(sensing_link_->dropped());
   return stats_;

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   std::string log_level = "warn";
   bool rejoin = false;
   std::string stats_json;
+  std::string replica_trace;
   app.add_option("--id", id, "this robot's id, 0 .. robots-1")->required()->check(CLI::Range(0, 999));
   app.add_option("--qos", qos_file, "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
   app.add_option("--world-timeout", world_timeout_s, "seconds without sensing before giving up")
@@ -31,6 +32,8 @@ int main(int argc, char** argv) {
                "(--restart, --stop), else once the world takes it back on request, it takes the shared state from a "
                "peer and carries on");
   app.add_option("--stats-json", stats_json, "at the end, write the samples this process took per topic here (JSON)");
+  app.add_option("--replica-trace", replica_trace,
+                 "wall clock: write the replica's covered cells to this file (JSON lines) whenever they grow");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   CLI11_PARSE(app, argc, argv);
@@ -46,9 +49,14 @@ int main(int argc, char** argv) {
                     mission.robots.count - 1);
       return 2;
     }
+    if (!replica_trace.empty() && !mission.clock.wall()) {
+      spdlog::error("--replica-trace is for the wall clock (lockstep replicas agree at every exchange step)");
+      return 2;
+    }
     swarm::dds::quiet_fastdds_log();
     swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
-    swarm::AgentNode node(mission, static_cast<swarm::RobotId>(id), swarm::AgentNodeOptions{world_timeout_s, rejoin});
+    swarm::AgentNode node(mission, static_cast<swarm::RobotId>(id),
+                          swarm::AgentNodeOptions{world_timeout_s, rejoin, replica_trace});
     const swarm::StopOnSignal<swarm::AgentNode> stop_on_signal(node);
     const swarm::AgentNodeStats stats = node.run();
     spdlog::info("agent {}: ended at step {}, {} rejected samples, {} peer wait timeouts", id, stats.last_step,

@@ -323,6 +323,11 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
       auto agent_args = args_for("swarm_agent");
       agent_args.insert(agent_args.end(), {"--id", std::to_string(i)});
       if (!plan.stats_dir.empty()) agent_args.insert(agent_args.end(), {"--stats-json", stats_file("agent_" + std::to_string(i))});
+      if (!plan.replica_trace_dir.empty()) {
+        agent_args.insert(agent_args.end(),
+                          {"--replica-trace", (std::filesystem::path(plan.replica_trace_dir) /
+                                               ("agent_" + std::to_string(i) + ".jsonl")).string()});
+      }
       children.push_back(Child{"swarm_agent " + std::to_string(i), spawn(agent_args, -1)});
       result.agent_pids.push_back(children.back().pid);
       spdlog::debug("started swarm_agent {} as pid {}", i, children.back().pid);

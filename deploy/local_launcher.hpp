@@ -49,6 +49,9 @@ struct LocalLaunchPlan {
   /// its context switches at its end (--stats-json): world.json, agent_<i>.json, and
   /// agent_<i>_<pid>.json for an agent started again.
   std::string stats_dir;
+  /// When set (wall clock), a folder where agent i writes its replica's trace as it grows
+  /// (swarm_agent --replica-trace): agent_<i>.jsonl.
+  std::string replica_trace_dir;
   /// No simulator: swarm_observe referees the run from the true poses, and each robot is
   /// a swarm_bridge_sim process beside its agent (wall-clock missions only).
   bool bridges = false;

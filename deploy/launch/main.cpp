@@ -144,6 +144,11 @@ int main(int argc, char** argv) {
   app.add_option("--process-stats", process_stats,
                  "write, per process of the mission, the samples its readers took per topic and its context "
                  "switches and CPU time (JSON; not with --inproc)");
+  std::string replica_trace_dir;
+  app.add_option("--replica-trace", replica_trace_dir,
+                 "wall clock: each agent writes its coverage replica here as it grows (agent_<i>.jsonl; scripts/bench "
+                 "wall measures from them how far the replicas differ)")
+      ->check(CLI::ExistingDirectory);
   app.add_flag("--inproc", inproc, "run agents and world in this process, without DDS (same result)");
   app.add_option("--bin-dir", bin_dir, "folder of swarm_world and swarm_agent (default: beside swarm_launch)")
       ->check(CLI::ExistingDirectory);
@@ -212,6 +217,11 @@ int main(int argc, char** argv) {
                   "--kill-world and --process-stats (there is no world process)");
     return kBadInput;
   }
+  if (!replica_trace_dir.empty() && (!mission.clock.wall() || inproc)) {
+    spdlog::error("--replica-trace: for wall-clock runs of processes (--clock wall, without --inproc); lockstep "
+                  "replicas agree at every exchange step");
+    return kBadInput;
+  }
   if (inproc && !process_stats.empty()) {
     spdlog::error("--process-stats: an --inproc run has no processes to count");
     return kBadInput;
@@ -256,6 +266,7 @@ int main(int argc, char** argv) {
       for (const auto& r : mission.restarts) plan.restarts.push_back(swarm::RestartSpec{r.robot, static_cast<int>(mission.rejoin_step(r))});
       plan.kill_world_at = kill_world_at;
       plan.bridges = bridges;
+      plan.replica_trace_dir = replica_trace_dir;
       plan.child_args = {"--log-level", log_level};
       if (!record.empty()) {
         plan.world_args = {"--record", record, "--record-every", std::to_string(record_every)};
