@@ -138,6 +138,7 @@ AgentNodeStats AgentNode::run_wall() {
       stats_.world_finished = sample.phase() == static_cast<std::uint8_t>(dds::Phase::kFinished);
       stats_.run_ended = true;
       write_command(k, VelocityCommand{});  // the world need not wait for this agent
+      if (replica_trace_) replica_trace_->finish(system_now_s(), stats_.last_step, core_.coverage());
       break;
     }
     if (now - newest_sensing_at_ > stale_after) {

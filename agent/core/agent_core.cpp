@@ -287,6 +287,7 @@ ControllerOutput AgentCore::decide() {
   auto robot_offsets = localization_->offsets(last_->neighbours, pose_);
   // Wall clock: the others as seen from where this robot will be (its commands on the way).
   const Vec2 ahead = in.pose.position - pose_.position;
+  const std::vector<Vec2> offsets_now = robot_offsets;
   for (auto& offset : robot_offsets) offset -= ahead;
   const int target = trap_target();
   for (std::size_t i = 0; i < robot_offsets.size(); ++i) {
@@ -311,10 +312,10 @@ ControllerOutput AgentCore::decide() {
     // sensing frame or command: the robot keeps its last one until its watchdog): keep
     // the half-gap to every neighbour over that many periods.
     const double periods = static_cast<double>(mission_.clock.hold_periods(mission_.link));
-    std::vector<Vec2> offsets;
-    offsets.reserve(in.robots.size());
-    for (const SensedRobot& r : in.robots) offsets.push_back(r.offset);
-    out.command.velocity = keep_clearance(Vec2(periods * out.command.velocity), offsets, robot_clearance_) / periods;
+    std::vector<ClearancePlane> planes;
+    add_half_gap_planes(planes, offsets_now, robot_clearance_);
+    for (auto& plane : planes) plane.allowed -= ahead.dot(plane.toward);
+    out.command.velocity = keep_clearance(Vec2(periods * out.command.velocity), planes) / periods;
   }
   last_command_ = out.command.velocity;
   if (wall_) {

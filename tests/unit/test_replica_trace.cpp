@@ -29,9 +29,11 @@ TEST(ReplicaTrace, WritesTheCoveredCellsAsHexBitsWheneverTheyGrow) {
     trace.record(2.0, 4, replica);
     replica.add_visit(0, 5);  // a second visit: no new cell, no line
     trace.record(2.5, 5, replica);
+    trace.finish(3.0, 6, replica);
   }
   const auto lines = lines_of(path);
-  ASSERT_EQ(lines.size(), 2u);
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_NE(lines[2].find("\"covered\": 3, \"cells\": \"121\", \"end\": true}"), std::string::npos) << lines[2];
   EXPECT_NE(lines[0].find("\"robot\": 3"), std::string::npos);
   EXPECT_NE(lines[0].find("\"cells\": \"000\""), std::string::npos);
   // Cells 0, 5 and 8: bit 0 of digit 0, bit 1 of digit 1, bit 0 of digit 2.
