@@ -6,6 +6,7 @@
 #include <chrono>
 #include <limits>
 #include <stdexcept>
+#include <type_traits>
 
 #include "idl/proto/snapshot_codec.hpp"
 
@@ -71,7 +72,7 @@ void AgentNode::assert_liveliness_loop() {
   }
 }
 
-void AgentNode::drain_sensing() {
+void AgentNode::drain_sensing(std::vector<double>* arrived_s) {
   for (const auto& writer : sensing_inbox_.drain_gone()) sensing_binding_.release(writer);  // a restarted world
   for (auto& s : sensing_inbox_.drain()) {
     if (const std::string why = sensing_binding_.claim(s.writer, self_); !why.empty()) {
@@ -79,6 +80,7 @@ void AgentNode::drain_sensing() {
       continue;
     }
     pending_sensing_.push_back(std::move(s.sample));
+    if (arrived_s) arrived_s->push_back(s.arrived_s);
   }
 }
 
@@ -156,7 +158,11 @@ void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, std::vector<Value>& defer
   for (const Value& value : waiting) {
     const auto [robot, step] = origin(value);
     if (step <= horizon) {
-      handle(value);
+      if constexpr (std::is_invocable_v<Handle, const Value&, double>) {
+        handle(value, std::chrono::duration<double>(Clock::now().time_since_epoch()).count());
+      } else {
+        handle(value);
+      }
     } else if (deferred.size() < kMaxDeferred) {
       deferred.push_back(value);
     } else {
@@ -185,7 +191,11 @@ void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, std::vector<Value>& defer
       }
       continue;
     }
-    handle(*checked.value);
+    if constexpr (std::is_invocable_v<Handle, const Value&, double>) {
+      handle(*checked.value, received.arrived_s);
+    } else {
+      handle(*checked.value);
+    }
   }
 }
 
@@ -267,10 +277,11 @@ void AgentNode::drain_peers_wall() {
   drain_valid(targets_inbox_, deferred_targets_, targets_binding_, "targets", [&](const TargetReport& report) {
     core_.merge_target(report);
   });
-  drain_valid(coverage_inbox_, deferred_deltas_, coverage_binding_, "coverage", [&](const CoverageDelta& delta) {
-    if (delta.robot == self_) return;  // our own delta, already counted
-    if (!delta_link_->receive(delta, now)) ++stats_.link_dropped;
-  });
+  drain_valid(coverage_inbox_, deferred_deltas_, coverage_binding_, "coverage",
+              [&](const CoverageDelta& delta, double arrived_s) {
+                if (delta.robot == self_) return;  // our own delta, already counted
+                if (!delta_link_->receive(delta, arrived_s)) ++stats_.link_dropped;
+              });
   // Merged whenever they come, in any order, duplicated or not: counters only rise (max).
   for (const CoverageDelta& delta : delta_link_->deliver(now)) core_.merge(delta);
 }

@@ -75,8 +75,9 @@ class AgentNode {
 
   /// The next sensing frame after `after` (or of step 0 first).
   std::optional<swarm_dds::Sensing> wait_sensing(std::optional<Step> after);
-  /// Queues the world's frames (from its writer only) in pending_sensing_.
-  void drain_sensing();
+  /// Queues the world's frames (from its writer only) in pending_sensing_, and when they
+  /// came (steady clock, s) in `arrived_s` if given.
+  void drain_sensing(std::vector<double>* arrived_s = nullptr);
   /// True if a queued frame after step `k` no longer lists `peer` as live: the world
   /// declared it gone meanwhile, and this agent must not wait for it at step `k`.
   bool dropped_since(Step k, RobotId peer) const;

@@ -61,15 +61,20 @@ void AgentNode::write_command(Step k, const VelocityCommand& command) {
 
 void AgentNode::take_newest_sensing() {
   const double now = seconds_of(Clock::now());
-  drain_sensing();
+  // Frames queued before (none on the wall clock, which drains only here) count as come now.
+  const std::size_t queued_before = pending_sensing_.size();
+  std::vector<double> arrived_s;
+  drain_sensing(&arrived_s);
   std::vector<swarm_dds::Sensing> due;
-  for (auto& s : pending_sensing_) {
+  for (std::size_t i = 0; i < pending_sensing_.size(); ++i) {
+    auto& s = pending_sensing_[i];
+    const double came_s = i < queued_before ? now : arrived_s[i - queued_before];
     // The end of the run is a control message, not a measurement: the simulated radio
-    // does not drop it.
+    // does not drop it. The link delays a frame from when it came, not from this period.
     if (s.phase() != static_cast<std::uint8_t>(dds::Phase::kRunning)) {
       due.push_back(std::move(s));
     } else {
-      sensing_link_->receive(std::move(s), now);
+      sensing_link_->receive(std::move(s), came_s);
     }
   }
   pending_sensing_.clear();

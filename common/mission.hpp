@@ -196,10 +196,12 @@ struct ClockSpec {
   double period_s() const { return 1.0 / rate_hz; }
   /// Periods a command may end up applied for: its own, one more for a lost or late
   /// sensing frame or command, one for the jitter of two free-running clocks, and the
-  /// link's latency (the agent keeps clear of its neighbours over all of them).
+  /// link's latency twice, on the sensing the agent decides by and on the command (the
+  /// agent keeps clear of its neighbours over all of them; counted once, 50 ms at 20 Hz
+  /// made a contact in two of three 40 x 40 runs, twice none).
   template <class Link>
   Step hold_periods(const Link& link) const {
-    return 3 + static_cast<Step>(std::ceil(link.latency_ms / 1000.0 * rate_hz));
+    return 3 + static_cast<Step>(std::ceil(2.0 * link.latency_ms / 1000.0 * rate_hz));
   }
   /// stale_after_s in whole periods (at least 1).
   Step stale_steps() const { return static_cast<Step>(std::max(1.0, std::ceil(stale_after_s * rate_hz))); }

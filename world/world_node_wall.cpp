@@ -44,7 +44,11 @@ SensingFrame WorldNode::noisy_sensing(RobotId i) {
 
 void WorldNode::take_newest_commands(double now_s) {
   for (const auto& writer : commands_inbox_.drain_gone()) command_binding_.release(writer);
-  for (auto& received : commands_inbox_.drain()) command_link_->receive(std::move(received), now_s);
+  // The link delays a command from when it came, not from this tick.
+  for (auto& received : commands_inbox_.drain()) {
+    const double arrived_s = received.arrived_s;
+    command_link_->receive(std::move(received), arrived_s);
+  }
   for (const auto& received : command_link_->deliver(now_s)) {
     const auto& sample = received.sample;
     const auto checked = checked_command(received);

@@ -5,24 +5,24 @@
 
 namespace swarm::bridge {
 
-WheelSpeeds wheel_speeds_for(const Vec2& v, double theta, const DiffDriveLimits& limits) {
+std::vector<DriveSegment> turn_then_drive(const Vec2& v, double theta, const DiffDriveLimits& limits, double dt) {
   const double speed = v.norm();
-  if (speed < 1e-12) return {};
+  if (speed < 1e-12 || dt <= 0.0) return {};
   const Vec2 heading(std::cos(theta), std::sin(theta));
   const double error = std::atan2(heading.x() * v.y() - heading.y() * v.x(), heading.dot(v));
-  // Forward only when nearly aligned: a robot driving off its command's direction could
-  // close on a neighbour the agent kept clear of (its clearance holds for the commanded
-  // displacement), so beyond kMaxDriveError it turns in place first.
-  const double forward = std::abs(error) <= kMaxDriveError ? heading.dot(v) : 0.0;
-  const double omega = limits.turn_gain * error;
-  WheelSpeeds w{forward - omega * limits.wheel_base / 2.0, forward + omega * limits.wheel_base / 2.0};
-  const double top = std::max(std::abs(w.left), std::abs(w.right));
-  if (top > limits.max_wheel_speed) {
-    const double scale = limits.max_wheel_speed / top;
-    w.left *= scale;
-    w.right *= scale;
+  // Turning in place at full wheel speed: omega = 2 max_wheel_speed / wheel_base.
+  const double top_turn_rate = 2.0 * limits.max_wheel_speed / limits.wheel_base;
+  const double turn_s = std::abs(error) / top_turn_rate;
+  std::vector<DriveSegment> out;
+  const double side = error >= 0.0 ? 1.0 : -1.0;  // left wheel back, right forward: counter-clockwise
+  if (turn_s >= dt) {
+    out.push_back({{-side * limits.max_wheel_speed, side * limits.max_wheel_speed}, dt});
+    return out;
   }
-  return w;
+  if (turn_s > 0.0) out.push_back({{-side * limits.max_wheel_speed, side * limits.max_wheel_speed}, turn_s});
+  const double forward = std::min(speed, limits.max_wheel_speed);
+  out.push_back({{forward, forward}, dt - turn_s});
+  return out;
 }
 
 Pose2 integrate(const Pose2& pose, const WheelSpeeds& wheels, double wheel_base, double dt) {
@@ -37,6 +37,11 @@ Pose2 integrate(const Pose2& pose, const WheelSpeeds& wheels, double wheel_base,
     out.heading = std::remainder(turned, 2.0 * M_PI);
   }
   return out;
+}
+
+Pose2 integrate(Pose2 pose, const std::vector<DriveSegment>& segments, double wheel_base) {
+  for (const auto& s : segments) pose = integrate(pose, s.wheels, wheel_base, s.dt);
+  return pose;
 }
 
 }  // namespace swarm::bridge

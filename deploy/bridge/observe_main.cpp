@@ -194,8 +194,11 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(period);
     }
     spdlog::info("observe: robot moves during an e-stop: {}", moves_in_estop);
-    spdlog::info("observe: closest approach of two robots: {:.3f} m (centres; they touch under {:.3f} m)",
-                 referee.contacts().closest_distance(), 2.0 * mission.robots.body_radius);
+    const swarm::Contact& closest = referee.contacts().closest();
+    spdlog::info("observe: closest approach of two robots: {:.3f} m (centres; they touch under {:.3f} m): robots {} "
+                 "and {} at ({:.2f}, {:.2f}) and ({:.2f}, {:.2f}), {:.2f} s before the end",
+                 closest.distance, 2.0 * mission.robots.body_radius, closest.a, closest.b, closest.a_at.x(),
+                 closest.a_at.y(), closest.b_at.x(), closest.b_at.y(), system_now_s() - closest.t_s);
     swarm::RunSummary s = referee.summary();
     s.driver = "bridges";
     s.rejected_samples = rejected + static_cast<std::int64_t>(swarm::dds::undecodable_payloads().load());

@@ -83,9 +83,7 @@ int main(int argc, char** argv) {
 
     swarm::bridge::DiffDriveLimits limits;
     limits.wheel_base = std::max(0.02, 2.0 * mission.robots.body_radius);
-    const double top_speed = mission.max_speed() / period_s;  // m/s
-    limits.max_wheel_speed = 1.5 * top_speed;                  // room to turn at full speed
-    limits.turn_gain = 0.8 / period_s;                         // 80 % of the heading error per period
+    limits.max_wheel_speed = mission.max_speed() / period_s;  // m/s: the agent's top speed
     swarm::Pose2 truth{swarm::initial_positions(mission)[robot], 0.0};
     swarm::Pose2 odometry = truth;
     auto rng = swarm::make_stream(mission.seed, robot ^ 0x4252494447450000ULL);
@@ -101,15 +99,19 @@ int main(int argc, char** argv) {
                       Clock::now());
       const swarm::dds::Phase phase = bridge.run_phase();
       const swarm::Vec2 v = bridge.command_now() / period_s;  // m per period -> m/s
-      const auto wheels = swarm::bridge::wheel_speeds_for(v, truth.heading, limits);
-      const swarm::Pose2 free_motion = swarm::bridge::integrate(truth, wheels, limits.wheel_base, period_s);
+      const auto segments = swarm::bridge::turn_then_drive(v, truth.heading, limits, period_s);
+      const swarm::Pose2 free_motion = swarm::bridge::integrate(truth, segments, limits.wheel_base);
       // The field's edge stops the robot (a wall), and its wheels with it.
       truth = free_motion;
       truth.position = truth.position.cwiseMax(swarm::Vec2(0.0, 0.0)).cwiseMin(swarm::Vec2(mission.field.width, mission.field.height));
       // Odometry: the same wheels, each read with noise (odometry_sigma m per period).
       const double wheel_noise = noise.odometry_sigma / period_s;
-      odometry = swarm::bridge::integrate(
-          odometry, {wheels.left + gauss(wheel_noise), wheels.right + gauss(wheel_noise)}, limits.wheel_base, period_s);
+      auto read = segments;
+      for (auto& segment : read) {
+        segment.wheels.left += gauss(wheel_noise);
+        segment.wheels.right += gauss(wheel_noise);
+      }
+      odometry = swarm::bridge::integrate(odometry, read, limits.wheel_base);
       odometry.position += truth.position - free_motion.position;
       ++step;
       // The pose it reaches at the end of this period's motion, stamped with that time.

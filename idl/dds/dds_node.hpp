@@ -215,13 +215,15 @@ class LivelinessWatch : public eprosima::fastdds::dds::DataReaderListener {
   std::map<int, double> by_robot(const Expiries& expiries) const;
 };
 
-/// A sample as received, with the writer that sent it and its source timestamp (s since
-/// the epoch of the writer's system clock: when the writer says the sample holds).
+/// A sample as received, with the writer that sent it, its source timestamp (s since the
+/// epoch of the writer's system clock: when the writer says the sample holds) and when it
+/// came (s on this process's steady clock: a simulated link delays it from then).
 template <class T>
 struct Received {
   T sample;
   eprosima::fastrtps::rtps::InstanceHandle_t writer;
   double source_time_s = 0.0;
+  double arrived_s = 0.0;
 };
 
 /// A reader's listener that takes every valid sample into a queue (T: generated type).
@@ -234,10 +236,12 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
     std::uint64_t got = 0;
+    const double arrived = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
     while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       std::lock_guard<std::mutex> lock(mutex_);
-      queue_.push_back(Received<T>{sample, info.publication_handle, 1e-9 * static_cast<double>(info.source_timestamp.to_ns())});
+      queue_.push_back(Received<T>{sample, info.publication_handle,
+                                   1e-9 * static_cast<double>(info.source_timestamp.to_ns()), arrived});
       ++got;
     }
     taken_ += got;

@@ -30,7 +30,8 @@ def check_run(rc, log, s):
     if not s["full_coverage"] or s["coverage_pct"] != 100.0:
         fail(f"coverage {s['coverage_pct']} % (the observer's truth)")
     if s["collisions"] != 0:
-        fail(f"{s['collisions']} collisions")
+        contacts = [line for line in log.splitlines() if "touch" in line or "closest approach" in line]
+        fail(f"{s['collisions']} collisions:\n" + "\n".join(contacts))
     if s["rejected_samples"] != 0:
         fail(f"{s['rejected_samples']} rejected samples")
 

@@ -13,36 +13,60 @@ namespace {
 
 using bridge::DiffDriveLimits;
 using bridge::integrate;
-using bridge::wheel_speeds_for;
+using bridge::turn_then_drive;
 
 TEST(DiffDrive, StraightAheadBothWheelsAtTheSpeed) {
-  const DiffDriveLimits limits{0.1, 2.0, 10.0};
-  const auto w = wheel_speeds_for(Vec2(1.0, 0.0), 0.0, limits);
-  EXPECT_DOUBLE_EQ(w.left, 1.0);
-  EXPECT_DOUBLE_EQ(w.right, 1.0);
-  const Pose2 p = integrate(Pose2{Vec2(1.0, 1.0), 0.0}, w, limits.wheel_base, 0.5);
+  const DiffDriveLimits limits{0.1, 2.0};
+  const auto segments = turn_then_drive(Vec2(1.0, 0.0), 0.0, limits, 0.5);
+  ASSERT_EQ(segments.size(), 1u);
+  EXPECT_DOUBLE_EQ(segments[0].wheels.left, 1.0);
+  EXPECT_DOUBLE_EQ(segments[0].wheels.right, 1.0);
+  const Pose2 p = integrate(Pose2{Vec2(1.0, 1.0), 0.0}, segments, limits.wheel_base);
   EXPECT_NEAR(p.position.x(), 1.5, 1e-12);
   EXPECT_NEAR(p.position.y(), 1.0, 1e-12);
+  EXPECT_TRUE(turn_then_drive(Vec2(0.0, 0.0), 1.0, limits, 0.5).empty());
 }
 
-TEST(DiffDrive, ACommandBehindTurnsInPlaceAndNeverBacksUp) {
-  const DiffDriveLimits limits{0.1, 2.0, 10.0};
-  const auto w = wheel_speeds_for(Vec2(-1.0, 0.1), 0.0, limits);
-  EXPECT_NEAR(w.left + w.right, 0.0, 1e-12);  // no forward motion
-  EXPECT_GT(w.right, w.left);                  // turns left, toward +y
-  EXPECT_LE(std::max(std::abs(w.left), std::abs(w.right)), limits.max_wheel_speed + 1e-12);
-  EXPECT_EQ(wheel_speeds_for(Vec2(0.0, 0.0), 1.0, limits).left, 0.0);
-}
-
-TEST(DiffDrive, WheelLimitScalesBothWheelsAndTheArcIsExact) {
-  const DiffDriveLimits limits{0.2, 1.0, 10.0};
-  const auto w = wheel_speeds_for(Vec2(3.0, 3.0), 0.0, limits);
-  EXPECT_NEAR(std::max(std::abs(w.left), std::abs(w.right)), 1.0, 1e-12);
-  // A quarter circle of radius 1: wheels 0.9 and 1.1 m/s, 0.2 m apart, omega 1 rad/s.
-  const Pose2 p = integrate(Pose2{Vec2(0.0, 0.0), 0.0}, {0.9, 1.1}, 0.2, M_PI / 2.0);
-  EXPECT_NEAR(p.position.x(), 1.0, 1e-12);
-  EXPECT_NEAR(p.position.y(), 1.0, 1e-12);
+TEST(DiffDrive, TurnsInPlaceThenDrivesAlongTheCommandNeverOffIt) {
+  // Wheels 2 m/s, 0.1 m apart: it turns at 40 rad/s, a quarter turn in pi / 80 s.
+  const DiffDriveLimits limits{0.1, 2.0};
+  const auto segments = turn_then_drive(Vec2(0.0, 1.0), 0.0, limits, 0.5);
+  ASSERT_EQ(segments.size(), 2u);
+  EXPECT_NEAR(segments[0].dt, M_PI / 80.0, 1e-12);
+  EXPECT_NEAR(segments[0].wheels.left + segments[0].wheels.right, 0.0, 1e-12);  // in place
+  EXPECT_GT(segments[0].wheels.right, segments[0].wheels.left);                  // counter-clockwise
+  const Pose2 p = integrate(Pose2{Vec2(0.0, 0.0), 0.0}, segments, limits.wheel_base);
+  EXPECT_NEAR(p.position.x(), 0.0, 1e-12);
+  EXPECT_NEAR(p.position.y(), 0.5 - M_PI / 80.0, 1e-12);
   EXPECT_NEAR(p.heading, M_PI / 2.0, 1e-12);
+  // Whatever the heading and command, the displacement is v dt times a factor in [0, 1].
+  for (int k = 0; k < 64; ++k) {
+    const double theta = -M_PI + 0.1 * k;
+    const Vec2 v(std::cos(0.7 * k) * (1.0 + 0.05 * k), std::sin(1.3 * k));
+    const Pose2 q = integrate(Pose2{Vec2(0.0, 0.0), theta}, turn_then_drive(v, theta, limits, 0.2), limits.wheel_base);
+    const double along = q.position.dot(v) / v.squaredNorm() / 0.2;
+    EXPECT_NEAR((q.position - along * 0.2 * v).norm(), 0.0, 1e-9) << k;
+    EXPECT_GE(along, -1e-12) << k;
+    EXPECT_LE(along, 1.0 + 1e-12) << k;
+  }
+}
+
+TEST(DiffDrive, WheelLimitCapsTheSpeedAndALongTurnTakesThePeriod) {
+  const DiffDriveLimits limits{0.2, 1.0};
+  const auto fast = turn_then_drive(Vec2(3.0, 0.0), 0.0, limits, 1.0);
+  ASSERT_EQ(fast.size(), 1u);
+  EXPECT_DOUBLE_EQ(fast[0].wheels.left, 1.0);
+  // Turning at 10 rad/s, half a turn takes 0.314 s: a period of 0.1 s goes on turning.
+  const auto turn = turn_then_drive(Vec2(-1.0, 1e-3), 0.0, limits, 0.1);
+  ASSERT_EQ(turn.size(), 1u);
+  const Pose2 p = integrate(Pose2{Vec2(2.0, 2.0), 0.0}, turn, limits.wheel_base);
+  EXPECT_NEAR((p.position - Vec2(2.0, 2.0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(p.heading, 1.0, 1e-12);
+  // A quarter circle of radius 1: wheels 0.9 and 1.1 m/s, 0.2 m apart, omega 1 rad/s.
+  const Pose2 arc = integrate(Pose2{Vec2(0.0, 0.0), 0.0}, {0.9, 1.1}, 0.2, M_PI / 2.0);
+  EXPECT_NEAR(arc.position.x(), 1.0, 1e-12);
+  EXPECT_NEAR(arc.position.y(), 1.0, 1e-12);
+  EXPECT_NEAR(arc.heading, M_PI / 2.0, 1e-12);
 }
 
 MissionConfig field_of(double w, double h, int robots) {

@@ -300,9 +300,10 @@ TEST(Scenario, WallClockModeAndItsRadioAreCheckedWhereTheyAreSet) {
   EXPECT_EQ(m.clock.rate_hz, 50.0);
   EXPECT_EQ(m.link.loss_pct, 5.0);
   EXPECT_EQ(m.noise.range_sigma, 0.02);
-  // Commands may hold 3 periods and the latency (50 ms: 3 periods at 50 Hz): robots that far apart see each other.
-  EXPECT_EQ(m.clock.hold_periods(m.link), 6);
-  EXPECT_NEAR(m.proximity_range(), 2.0 * 6 * m.max_speed() + m.robot_clearance(), 1e-12);
+  // Commands may hold 3 periods and the latency twice (sensing and command: 2 x 50 ms, 5
+  // periods at 50 Hz): robots that far apart see each other.
+  EXPECT_EQ(m.clock.hold_periods(m.link), 8);
+  EXPECT_NEAR(m.proximity_range(), 2.0 * 8 * m.max_speed() + m.robot_clearance(), 1e-12);
   EXPECT_FALSE(default_scenario().clock.wall());
   // Lockstep stays a pure function of scenario and seed: no simulated radio there.
   const auto noisy = error_of("name: 'x'\nnoise { range_sigma: 0.1 }\n");

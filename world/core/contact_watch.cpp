@@ -74,11 +74,10 @@ std::vector<Contact> ContactWatch::advance(double until_s) {
           continue;
         }
         const auto [f, distance] = closest_approach_at(a0, a1, b0, b1);
-        closest_distance_ = std::min(closest_distance_, distance);
-        if (distance < touch_ && (!closest || distance < closest->distance)) {
-          closest = Contact{static_cast<int>(i), static_cast<int>(j), t0 + f * (t1 - t0), distance,
-                            a0 + f * (a1 - a0), b0 + f * (b1 - b0)};
-        }
+        const Contact here{static_cast<int>(i), static_cast<int>(j), t0 + f * (t1 - t0), distance,
+                           a0 + f * (a1 - a0), b0 + f * (b1 - b0)};
+        if (distance < closest_.distance) closest_ = here;
+        if (distance < touch_ && (!closest || distance < closest->distance)) closest = here;
       }
       if (!closest) continue;
       const auto pair = std::make_pair(static_cast<int>(i), static_cast<int>(j));

@@ -49,8 +49,8 @@ class ContactWatch {
   std::vector<Contact> advance(double until_s);
 
   int contacts() const { return contacts_; }
-  /// The smallest centre distance (m) of two robots checked so far (infinite: none yet).
-  double closest_distance() const { return closest_distance_; }
+  /// The closest two robots came so far (distance infinite: none checked yet).
+  const Contact& closest() const { return closest_; }
 
  private:
   /// Robot `i`'s position at `t`, if it has reported by then (the first report: it exists).
@@ -61,7 +61,7 @@ class ContactWatch {
   std::optional<double> checked_until_;
   std::set<std::pair<int, int>> touching_;
   int contacts_ = 0;
-  double closest_distance_ = std::numeric_limits<double>::infinity();
+  Contact closest_{0, 0, 0.0, std::numeric_limits<double>::infinity(), {0.0, 0.0}, {0.0, 0.0}};
 };
 
 }  // namespace swarm
