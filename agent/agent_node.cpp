@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "idl/proto/snapshot_codec.hpp"
+#include "common/clock_seconds.hpp"
 
 namespace swarm {
 
@@ -159,7 +160,7 @@ void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, std::vector<Value>& defer
     const auto [robot, step] = origin(value);
     if (step <= horizon) {
       if constexpr (std::is_invocable_v<Handle, const Value&, double>) {
-        handle(value, std::chrono::duration<double>(Clock::now().time_since_epoch()).count());
+        handle(value, steady_now_s());
       } else {
         handle(value);
       }
@@ -249,7 +250,7 @@ void AgentNode::drain_peers() {
 
 // Wall-clock mode (run_wall, agent/agent_node_wall.cpp); here beside drain_valid.
 void AgentNode::drain_peers_wall() {
-  const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+  const double now = steady_now_s();
   // The watch checked which writer speaks for which robot.
   for (const dds::Announcement& a : peer_watch_.drain()) {
     swarm_dds::RobotState sample;

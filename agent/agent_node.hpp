@@ -38,6 +38,9 @@ struct AgentNodeStats {
   std::int64_t rejected_samples = 0;
   /// The world declared this robot dead (a scheduled stop) before the run ended.
   bool declared_dead = false;
+  /// Wall clock: the robot's sensing went silent for clock.robot_lost_after_s; the agent
+  /// left the swarm.
+  bool robot_lost = false;
   std::int64_t peer_wait_timeouts = 0;
   bool world_finished = false;
   /// The world ended the run (finished or aborted) before this agent stopped.

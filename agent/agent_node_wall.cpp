@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "agent/agent_node.hpp"
+#include "common/clock_seconds.hpp"
 
 namespace swarm {
 namespace {
@@ -40,14 +41,6 @@ std::vector<std::pair<CellIndex, std::uint16_t>> merged_counts(const std::vector
     }
   }
   return out;
-}
-
-double seconds_of(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(t.time_since_epoch()).count();
-}
-
-double system_now_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 }  // namespace
@@ -151,8 +144,12 @@ AgentNodeStats AgentNode::run_wall() {
       ++stats_.stale_periods;
       core_.hold();
       write_command(k, VelocityCommand{});
-      if (now - newest_sensing_at_ > std::chrono::duration<double>(options_.world_timeout_s)) {
-        throw std::runtime_error("no sensing for " + std::to_string(options_.world_timeout_s) + " s");
+      if (now - newest_sensing_at_ > std::chrono::duration<double>(mission_.clock.robot_lost_after_s)) {
+        // Its bridge or computer died: the robot is lost, and its cells are the others' now.
+        spdlog::warn("agent {}: no sensing for {:.1f} s after step {}: the robot is lost, this agent leaves the swarm",
+                     self_, std::chrono::duration<double>(now - newest_sensing_at_).count(), k);
+        stats_.robot_lost = true;
+        break;
       }
       continue;
     }

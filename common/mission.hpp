@@ -191,6 +191,9 @@ struct ClockSpec {
   double stale_after_s = 0.5;
   /// The agent partitions with the peers heard of this long (s) after its first sensing.
   double startup_s = 3.0;
+  /// Sensing silent this long (s) after it came once: the robot is lost, and its agent
+  /// leaves the swarm (kExitRobotLost) so the others take over its cells.
+  double robot_lost_after_s = 2.0;
   bool wall() const { return mode == Mode::kWall; }
   /// The control period (s).
   double period_s() const { return 1.0 / rate_hz; }
@@ -279,6 +282,10 @@ struct RestartSpec {
 /// resumed participant itself was dropped by its peers meanwhile, and Fast DDS 2.9.1
 /// did not always match it again: one peer in about 15 runs never got its samples.)
 inline constexpr int kExitToRejoin = 75;
+
+/// Exit code of a wall-clock agent whose robot went silent for clock.robot_lost_after_s
+/// (its bridge or computer died): it left the swarm, which takes over; no failed run.
+inline constexpr int kExitRobotLost = 76;
 
 /// K robots that die at steps drawn from the scenario seed (expand_random_failures).
 struct RandomFailuresSpec {

@@ -6,6 +6,12 @@
 
 namespace swarm {
 
+/// What a loop without a node of its own stops by: set by stop(), read by the loop.
+struct StopFlag {
+  std::atomic<bool> requested{false};
+  void stop() { requested = true; }
+};
+
 template <class Node>
 class StopOnSignal {
  public:

@@ -25,6 +25,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "common/clock_seconds.hpp"
+
 extern char** environ;
 
 namespace swarm {
@@ -48,8 +50,12 @@ struct Child {
   bool continued = false;
   /// A restarted agent (--restart): it must end well even though its robot died once.
   bool restarted = false;
+  /// An agent that found its robot lost (kExitRobotLost) and left the swarm.
+  bool robot_lost = false;
   /// Its end is no failure of the run whatever it is.
-  bool end_expected() const { return (killed_on_schedule && !restarted) || killed_from_outside || killed_on_request; }
+  bool end_expected() const {
+    return (killed_on_schedule && !restarted) || killed_from_outside || killed_on_request || robot_lost;
+  }
 };
 
 /// A restarted agent starts once the killed one's participant lease (3 s, deploy/qos)
@@ -389,11 +395,20 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
         c.killed_on_schedule = true;
         if (c.running) {
           kill(c.pid, SIGKILL);
-          result.killed_at_s[f.robot] =
-              std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+          result.killed_at_s[f.robot] = steady_now_s();
         }
         spdlog::info("killed {} (pid {}) at step {} as scheduled", c.name, c.pid, world_step);
       }
+    }
+    for (const auto& [robot, step] : plan.bridge_kills) {
+      Child& c = children[static_cast<std::size_t>(plan.robots + robot) + 1];
+      if (world_step < step || c.killed_on_schedule) continue;
+      c.killed_on_schedule = true;
+      if (c.running) {
+        kill(c.pid, SIGKILL);
+        result.bridge_killed_at_s[robot] = steady_now_s();
+      }
+      spdlog::info("killed {} (pid {}) at step {} as scheduled: the robot dies", c.name, c.pid, world_step);
     }
     if (plan.take_kill_requests) {
       for (int robot : plan.take_kill_requests()) {
@@ -402,8 +417,7 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
         if (!c.running || c.end_expected()) continue;
         c.killed_on_request = true;
         kill(c.pid, SIGKILL);
-        result.killed_at_s[robot] =
-            std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+        result.killed_at_s[robot] = steady_now_s();
         spdlog::info("killed {} (pid {}) at step {} on request (live view)", c.name, c.pid, world_step);
       }
     }
@@ -414,7 +428,7 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
           world_step + kRestartLeadSteps + 1 < static_cast<Step>(r.step)) {
         continue;
       }
-      const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+      const double now = steady_now_s();
       if (now - killed->second < std::chrono::duration<double>(kRestartAfterKill).count()) continue;
       if (!start_rejoining(c, r.robot, "restarted")) break;
       c.killed_on_schedule = true;  // its kill is done
@@ -455,6 +469,12 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
       if (agent && !c.running && !c.end_expected() && WIFEXITED(c.status) && WEXITSTATUS(c.status) == kExitToRejoin) {
         if (!start_rejoining(c, static_cast<int>(i) - 1, "rejoining")) break;
         spdlog::info("swarm_agent {} was declared dead; started pid {} to rejoin at step {}", i - 1, c.pid, world_step);
+        continue;
+      }
+      // An agent whose robot died (its bridge) leaves the swarm; the others take over.
+      if (agent && !c.running && !c.end_expected() && WIFEXITED(c.status) && WEXITSTATUS(c.status) == kExitRobotLost) {
+        c.robot_lost = true;
+        spdlog::info("{} (pid {}) found its robot lost and left the swarm at step {}", c.name, c.pid, world_step);
         continue;
       }
       // An agent ends with 0 once it read the end of the run, maybe before the world exits.

@@ -55,6 +55,9 @@ struct LocalLaunchPlan {
   /// No simulator: swarm_observe referees the run from the true poses, and each robot is
   /// a swarm_bridge_sim process beside its agent (wall-clock missions only).
   bool bridges = false;
+  /// With bridges: SIGKILL robot `robot`'s swarm_bridge_sim once the observer reports
+  /// `step` (the robot dies; its agent finds it lost and leaves, kExitRobotLost).
+  std::vector<std::pair<int, Step>> bridge_kills;
 };
 
 struct LocalLaunchResult {
@@ -70,6 +73,8 @@ struct LocalLaunchResult {
   std::vector<pid_t> bridge_pids;
   /// Robot -> when its agent got SIGKILL (s on the steady clock every process shares).
   std::map<int, double> killed_at_s;
+  /// Robot -> when its swarm_bridge_sim got SIGKILL (LocalLaunchPlan::bridge_kills; same clock).
+  std::map<int, double> bridge_killed_at_s;
   /// Robot -> pid of its restarted agent.
   std::map<int, pid_t> restarted_pids;
   /// Steps at which the world was killed and restarted from its checkpoint.

@@ -57,7 +57,7 @@ foreach(name wall_8_agents_full_coverage wall_10_percent_loss wall_slow_agent_st
 endforeach()
 # Robot bridges, no world (tests/process/bridge_tests.py).
 set(BRIDGE_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/bridge_tests.py)
-foreach(name bridges_8_agents_full_coverage bridges_10_percent_loss bridge_watchdog_and_estop)
+foreach(name bridges_8_agents_full_coverage bridges_10_percent_loss bridge_watchdog_and_estop bridge_kill_takeover)
   add_test(NAME process.${name}
            COMMAND ${Python3_EXECUTABLE} ${BRIDGE_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
                    --scenarios ${PROJECT_SOURCE_DIR}/scenarios)

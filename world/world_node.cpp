@@ -1,4 +1,5 @@
 #include "world/world_node.hpp"
+#include "common/clock_seconds.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -171,7 +172,7 @@ JournalStep WorldNode::collect_commands(Step k, const std::vector<RobotId>& live
   std::map<int, double> gone;
   auto waiting_for = [&] {
     gone = liveliness_watch_.lost_now();
-    const double now = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+    const double now = steady_now_s();
     return static_cast<std::size_t>(std::count_if(live.begin(), live.end(), [&](RobotId i) {
       const auto it = gone.find(i);
       return !commands[i] && !no_show_[i] && (it == gone.end() || now - it->second < kLostGrace);

@@ -9,20 +9,16 @@
 #include <random>
 #include <thread>
 
+#include "common/angles.hpp"
 #include "world/world_node.hpp"
+#include "common/clock_seconds.hpp"
 
 namespace swarm {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_of(Clock::time_point t) { return std::chrono::duration<double>(t.time_since_epoch()).count(); }
 
-/// The angle wrapped into (-pi, pi].
-double wrapped(double a) {
-  const double w = std::remainder(a, 2.0 * M_PI);
-  return w <= -M_PI ? w + 2.0 * M_PI : w;
-}
 
 }  // namespace
 
@@ -32,11 +28,11 @@ SensingFrame WorldNode::noisy_sensing(RobotId i) {
   if (!noise.any()) return f;
   auto gauss = [this](double sigma) { return sigma > 0.0 ? std::normal_distribution<double>(0.0, sigma)(noise_rng_) : 0.0; };
   f.odometry.position += Vec2(gauss(noise.odometry_sigma), gauss(noise.odometry_sigma));
-  f.odometry.heading = wrapped(f.odometry.heading + gauss(noise.heading_sigma));
+  f.odometry.heading = wrap_angle(f.odometry.heading + gauss(noise.heading_sigma));
   for (auto* readings : {&f.neighbours, &f.targets, &f.target_bodies}) {
     for (RangeBearing& r : *readings) {
       r.range = std::max(0.0, r.range + gauss(noise.range_sigma));
-      r.bearing = wrapped(r.bearing + gauss(noise.bearing_sigma));
+      r.bearing = wrap_angle(r.bearing + gauss(noise.bearing_sigma));
     }
   }
   return f;

@@ -20,6 +20,7 @@
 #include "idl/proto/mission_options.hpp"
 #include "swarmPubSubTypes.h"
 #include "world/core/referee.hpp"
+#include "common/clock_seconds.hpp"
 
 namespace {
 
@@ -32,16 +33,6 @@ constexpr double kFieldMargin = 1.0;
 /// Contacts are checked this many periods behind the clock: the robots' reports of an
 /// instant have come by then.
 constexpr double kContactLagPeriods = 3.0;
-
-/// Now on the clock of the reports' source timestamps (s since the epoch).
-double system_now_s() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
-struct Loop {
-  std::atomic<bool> stop_requested{false};
-  void stop() { stop_requested = true; }
-};
 
 }  // namespace
 
@@ -73,6 +64,8 @@ int main(int argc, char** argv) {
     swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
     swarm::dds::Waker waker;
     swarm::dds::Inbox<swarm_dds::RobotTruth> truths(waker);
+    // The agents' leases, as their peers see them: when each robot was found gone.
+    swarm::dds::LivelinessWatch leases(mission.robots.count, &waker);
     swarm::dds::Participant participant(mission.lockstep.domain_id, "swarm_observe", swarm::dds::observer_participant_id());
     auto* truth_reader =
         participant.reader(participant.topic<swarm_dds::RobotTruthPubSubType>(swarm::dds::kTruthTopic), "truth_reader", &truths);
@@ -80,13 +73,15 @@ int main(int argc, char** argv) {
     // came (one for the bridges to take it, one for this observer's sampling) breaks it.
     swarm::dds::Inbox<swarm_dds::EStop> estops(waker);
     participant.reader(participant.topic<swarm_dds::EStopPubSubType>(swarm::dds::kEStopTopic), "estop_reader", &estops);
+    participant.reader(participant.topic<swarm_dds::RobotStatePubSubType>(swarm::dds::kRobotStateTopic),
+                       "agent_alive_reader", &leases);
     bool estop = false;
     swarm::Step estop_since = 0;
     std::int64_t moves_in_estop = 0;
     std::vector<std::optional<swarm::Vec2>> previous;
     auto* tick_writer = participant.writer(participant.topic<swarm_dds::TickPubSubType>(swarm::dds::kTickTopic), "world_writer");
-    Loop loop;
-    const swarm::StopOnSignal<Loop> stop_on_signal(loop);
+    swarm::StopFlag loop;
+    const swarm::StopOnSignal<swarm::StopFlag> stop_on_signal(loop);
 
     const int n = mission.robots.count;
     std::vector<std::optional<swarm::Vec2>> latest(static_cast<std::size_t>(n));
@@ -128,7 +123,7 @@ int main(int argc, char** argv) {
     // The run starts once every robot reported where it is.
     const auto deadline =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(discovery_timeout_s));
-    while (!loop.stop_requested &&
+    while (!loop.requested &&
            std::count_if(latest.begin(), latest.end(), [](const auto& p) { return p.has_value(); }) < n) {
       if (Clock::now() > deadline) {
         spdlog::error("observe: not every robot reported its pose within {} s ({} truth writers matched)",
@@ -143,7 +138,7 @@ int main(int argc, char** argv) {
     const auto t_start = Clock::now();
     swarm::Step k = 0;
     auto next = t_start;
-    while (!loop.stop_requested && !referee.done()) {
+    while (!loop.requested && !referee.done()) {
       std::this_thread::sleep_until(next);
       next = std::max(next + period, Clock::now());
       drain();
@@ -161,7 +156,7 @@ int main(int argc, char** argv) {
         }
       }
       previous = latest;
-      for (const swarm::Contact& c : referee.observe(k, reported, system_now_s() - kContactLagPeriods * mission.clock.period_s())) {
+      for (const swarm::Contact& c : referee.observe(k, reported, swarm::system_now_s() - kContactLagPeriods * mission.clock.period_s())) {
         spdlog::warn("observe: robots {} and {} touch {:.3f} m apart (centres) at ({:.2f}, {:.2f}) and ({:.2f}, {:.2f}), "
                      "step {}", c.a, c.b, c.distance, c.a_at.x(), c.a_at.y(), c.b_at.x(), c.b_at.y(), k);
       }
@@ -187,7 +182,7 @@ int main(int argc, char** argv) {
       }
     }
     const auto t_end = Clock::now();
-    const auto phase = loop.stop_requested ? swarm::dds::Phase::kAborted : swarm::dds::Phase::kFinished;
+    const auto phase = loop.requested ? swarm::dds::Phase::kAborted : swarm::dds::Phase::kFinished;
     const auto notice_end = Clock::now() + std::chrono::duration<double>(kEndNoticeS);
     while (Clock::now() < notice_end) {
       publish(k, phase);
@@ -198,9 +193,10 @@ int main(int argc, char** argv) {
     spdlog::info("observe: closest approach of two robots: {:.3f} m (centres; they touch under {:.3f} m): robots {} "
                  "and {} at ({:.2f}, {:.2f}) and ({:.2f}, {:.2f}), {:.2f} s before the end",
                  closest.distance, 2.0 * mission.robots.body_radius, closest.a, closest.b, closest.a_at.x(),
-                 closest.a_at.y(), closest.b_at.x(), closest.b_at.y(), system_now_s() - closest.t_s);
+                 closest.a_at.y(), closest.b_at.x(), closest.b_at.y(), swarm::system_now_s() - closest.t_s);
     swarm::RunSummary s = referee.summary();
     s.driver = "bridges";
+    s.liveliness_lost_at_s = leases.lost_at_s();
     s.rejected_samples = rejected + static_cast<std::int64_t>(swarm::dds::undecodable_payloads().load());
     s.wall_s = std::chrono::duration<double>(t_end - t_start).count();
     s.steps_per_s = s.wall_s > 0.0 ? static_cast<double>(s.steps) / s.wall_s : 0.0;
@@ -210,7 +206,7 @@ int main(int argc, char** argv) {
     } else {
       std::cout << swarm::to_table(s) << std::flush;
     }
-    if (loop.stop_requested) return 130;
+    if (loop.requested) return 130;
     swarm::dds::exit_without_teardown(0);
   } catch (const swarm::ScenarioError& e) {
     spdlog::error("{}", e.what());

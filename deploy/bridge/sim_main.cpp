@@ -15,6 +15,7 @@
 #include <random>
 #include <thread>
 
+#include "common/angles.hpp"
 #include "common/rng.hpp"
 #include "common/stop_on_signal.hpp"
 #include "deploy/bridge/diff_drive.hpp"
@@ -29,19 +30,9 @@ using Clock = std::chrono::steady_clock;
 /// Periods the bridge goes on reporting the end of the run before it exits (its agent
 /// must read it).
 constexpr int kEndPeriods = 20;
-/// A peer's true pose older than this (s) is no neighbour reading any more.
+/// A peer whose true pose is older than this (s) is no longer listed as live; it is still
+/// seen where it stopped (a dead robot stands on the field, and range sensing sees it).
 constexpr double kPeerFreshS = 1.0;
-
-double wrapped(double a) {
-  const double w = std::remainder(a, 2.0 * M_PI);
-  return w <= -M_PI ? w + 2.0 * M_PI : w;
-}
-
-/// Stops the loop from a signal handler (StopOnSignal needs an object with stop()).
-struct Loop {
-  std::atomic<bool> stop_requested{false};
-  void stop() { stop_requested = true; }
-};
 
 }  // namespace
 
@@ -78,8 +69,8 @@ int main(int argc, char** argv) {
     const double watchdog_s =
         std::min(mission.clock.stale_after_s, static_cast<double>(mission.clock.hold_periods(mission.link)) * period_s);
     swarm::bridge::RobotBridge bridge(mission, robot, watchdog_s);
-    Loop loop;
-    const swarm::StopOnSignal<Loop> stop_on_signal(loop);
+    swarm::StopFlag loop;
+    const swarm::StopOnSignal<swarm::StopFlag> stop_on_signal(loop);
 
     swarm::bridge::DiffDriveLimits limits;
     limits.wheel_base = std::max(0.02, 2.0 * mission.robots.body_radius);
@@ -93,7 +84,7 @@ int main(int argc, char** argv) {
     swarm::Step step = 0;
     int end_periods = 0;
     auto next = Clock::now();
-    while (!loop.stop_requested) {
+    while (!loop.requested) {
       std::this_thread::sleep_until(next);
       next = std::max(next + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s)),
                       Clock::now());
@@ -123,14 +114,13 @@ int main(int argc, char** argv) {
       std::vector<swarm::RobotId> live{robot};
       const auto now = Clock::now();
       for (const auto& [peer, seen] : bridge.peer_truths()) {
-        if (std::chrono::duration<double>(now - seen.second).count() > kPeerFreshS) continue;
-        live.push_back(peer);
+        if (std::chrono::duration<double>(now - seen.second).count() <= kPeerFreshS) live.push_back(peer);
         const swarm::Vec2 d = seen.first.position - truth.position;
         const double range = d.norm();
         if (range > mission.proximity_range()) continue;
         frame.neighbours.push_back(swarm::RangeBearing{
             static_cast<int>(peer), std::max(0.0, range + gauss(noise.range_sigma)),
-            wrapped(std::atan2(d.y(), d.x()) - truth.heading + gauss(noise.bearing_sigma))});
+            swarm::wrap_angle(std::atan2(d.y(), d.x()) - truth.heading + gauss(noise.bearing_sigma))});
       }
       std::sort(live.begin(), live.end());
       bridge.publish_sensing(frame, live, phase);
@@ -139,7 +129,7 @@ int main(int argc, char** argv) {
     const auto& s = bridge.stats();
     spdlog::info("bridge {}: {} periods, {} commands, watchdog held it {} periods, e-stop {} periods, {} rejected", id,
                  step, s.commands_taken, s.watchdog_periods, s.estop_periods, s.rejected_samples);
-    if (loop.stop_requested) return 130;
+    if (loop.requested) return 130;
     swarm::dds::exit_without_teardown(0);
   } catch (const swarm::ScenarioError& e) {
     spdlog::error("{}", e.what());

@@ -138,6 +138,10 @@ int main(int argc, char** argv) {
                "no simulator: each robot is a swarm_bridge_sim process (a simulated differential-drive robot "
                "behind the robot seam, docs/robot-bridge.md) beside its agent, and swarm_observe computes coverage "
                "from their true poses; needs --clock wall");
+  std::vector<std::string> kill_bridges;
+  app.add_option("--kill-bridge", kill_bridges,
+                 "with --bridges: SIGKILL robot ID's swarm_bridge_sim at STEP (ID@STEP, repeatable): the robot dies, "
+                 "its agent finds it lost after clock.robot_lost_after_s and leaves, and the others take over");
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
   app.add_option("--processes-json", processes_json, "write the PIDs of the world and agent processes to this file");
   std::string process_stats;
@@ -222,6 +226,23 @@ int main(int argc, char** argv) {
                   "replicas agree at every exchange step");
     return kBadInput;
   }
+  if (!kill_bridges.empty() && !bridges) {
+    spdlog::error("--kill-bridge: there are bridges to kill only with --bridges");
+    return kBadInput;
+  }
+  for (const auto& spec : kill_bridges) {
+    try {
+      const auto [robot, step] = swarm::robot_at_step("--kill-bridge", spec);
+      if (robot >= mission.robots.count) {
+        spdlog::error("--kill-bridge {}: robot {} out of range (the mission has {} robots)", spec, robot,
+                      mission.robots.count);
+        return kBadInput;
+      }
+    } catch (const swarm::ScenarioError& e) {
+      spdlog::error("{}", e.what());
+      return kBadInput;
+    }
+  }
   if (inproc && !process_stats.empty()) {
     spdlog::error("--process-stats: an --inproc run has no processes to count");
     return kBadInput;
@@ -266,6 +287,7 @@ int main(int argc, char** argv) {
       for (const auto& r : mission.restarts) plan.restarts.push_back(swarm::RestartSpec{r.robot, static_cast<int>(mission.rejoin_step(r))});
       plan.kill_world_at = kill_world_at;
       plan.bridges = bridges;
+      for (const auto& spec : kill_bridges) plan.bridge_kills.push_back(swarm::robot_at_step("--kill-bridge", spec));
       plan.replica_trace_dir = replica_trace_dir;
       plan.child_args = {"--log-level", log_level};
       if (!record.empty()) {
@@ -287,10 +309,13 @@ int main(int argc, char** argv) {
         return result.interrupted ? kInterrupted : kRunFailed;
       }
       summary = swarm::summary_from_json(*result.summary_json);
-      // Detection latency: from our SIGKILL to the world seeing the agent's lease expire.
-      for (const auto& [robot, killed] : result.killed_at_s) {
-        const auto lost = summary.liveliness_lost_at_s.find(robot);
-        if (lost != summary.liveliness_lost_at_s.end()) summary.detection_latency_s[robot] = lost->second - killed;
+      // Detection latency: from our SIGKILL of the agent (or of the robot's bridge) to the
+      // world (or the observer) seeing the agent's lease expire or the agent leave.
+      for (const auto* kills : {&result.killed_at_s, &result.bridge_killed_at_s}) {
+        for (const auto& [robot, killed] : *kills) {
+          const auto lost = summary.liveliness_lost_at_s.find(robot);
+          if (lost != summary.liveliness_lost_at_s.end()) summary.detection_latency_s[robot] = lost->second - killed;
+        }
       }
       json_text = swarm::to_json(summary) + "\n";
       if (!processes_json.empty()) {

@@ -245,8 +245,14 @@ int participant_id_of(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) 
                           (static_cast<std::uint32_t>(writer.value[11]) << 24));
 }
 
+bool written_by_fast_dds(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) {
+  return writer.value[0] == 0x01 && writer.value[1] == 0x0F;
+}
+
 std::string WriterBinding::claim(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, int robot) {
-  const int world = world_participant_id(), agent = agent_participant_id(robot), bridge = bridge_participant_id(robot);
+  const int world = world_participant_id(), agent = agent_participant_id(robot);
+  // A bridge of another vendor has no participant id to check: trust on first use.
+  const int bridge = written_by_fast_dds(writer) ? bridge_participant_id(robot) : -1;
   const int id = participant_id_of(writer);
   bool allowed = true;
   std::string who;

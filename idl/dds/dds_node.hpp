@@ -122,13 +122,18 @@ inline int observer_participant_id() { return world_participant_id(); }
 /// Fast DDS 2.9 fills with the participant id, little-endian).
 int participant_id_of(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
 
+/// The writer's participant is Fast DDS's (RTPS vendor id 1.15, the first two bytes of
+/// its GUID prefix): only then does participant_id_of mean anything.
+bool written_by_fast_dds(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
+
 /// Which writer speaks for which robot, on one topic. With fixed participant ids (up
 /// to 119 robots, world_participant_id and agent_participant_id below), only a writer of
 /// the speaker's own participant may: robot i's agent, or the world. Beyond that, the
 /// first writer a robot's id comes from owns it (trust on first use: without DDS
 /// Security no sender can be proven), and a sample of that id from another writer, or
-/// of another id from that writer, is refused. Not thread-safe: used from the node's own
-/// thread.
+/// of another id from that writer, is refused. A robot bridge built on another DDS
+/// (whose GUID prefix holds no participant id) is taken on first use the same way.
+/// Not thread-safe: used from the node's own thread.
 class WriterBinding {
  public:
   /// Whose participant writes the robots' samples on this topic: robot i's agent, the

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <utility>
+
 #include "idl/proto/scenario_loader.hpp"
 
 namespace swarm {
@@ -17,14 +19,21 @@ inline bool is_small_count(const std::string& t) {
   return !t.empty() && t.size() < 9 && std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
+/// "ID@STEP" as (ID, STEP), for the options that name a robot and a step.
+/// @throws ScenarioError naming `option` if it is not two integers around '@'.
+inline std::pair<int, Step> robot_at_step(const std::string& option, const std::string& spec) {
+  const auto at = spec.find('@');
+  if (at == std::string::npos || !is_small_count(spec.substr(0, at)) || !is_small_count(spec.substr(at + 1))) {
+    throw ScenarioError(option + " '" + spec + "': expected ID@STEP, e.g. " + option + " 3@500");
+  }
+  return {std::stoi(spec.substr(0, at)), static_cast<Step>(std::stoll(spec.substr(at + 1)))};
+}
+
 /// "ID@STEP" as a scenario override ("failure { robot: ID step: STEP }").
 /// @throws ScenarioError naming the option if it is not two integers around '@'.
 inline std::string kill_override(const std::string& spec) {
-  const auto at = spec.find('@');
-  if (at == std::string::npos || !is_small_count(spec.substr(0, at)) || !is_small_count(spec.substr(at + 1))) {
-    throw ScenarioError("--kill '" + spec + "': expected ID@STEP, e.g. --kill 3@500");
-  }
-  return "failure { robot: " + spec.substr(0, at) + " step: " + spec.substr(at + 1) + " }";
+  const auto [robot, step] = robot_at_step("--kill", spec);
+  return "failure { robot: " + std::to_string(robot) + " step: " + std::to_string(step) + " }";
 }
 
 /// "ID@STEP:STEPS" as a scenario override (a STOP failure).

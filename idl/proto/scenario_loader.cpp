@@ -391,6 +391,8 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
   v.range({{"clock"}, {"stale_after_s"}}, clock.stale_after_s(), 0.0, 60.0, true);
   m.clock.startup_s = clock.startup_s();
   v.range({{"clock"}, {"startup_s"}}, clock.startup_s(), 0.0, 600.0);
+  m.clock.robot_lost_after_s = clock.robot_lost_after_s();
+  v.range({{"clock"}, {"robot_lost_after_s"}}, clock.robot_lost_after_s(), 0.0, 3600.0, true);
   const auto& noise = s.noise();
   m.noise = NoiseSpec{noise.odometry_sigma(), noise.heading_sigma(), noise.range_sigma(), noise.bearing_sigma()};
   v.range({{"noise"}, {"odometry_sigma"}}, noise.odometry_sigma(), 0.0, 10.0);

@@ -105,8 +105,32 @@ def bridge_watchdog_and_estop(r):
           f"full coverage in {s['steps_to_full_coverage']} periods")
 
 
+def bridge_kill_takeover(r):
+    """SIGKILL of robot 2's swarm_bridge_sim at period 30 (the robot dies where it is): its
+    agent finds the robot lost once its sensing has been silent for clock.robot_lost_after_s
+    (2 s) and leaves the swarm, the others see it leave and take over its cells, and the
+    field is covered with no collision (the dead robot stands where it stopped, and the
+    other bridges go on seeing it there)."""
+    domain = 94
+    shm = shm_files()
+    rc, log, s, _ = bridge_run(r, domain, ["--kill-bridge", "2@30"])
+    check_run(rc, log, s)
+    require_in_log(log, "killed swarm_bridge_sim 2", "agent 2: no sensing for",
+                   "found its robot lost and left the swarm")
+    detection = (s.get("detection_latency_s") or {}).get("2")
+    if detection is None:
+        fail(f"no detection latency for robot 2 in the summary: {s.get('detection_latency_s')}")
+    # Lost after 2 s of silence, then seen leaving at once (the agent deletes its entities).
+    if not 2.0 <= detection <= 3.0:
+        fail(f"robot 2 found gone {detection:.2f} s after its bridge's SIGKILL (expected 2 .. 3 s)")
+    check_clean(domain, shm)
+    print(f"ok: robot 2's bridge killed: found gone after {detection:.2f} s, the others covered the field in "
+          f"{s['steps_to_full_coverage']} periods, 0 collisions")
+
+
 def main():
-    run_named((bridges_8_agents_full_coverage, bridges_10_percent_loss, bridge_watchdog_and_estop))
+    run_named((bridges_8_agents_full_coverage, bridges_10_percent_loss, bridge_watchdog_and_estop,
+               bridge_kill_takeover))
 
 
 if __name__ == "__main__":

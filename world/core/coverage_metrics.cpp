@@ -50,4 +50,26 @@ int CoverageMetrics::one_cell_per_step_ref(int robots) const {
   return (free_cells_ + robots - 1) / robots;
 }
 
+RunSummary coverage_summary(const MissionConfig& mission, int robots, const CoverageMetrics& metrics,
+                            double area_sensed_pct) {
+  RunSummary s;
+  s.scenario = mission.name;
+  s.controller = mission.controller.name;
+  s.robots = robots;
+  s.seed = mission.seed;
+  s.free_cells = metrics.free_cells();
+  s.covered_cells = metrics.covered_cells();
+  s.coverage_pct = s.free_cells ? 100.0 * s.covered_cells / s.free_cells : 100.0;
+  s.recovered_rate_pct = metrics.recovered_rate_pct();
+  s.redundancy = metrics.redundancy();
+  s.area_sensed_pct = area_sensed_pct;
+  s.one_cell_per_step_ref = metrics.one_cell_per_step_ref(s.robots);
+  if (auto full = metrics.steps_to_full_coverage()) {
+    s.steps_to_full_coverage = *full;
+    s.efficiency = *full > 0 ? static_cast<double>(s.one_cell_per_step_ref) / *full : 1.0;
+  }
+  s.full_coverage = metrics.full();
+  return s;
+}
+
 }  // namespace swarm

@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "common/grid.hpp"
+#include "common/mission.hpp"
+#include "common/summary.hpp"
 #include "common/types.hpp"
 
 namespace swarm {
@@ -50,5 +52,11 @@ class CoverageMetrics {
   std::vector<CellIndex> open_step_visits_;
   std::vector<CellIndex> last_step_visits_;
 };
+
+/// A run's summary with what the mission says (name, controller, seed), `robots` and the
+/// coverage metrics of docs/spec.md filled in (`area_sensed_pct`: the area sensed when the
+/// field was covered, or now); the driver adds its own counts.
+RunSummary coverage_summary(const MissionConfig& mission, int robots, const CoverageMetrics& metrics,
+                            double area_sensed_pct);
 
 }  // namespace swarm

@@ -55,23 +55,7 @@ bool Referee::done() const {
 }
 
 RunSummary Referee::summary() const {
-  RunSummary s;
-  s.scenario = mission_.name;
-  s.controller = mission_.controller.name;
-  s.robots = mission_.robots.count;
-  s.seed = mission_.seed;
-  s.free_cells = metrics_.free_cells();
-  s.covered_cells = metrics_.covered_cells();
-  s.coverage_pct = s.free_cells ? 100.0 * s.covered_cells / s.free_cells : 100.0;
-  s.recovered_rate_pct = metrics_.recovered_rate_pct();
-  s.redundancy = metrics_.redundancy();
-  s.area_sensed_pct = area_at_full_pct_.value_or(area_.sensed_pct());
-  s.one_cell_per_step_ref = metrics_.one_cell_per_step_ref(s.robots);
-  if (auto full = metrics_.steps_to_full_coverage()) {
-    s.steps_to_full_coverage = *full;
-    s.efficiency = *full > 0 ? static_cast<double>(s.one_cell_per_step_ref) / *full : 1.0;
-  }
-  s.full_coverage = metrics_.full();
+  RunSummary s = coverage_summary(mission_, mission_.robots.count, metrics_, area_at_full_pct_.value_or(area_.sensed_pct()));
   s.robot_collisions = contacts_.contacts();
   s.collisions = s.robot_collisions;
   s.steps = step_.value_or(0);

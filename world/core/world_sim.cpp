@@ -6,17 +6,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/angles.hpp"
 #include "common/cell_owners.hpp"
 #include "common/trap_quota.hpp"
 
 namespace swarm {
 namespace {
-
-double wrap_angle(double a) {
-  while (a > std::numbers::pi) a -= 2.0 * std::numbers::pi;
-  while (a <= -std::numbers::pi) a += 2.0 * std::numbers::pi;
-  return a;
-}
 
 RangeBearing measure(const Pose2& from, const Vec2& to, int id) {
   const Vec2 d = to - from.position;
@@ -552,23 +547,8 @@ bool WorldSim::done() const {
 }
 
 RunSummary WorldSim::summary() const {
-  RunSummary s;
-  s.scenario = mission_.name;
-  s.controller = mission_.controller.name;
-  s.robots = static_cast<int>(robots_.size());
-  s.seed = mission_.seed;
-  s.free_cells = metrics_.free_cells();
-  s.covered_cells = metrics_.covered_cells();
-  s.coverage_pct = s.free_cells ? 100.0 * s.covered_cells / s.free_cells : 100.0;
-  s.recovered_rate_pct = metrics_.recovered_rate_pct();
-  s.redundancy = metrics_.redundancy();
-  s.area_sensed_pct = area_sensed_at_full_pct_.value_or(area_.sensed_pct());
-  s.one_cell_per_step_ref = metrics_.one_cell_per_step_ref(s.robots);
-  if (auto full = metrics_.steps_to_full_coverage()) {
-    s.steps_to_full_coverage = *full;
-    s.efficiency = *full > 0 ? static_cast<double>(s.one_cell_per_step_ref) / *full : 1.0;
-  }
-  s.full_coverage = metrics_.full();
+  RunSummary s = coverage_summary(mission_, static_cast<int>(robots_.size()), metrics_,
+                                  area_sensed_at_full_pct_.value_or(area_.sensed_pct()));
   s.targets_detected = detections_;
   s.robot_collisions = robot_collisions_;
   s.target_collisions = target_collisions_;
