@@ -128,7 +128,7 @@ TEST(ContactWatch, RobotsOnClocksOutOfPhaseTouchOnlyWhenTheyMeet) {
 }
 
 TEST(ContactWatch, AStandingRobotIsWhereItLastReportedAndAContactCountsOncePerMeeting) {
-  ContactWatch w(2, 0.1);
+  ContactWatch w(2, 0.1, 0.5);
   w.report(0, {0.0, Vec2(0.0, 0.0)});  // then silent: it stands there (a dead robot)
   w.report(1, {0.0, Vec2(1.0, 0.0)});
   w.report(1, {1.0, Vec2(0.05, 0.0)});
@@ -143,13 +143,30 @@ TEST(ContactWatch, AStandingRobotIsWhereItLastReportedAndAContactCountsOncePerMe
   EXPECT_EQ(w.advance(5.0).size(), 1u);  // a second meeting
   EXPECT_EQ(w.contacts(), 2);
   // Before its first report a robot is nowhere; reports out of order are ignored.
-  ContactWatch late(2, 0.1);
+  ContactWatch late(2, 0.1, 0.5);
   late.report(0, {0.0, Vec2(0.0, 0.0)});
   late.report(1, {2.0, Vec2(3.0, 0.0)});
   late.report(1, {1.0, Vec2(0.0, 0.0)});
   EXPECT_TRUE(late.advance(2.0).empty());
   EXPECT_THROW(late.report(2, {3.0, Vec2(0.0, 0.0)}), std::invalid_argument);
   EXPECT_THROW(ContactWatch(2, 0.0), std::invalid_argument);
+  EXPECT_THROW(ContactWatch(2, 0.1, 0.0), std::invalid_argument);
+}
+
+TEST(ContactWatch, AReportStillOnItsWayIsNoRobotStandingStill) {
+  // Robot 0 leaves P = (1, 1) at t = 0 for (3, 1) at t = 1; its report of t = 1 comes only
+  // after a check up to t = 1. Robot 1 reaches P at t = 0.8. Had robot 0 been taken to
+  // stand at P until its report came, they would have touched.
+  ContactWatch w(2, 0.1);
+  w.report(0, {0.0, Vec2(1.0, 1.0)});
+  w.report(1, {0.0, Vec2(1.0, 3.0)});
+  w.report(1, {0.8, Vec2(1.0, 1.0)});
+  w.report(1, {1.0, Vec2(1.0, 1.5)});
+  EXPECT_TRUE(w.advance(1.0).empty());  // robot 0 is known up to t = 0 only
+  w.report(0, {1.0, Vec2(3.0, 1.0)});
+  EXPECT_TRUE(w.advance(1.0).empty());
+  EXPECT_EQ(w.contacts(), 0);
+  EXPECT_GT(w.closest().distance, 0.5);
 }
 
 TEST(Referee, RefusesMissionsItCannotReferee) {

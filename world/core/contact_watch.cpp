@@ -8,9 +8,13 @@
 
 namespace swarm {
 
-ContactWatch::ContactWatch(int robots, double touch) : touch_(touch) {
+ContactWatch::ContactWatch(int robots, double touch, double silent_after_s)
+    : touch_(touch), silent_after_s_(silent_after_s) {
   if (robots < 1) throw std::invalid_argument("contact watch: " + std::to_string(robots) + " robots");
   if (!(touch > 0.0)) throw std::invalid_argument("contact watch: touch distance " + std::to_string(touch) + " m");
+  if (!(silent_after_s > 0.0)) {
+    throw std::invalid_argument("contact watch: silent after " + std::to_string(silent_after_s) + " s");
+  }
   paths_.resize(static_cast<std::size_t>(robots));
 }
 
@@ -39,8 +43,18 @@ bool ContactWatch::position_at(std::size_t i, double t, Vec2& out) const {
   return true;
 }
 
+double ContactWatch::known_until(double until_s) const {
+  double known = until_s;
+  for (const auto& path : paths_) {
+    if (!path.empty() && path.back().t_s >= until_s - silent_after_s_) known = std::min(known, path.back().t_s);
+  }
+  return known;
+}
+
 std::vector<Contact> ContactWatch::advance(double until_s) {
   std::vector<Contact> begun;
+  // A robot's report that is still on its way must not be taken for standing still.
+  until_s = known_until(until_s);
   if (checked_until_ && until_s <= *checked_until_) return begun;
   // The first check starts at the first report anyone made.
   double from = until_s;

@@ -1,9 +1,10 @@
 #pragma once
 /// Contacts of robots that report their true poses on their own clocks (robot bridges,
 /// motion capture): each robot's path is the straight line between two of its stamped
-/// reports, the robot stands at its last report until the next one (a dead robot stays
-/// where it died), and two robots touch when their centres come closer than a distance
-/// at some instant. Checking the instant, not the period, keeps the count true when the
+/// reports, and two robots touch when their centres come closer than a distance at some
+/// instant. Time is checked only as far as every reporting robot's path is known (its
+/// last report); a robot silent for longer than `silent_after_s` stands at its last
+/// report (a dead robot stays where it died) and holds nobody back. Checking the instant, not the period, keeps the count true when the
 /// robots' clocks are out of phase: a robot that crosses where another was a moment ago
 /// touches nothing.
 #include <limits>
@@ -34,16 +35,19 @@ struct Contact {
 class ContactWatch {
  public:
   /// @param touch centre distance (m) under which two robots touch
-  /// @throws std::invalid_argument for robots < 1 or touch <= 0
-  ContactWatch(int robots, double touch);
+  /// @param silent_after_s a robot whose last report is older than this (s, before the
+  ///        time checked up to) has stopped: it stands there
+  /// @throws std::invalid_argument for robots < 1, touch <= 0 or silent_after_s <= 0
+  ContactWatch(int robots, double touch, double silent_after_s = 1.0);
 
   /// Robot `robot` was at `at`. Reports of one robot come in time order; an older one
   /// than its last is ignored (a duplicate, or one overtaken).
   /// @throws std::invalid_argument for a robot out of range
   void report(int robot, const TimedPosition& at);
 
-  /// Checks every pair from the last check up to `until_s` (give reports time to arrive:
-  /// a report older than the last check only shapes the path after it).
+  /// Checks every pair from the last check up to `until_s`, or less: up to the last report
+  /// of every robot that has not stopped (a report older than the last check, which
+  /// came after a robot was taken for stopped, only shapes the path after it).
   /// @return the contacts that began: a pair counts again only after a check in which it
   ///         did not touch
   std::vector<Contact> advance(double until_s);
@@ -56,7 +60,11 @@ class ContactWatch {
   /// Robot `i`'s position at `t`, if it has reported by then (the first report: it exists).
   bool position_at(std::size_t i, double t, Vec2& out) const;
 
+  /// How far every path is known, at most `until_s`.
+  double known_until(double until_s) const;
+
   double touch_;
+  double silent_after_s_;
   std::vector<std::vector<TimedPosition>> paths_;
   std::optional<double> checked_until_;
   std::set<std::pair<int, int>> touching_;
