@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -74,7 +75,14 @@ void RobotBridge::drain() {
       ++stats_.rejected_samples;
       continue;
     }
-    peers_[t.robot_id()] = {Pose2{Vec2(t.x(), t.y()), t.theta()}, Clock::now()};
+    auto& peer = peers_[t.robot_id()];
+    const Vec2 at(t.x(), t.y());
+    const double dt = received.source_time_s - peer.holds_at_s;
+    if (peer.holds_at_s > 0.0 && dt <= 0.0) continue;  // older than the one held
+    peer.velocity = peer.holds_at_s > 0.0 && dt < 1.0 ? Vec2((at - peer.pose.position) / dt) : Vec2(0.0, 0.0);
+    peer.pose = Pose2{at, t.theta()};
+    peer.came = Clock::now();
+    peer.holds_at_s = received.source_time_s;
   }
   for (const auto& received : ticks_.drain()) {
     if (received.sample.phase() <= static_cast<std::uint8_t>(dds::Phase::kAborted)) {
@@ -136,7 +144,11 @@ void RobotBridge::publish_truth(Step step, const Pose2& pose, double ahead_s) {
   }
 }
 
-const std::map<RobotId, std::pair<Pose2, RobotBridge::Clock::time_point>>& RobotBridge::peer_truths() {
+Vec2 RobotBridge::PeerTruth::position_at(double t_s, double horizon_s) const {
+  return pose.position + velocity * std::clamp(t_s - holds_at_s, -horizon_s, horizon_s);
+}
+
+const std::map<RobotId, RobotBridge::PeerTruth>& RobotBridge::peer_truths() {
   drain();
   return peers_;
 }

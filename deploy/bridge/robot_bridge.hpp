@@ -53,7 +53,18 @@ class RobotBridge {
   /// checks contacts at instants of that clock).
   void publish_truth(Step step, const Pose2& pose, double ahead_s = 0.0);
   /// The latest true pose of every other robot that reports one, with when it came.
-  const std::map<RobotId, std::pair<Pose2, Clock::time_point>>& peer_truths();
+  /// Another robot's latest true pose: when it came (steady clock), when it holds (its
+  /// source timestamp, s on the system clock) and its velocity (m/s) from the one before.
+  struct PeerTruth {
+    Pose2 pose;
+    Clock::time_point came;
+    double holds_at_s = 0.0;
+    Vec2 velocity{0.0, 0.0};
+    /// Where it is at `t_s` (system clock): moved on at its velocity for at most
+    /// `horizon_s` past its pose's time (beyond that it stands: it stopped reporting).
+    Vec2 position_at(double t_s, double horizon_s) const;
+  };
+  const std::map<RobotId, PeerTruth>& peer_truths();
   /// The phase of the observer's latest tick (running if none came yet).
   dds::Phase run_phase();
   const BridgeStats& stats() const { return stats_; }
@@ -82,7 +93,7 @@ class RobotBridge {
   bool estop_ = false;
   /// The watchdog holds the robot still now (logged when that changes).
   bool watchdog_holding_ = false;
-  std::map<RobotId, std::pair<Pose2, Clock::time_point>> peers_;
+  std::map<RobotId, PeerTruth> peers_;
   dds::Phase phase_ = dds::Phase::kRunning;
   BridgeStats stats_;
 };

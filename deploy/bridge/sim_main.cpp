@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "common/angles.hpp"
+#include "common/clock_seconds.hpp"
 #include "common/rng.hpp"
 #include "common/stop_on_signal.hpp"
 #include "deploy/bridge/diff_drive.hpp"
@@ -113,9 +114,13 @@ int main(int argc, char** argv) {
       frame.odometry = odometry;
       std::vector<swarm::RobotId> live{robot};
       const auto now = Clock::now();
+      // Range sensing measures where the others are now: their reported poses moved on to
+      // the time of this robot's own pose (the end of this period), since the bridges'
+      // periods run out of phase and a pose a period old is a full step off.
+      const double own_time_s = swarm::system_now_s() + period_s;
       for (const auto& [peer, seen] : bridge.peer_truths()) {
-        if (std::chrono::duration<double>(now - seen.second).count() <= kPeerFreshS) live.push_back(peer);
-        const swarm::Vec2 d = seen.first.position - truth.position;
+        if (std::chrono::duration<double>(now - seen.came).count() <= kPeerFreshS) live.push_back(peer);
+        const swarm::Vec2 d = seen.position_at(own_time_s, 2.0 * period_s) - truth.position;
         const double range = d.norm();
         if (range > mission.proximity_range()) continue;
         frame.neighbours.push_back(swarm::RangeBearing{
