@@ -10,6 +10,7 @@
 #include "agent/agent_node.hpp"
 #include "common/stop_on_signal.hpp"
 #include "idl/proto/mission_options.hpp"
+#include "common/exit_codes.hpp"
 
 
 int main(int argc, char** argv) {
@@ -47,11 +48,11 @@ int main(int argc, char** argv) {
     if (id >= mission.robots.count) {
       spdlog::error("--id {} out of range: the mission has {} robots (ids 0 .. {})", id, mission.robots.count,
                     mission.robots.count - 1);
-      return 2;
+      return swarm::kExitBadInput;
     }
     if (!replica_trace.empty() && !mission.clock.wall()) {
       spdlog::error("--replica-trace is for the wall clock (lockstep replicas agree at every exchange step)");
-      return 2;
+      return swarm::kExitBadInput;
     }
     swarm::dds::quiet_fastdds_log();
     swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
@@ -66,7 +67,7 @@ int main(int argc, char** argv) {
     // the peers see it leave at once rather than when its lease runs out.
     if (stats.robot_lost) return swarm::kExitRobotLost;
     // 0 only when the world ended the run; stopped by a signal before that: 130.
-    if (!stats.run_ended) return 130;
+    if (!stats.run_ended) return swarm::kExitInterrupted;
     // Declared dead while the others go on: leave the way DDS expects (the node's
     // destructor deletes every entity, so Fast DDS closes this process's shared-memory
     // listeners and joins its threads). An abrupt exit here, right after SIGCONT while
@@ -74,15 +75,15 @@ int main(int argc, char** argv) {
     // port's interprocess mutex locked: every peer that then writes to this port blocks
     // for good (Fast DDS 2.9.1, SharedMemGlobal::Port::try_push), and the run stalls.
     if (stats.declared_dead) return swarm::kExitToRejoin;
-    swarm::dds::exit_without_teardown(0);
+    swarm::dds::exit_without_teardown(swarm::kExitOk);
   } catch (const swarm::ScenarioError& e) {
     spdlog::error("{}", e.what());
-    return 2;
+    return swarm::kExitBadInput;
   } catch (const std::invalid_argument& e) {
     spdlog::error("agent {}: {}", id, e.what());
-    return 2;
+    return swarm::kExitBadInput;
   } catch (const std::exception& e) {
     spdlog::error("agent {}: {}", id, e.what());
-    return 1;
+    return swarm::kExitError;
   }
 }

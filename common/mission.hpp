@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "common/exit_codes.hpp"
 #include "common/types.hpp"
 
 namespace swarm {
@@ -277,15 +278,6 @@ struct RestartSpec {
   int step = 1;
 };
 
-/// Exit code of an agent declared dead while its process lived (a stop): a new process
-/// (`swarm_agent --rejoin`) is to take over, with a new participant, and rejoin. (The
-/// resumed participant itself was dropped by its peers meanwhile, and Fast DDS 2.9.1
-/// did not always match it again: one peer in about 15 runs never got its samples.)
-inline constexpr int kExitToRejoin = 75;
-
-/// Exit code of a wall-clock agent whose robot went silent for clock.robot_lost_after_s
-/// (its bridge or computer died): it left the swarm, which takes over; no failed run.
-inline constexpr int kExitRobotLost = 76;
 
 /// K robots that die at steps drawn from the scenario seed (expand_random_failures).
 struct RandomFailuresSpec {

@@ -108,6 +108,9 @@ struct RunSummary {
 
 /// JSON text of a summary (keys of docs/spec.md; not-applicable metrics are null).
 std::string to_json(const RunSummary& s, int indent = 2);
+/// With --progress-lines, swarm_world and swarm_observe end their stdout with this and
+/// the summary's JSON on one line (to_json(s, -1)): the launcher reads it from any host.
+inline constexpr const char* kSummaryLinePrefix = "summary ";
 /// Reads a summary written by to_json.
 /// @throws std::runtime_error naming the first missing or mistyped key.
 RunSummary summary_from_json(const std::string& text);

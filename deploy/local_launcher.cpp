@@ -1,538 +1,378 @@
 #include "deploy/local_launcher.hpp"
 
-#include <fcntl.h>
-#include <poll.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/file.h>
-#include <sys/stat.h>
+#include <spdlog/spdlog.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <spdlog/spdlog.h>
-
-#include <cerrno>
-#include <csignal>
-#include <optional>
-#include <regex>
 #include <chrono>
-#include <cstdlib>
-#include <cstring>
+#include <csignal>
 #include <filesystem>
 #include <set>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "common/clock_seconds.hpp"
-
-extern char** environ;
+#include "common/exit_codes.hpp"
+#include "common/summary.hpp"
+#include "deploy/domain_hygiene.hpp"
+#include "deploy/supervisor.hpp"
 
 namespace swarm {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-struct Child {
-  std::string name;
-  pid_t pid = -1;
-  bool running = true;
-  int status = 0;
-  /// Killed on schedule (--kill): its end is expected.
-  bool killed_on_schedule = false;
-  /// Killed (SIGKILL) by someone else: a robot failure the swarm takes over, not a crash.
-  bool killed_from_outside = false;
-  /// Killed (SIGKILL) on a request of the live view: the same.
-  bool killed_on_request = false;
-  /// Stopped on schedule (--stop), and let go on since.
-  bool stopped = false;
-  bool continued = false;
-  /// A restarted agent (--restart): it must end well even though its robot died once.
-  bool restarted = false;
-  /// An agent that found its robot lost (kExitRobotLost) and left the swarm.
-  bool robot_lost = false;
-  /// Its end is no failure of the run whatever it is.
-  bool end_expected() const {
-    return (killed_on_schedule && !restarted) || killed_from_outside || killed_on_request || robot_lost;
-  }
-};
-
-/// A restarted agent starts once the killed one's participant lease (3 s, deploy/qos)
-/// has run out, so that its peers have let the old writers go; and at most this many
-/// steps before it is back (it waits for its snapshot until then).
+/// A restarted agent starts once the killed one's participant lease (3 s,
+/// deploy/qos) has run out, so that its peers have let the old writers go; and
+/// at most this many steps before it is back (it waits for its snapshot until
+/// then).
 constexpr auto kRestartAfterKill = std::chrono::milliseconds(3500);
 constexpr Step kRestartLeadSteps = 100;
 
-/// SIGCONT for a child stopped on schedule.
-void go_on(Child& c, Step world_step) {
-  if (!c.stopped || c.continued) return;
-  c.continued = true;
-  if (c.running) kill(c.pid, SIGCONT);
-  spdlog::info("let {} (pid {}) go on at step {}", c.name, c.pid, world_step);
-}
-
-/// Starts `argv` with stdout to `stdout_fd` (-1: inherited). @throws std::runtime_error.
-pid_t spawn(const std::vector<std::string>& argv, int stdout_fd) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  if (stdout_fd >= 0) posix_spawn_file_actions_adddup2(&actions, stdout_fd, STDOUT_FILENO);
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, args[0], &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
-  return pid;
-}
-
-std::string describe_status(int status) {
-  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return std::string("signal ") + strsignal(WTERMSIG(status));
-  return "status " + std::to_string(status);
-}
-
-/// Reaps exited children without blocking.
-void reap(std::vector<Child>& children) {
-  for (auto& c : children) {
-    if (!c.running) continue;
-    int status = 0;
-    const pid_t r = waitpid(c.pid, &status, WNOHANG);
-    if (r == c.pid || (r < 0 && errno == ECHILD)) {
-      c.running = false;
-      c.status = status;
-    }
-  }
-}
-
-bool any_running(const std::vector<Child>& children) {
-  for (const auto& c : children) {
-    if (c.running) return true;
-  }
-  return false;
-}
-
-/// SIGTERM, then SIGKILL after `grace`, and reap.
-void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
-  for (auto& c : children) {
-    if (!c.running) continue;
-    kill(c.pid, SIGTERM);
-    kill(c.pid, SIGCONT);  // a child stopped on schedule acts on SIGTERM only once it goes on
-  }
-  const auto deadline = Clock::now() + grace;
-  while (any_running(children) && Clock::now() < deadline) {
-    reap(children);
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  for (auto& c : children) {
-    if (!c.running) continue;
-    kill(c.pid, SIGKILL);
-    waitpid(c.pid, &c.status, 0);
-    c.running = false;
-  }
-}
-
-/// SIGKILLs the world and starts it again with `--resume checkpoint`, its progress on a
-/// new pipe whose read end replaces `progress_fd`. @throws std::runtime_error.
-void restart_world(Child& world, int& progress_fd, const std::string& checkpoint, std::vector<std::string> args,
-                   const std::string& summary_path) {
-  kill(world.pid, SIGKILL);
-  waitpid(world.pid, &world.status, 0);
-  int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-  close(progress_fd);
-  progress_fd = fds[0];
-  args.insert(args.end(), {"--progress-lines", "--summary-json", summary_path, "--resume", checkpoint});
-  world.pid = spawn(args, fds[1]);
-  close(fds[1]);
-  world.running = true;
-  world.status = 0;
-}
-
-/// The robots the world's summary at `path` lists as dead (killed, stopped or lost) and
-/// not back;
-/// none if it wrote no summary.
-std::set<int> robots_declared_dead(const std::string& path) {
+/// The robots `summary` lists as dead (killed, stopped or lost) and not back.
+std::set<int> robots_declared_dead(const std::optional<std::string> &summary_json) {
   std::set<int> dead;
-  std::ifstream in(path);
-  if (!in) return dead;
-  std::ostringstream text;
-  text << in.rdbuf();
+  if (!summary_json) return dead;
   try {
-    const RunSummary s = summary_from_json(text.str());
-    for (const auto& f : s.failures) {
+    const RunSummary s = summary_from_json(*summary_json);
+    for (const auto &f : s.failures) {
       // One that came back (a new incarnation) must end well like any other.
       if (declares_dead(f.kind) && s.rejoins.count(f.robot) == 0) dead.insert(f.robot);
     }
-  } catch (const std::exception& e) {
+  } catch (const std::exception &e) {
     spdlog::warn("the world's summary cannot be read: {}", e.what());
   }
   return dead;
 }
 
-/// Parses the world's "progress STEP PCT LIVE" lines out of `buffer`.
-void parse_progress(std::string& buffer, const ProgressFn& progress) {
-  std::size_t nl;
-  while ((nl = buffer.find('\n')) != std::string::npos) {
-    std::istringstream line(buffer.substr(0, nl));
-    buffer.erase(0, nl + 1);
-    std::string word;
-    Step k = 0;
-    double pct = 0.0;
-    int live = 0;
-    if (line >> word >> k >> pct >> live && word == "progress" && progress) progress(k, pct, live);
-  }
-}
-
-}  // namespace
-
-namespace {
-
-bool any_segment_file() {
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator("/dev/shm", ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("fastrtps_", 0) == 0 && name.rfind("fastrtps_port", 0) != 0) return true;
-  }
-  return false;
-}
-
-}  // namespace
-
-void clean_dead_shared_memory(int domain) {
-  // Segments (and their locks) of dead participants: Fast DDS's own tool (fastdds-tools).
-  // Once (in ctest, not reproduced since) a segment of a just-stopped child was left
-  // behind, so a second pass follows when segment files remain.
-  for (int pass = 0; pass < 2; ++pass) {
-    if (pass > 0) {
-      if (!any_segment_file()) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    }
-    if (std::system("fastdds shm clean > /dev/null 2>&1") != 0) spdlog::debug("'fastdds shm clean' failed");
-  }
-  // Port files of this domain that no live process holds: a port is in use while some
-  // process holds the flock of its "_el" file (Fast DDS's RobustExclusiveLock). The tool
-  // above leaves port files whose processes were killed before they made that file.
-  const int first = 7400 + 250 * domain;
-  const std::regex port_file(R"(^(sem\.)?fastrtps_port(\d+)(_el|_mutex)?$)");
-  std::set<int> ports;
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator("/dev/shm", ec)) {
-    std::smatch m;
-    const std::string name = entry.path().filename().string();
-    if (!std::regex_match(name, m, port_file)) continue;
-    const int port = std::stoi(m[2].str());
-    if (port >= first && port < first + 250) ports.insert(port);
-  }
-  for (int port : ports) {
-    const std::string base = "/dev/shm/fastrtps_port" + std::to_string(port);
-    const int lock = open((base + "_el").c_str(), O_RDWR | O_CLOEXEC);
-    if (lock >= 0 && flock(lock, LOCK_EX | LOCK_NB) != 0) {
-      close(lock);  // held by a live participant
-      continue;
-    }
-    for (const std::string& f : {base, base + "_el", "/dev/shm/sem.fastrtps_port" + std::to_string(port) + "_mutex"}) {
-      std::filesystem::remove(f, ec);
-    }
-    if (lock >= 0) close(lock);
-  }
-}
-
-namespace {
-
-/// Holds an exclusive lock on a DDS domain for this host's swarm_launch runs.
-class DomainLock {
+/// One run of a plan: its processes, the schedule of failures acted on them,
+/// and the verdict. Each failure action acts on the process of a role, not on
+/// an index.
+class MissionRun {
  public:
-  explicit DomainLock(int domain) {
-    const std::string path = (std::filesystem::temp_directory_path() / ("swarm-bc-domain-" + std::to_string(domain) + ".lock")).string();
-    fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0 || flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      if (fd_ >= 0) close(fd_);
-      fd_ = -1;
-      throw std::runtime_error("DDS domain " + std::to_string(domain) +
-                               " is in use by another swarm_launch on this host; pick another with --domain");
-    }
-  }
-  ~DomainLock() {
-    if (fd_ >= 0) close(fd_);
-  }
-  DomainLock(const DomainLock&) = delete;
-  DomainLock& operator=(const DomainLock&) = delete;
+  MissionRun(const LocalLaunchPlan &plan, const ProgressFn &progress, LocalLaunchResult &result)
+      : plan_(plan),
+        progress_(progress),
+        result_(result),
+        supervisor_([this](Process &p, const std::string &line) { on_stdout_line(p, line); }),
+        checkpoint_path_(
+            (std::filesystem::temp_directory_path() / ("swarm_launch_" + std::to_string(getpid()) + "_world.ckpt"))
+                .string()) {}
+  ~MissionRun() { std::filesystem::remove(checkpoint_path_); }
+  MissionRun(const MissionRun &) = delete;
+  MissionRun &operator=(const MissionRun &) = delete;
+
+  /// @throws std::runtime_error if a process cannot be started.
+  void start();
+  void run(const std::atomic<bool> &interrupt);
+  /// Stops what still runs and gives the verdict on every process's end.
+  void finish();
 
  private:
-  int fd_ = -1;
+  Role world_role() const { return plan_.bridges ? Role::observer() : Role::world(); }
+  HostAccess host_for(const Role &role) const;
+  std::vector<std::string> command(const Role &role, const char *binary) const;
+  std::string stats_file(const std::string &name) const;
+  void start_world(bool resume);
+  void start_agent(int robot, bool rejoin);
+  void on_stdout_line(Process &p, const std::string &line);
+
+  void act_on_schedule();
+  void restart_agents();
+  void restart_world_if_due();
+  /// The verdict on processes that ended: @returns false when the run is over.
+  bool check_ended();
+
+  const LocalLaunchPlan &plan_;
+  const ProgressFn &progress_;
+  LocalLaunchResult &result_;
+  Supervisor supervisor_;
+  std::string checkpoint_path_;
+  Step world_step_ = 0;
+  int restarted_agents_ = 0;
 };
+
+HostAccess MissionRun::host_for(const Role &role) const {
+  if (plan_.host_for) return plan_.host_for(role);
+  HostAccess local;
+  local.bin_dir = plan_.bin_dir;
+  return local;
+}
+
+std::string MissionRun::stats_file(const std::string &name) const {
+  return (std::filesystem::path(plan_.stats_dir) / (name + ".json")).string();
+}
+
+std::vector<std::string> MissionRun::command(const Role &role, const char *binary) const {
+  const HostAccess host = host_for(role);
+  std::vector<std::string> a{(std::filesystem::path(host.bin_dir) / binary).string()};
+  a.insert(a.end(), plan_.mission_args.begin(), plan_.mission_args.end());
+  a.insert(a.end(), plan_.child_args.begin(), plan_.child_args.end());
+  a.insert(a.end(), host.extra_args.begin(), host.extra_args.end());
+  return a;
+}
+
+void MissionRun::start_world(bool resume) {
+  const Role role = world_role();
+  auto args = command(role, plan_.bridges ? "swarm_observe" : "swarm_world");
+  args.insert(args.end(), plan_.world_args.begin(), plan_.world_args.end());
+  args.push_back("--progress-lines");
+  if (plan_.kill_world_at && !resume) args.insert(args.end(), {"--checkpoint", checkpoint_path_});
+  if (resume) args.insert(args.end(), {"--resume", checkpoint_path_});
+  if (!plan_.stats_dir.empty()) args.insert(args.end(), {"--stats-json", stats_file("world")});
+  result_.world_pid = supervisor_.start(role, host_for(role), args, true).pid();
+}
+
+void MissionRun::start_agent(int robot, bool rejoin) {
+  const Role role = Role::agent(robot);
+  auto args = command(role, "swarm_agent");
+  args.insert(args.end(), {"--id", std::to_string(robot)});
+  if (rejoin) args.push_back("--rejoin");
+  if (!plan_.stats_dir.empty()) {
+    const std::string name = "agent_" + std::to_string(robot);
+    args.insert(args.end(),
+                {"--stats-json", stats_file(rejoin ? name + "_" + std::to_string(++restarted_agents_) : name)});
+  }
+  if (!plan_.replica_trace_dir.empty() && !rejoin) {
+    args.insert(
+        args.end(),
+        {"--replica-trace",
+         (std::filesystem::path(plan_.replica_trace_dir) / ("agent_" + std::to_string(robot) + ".jsonl")).string()});
+  }
+  Process &p = supervisor_.start(role, host_for(role), args, false);
+  if (rejoin) {
+    p.fate.restarted = true;
+    result_.restarted_pids[robot] = p.pid();
+  } else {
+    result_.agent_pids.push_back(p.pid());
+  }
+  spdlog::debug("started {}", p.label());
+}
+
+void MissionRun::on_stdout_line(Process &, const std::string &line) {
+  if (line.rfind(kSummaryLinePrefix, 0) == 0) {
+    result_.summary_json = line.substr(std::string(kSummaryLinePrefix).size());
+    return;
+  }
+  std::istringstream in(line);
+  std::string word;
+  Step k = 0;
+  double pct = 0.0;
+  int live = 0;
+  if (in >> word >> k >> pct >> live && word == "progress") {
+    world_step_ = k;
+    if (progress_) progress_(k, pct, live);
+  }
+}
+
+void MissionRun::start() {
+  start_world(false);
+  for (int i = 0; i < plan_.robots; ++i) start_agent(i, false);
+  for (int i = 0; plan_.bridges && i < plan_.robots; ++i) {
+    const Role role = Role::bridge(i);
+    auto args = command(role, "swarm_bridge_sim");
+    args.insert(args.end(), {"--id", std::to_string(i)});
+    result_.bridge_pids.push_back(supervisor_.start(role, host_for(role), args, false).pid());
+  }
+}
+
+/// SIGCONT for a process stopped on schedule.
+void go_on(Process &p, Step world_step) {
+  if (!p.fate.stopped || p.fate.continued) return;
+  p.fate.continued = true;
+  p.signal(SIGCONT);
+  spdlog::info("let {} go on at step {}", p.label(), world_step);
+}
+
+void MissionRun::act_on_schedule() {
+  for (const auto &f : plan_.kills) {
+    if (!f.declares_dead()) continue;  // hardware failures: the world simulates them
+    Process *p = supervisor_.find(Role::agent(f.robot));
+    if (p == nullptr || world_step_ < static_cast<Step>(f.step)) continue;
+    if (f.kind == FailureSpec::Kind::kStop) {
+      if (!p->fate.stopped) {
+        p->fate.stopped = true;
+        p->signal(SIGSTOP);
+        spdlog::info("stopped {} at step {} as scheduled", p->label(), world_step_);
+      }
+      if (world_step_ >= static_cast<Step>(f.step + f.stop_steps)) go_on(*p, world_step_);
+      continue;
+    }
+    if (p->fate.killed_on_schedule) continue;
+    p->fate.killed_on_schedule = true;
+    if (p->signal(SIGKILL)) result_.killed_at_s[f.robot] = steady_now_s();
+    spdlog::info("killed {} at step {} as scheduled", p->label(), world_step_);
+  }
+  for (const auto &[robot, step] : plan_.bridge_kills) {
+    Process *p = supervisor_.find(Role::bridge(robot));
+    if (p == nullptr || world_step_ < step || p->fate.killed_on_schedule) continue;
+    p->fate.killed_on_schedule = true;
+    if (p->signal(SIGKILL)) result_.bridge_killed_at_s[robot] = steady_now_s();
+    spdlog::info("killed {} at step {} as scheduled: the robot dies", p->label(), world_step_);
+  }
+  if (!plan_.take_kill_requests) return;
+  for (int robot : plan_.take_kill_requests()) {
+    Process *p = supervisor_.find(Role::agent(robot));
+    if (p == nullptr || !p->running() || p->fate.end_expected()) continue;
+    p->fate.killed_on_request = true;
+    p->signal(SIGKILL);
+    result_.killed_at_s[robot] = steady_now_s();
+    spdlog::info("killed {} at step {} on request (live view)", p->label(), world_step_);
+  }
+}
+
+void MissionRun::restart_agents() {
+  for (const auto &r : plan_.restarts) {
+    Process *p = supervisor_.find(Role::agent(r.robot));
+    const auto killed = result_.killed_at_s.find(r.robot);
+    if (p == nullptr || !p->fate.killed_on_schedule || p->running() || p->fate.restarted ||
+        killed == result_.killed_at_s.end() || world_step_ + kRestartLeadSteps + 1 < static_cast<Step>(r.step)) {
+      continue;
+    }
+    if (steady_now_s() - killed->second < std::chrono::duration<double>(kRestartAfterKill).count()) continue;
+    start_agent(r.robot, true);
+    p = supervisor_.find(Role::agent(r.robot));
+    p->fate.killed_on_schedule = true;  // its kill is done
+    spdlog::info("restarted {} at step {} (back from step {})", p->label(), world_step_, r.step);
+  }
+}
+
+void MissionRun::restart_world_if_due() {
+  Process *world = supervisor_.find(Role::world());
+  if (!plan_.kill_world_at || !result_.world_restarts.empty() || world_step_ < *plan_.kill_world_at ||
+      world == nullptr || !world->running()) {
+    return;
+  }
+  world->signal(SIGKILL);
+  world->wait_exit();
+  start_world(true);
+  result_.world_restarts.push_back(world_step_);
+  spdlog::info(
+      "killed swarm_world at step {} as scheduled; restarted it from "
+      "its checkpoint as {}",
+      world_step_, supervisor_.find(Role::world())->label());
+}
+
+bool MissionRun::check_ended() {
+  supervisor_.reap();
+  const Process *world = supervisor_.find(world_role());
+  if (world == nullptr || !world->running()) return false;  // the world ended the run
+  for (auto &owned : supervisor_.processes()) {
+    Process &p = *owned;
+    if (p.running() || p.role() == world_role() || p.fate.end_expected()) continue;
+    if (p.killed_by(SIGKILL)) {
+      p.fate.killed_from_outside = true;
+      spdlog::warn(
+          "{} was killed (SIGKILL) at step {}, not by this launcher: "
+          "the world declares it lost once its "
+          "lease expires, and the others take over",
+          p.label(), world_step_);
+      continue;
+    }
+    const bool agent = p.role().kind == Role::Kind::kAgent;
+    // Declared dead while its process lived: a new process rejoins in its
+    // place.
+    if (agent && p.exited_with(kExitToRejoin)) {
+      const int robot = p.role().index;
+      start_agent(robot, true);  // replaces p
+      spdlog::info("swarm_agent {} was declared dead; started {} to rejoin at step {}", robot,
+                   supervisor_.find(Role::agent(robot))->label(), world_step_);
+      return true;  // the list changed: look again next round
+    }
+    // An agent whose robot died (its bridge) leaves the swarm; the others take
+    // over.
+    if (agent && p.exited_with(kExitRobotLost)) {
+      p.fate.robot_lost = true;
+      spdlog::info("{} found its robot lost and left the swarm at step {}", p.label(), world_step_);
+      continue;
+    }
+    // An agent ends with 0 once it read the end of the run, maybe before the
+    // world exits.
+    if (!p.exited_with(kExitOk)) {
+      result_.failure = p.label() + " ended before the world: " + describe_status(p.status());
+      return false;
+    }
+  }
+  return true;
+}
+
+void MissionRun::run(const std::atomic<bool> &interrupt) {
+  const auto deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(plan_.timeout_s));
+  while (result_.failure.empty()) {
+    supervisor_.pump(std::chrono::milliseconds(100));
+    act_on_schedule();
+    restart_agents();
+    restart_world_if_due();
+    if (!check_ended() || !result_.failure.empty()) break;
+    if (interrupt) {
+      result_.interrupted = true;
+      result_.failure = "interrupted";
+    } else if (Clock::now() > deadline) {
+      result_.failure = "timed out after " + std::to_string(plan_.timeout_s) + " s";
+    }
+  }
+}
+
+void MissionRun::finish() {
+  const Process *world = supervisor_.find(world_role());
+  if (world != nullptr && !world->running()) {
+    const int status = world->status();
+    result_.world_exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (result_.failure.empty() &&
+        !(result_.world_exit_code == kExitOk || result_.world_exit_code == kExitIncomplete)) {
+      result_.failure = world->label() + " ended with " + describe_status(status);
+    }
+    // The agents end on their own once they read the end of the run (a stopped
+    // one, once it goes on and reads that it was declared dead).
+    for (auto &p : supervisor_.processes()) go_on(*p, world_step_);
+    supervisor_.await_end(std::chrono::seconds(5));
+  }
+  supervisor_.stop_all(std::chrono::milliseconds(5000));
+  const std::set<int> dead = robots_declared_dead(result_.summary_json);
+  for (const auto &owned : supervisor_.processes()) {
+    const Process &p = *owned;
+    if (!result_.failure.empty()) break;
+    if (p.role() == world_role()) continue;
+    // A robot the world declared dead may end any way (one stopped by hand and
+    // left stopped gets SIGTERM from stop_all): its end is no failure of the
+    // run.
+    const bool may_end_any_way = p.role().kind == Role::Kind::kAgent && dead.count(p.role().index) > 0;
+    if (!p.fate.end_expected() && !may_end_any_way && !p.exited_with(kExitOk)) {
+      result_.failure = p.label() + " ended with " + describe_status(p.status());
+    }
+  }
+  if (result_.failure.empty() && !result_.summary_json) {
+    result_.failure = world_role().name() + " wrote no summary";
+  }
+}
 
 }  // namespace
 
-LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& progress,
-                               const std::atomic<bool>& interrupt) {
+LocalLaunchResult launch_local(const LocalLaunchPlan &plan, const ProgressFn &progress,
+                               const std::atomic<bool> &interrupt) {
   LocalLaunchResult result;
-  std::signal(SIGCHLD, SIG_DFL);  // an inherited SIG_IGN would make waitpid lose the children
+  std::signal(SIGCHLD,
+              SIG_DFL);  // an inherited SIG_IGN would make waitpid lose the children
   std::optional<DomainLock> domain_lock;
   try {
     domain_lock.emplace(plan.domain);
-  } catch (const std::exception& e) {
+  } catch (const std::exception &e) {
     result.failure = e.what();
     return result;
   }
-  const auto summary_path = std::filesystem::temp_directory_path() /
-                            ("swarm_launch_" + std::to_string(getpid()) + "_summary.json");
-  std::filesystem::remove(summary_path);
-  const auto checkpoint_path = std::filesystem::temp_directory_path() /
-                               ("swarm_launch_" + std::to_string(getpid()) + "_world.ckpt");
-
-  int pipe_fds[2];
-  if (pipe2(pipe_fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-
-  std::vector<Child> children;
-  int restarted_agents = 0;
-  auto stats_file = [&plan](const std::string& name) {
-    return (std::filesystem::path(plan.stats_dir) / (name + ".json")).string();
-  };
-  auto args_for = [&](const std::string& binary) {
-    std::vector<std::string> a{(std::filesystem::path(plan.bin_dir) / binary).string()};
-    a.insert(a.end(), plan.mission_args.begin(), plan.mission_args.end());
-    a.insert(a.end(), plan.child_args.begin(), plan.child_args.end());
-    return a;
-  };
-  // A new process for robot `robot`, to rejoin (swarm_agent --rejoin), in `c`.
-  // @returns false (and the failure set) if it cannot be started.
-  auto start_rejoining = [&](Child& c, int robot, const char* why) {
-    auto agent_args = args_for("swarm_agent");
-    agent_args.insert(agent_args.end(), {"--id", std::to_string(robot), "--rejoin"});
-    if (!plan.stats_dir.empty()) {
-      agent_args.insert(agent_args.end(), {"--stats-json", stats_file("agent_" + std::to_string(robot) + "_" +
-                                                                      std::to_string(++restarted_agents))});
-    }
+  {
+    MissionRun run(plan, progress, result);
     try {
-      c = Child{"swarm_agent " + std::to_string(robot) + " (" + why + ")", spawn(agent_args, -1)};
-    } catch (const std::exception& e) {
-      result.failure = std::string("restarting an agent: ") + e.what();
-      return false;
+      run.start();
+      run.run(interrupt);
+    } catch (const std::exception &e) {
+      result.failure = e.what();
     }
-    c.restarted = true;
-    result.restarted_pids[robot] = c.pid;
-    return true;
-  };
-  try {
-    const char* world_binary = plan.bridges ? "swarm_observe" : "swarm_world";
-    auto world_args = args_for(world_binary);
-    world_args.insert(world_args.end(), plan.world_args.begin(), plan.world_args.end());
-    world_args.insert(world_args.end(), {"--progress-lines", "--summary-json", summary_path.string()});
-    if (plan.kill_world_at) world_args.insert(world_args.end(), {"--checkpoint", checkpoint_path.string()});
-    if (!plan.stats_dir.empty()) world_args.insert(world_args.end(), {"--stats-json", stats_file("world")});
-    children.push_back(Child{world_binary, spawn(world_args, pipe_fds[1])});
-    result.world_pid = children.back().pid;
-    for (int i = 0; i < plan.robots; ++i) {
-      auto agent_args = args_for("swarm_agent");
-      agent_args.insert(agent_args.end(), {"--id", std::to_string(i)});
-      if (!plan.stats_dir.empty()) agent_args.insert(agent_args.end(), {"--stats-json", stats_file("agent_" + std::to_string(i))});
-      if (!plan.replica_trace_dir.empty()) {
-        agent_args.insert(agent_args.end(),
-                          {"--replica-trace", (std::filesystem::path(plan.replica_trace_dir) /
-                                               ("agent_" + std::to_string(i) + ".jsonl")).string()});
-      }
-      children.push_back(Child{"swarm_agent " + std::to_string(i), spawn(agent_args, -1)});
-      result.agent_pids.push_back(children.back().pid);
-      spdlog::debug("started swarm_agent {} as pid {}", i, children.back().pid);
-    }
-    // Bridges after the agents: children[1 + i] stays robot i's agent.
-    for (int i = 0; plan.bridges && i < plan.robots; ++i) {
-      auto bridge_args = args_for("swarm_bridge_sim");
-      bridge_args.insert(bridge_args.end(), {"--id", std::to_string(i)});
-      children.push_back(Child{"swarm_bridge_sim " + std::to_string(i), spawn(bridge_args, -1)});
-      result.bridge_pids.push_back(children.back().pid);
-    }
-  } catch (const std::exception& e) {
-    close(pipe_fds[0]);
-    close(pipe_fds[1]);
-    stop_all(children, std::chrono::milliseconds(2000));
-    clean_dead_shared_memory(plan.domain);
-    result.failure = e.what();
-    return result;
-  }
-  close(pipe_fds[1]);
-
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                           std::chrono::duration<double>(plan.timeout_s));
-  std::string buffer;
-  bool world_open = true;
-  Step world_step = 0;
-  while (result.failure.empty()) {
-    if (world_open) {
-      pollfd p{pipe_fds[0], POLLIN, 0};
-      if (poll(&p, 1, 100) > 0) {
-        char chunk[4096];
-        const ssize_t n = read(pipe_fds[0], chunk, sizeof chunk);
-        if (n > 0) {
-          buffer.append(chunk, static_cast<std::size_t>(n));
-          parse_progress(buffer, [&](Step k, double pct, int live) {
-            world_step = k;
-            if (progress) progress(k, pct, live);
-          });
-        } else if (n == 0) {
-          world_open = false;
-        }
-      }
-    } else {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    for (const auto& f : plan.kills) {
-      if (!f.declares_dead()) continue;  // hardware failures: the world simulates them
-      Child& c = children[static_cast<std::size_t>(f.robot) + 1];
-      if (f.kind == FailureSpec::Kind::kStop) {
-        if (world_step >= static_cast<Step>(f.step) && !c.stopped) {
-          c.stopped = true;
-          if (c.running) kill(c.pid, SIGSTOP);
-          spdlog::info("stopped {} (pid {}) at step {} as scheduled", c.name, c.pid, world_step);
-        }
-        if (world_step >= static_cast<Step>(f.step + f.stop_steps)) go_on(c, world_step);
-        continue;
-      }
-      if (world_step >= static_cast<Step>(f.step) && !c.killed_on_schedule) {
-        c.killed_on_schedule = true;
-        if (c.running) {
-          kill(c.pid, SIGKILL);
-          result.killed_at_s[f.robot] = steady_now_s();
-        }
-        spdlog::info("killed {} (pid {}) at step {} as scheduled", c.name, c.pid, world_step);
-      }
-    }
-    for (const auto& [robot, step] : plan.bridge_kills) {
-      Child& c = children[static_cast<std::size_t>(plan.robots + robot) + 1];
-      if (world_step < step || c.killed_on_schedule) continue;
-      c.killed_on_schedule = true;
-      if (c.running) {
-        kill(c.pid, SIGKILL);
-        result.bridge_killed_at_s[robot] = steady_now_s();
-      }
-      spdlog::info("killed {} (pid {}) at step {} as scheduled: the robot dies", c.name, c.pid, world_step);
-    }
-    if (plan.take_kill_requests) {
-      for (int robot : plan.take_kill_requests()) {
-        if (robot < 0 || robot >= plan.robots) continue;
-        Child& c = children[static_cast<std::size_t>(robot) + 1];
-        if (!c.running || c.end_expected()) continue;
-        c.killed_on_request = true;
-        kill(c.pid, SIGKILL);
-        result.killed_at_s[robot] = steady_now_s();
-        spdlog::info("killed {} (pid {}) at step {} on request (live view)", c.name, c.pid, world_step);
-      }
-    }
-    for (const auto& r : plan.restarts) {
-      Child& c = children[static_cast<std::size_t>(r.robot) + 1];
-      const auto killed = result.killed_at_s.find(r.robot);
-      if (!c.killed_on_schedule || c.running || c.restarted || killed == result.killed_at_s.end() ||
-          world_step + kRestartLeadSteps + 1 < static_cast<Step>(r.step)) {
-        continue;
-      }
-      const double now = steady_now_s();
-      if (now - killed->second < std::chrono::duration<double>(kRestartAfterKill).count()) continue;
-      if (!start_rejoining(c, r.robot, "restarted")) break;
-      c.killed_on_schedule = true;  // its kill is done
-      spdlog::info("restarted swarm_agent {} as pid {} at step {} (back from step {})", r.robot, c.pid, world_step,
-                   r.step);
-    }
-    if (!result.failure.empty()) break;
-    if (plan.kill_world_at && result.world_restarts.empty() && world_step >= *plan.kill_world_at &&
-        children[0].running) {
-      try {
-        auto world_args = args_for("swarm_world");
-        world_args.insert(world_args.end(), plan.world_args.begin(), plan.world_args.end());
-        if (!plan.stats_dir.empty()) world_args.insert(world_args.end(), {"--stats-json", stats_file("world")});
-        restart_world(children[0], pipe_fds[0], checkpoint_path.string(), world_args, summary_path.string());
-        result.world_restarts.push_back(world_step);
-        result.world_pid = children[0].pid;
-        world_open = true;
-        buffer.clear();
-        spdlog::info("killed swarm_world at step {} as scheduled; restarted it from its checkpoint as pid {}",
-                     world_step, children[0].pid);
-      } catch (const std::exception& e) {
-        result.failure = std::string("restarting swarm_world: ") + e.what();
-        break;
-      }
-    }
-    reap(children);
-    if (!children[0].running) break;  // the world ended the run
-    for (std::size_t i = 1; i < children.size(); ++i) {
-      auto& c = children[i];
-      if (!c.running && !c.end_expected() && WIFSIGNALED(c.status) && WTERMSIG(c.status) == SIGKILL) {
-        c.killed_from_outside = true;
-        spdlog::warn("{} (pid {}) was killed (SIGKILL) at step {}, not by this launcher: the world declares it "
-                     "lost once its lease expires, and the others take over",
-                     c.name, c.pid, world_step);
-      }
-      // Declared dead while its process lived: a new process rejoins in its place.
-      const bool agent = i <= static_cast<std::size_t>(plan.robots);
-      if (agent && !c.running && !c.end_expected() && WIFEXITED(c.status) && WEXITSTATUS(c.status) == kExitToRejoin) {
-        if (!start_rejoining(c, static_cast<int>(i) - 1, "rejoining")) break;
-        spdlog::info("swarm_agent {} was declared dead; started pid {} to rejoin at step {}", i - 1, c.pid, world_step);
-        continue;
-      }
-      // An agent whose robot died (its bridge) leaves the swarm; the others take over.
-      if (agent && !c.running && !c.end_expected() && WIFEXITED(c.status) && WEXITSTATUS(c.status) == kExitRobotLost) {
-        c.robot_lost = true;
-        spdlog::info("{} (pid {}) found its robot lost and left the swarm at step {}", c.name, c.pid, world_step);
-        continue;
-      }
-      // An agent ends with 0 once it read the end of the run, maybe before the world exits.
-      if (!c.running && !c.end_expected() && !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) {
-        result.failure = c.name + " (pid " + std::to_string(c.pid) + ") ended before the world: " +
-                         describe_status(c.status);
-        break;
-      }
-    }
-    if (!result.failure.empty()) break;
-    if (interrupt) {
-      result.interrupted = true;
-      result.failure = "interrupted";
-    } else if (Clock::now() > deadline) {
-      result.failure = "timed out after " + std::to_string(plan.timeout_s) + " s";
-    }
-  }
-  if (!children[0].running) {
-    const int status = children[0].status;
-    result.world_exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    if (result.failure.empty() && !(result.world_exit_code == 0 || result.world_exit_code == 3)) {
-      result.failure = "swarm_world ended with " + describe_status(status);
-    }
-    // The agents end on their own once they read the end of the run (a stopped one, once
-    // it goes on and reads that it was declared dead).
-    for (auto& c : children) go_on(c, world_step);
-    const auto agents_deadline = Clock::now() + std::chrono::seconds(5);
-    while (any_running(children) && Clock::now() < agents_deadline) {
-      reap(children);
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  }
-  stop_all(children, std::chrono::milliseconds(5000));
-  close(pipe_fds[0]);  // only now: a world still running must not die of SIGPIPE
-  const std::set<int> dead = robots_declared_dead(summary_path.string());
-  for (std::size_t i = 1; i < children.size() && result.failure.empty(); ++i) {
-    const int status = children[i].status;
-    // A robot the world declared dead may end any way (one stopped by hand and left
-    // stopped gets SIGTERM from stop_all): its end is no failure of the run.
-    const bool may_end_any_way = i <= static_cast<std::size_t>(plan.robots) && dead.count(static_cast<int>(i) - 1) > 0;
-    if (!children[i].end_expected() && !may_end_any_way &&
-        !(WIFEXITED(status) && WEXITSTATUS(status) == 0)) {
-      result.failure = children[i].name + " (pid " + std::to_string(children[i].pid) + ") ended with " +
-                       describe_status(status);
-    }
+    run.finish();
   }
   clean_dead_shared_memory(plan.domain);
-  std::filesystem::remove(checkpoint_path);
-
-  if (std::ifstream in(summary_path); in) {
-    std::ostringstream text;
-    text << in.rdbuf();
-    result.summary_json = text.str();
-  }
-  std::filesystem::remove(summary_path);
-  if (result.failure.empty() && !result.summary_json) {
-    result.failure = std::string(plan.bridges ? "swarm_observe" : "swarm_world") + " wrote no summary";
-  }
   return result;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-/// Runs a mission as separate processes on this host: one swarm_world (or, with robot
+/// Runs a mission as separate processes, on this host or on the hosts of a manifest: one swarm_world (or, with robot
 /// bridges, swarm_observe and N swarm_bridge_sim) and N swarm_agent children, their progress read from the world, the summary collected from its JSON.
 /// Every child is stopped and the shared-memory files of dead participants removed at
 /// the end, on failure and on interruption.
@@ -15,12 +15,16 @@
 #include "common/mission.hpp"
 
 #include "deploy/inproc_driver.hpp"
+#include "deploy/process.hpp"
 
 namespace swarm {
 
 struct LocalLaunchPlan {
-  /// Folder holding swarm_world and swarm_agent.
+  /// Folder holding swarm_world and swarm_agent (on this host).
   std::string bin_dir;
+  /// Where each process runs (a host of the manifest, swarm_launch --hosts); unset:
+  /// all on this host, from bin_dir.
+  std::function<HostAccess(const Role&)> host_for;
   /// Mission arguments every child gets (--scenario, --robots, --seed, ...).
   std::vector<std::string> mission_args;
   int robots = 0;
@@ -84,10 +88,5 @@ struct LocalLaunchResult {
 /// Runs the plan to its end. `interrupt` may be set from a signal handler.
 LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& progress,
                                const std::atomic<bool>& interrupt);
-
-/// Removes the /dev/shm files of Fast DDS participants that no longer run: segments
-/// through `fastdds shm clean`, and port files of `domain` whose lock no process holds.
-/// Files of live participants are left alone.
-void clean_dead_shared_memory(int domain);
 
 }  // namespace swarm

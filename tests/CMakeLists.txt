@@ -23,6 +23,7 @@ add_executable(swarm_unit_tests
   unit/test_coordination.cpp
   unit/test_bridge.cpp
   unit/test_replica_trace.cpp
+  unit/test_process.cpp
   ${PROJECT_SOURCE_DIR}/agent/replica_trace.cpp
 )
 target_link_libraries(swarm_unit_tests PRIVATE swarm_bridge swarm_agent_core swarm_world_core swarm_scenario_io swarm_idl swarm_deploy swarm_render_core swarm_view

@@ -18,6 +18,7 @@
 #include "idl/proto/mission_options.hpp"
 #include "deploy/view/view_server.hpp"
 #include "world/world_node.hpp"
+#include "common/exit_codes.hpp"
 
 
 int main(int argc, char** argv) {
@@ -111,37 +112,40 @@ int main(int argc, char** argv) {
     const swarm::StopOnSignal<swarm::WorldNode> stop_on_signal(node);
     std::signal(SIGPIPE, SIG_IGN);  // a closed progress pipe must not kill the run's end
     const swarm::RunSummary summary = node.run();
+    // The launcher reads the summary here, wherever this process runs.
+    if (machine_progress) std::printf("%s%s\n", swarm::kSummaryLinePrefix, swarm::to_json(summary, -1).c_str());
+    std::fflush(stdout);
     if (!summary_json.empty()) {
       std::ofstream out(summary_json);
       out << swarm::to_json(summary) << '\n';
       if (!out) {
         spdlog::error("cannot write the summary to {}", summary_json);
-        return 1;
+        return swarm::kExitError;
       }
     }
     if (!machine_progress) std::cout << swarm::to_table(summary);
     if (!stats_json.empty()) swarm::dds::write_process_stats(stats_json, "world", node.samples_taken());
     if (node.stopped()) {
       spdlog::error("the run was stopped at step {} before its end", summary.steps);
-      return 130;
+      return swarm::kExitInterrupted;
     }
-    int code = 0;
-    if (mission.termination.require_full_coverage && !summary.full_coverage) code = 3;
-    if (mission.trapping.enabled && mission.trapping.hold_steps > 0 && !summary.time_to_trap) code = 3;
+    int code = swarm::kExitOk;
+    if (mission.termination.require_full_coverage && !summary.full_coverage) code = swarm::kExitIncomplete;
+    if (mission.trapping.enabled && mission.trapping.hold_steps > 0 && !summary.time_to_trap) code = swarm::kExitIncomplete;
     if (view) std::this_thread::sleep_for(std::chrono::seconds(1));  // the page gets the last frames and the summary
     temporary.reset();  // exit_without_teardown skips destructors
     swarm::dds::exit_without_teardown(code);
   } catch (const swarm::RecordingError& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return swarm::kExitError;
   } catch (const swarm::CheckpointError& e) {
     spdlog::error("{}", e.what());
-    return 2;
+    return swarm::kExitBadInput;
   } catch (const swarm::ScenarioError& e) {
     spdlog::error("{}", e.what());
-    return 2;
+    return swarm::kExitBadInput;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return swarm::kExitError;
   }
 }

@@ -12,6 +12,7 @@
 
 #include "idl/dds/dds_node.hpp"
 #include "swarmPubSubTypes.h"
+#include "common/exit_codes.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"swarm_estop: stop every robot of a mission, or let them go"};
@@ -51,17 +52,17 @@ int main(int argc, char** argv) {
     // Transient-local: a reader matched later gets it too, while this process lives.
     if (!writer->write(&sample)) {
       spdlog::error("e-stop write failed");
-      return 1;
+      return swarm::kExitError;
     }
     std::this_thread::sleep_for(std::chrono::duration<double>(hold_s));
     spdlog::info("e-stop {} sent to {} readers", state, swarm::dds::matched_readers(writer));
     if (readers == 0) {
       spdlog::error("no bridge or world on domain {} took the e-stop within 10 s", domain);
-      return 1;
+      return swarm::kExitError;
     }
     return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return swarm::kExitError;
   }
 }

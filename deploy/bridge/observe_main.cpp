@@ -21,6 +21,7 @@
 #include "swarmPubSubTypes.h"
 #include "world/core/referee.hpp"
 #include "common/clock_seconds.hpp"
+#include "common/exit_codes.hpp"
 
 namespace {
 
@@ -57,7 +58,7 @@ int main(int argc, char** argv) {
     const swarm::MissionConfig mission = mission_options.load();
     if (!mission.clock.wall()) {
       spdlog::error("swarm_observe referees wall-clock missions: give --clock wall (or clock {{ mode: WALL }})");
-      return 2;
+      return swarm::kExitBadInput;
     }
     swarm::Referee referee(mission);
     swarm::dds::quiet_fastdds_log();
@@ -128,7 +129,7 @@ int main(int argc, char** argv) {
       if (Clock::now() > deadline) {
         spdlog::error("observe: not every robot reported its pose within {} s ({} truth writers matched)",
                       discovery_timeout_s, swarm::dds::matched_writers(truth_reader));
-        return 1;
+        return swarm::kExitError;
       }
       const auto seen = waker.generation();
       drain();
@@ -200,19 +201,20 @@ int main(int argc, char** argv) {
     s.rejected_samples = rejected + static_cast<std::int64_t>(swarm::dds::undecodable_payloads().load());
     s.wall_s = std::chrono::duration<double>(t_end - t_start).count();
     s.steps_per_s = s.wall_s > 0.0 ? static_cast<double>(s.steps) / s.wall_s : 0.0;
+    if (progress_lines) std::cout << swarm::kSummaryLinePrefix << swarm::to_json(s, -1) << '\n' << std::flush;
     if (!summary_json.empty()) {
       std::ofstream out(summary_json);
       out << swarm::to_json(s) << '\n';
-    } else {
+    } else if (!progress_lines) {
       std::cout << swarm::to_table(s) << std::flush;
     }
-    if (loop.requested) return 130;
-    swarm::dds::exit_without_teardown(0);
+    if (loop.requested) return swarm::kExitInterrupted;
+    swarm::dds::exit_without_teardown(swarm::kExitOk);
   } catch (const swarm::ScenarioError& e) {
     spdlog::error("{}", e.what());
-    return 2;
+    return swarm::kExitBadInput;
   } catch (const std::exception& e) {
     spdlog::error("observe: {}", e.what());
-    return 1;
+    return swarm::kExitError;
   }
 }

@@ -23,6 +23,7 @@
 #include "deploy/bridge/robot_bridge.hpp"
 #include "idl/proto/mission_options.hpp"
 #include "world/core/world_sim.hpp"
+#include "common/exit_codes.hpp"
 
 namespace {
 
@@ -55,11 +56,11 @@ int main(int argc, char** argv) {
     const swarm::MissionConfig mission = mission_options.load();
     if (!mission.clock.wall()) {
       spdlog::error("swarm_bridge_sim runs on the wall clock: give --clock wall (or clock {{ mode: WALL }})");
-      return 2;
+      return swarm::kExitBadInput;
     }
     if (id >= mission.robots.count) {
       spdlog::error("--id {} out of range: the mission has {} robots", id, mission.robots.count);
-      return 2;
+      return swarm::kExitBadInput;
     }
     swarm::dds::quiet_fastdds_log();
     swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
@@ -134,13 +135,13 @@ int main(int argc, char** argv) {
     const auto& s = bridge.stats();
     spdlog::info("bridge {}: {} periods, {} commands, watchdog held it {} periods, e-stop {} periods, {} rejected", id,
                  step, s.commands_taken, s.watchdog_periods, s.estop_periods, s.rejected_samples);
-    if (loop.requested) return 130;
-    swarm::dds::exit_without_teardown(0);
+    if (loop.requested) return swarm::kExitInterrupted;
+    swarm::dds::exit_without_teardown(swarm::kExitOk);
   } catch (const swarm::ScenarioError& e) {
     spdlog::error("{}", e.what());
-    return 2;
+    return swarm::kExitBadInput;
   } catch (const std::exception& e) {
     spdlog::error("bridge {}: {}", id, e.what());
-    return 1;
+    return swarm::kExitError;
   }
 }

@@ -16,6 +16,7 @@
 #include <utility>
 #include <nlohmann/json.hpp>
 
+#include "common/exit_codes.hpp"
 #include "deploy/inproc_driver.hpp"
 #include "deploy/local_launcher.hpp"
 #include "deploy/progress.hpp"
@@ -109,7 +110,6 @@ bool gather_process_stats(const std::string& dir, const std::string& out_path) {
   return true;
 }
 
-enum ExitCode { kOk = 0, kError = 1, kBadInput = 2, kIncomplete = 3, kRunFailed = 4, kInterrupted = 130 };
 
 }  // namespace
 
@@ -189,13 +189,13 @@ int main(int argc, char** argv) {
     mission = mission_options.load();
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return kBadInput;
+    return swarm::kExitBadInput;
   }
   if (!inproc && qos_file.empty() && mission.robots.count > 119) {
     spdlog::error("--robots {}: a multi-process run on one host takes at most 119 agents with the default QoS "
                   "profile (fixed RTPS participant ids 1..119); use --inproc or --qos with another discovery setup",
                   mission.robots.count);
-    return kBadInput;
+    return swarm::kExitBadInput;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -206,29 +206,29 @@ int main(int argc, char** argv) {
       temporary.emplace("swarm_launch_view_");
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());
-      return kError;
+      return swarm::kExitError;
     }
     record = temporary->path();
   }
   if (inproc && mission.clock.wall()) {
     spdlog::error("--inproc: the wall-clock mode (clock {{ mode: WALL }}, --clock wall) runs processes on their own "
                   "clocks; run it without --inproc");
-    return kBadInput;
+    return swarm::kExitBadInput;
   }
   if (bridges && (!mission.clock.wall() || inproc || live_view || !record.empty() || kill_world_at ||
                   !process_stats.empty())) {
     spdlog::error("--bridges: runs on the wall clock (--clock wall), without --inproc, --view, --record, "
                   "--kill-world and --process-stats (there is no world process)");
-    return kBadInput;
+    return swarm::kExitBadInput;
   }
   if (!replica_trace_dir.empty() && (!mission.clock.wall() || inproc)) {
     spdlog::error("--replica-trace: for wall-clock runs of processes (--clock wall, without --inproc); lockstep "
                   "replicas agree at every exchange step");
-    return kBadInput;
+    return swarm::kExitBadInput;
   }
   if (!kill_bridges.empty() && !bridges) {
     spdlog::error("--kill-bridge: there are bridges to kill only with --bridges");
-    return kBadInput;
+    return swarm::kExitBadInput;
   }
   for (const auto& spec : kill_bridges) {
     try {
@@ -236,16 +236,16 @@ int main(int argc, char** argv) {
       if (robot >= mission.robots.count) {
         spdlog::error("--kill-bridge {}: robot {} out of range (the mission has {} robots)", spec, robot,
                       mission.robots.count);
-        return kBadInput;
+        return swarm::kExitBadInput;
       }
     } catch (const swarm::ScenarioError& e) {
       spdlog::error("{}", e.what());
-      return kBadInput;
+      return swarm::kExitBadInput;
     }
   }
   if (inproc && !process_stats.empty()) {
     spdlog::error("--process-stats: an --inproc run has no processes to count");
-    return kBadInput;
+    return swarm::kExitBadInput;
   }
   if (inproc && step_period_ms > 0) spdlog::warn("--step-period-ms {}: an --inproc run is not paced", step_period_ms);
   if (step_period_ms < 0) step_period_ms = live_view && !inproc ? 20 : 0;
@@ -256,7 +256,7 @@ int main(int argc, char** argv) {
       view = start_view(view_host, view_port, record, inproc ? nullptr : &kill_requests);
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());
-      return kBadInput;
+      return swarm::kExitBadInput;
     }
   }
 
@@ -302,11 +302,11 @@ int main(int argc, char** argv) {
         plan.stats_dir = stats_dir->dir();
       }
       const auto result = swarm::launch_local(plan, progress, g_interrupted);
-      if (stats_dir && !gather_process_stats(stats_dir->dir(), process_stats)) return kError;
+      if (stats_dir && !gather_process_stats(stats_dir->dir(), process_stats)) return swarm::kExitError;
       bar.finish();
       if (!result.failure.empty()) {
         spdlog::error("run failed: {}", result.failure);
-        return result.interrupted ? kInterrupted : kRunFailed;
+        return result.interrupted ? swarm::kExitInterrupted : swarm::kExitRunFailed;
       }
       summary = swarm::summary_from_json(*result.summary_json);
       // Detection latency: from our SIGKILL of the agent (or of the robot's bridge) to the
@@ -332,22 +332,22 @@ int main(int argc, char** argv) {
       out << json_text;
       if (!out) {
         spdlog::error("cannot write the summary to {}", summary_json);
-        return kError;
+        return swarm::kExitError;
       }
     }
     if (view) linger(*view, view_linger_s);
     if (mission.termination.require_full_coverage && !summary.full_coverage) {
       spdlog::error("run failed: coverage {:.2f}% after {} steps (the scenario requires full coverage)",
                     summary.coverage_pct, summary.steps);
-      return kIncomplete;
+      return swarm::kExitIncomplete;
     }
     if (mission.trapping.enabled && mission.trapping.hold_steps > 0 && !summary.time_to_trap) {
       spdlog::error("run failed: the targets were not trapped in {} steps", summary.steps);
-      return kIncomplete;
+      return swarm::kExitIncomplete;
     }
-    return kOk;
+    return swarm::kExitOk;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return kError;
+    return swarm::kExitError;
   }
 }

@@ -391,7 +391,7 @@ def stop_during_search(r):
     log1, multi, _ = run_multi_and_inproc(r, args, watch_domain=domain, agents=6)
     require_in_log(log1, "stopped swarm_agent 2", "let swarm_agent 2",
                    "agent 2: the world declared robot 2 dead; this process ends for a new one to rejoin",
-                   "started pid", "agent 2: rejoins at step 51",
+                   "to rejoin at step", "agent 2: rejoins at step 51",
                    "agent 2: restored the replica of robot 0 after step 50")
     f = multi["failures"]
     if len(f) != 1 or f[0]["robot"] != 2 or f[0]["step"] != 10 or not multi["full_coverage"]:

@@ -23,6 +23,7 @@
 #include "tools/render/core/picture.hpp"
 #include "tools/render/core/plot.hpp"
 #include "tools/render/core/run_plots.hpp"
+#include "common/exit_codes.hpp"
 
 namespace {
 
@@ -177,18 +178,18 @@ int main(int argc, char** argv) {
     }
     if (recording_path.empty()) {
       spdlog::error("give a recording (swarm_render RUN.pb --out DIR) or --bench-plot JSON");
-      return 2;
+      return swarm::kExitBadInput;
     }
     if (replay) return serve_replay(recording_path, http_host, http_port);
     if (out_dir.empty()) {
       spdlog::error("--out DIR is needed: the folder for the pictures");
-      return 2;
+      return swarm::kExitBadInput;
     }
     const swarm::Recording rec = swarm::read_recording(recording_path);
     if (!rec.warning.empty()) spdlog::warn("{}", rec.warning);
     if (rec.steps.empty()) {
       spdlog::error("{}: no step recorded", recording_path);
-      return 1;
+      return swarm::kExitError;
     }
     fs::create_directories(out_dir);
     const Step last = rec.steps.back().step;
@@ -210,7 +211,7 @@ int main(int argc, char** argv) {
     const bool want_video = video == "mp4" || video == "gif" || (video == "auto" && on_path("ffmpeg"));
     if ((video == "mp4" || video == "gif") && !on_path("ffmpeg")) {
       spdlog::error("--video {}: ffmpeg is not installed (apt-get install ffmpeg)", video);
-      return 2;
+      return swarm::kExitBadInput;
     }
     const std::string video_ext = video == "gif" ? "gif" : "mp4";
     std::set<std::size_t> frame_at;
@@ -271,23 +272,23 @@ int main(int argc, char** argv) {
       const int rc = run_program(command);
       if (rc != 0) {
         spdlog::error("ffmpeg failed (exit {}) making {}", rc, out);
-        return 1;
+        return swarm::kExitError;
       }
       std::cout << "wrote " << out << " (" << frame_number << " frames at " << fps << " fps)\n";
     }
     if (!same) {
       spdlog::error("{}: the metrics rebuilt from the frames differ from the recorded summary", recording_path);
-      return 1;
+      return swarm::kExitError;
     }
     return 0;
   } catch (const swarm::RecordingError& e) {
     spdlog::error("{}", e.what());
-    return 2;
+    return swarm::kExitBadInput;
   } catch (const std::invalid_argument& e) {
     spdlog::error("{}", e.what());
-    return 2;
+    return swarm::kExitBadInput;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
-    return 1;
+    return swarm::kExitError;
   }
 }
