@@ -11,6 +11,7 @@
 #include "common/stop_on_signal.hpp"
 #include "idl/proto/mission_options.hpp"
 #include "common/exit_codes.hpp"
+#include "idl/dds/dds_setup.hpp"
 
 
 int main(int argc, char** argv) {
@@ -18,14 +19,14 @@ int main(int argc, char** argv) {
   swarm::MissionOptions mission_options;
   mission_options.add_to(app);
   int id = -1;
-  std::string qos_file;
+  swarm::dds::DdsSetup dds_setup;
   double world_timeout_s = 120.0;
   std::string log_level = "warn";
   bool rejoin = false;
   std::string stats_json;
   std::string replica_trace;
   app.add_option("--id", id, "this robot's id, 0 .. robots-1")->required()->check(CLI::Range(0, 999));
-  app.add_option("--qos", qos_file, "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
+  dds_setup.add_to(app);
   app.add_option("--world-timeout", world_timeout_s, "seconds without sensing before giving up")
       ->check(CLI::PositiveNumber);
   app.add_flag("--rejoin", rejoin,
@@ -55,7 +56,7 @@ int main(int argc, char** argv) {
       return swarm::kExitBadInput;
     }
     swarm::dds::quiet_fastdds_log();
-    swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
+    dds_setup.apply();
     swarm::AgentNode node(mission, static_cast<swarm::RobotId>(id),
                           swarm::AgentNodeOptions{world_timeout_s, rejoin, replica_trace});
     const swarm::StopOnSignal<swarm::AgentNode> stop_on_signal(node);

@@ -77,6 +77,7 @@ std::string to_json(const RunSummary& s, int indent) {
   j["full_coverage"] = s.full_coverage;
   j["rejected_samples"] = s.rejected_samples;
   j["driver"] = s.driver;
+  if (!s.discovery.empty()) j["discovery"] = s.discovery;
   j["wall_s"] = s.wall_s;
   j["steps_per_s"] = s.steps_per_s;
   nlohmann::ordered_json lost = nlohmann::ordered_json::object(), latency = nlohmann::ordered_json::object();
@@ -143,6 +144,7 @@ RunSummary summary_from_json(const std::string& text) {
     j.at("full_coverage").get_to(s.full_coverage);
     j.at("rejected_samples").get_to(s.rejected_samples);
     j.at("driver").get_to(s.driver);
+    s.discovery = j.value("discovery", std::string());
     j.at("wall_s").get_to(s.wall_s);
     j.at("steps_per_s").get_to(s.steps_per_s);
     for (const auto& [robot, t] : j.at("liveliness_lost_at_s").items()) s.liveliness_lost_at_s[std::stoi(robot)] = t.get<double>();
@@ -209,6 +211,7 @@ std::string to_table(const RunSummary& s) {
     const std::string name = "detection of robot " + std::to_string(robot);
     row(name.c_str(), num(t, 3) + " s after its SIGKILL (liveliness lease)");
   }
+  if (!s.discovery.empty()) row("discovery", s.discovery);
   row("wall_s", num(s.wall_s, 2));
   row("steps_per_s", num(s.steps_per_s, 1));
   return out.str();

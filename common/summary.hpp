@@ -96,6 +96,9 @@ struct RunSummary {
   std::int64_t rejected_samples = 0;
   /// Which driver ran the mission: "inproc" or "lockstep-dds" (not a metric).
   std::string driver;
+  /// With DDS: how the processes found each other (idl/dds/dds_setup.hpp: "loopback",
+  /// "lan (address ..., N peers)", "discovery-server (...)"); empty in process.
+  std::string discovery;
   double wall_s = 0.0;
   double steps_per_s = 0.0;
   /// Multi-process runs (wall time, not a metric of the mission): robot -> when the

@@ -6,6 +6,7 @@ add_library(swarm_deploy STATIC
   process.cpp
   supervisor.cpp
   domain_hygiene.cpp
+  host_plan.cpp
 )
 target_include_directories(swarm_deploy PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_deploy PUBLIC swarm_common swarm_agent_core swarm_world_core PRIVATE spdlog::spdlog)

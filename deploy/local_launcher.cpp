@@ -78,6 +78,9 @@ class MissionRun {
   void start_agent(int robot, bool rejoin);
   void on_stdout_line(Process &p, const std::string &line);
 
+  void start_discovery_server(int index, bool restart);
+  /// Starts again every discovery server that ended.
+  void keep_discovery_servers();
   void act_on_schedule();
   void restart_agents();
   void restart_world_if_due();
@@ -91,6 +94,8 @@ class MissionRun {
   std::string checkpoint_path_;
   Step world_step_ = 0;
   int restarted_agents_ = 0;
+  /// Discovery servers killed on schedule (once each: the one started again stays).
+  std::set<int> servers_killed_;
 };
 
 HostAccess MissionRun::host_for(const Role &role) const {
@@ -166,7 +171,28 @@ void MissionRun::on_stdout_line(Process &, const std::string &line) {
   }
 }
 
+void MissionRun::start_discovery_server(int index, bool restart) {
+  const Role role = Role::discovery_server(index);
+  const auto& commands = plan_.discovery_servers.at(static_cast<std::size_t>(index));
+  Process& p = supervisor_.start(role, host_for(role), restart ? commands.restart : commands.start, false);
+  p.fate.serves_until_stopped = true;
+  spdlog::info("started {}", p.label());
+}
+
+void MissionRun::keep_discovery_servers() {
+  for (std::size_t i = 0; i < plan_.discovery_servers.size(); ++i) {
+    const int index = static_cast<int>(i);
+    Process* p = supervisor_.find(Role::discovery_server(index));
+    if (p == nullptr || p->running()) continue;
+    spdlog::warn("{} ended ({}) at step {}: starting it again from its backup", p->label(), describe_status(p->status()),
+                 world_step_);
+    start_discovery_server(index, true);
+    result_.discovery_server_restarts[index].push_back(world_step_);
+  }
+}
+
 void MissionRun::start() {
+  for (std::size_t i = 0; i < plan_.discovery_servers.size(); ++i) start_discovery_server(static_cast<int>(i), false);
   start_world(false);
   for (int i = 0; i < plan_.robots; ++i) start_agent(i, false);
   for (int i = 0; plan_.bridges && i < plan_.robots; ++i) {
@@ -210,6 +236,12 @@ void MissionRun::act_on_schedule() {
     p->fate.killed_on_schedule = true;
     if (p->signal(SIGKILL)) result_.bridge_killed_at_s[robot] = steady_now_s();
     spdlog::info("killed {} at step {} as scheduled: the robot dies", p->label(), world_step_);
+  }
+  for (const auto& [index, step] : plan_.discovery_server_kills) {
+    Process* p = supervisor_.find(Role::discovery_server(index));
+    if (p == nullptr || world_step_ < step || !servers_killed_.insert(index).second) continue;
+    p->signal(SIGKILL);
+    spdlog::info("killed {} at step {} as scheduled", p->label(), world_step_);
   }
   if (!plan_.take_kill_requests) return;
   for (int robot : plan_.take_kill_requests()) {
@@ -305,6 +337,8 @@ void MissionRun::run(const std::atomic<bool> &interrupt) {
     act_on_schedule();
     restart_agents();
     restart_world_if_due();
+    supervisor_.reap();
+    keep_discovery_servers();
     if (!check_ended() || !result_.failure.empty()) break;
     if (interrupt) {
       result_.interrupted = true;

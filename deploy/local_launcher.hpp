@@ -62,6 +62,18 @@ struct LocalLaunchPlan {
   /// With bridges: SIGKILL robot `robot`'s swarm_bridge_sim once the observer reports
   /// `step` (the robot dies; its agent finds it lost and leaves, kExitRobotLost).
   std::vector<std::pair<int, Step>> bridge_kills;
+  /// The commands of the mission's discovery servers (HostPlan::discovery_server_command),
+  /// started first, on host_for(Role::discovery_server(i)). One that ends (a kill -9) is
+  /// started again at once, and resumes from its backup.
+  struct DiscoveryServerCommands {
+    /// Its first start (a fresh backup).
+    std::vector<std::string> start;
+    /// A start after it ended (from its backup).
+    std::vector<std::string> restart;
+  };
+  std::vector<DiscoveryServerCommands> discovery_servers;
+  /// SIGKILL discovery server `index` once the world reports `step` (tests and benches).
+  std::vector<std::pair<int, Step>> discovery_server_kills;
 };
 
 struct LocalLaunchResult {
@@ -81,6 +93,8 @@ struct LocalLaunchResult {
   std::map<int, double> bridge_killed_at_s;
   /// Robot -> pid of its restarted agent.
   std::map<int, pid_t> restarted_pids;
+  /// Discovery server index -> steps at which it was found ended and started again.
+  std::map<int, std::vector<Step>> discovery_server_restarts;
   /// Steps at which the world was killed and restarted from its checkpoint.
   std::vector<Step> world_restarts;
 };

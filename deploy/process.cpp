@@ -123,7 +123,9 @@ Process::Process(Role role, HostAccess host, const std::vector<std::string> &com
   std::pair<Fd, Fd> log;
   if (capture_stdout) out = make_pipe();
   if (!host_.local()) log = make_pipe();
-  pid_ = spawn(host_.wrap(command), out.second.get(), log.second.get());
+  // A remote process's stdout goes to its log unless captured: both reach the launcher.
+  const int stdout_fd = capture_stdout ? out.second.get() : log.second.get();
+  pid_ = spawn(host_.wrap(command), stdout_fd, log.second.get());
   stdout_ = std::move(out.first);
   log_ = std::move(log.first);
   if (host_.local()) remote_pid_ = pid_;
@@ -206,6 +208,49 @@ void Process::wait_exit() {
   if (!running_) return;
   if (waitpid(pid_, &status_, 0) < 0) status_ = 0;
   running_ = false;
+}
+
+bool HostCommandResult::ok() const { return finished && WIFEXITED(status) && WEXITSTATUS(status) == 0; }
+
+HostCommandResult run_on_host(const HostAccess& host, const std::string& line, double timeout_s) {
+  HostCommandResult result;
+  auto [read_end, write_end] = make_pipe();
+  const std::vector<std::string> argv = host.local() ? std::vector<std::string>{"/bin/sh", "-c", line} : host.wrap_shell(line);
+  pid_t pid = -1;
+  try {
+    pid = spawn(argv, write_end.get(), write_end.get());
+  } catch (const std::exception& e) {
+    result.output = e.what();
+    return result;
+  }
+  write_end.reset();
+  const double deadline = steady_now_s() + timeout_s;
+  while (steady_now_s() < deadline) {
+    pollfd p{read_end.get(), POLLIN, 0};
+    if (poll(&p, 1, 20) > 0) {
+      char chunk[1024];
+      const ssize_t n = read(read_end.get(), chunk, sizeof chunk);
+      if (n > 0) {
+        result.output.append(chunk, static_cast<std::size_t>(n));
+        continue;
+      }
+      read_end.reset();
+      break;
+    }
+  }
+  while (steady_now_s() < deadline) {
+    if (waitpid(pid, &result.status, WNOHANG) == pid) {
+      result.finished = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (!result.finished) {
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+  }
+  while (!result.output.empty() && result.output.back() == '\n') result.output.pop_back();
+  return result;
 }
 
 std::string describe_status(int status) {

@@ -168,6 +168,19 @@ class Process {
   std::string early_log_;
 };
 
+/// What a short command on a host did.
+struct HostCommandResult {
+  /// It ran to its end within the time given.
+  bool finished = false;
+  /// Its waitpid status (finished only).
+  int status = 0;
+  /// Its stdout and stderr together.
+  std::string output;
+  bool ok() const;
+};
+/// Runs one shell line on `host` (through its prefix) and waits up to `timeout_s`.
+HostCommandResult run_on_host(const HostAccess& host, const std::string& line, double timeout_s);
+
 /// "exit code 3", "signal Killed", ...
 std::string describe_status(int status);
 

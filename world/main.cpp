@@ -19,13 +19,14 @@
 #include "deploy/view/view_server.hpp"
 #include "world/world_node.hpp"
 #include "common/exit_codes.hpp"
+#include "idl/dds/dds_setup.hpp"
 
 
 int main(int argc, char** argv) {
   CLI::App app{"swarm_world: the simulator of a swarm-bc mission (ground truth, lockstep driver)"};
   swarm::MissionOptions mission_options;
   mission_options.add_to(app);
-  std::string qos_file;
+  swarm::dds::DdsSetup dds_setup;
   std::string summary_json;
   bool machine_progress = false;
   double discovery_timeout_s = 60.0;
@@ -38,7 +39,7 @@ int main(int argc, char** argv) {
   swarm::Step record_every = 1;
   int http_port = -1;
   std::string http_host = "127.0.0.1";
-  app.add_option("--qos", qos_file, "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
+  dds_setup.add_to(app);
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
   std::string stats_json;
   app.add_option("--stats-json", stats_json, "at the end, write the samples this process took per topic here (JSON)");
@@ -80,7 +81,7 @@ int main(int argc, char** argv) {
   try {
     const swarm::MissionConfig mission = mission_options.load();
     swarm::dds::quiet_fastdds_log();
-    swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
+    dds_setup.apply();
     swarm::WorldNodeOptions options;
     options.discovery_timeout_s = discovery_timeout_s;
     options.step_period = std::chrono::milliseconds(step_period_ms);
@@ -111,7 +112,8 @@ int main(int argc, char** argv) {
     swarm::WorldNode node(mission, options);
     const swarm::StopOnSignal<swarm::WorldNode> stop_on_signal(node);
     std::signal(SIGPIPE, SIG_IGN);  // a closed progress pipe must not kill the run's end
-    const swarm::RunSummary summary = node.run();
+    swarm::RunSummary summary = node.run();
+    summary.discovery = swarm::dds::describe(swarm::dds::network());
     // The launcher reads the summary here, wherever this process runs.
     if (machine_progress) std::printf("%s%s\n", swarm::kSummaryLinePrefix, swarm::to_json(summary, -1).c_str());
     std::fflush(stdout);

@@ -13,19 +13,20 @@
 #include "idl/dds/dds_node.hpp"
 #include "swarmPubSubTypes.h"
 #include "common/exit_codes.hpp"
+#include "idl/dds/dds_setup.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"swarm_estop: stop every robot of a mission, or let them go"};
   std::string state;
   int domain = 0;
   std::string reason;
-  std::string qos_file;
+  swarm::dds::DdsSetup dds_setup;
   double hold_s = 1.0;
   int expect_readers = 1;
   app.add_option("state", state, "on (stop every robot) or off (let them go)")->required()->check(CLI::IsMember({"on", "off"}));
   app.add_option("--domain", domain, "DDS domain of the mission")->check(CLI::Range(0, 232));
   app.add_option("--reason", reason, "why (logged by every bridge)");
-  app.add_option("--qos", qos_file, "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
+  dds_setup.add_to(app);
   app.add_option("--expect-readers", expect_readers,
                  "write only once this many readers matched (every bridge, agent and observer of the mission), so "
                  "they all take it at once")
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("estop"));
   try {
     swarm::dds::quiet_fastdds_log();
-    swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
+    dds_setup.apply();
     swarm::dds::Participant participant(domain, "swarm_estop");
     auto* writer = participant.writer(participant.topic<swarm_dds::EStopPubSubType>(swarm::dds::kEStopTopic), "estop_writer");
     swarm_dds::EStop sample;

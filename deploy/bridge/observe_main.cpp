@@ -22,6 +22,7 @@
 #include "world/core/referee.hpp"
 #include "common/clock_seconds.hpp"
 #include "common/exit_codes.hpp"
+#include "idl/dds/dds_setup.hpp"
 
 namespace {
 
@@ -41,10 +42,11 @@ int main(int argc, char** argv) {
   CLI::App app{"swarm_observe: ground truth of a mission from the true poses the robot bridges report"};
   swarm::MissionOptions mission_options;
   mission_options.add_to(app);
-  std::string qos_file, summary_json, log_level = "warn";
+  swarm::dds::DdsSetup dds_setup;
+  std::string summary_json, log_level = "warn";
   bool progress_lines = false;
   double discovery_timeout_s = 60.0;
-  app.add_option("--qos", qos_file, "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
+  dds_setup.add_to(app);
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
   app.add_flag("--progress-lines", progress_lines, "print 'progress STEP PCT LIVE' lines on stdout (for the launcher)");
   app.add_option("--discovery-timeout", discovery_timeout_s, "seconds to wait for every robot's first pose")
@@ -62,7 +64,7 @@ int main(int argc, char** argv) {
     }
     swarm::Referee referee(mission);
     swarm::dds::quiet_fastdds_log();
-    swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
+    dds_setup.apply();
     swarm::dds::Waker waker;
     swarm::dds::Inbox<swarm_dds::RobotTruth> truths(waker);
     // The agents' leases, as their peers see them: when each robot was found gone.
@@ -197,6 +199,7 @@ int main(int argc, char** argv) {
                  closest.a_at.y(), closest.b_at.x(), closest.b_at.y(), swarm::system_now_s() - closest.t_s);
     swarm::RunSummary s = referee.summary();
     s.driver = "bridges";
+    s.discovery = swarm::dds::describe(swarm::dds::network());
     s.liveliness_lost_at_s = leases.lost_at_s();
     s.rejected_samples = rejected + static_cast<std::int64_t>(swarm::dds::undecodable_payloads().load());
     s.wall_s = std::chrono::duration<double>(t_end - t_start).count();

@@ -24,6 +24,7 @@
 #include "idl/proto/mission_options.hpp"
 #include "world/core/world_sim.hpp"
 #include "common/exit_codes.hpp"
+#include "idl/dds/dds_setup.hpp"
 
 namespace {
 
@@ -43,10 +44,10 @@ int main(int argc, char** argv) {
   swarm::MissionOptions mission_options;
   mission_options.add_to(app);
   int id = -1;
-  std::string qos_file;
+  swarm::dds::DdsSetup dds_setup;
   std::string log_level = "warn";
   app.add_option("--id", id, "this robot's id, 0 .. robots-1")->required()->check(CLI::Range(0, 999));
-  app.add_option("--qos", qos_file, "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
+  dds_setup.add_to(app);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   CLI11_PARSE(app, argc, argv);
@@ -63,7 +64,7 @@ int main(int argc, char** argv) {
       return swarm::kExitBadInput;
     }
     swarm::dds::quiet_fastdds_log();
-    swarm::dds::load_profiles(swarm::dds::profiles_path(qos_file));
+    dds_setup.apply();
     const auto robot = static_cast<swarm::RobotId>(id);
     const double period_s = mission.clock.period_s();
     // The robot stops when commands stop: as soon as a command is stale, and never later

@@ -12,16 +12,19 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <sstream>
 #include <thread>
 #include <utility>
 #include <nlohmann/json.hpp>
 
 #include "common/exit_codes.hpp"
+#include "deploy/host_plan.hpp"
 #include "deploy/inproc_driver.hpp"
 #include "deploy/local_launcher.hpp"
 #include "deploy/progress.hpp"
 #include "deploy/view/view_server.hpp"
 #include "idl/proto/recording.hpp"
+#include "idl/proto/host_manifest_loader.hpp"
 #include "idl/proto/mission_options.hpp"
 
 namespace {
@@ -111,6 +114,53 @@ bool gather_process_stats(const std::string& dir, const std::string& out_path) {
 }
 
 
+/// How long a host has to answer the check before the run (ssh connects first).
+constexpr double kHostCheckTimeoutS = 15.0;
+
+/// Where the processes run and how they find each other.
+/// @throws swarm::ScenarioError (manifest) or std::invalid_argument (profile).
+swarm::HostPlan make_host_plan(const std::string& hosts_file, const std::string& discovery_name,
+                               const std::string& bin_dir, const swarm::MissionConfig& mission, bool bridges) {
+  std::optional<swarm::DiscoveryProfile> discovery;
+  if (!discovery_name.empty()) discovery = swarm::discovery_profile_from(discovery_name);
+  const int robots = mission.robots.count;
+  const int domain = mission.lockstep.domain_id;
+  if (!hosts_file.empty()) {
+    const swarm::HostManifest manifest = swarm::load_host_manifest(hosts_file, robots);
+    return swarm::HostPlan::from_manifest(manifest, bin_dir, discovery, robots, bridges, domain);
+  }
+  if (!discovery) {
+    discovery = robots > swarm::kMaxAgentsForSimpleDiscovery ? swarm::DiscoveryProfile::kDiscoveryServer
+                                                             : swarm::DiscoveryProfile::kLoopback;
+  }
+  if (*discovery == swarm::DiscoveryProfile::kLoopback && robots > 119) {
+    throw std::invalid_argument("--robots " + std::to_string(robots) +
+                                ": discovery loopback reaches participant ids 0..119 (the world and 119 agents); use "
+                                "--discovery discovery-server");
+  }
+  return swarm::HostPlan::local(bin_dir, *discovery, domain);
+}
+
+std::vector<std::string> needed_binaries(bool bridges, const swarm::HostPlan& plan) {
+  std::vector<std::string> binaries{"swarm_agent", bridges ? "swarm_observe" : "swarm_world"};
+  if (bridges) binaries.push_back("swarm_bridge_sim");
+  if (!plan.discovery_servers().empty()) binaries.push_back("/usr/bin/fast-discovery-server");
+  return binaries;
+}
+
+/// deploy/qos/discovery_server.xml, the profile of the discovery servers (its text is
+/// handed to each server's host with the command).
+std::string discovery_server_profile() {
+  // Installed: <prefix>/share/swarm-bc/qos beside <prefix>/bin; else the source tree's.
+  std::string path = own_dir() + "/../share/swarm-bc/qos/discovery_server.xml";
+  if (!std::filesystem::exists(path)) path = SWARM_QOS_DIR "/discovery_server.xml";
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in || text.str().empty()) throw std::runtime_error("cannot read " + path);
+  return text.str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -142,6 +192,22 @@ int main(int argc, char** argv) {
   app.add_option("--kill-bridge", kill_bridges,
                  "with --bridges: SIGKILL robot ID's swarm_bridge_sim at STEP (ID@STEP, repeatable): the robot dies, "
                  "its agent finds it lost after clock.robot_lost_after_s and leaves, and the others take over");
+  std::string hosts_file;
+  app.add_option("--hosts", hosts_file,
+                 "host manifest (deploy/hosts/*.pbtxt): which host runs the world and which robots, how each is reached "
+                 "(ssh or a command prefix) and how they find each other; every host is checked before anything "
+                 "starts")
+      ->check(CLI::ExistingFile);
+  std::string discovery_name;
+  app.add_option("--discovery", discovery_name,
+                 "loopback, lan or discovery-server (default: the manifest's; without --hosts loopback, or "
+                 "discovery-server past " +
+                     std::to_string(swarm::kMaxAgentsForSimpleDiscovery) + " agents)")
+      ->check(CLI::IsMember({"loopback", "lan", "discovery-server"}));
+  std::vector<std::string> kill_servers;
+  app.add_option("--kill-discovery-server", kill_servers,
+                 "SIGKILL discovery server I at STEP (I@STEP, repeatable): the launcher starts it again from its "
+                 "backup and the run goes on");
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
   app.add_option("--processes-json", processes_json, "write the PIDs of the world and agent processes to this file");
   std::string process_stats;
@@ -191,10 +257,32 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return swarm::kExitBadInput;
   }
-  if (!inproc && qos_file.empty() && mission.robots.count > 119) {
-    spdlog::error("--robots {}: a multi-process run on one host takes at most 119 agents with the default QoS "
-                  "profile (fixed RTPS participant ids 1..119); use --inproc or --qos with another discovery setup",
-                  mission.robots.count);
+  std::optional<swarm::HostPlan> host_plan;
+  if (!inproc) {
+    try {
+      host_plan = make_host_plan(hosts_file, discovery_name, bin_dir, mission, bridges);
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+      return swarm::kExitBadInput;
+    }
+    spdlog::info("hosts: {}", host_plan->describe());
+    if (!hosts_file.empty()) {
+      // Every host reads the scenario at the same path (a robot computer without it takes
+      // its mission by DDS: swarm_agent --await-mission).
+      std::vector<std::string> files;
+      if (!mission_options.scenario.empty()) {
+        mission_options.scenario = std::filesystem::absolute(mission_options.scenario).string();
+        files.push_back(mission_options.scenario);
+      }
+      const std::string problems =
+          swarm::check_hosts(host_plan->hosts_used(), needed_binaries(bridges, *host_plan), files, kHostCheckTimeoutS);
+      if (!problems.empty()) {
+        spdlog::error("{}: not every host is ready, nothing was started:\n{}", hosts_file, problems);
+        return swarm::kExitRunFailed;
+      }
+    }
+  } else if (!hosts_file.empty()) {
+    spdlog::error("--hosts: an --inproc run has no processes to place");
     return swarm::kExitBadInput;
   }
   std::signal(SIGINT, on_signal);
@@ -289,6 +377,13 @@ int main(int argc, char** argv) {
       plan.bridges = bridges;
       for (const auto& spec : kill_bridges) plan.bridge_kills.push_back(swarm::robot_at_step("--kill-bridge", spec));
       plan.replica_trace_dir = replica_trace_dir;
+      plan.host_for = [&host_plan](const swarm::Role& role) { return host_plan->host_for(role); };
+      for (const auto& server : host_plan->discovery_servers()) {
+        const std::string profile = discovery_server_profile();
+        plan.discovery_servers.push_back({host_plan->discovery_server_command(server.index, profile, true),
+                                          host_plan->discovery_server_command(server.index, profile, false)});
+      }
+      for (const auto& spec : kill_servers) plan.discovery_server_kills.push_back(swarm::robot_at_step("--kill-discovery-server", spec));
       plan.child_args = {"--log-level", log_level};
       if (!record.empty()) {
         plan.world_args = {"--record", record, "--record-every", std::to_string(record_every)};
@@ -316,6 +411,10 @@ int main(int argc, char** argv) {
           const auto lost = summary.liveliness_lost_at_s.find(robot);
           if (lost != summary.liveliness_lost_at_s.end()) summary.detection_latency_s[robot] = lost->second - killed;
         }
+      }
+      for (const auto& [index, steps] : result.discovery_server_restarts) {
+        spdlog::info("discovery server {} was started again {} time(s), first at step {}", index, steps.size(),
+                     steps.front());
       }
       json_text = swarm::to_json(summary) + "\n";
       if (!processes_json.empty()) {

@@ -33,6 +33,15 @@
         <!-- Unicast discovery reaches participant ids 0..119 (the world and 119 agents) of the domain on this host. -->
         <maxInitialPeersRange>120</maxInitialPeersRange>
       </transport_descriptor>
+      <!-- Several hosts (profiles swarm_participant_lan and swarm_participant_ds_client):
+           UDPv4 on every interface, or only on the host's address (swarm_* - -address, which
+           also sets the unicast listening locators so that no multicast locator is made).
+           A peer given as an address alone stands for participant ids 0..119 there. -->
+      <transport_descriptor>
+        <transport_id>swarm_udp_lan</transport_id>
+        <type>UDPv4</type>
+        <maxInitialPeersRange>120</maxInitialPeersRange>
+      </transport_descriptor>
     </transport_descriptors>
 
     <participant profile_name="swarm_participant" is_default_profile="true">
@@ -52,6 +61,51 @@
           <discovery_config>
             <!-- A killed process is dropped after 3 s (the default is 20 s); announcing every
                  second keeps discovery traffic low with tens of participants. -->
+            <leaseDuration>
+              <sec>3</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- lan: UDP unicast to initial peers (- -peers, made by swarm_launch from the host
+         manifest: each participant's address and discovery port), no multicast, since
+         multicast is unreliable on Wi-Fi. Same leases as above. -->
+    <participant profile_name="swarm_participant_lan">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>swarm_udp_lan</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration>
+              <sec>3</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>1</sec>
+            </leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- discovery-server: every participant a client of fast-discovery-server(s)
+         (- -discovery-servers ADDR:PORT, server ids 0 and 1 in that order). UDP only: with
+         shared memory too, some clients never matched all endpoints (docs/hosts.md). -->
+    <participant profile_name="swarm_participant_ds_client">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>swarm_udp_lan</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <discoveryProtocol>CLIENT</discoveryProtocol>
             <leaseDuration>
               <sec>3</sec>
             </leaseDuration>

@@ -15,6 +15,11 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/log/Log.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include "idl/dds/dds_setup.hpp"
 
 namespace swarm::dds {
 
@@ -48,14 +53,80 @@ void exit_without_teardown(int code) {
   std::_Exit(code);
 }
 
+namespace {
+
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+
+/// "ADDR" or "ADDR:PORT" as a UDPv4 locator (port 0: every participant id of the
+/// transport's maxInitialPeersRange). The text was checked by set_network.
+Locator_t udp_locator(const std::string& text) {
+  Locator_t loc;
+  const auto colon = text.find(':');
+  IPLocator::setIPv4(loc, text.substr(0, colon));
+  loc.port = colon == std::string::npos ? 0 : static_cast<std::uint32_t>(std::stoul(text.substr(colon + 1)));
+  return loc;
+}
+
+/// The RTPS well-known unicast port (PB + DG·domain + PG·participant + offset: 10 for
+/// discovery, 11 for user data; Fast DDS's defaults).
+std::uint32_t well_known_port(int domain_id, int participant_id, int offset) {
+  return static_cast<std::uint32_t>(7400 + 250 * domain_id + 2 * participant_id + offset);
+}
+
+/// Fills in what deploy/qos's profile for network().discovery leaves to the host: the
+/// address to listen on, the peers, the servers.
+void apply_network(fdds::DomainParticipantQos& qos, int domain_id, int participant_id) {
+  const NetworkOptions& net = network();
+  auto& builtin = qos.wire_protocol().builtin;
+  if (net.discovery == DiscoveryProfile::kLoopback) return;
+  if (!net.address.empty()) {
+    // Only this address, on the transport the profile made.
+    for (auto& transport : qos.transport().user_transports) {
+      if (auto udp = std::dynamic_pointer_cast<eprosima::fastdds::rtps::UDPv4TransportDescriptor>(transport)) {
+        udp->interfaceWhiteList = {net.address};
+      }
+    }
+    // Unicast listening locators given: Fast DDS then makes no multicast ones, so no
+    // discovery traffic goes to multicast (unreliable on Wi-Fi).
+    if (participant_id >= 0) {
+      Locator_t meta = udp_locator(net.address);
+      meta.port = well_known_port(domain_id, participant_id, 10);
+      Locator_t user = udp_locator(net.address);
+      user.port = well_known_port(domain_id, participant_id, 11);
+      builtin.metatrafficUnicastLocatorList.clear();
+      builtin.metatrafficUnicastLocatorList.push_back(meta);
+      qos.wire_protocol().default_unicast_locator_list.clear();
+      qos.wire_protocol().default_unicast_locator_list.push_back(user);
+    }
+  }
+  if (net.discovery == DiscoveryProfile::kLan) {
+    builtin.initialPeersList.clear();
+    for (const auto& peer : net.peers) builtin.initialPeersList.push_back(udp_locator(peer));
+    return;
+  }
+  builtin.discovery_config.m_DiscoveryServers.clear();
+  for (std::size_t i = 0; i < net.servers.size(); ++i) {
+    eprosima::fastdds::rtps::RemoteServerAttributes server;
+    eprosima::fastdds::rtps::get_server_client_default_guidPrefix(static_cast<int>(i), server.guidPrefix);
+    server.metatrafficUnicastLocatorList.push_back(udp_locator(net.servers[i]));
+    builtin.discovery_config.m_DiscoveryServers.push_back(server);
+  }
+}
+
+}  // namespace
+
 Participant::Participant(int domain_id, const std::string& name, int participant_id) {
   auto* factory = DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile("swarm_participant", qos) != ReturnCode_t::RETCODE_OK) {
-    throw std::runtime_error("QoS profile 'swarm_participant' not found: was load_profiles() called?");
+  const std::string profile = participant_profile(network().discovery);
+  if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("QoS profile '" + profile + "' not found: was load_profiles() called with " +
+                             "deploy/qos/swarm_profiles.xml or a copy of it?");
   }
   qos.name(name);
   if (participant_id >= 0) qos.wire_protocol().participant_id = participant_id;
+  apply_network(qos, domain_id, participant_id);
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos);
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id));

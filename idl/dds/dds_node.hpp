@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "common/participant_ids.hpp"
+
 #include <fastcdr/exceptions/Exception.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -104,19 +106,13 @@ class Waker {
   bool forced_ = false;
 };
 
-/// Participant ids of a lockstep run on one host: the world 0, agent i i+1 (the RTPS
-/// port scheme allows 0..119 per domain); -1 (automatic) beyond.
-inline int world_participant_id() { return 0; }
-inline int agent_participant_id(int robot_id) { return robot_id + 1 <= 119 ? robot_id + 1 : -1; }
-/// Robot bridges on one host (swarm_bridge_sim): 60 + i for robots 0..58, whose agents
-/// keep 1..59; the observer takes the world's id (it stands in for the world).
-inline constexpr int kFirstBridgeParticipantId = 60;
-inline int bridge_participant_id(int robot_id) {
-  return robot_id + kFirstBridgeParticipantId <= 119 && robot_id + 1 < kFirstBridgeParticipantId
-             ? robot_id + kFirstBridgeParticipantId
-             : -1;
-}
-inline int observer_participant_id() { return world_participant_id(); }
+// The participant id scheme (world 0, agent i i+1, bridge i 60+i) is in
+// common/participant_ids.hpp, where the launcher reads it too.
+using swarm::world_participant_id;
+using swarm::agent_participant_id;
+using swarm::bridge_participant_id;
+using swarm::observer_participant_id;
+using swarm::kFirstBridgeParticipantId;
 
 /// The RTPS participant id a writer belongs to (bytes 8..11 of its GUID prefix, which
 /// Fast DDS 2.9 fills with the participant id, little-endian).

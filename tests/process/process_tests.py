@@ -16,7 +16,7 @@ import tempfile
 import threading
 import time
 
-IGNORED_KEYS = {"wall_s", "steps_per_s", "driver", "liveliness_lost_at_s", "detection_latency_s"}
+IGNORED_KEYS = {"wall_s", "steps_per_s", "driver", "discovery", "liveliness_lost_at_s", "detection_latency_s"}
 
 
 def fail(msg):

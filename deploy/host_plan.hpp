@@ -1,0 +1,82 @@
+#pragma once
+/// Where the processes of one mission run, and how they find each other: made from a
+/// host manifest (swarm_launch --hosts) or for this host alone, then checked on every
+/// host before anything starts.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/host_manifest.hpp"
+#include "deploy/process.hpp"
+
+namespace swarm {
+
+/// Above this many agents on one host, the launcher uses the discovery-server profile
+/// by itself: simple discovery over 120 unicast ports did not settle in time for 100
+/// agents on 2 cores (README, "Scale on one host").
+inline constexpr int kMaxAgentsForSimpleDiscovery = 60;
+
+/// The RTPS participant ids that name the mission's processes (idl/dds/dds_node.hpp's
+/// scheme: the world or observer 0, agent i i+1, bridge i 60+i); -1 where automatic.
+int participant_id_of(const Role& role);
+
+/// One fast-discovery-server of the mission.
+struct DiscoveryServerSpec {
+  int index = 0;
+  std::string host;
+  std::string address;
+  int port = 0;
+  /// Its folder on that host (its -b backup file lives there).
+  std::string dir;
+};
+
+class HostPlan {
+ public:
+  /// All on this host: loopback, or (discovery-server) servers on 127.0.0.1.
+  /// @param bin_dir the launcher's folder
+  static HostPlan local(const std::string& bin_dir, DiscoveryProfile discovery, int domain);
+  /// From a manifest; `discovery` overrides the manifest's when set.
+  /// @throws std::invalid_argument (with the manifest's name) when the profile cannot
+  /// serve it (lan beyond participant id 119).
+  static HostPlan from_manifest(const HostManifest& manifest, const std::string& bin_dir,
+                                std::optional<DiscoveryProfile> discovery, int robots, bool bridges, int domain);
+
+  DiscoveryProfile discovery() const { return discovery_; }
+  const std::vector<DiscoveryServerSpec>& discovery_servers() const { return servers_; }
+  /// How `role` is started: its host, binaries and the DDS arguments it gets.
+  HostAccess host_for(const Role& role) const;
+  /// The command of discovery server `index` (a shell line through /bin/sh, so that it
+  /// runs in its folder and writes its profile there first). `fresh`: the backup of an
+  /// earlier mission is removed first; otherwise the server resumes from its backup.
+  std::vector<std::string> discovery_server_command(int index, const std::string& profile_xml, bool fresh) const;
+  /// The hosts any process runs on, each once.
+  std::vector<HostAccess> hosts_used() const;
+  /// "lan: world on w, agents 0-9 on a, ..." for the log.
+  std::string describe() const;
+
+ private:
+  struct Placed {
+    HostAccess access;
+    std::string address;
+  };
+  const Placed& placed(const Role& role) const;
+
+  DiscoveryProfile discovery_ = DiscoveryProfile::kLoopback;
+  int domain_ = 0;
+  int robots_ = 0;
+  bool bridges_ = false;
+  std::vector<Placed> hosts_;
+  std::size_t world_host_ = 0;
+  std::vector<std::size_t> robot_host_;
+  std::vector<DiscoveryServerSpec> servers_;
+  /// lan: ADDR:PORT of every participant of the mission.
+  std::vector<std::string> peers_;
+};
+
+/// Checks that every host answers through its prefix and holds `binaries` (in its
+/// bin_dir) and `files` (paths every host must read, e.g. the scenario), each within
+/// `timeout_s`. @returns "" if all is there, else one line per problem, naming the host.
+std::string check_hosts(const std::vector<HostAccess>& hosts, const std::vector<std::string>& binaries,
+                        const std::vector<std::string>& files, double timeout_s);
+
+}  // namespace swarm
