@@ -24,6 +24,7 @@ add_executable(swarm_unit_tests
   unit/test_bridge.cpp
   unit/test_replica_trace.cpp
   unit/test_process.cpp
+  unit/test_host_manifest.cpp
   ${PROJECT_SOURCE_DIR}/agent/replica_trace.cpp
 )
 target_link_libraries(swarm_unit_tests PRIVATE swarm_bridge swarm_agent_core swarm_world_core swarm_scenario_io swarm_idl swarm_deploy swarm_render_core swarm_view
@@ -63,6 +64,15 @@ foreach(name bridges_8_agents_full_coverage bridges_10_percent_loss bridge_watch
            COMMAND ${Python3_EXECUTABLE} ${BRIDGE_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
                    --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
   set_tests_properties(process.${name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+endforeach()
+# Across hosts: network namespaces reached through the manifest (tests/process/hosts_tests.py).
+set(HOSTS_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/hosts_tests.py)
+foreach(name three_hosts_lockstep_equals_inproc three_hosts_wall_clock_full_coverage
+        host_link_cut_is_taken_over_and_rejoins discovery_server_kill_is_survived unreachable_host_fails_fast)
+  add_test(NAME process.${name}
+           COMMAND ${Python3_EXECUTABLE} ${HOSTS_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
+                   --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
+  set_tests_properties(process.${name} PROPERTIES TIMEOUT 150 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 endforeach()
 # The video of swarm_render; needs ffmpeg, says "skipped" (exit 77) without it.
 add_test(NAME process.render_video

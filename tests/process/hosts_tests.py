@@ -1,0 +1,217 @@
+#!/usr/bin/env python3
+"""Process tests across hosts: network namespaces this test creates (scripts/netns-hosts:
+each a host with its own address on one bridge), reached by swarm_launch through the
+manifest's command prefixes ("ip netns exec NS sh -c"), as it would reach robot computers
+through ssh. Needs root and ip netns. Usage: hosts_tests.py NAME --bin-dir DIR --scenarios DIR
+"""
+import os
+import subprocess
+import sys
+import threading
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from process_tests import check_clean, comparable, fail, run_named, shm_files, skip  # noqa: E402
+
+NETNS_HOSTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "netns-hosts")
+
+
+class Hosts:
+    """N namespace hosts h0..h{N-1} at 10.<net>.0.1.. on one bridge; h0 runs the world."""
+
+    def __init__(self, n, net):
+        self.tag = f"sbh{os.getpid() % 10000}"
+        self.n = n
+        self.net = net
+
+    def __enter__(self):
+        if os.geteuid() != 0:
+            skip("the hosts tests need root (they create network namespaces)")
+        if subprocess.run(["ip", "netns", "list"], capture_output=True).returncode != 0:
+            skip("ip netns is not available (Debian package iproute2; scripts/setup --test installs it)")
+        p = subprocess.run([NETNS_HOSTS, "up", self.tag, str(self.n), str(self.net)], capture_output=True, text=True)
+        if p.returncode != 0:
+            subprocess.run([NETNS_HOSTS, "down", self.tag], capture_output=True)
+            fail(f"cannot make the namespace hosts: {p.stderr}")
+        return self
+
+    def __exit__(self, *exc):
+        subprocess.run([NETNS_HOSTS, "down", self.tag], capture_output=True)
+        subprocess.run(["fastdds", "shm", "clean"], capture_output=True)
+
+    def address(self, i):
+        return f"10.{self.net}.0.{i + 1}"
+
+    def manifest(self, path, placement, servers=(), discovery=None, prefix_of=None):
+        """Writes a manifest: the world on h0, `placement` a list of (host index, "robots")."""
+        lines = []
+        for i in range(self.n):
+            prefix = prefix_of(i) if prefix_of else f"ip netns exec {self.tag}h{i} sh -c"
+            lines.append(f'host {{ name: "h{i}" address: "{self.address(i)}" command_prefix: "{prefix}" }}')
+        lines.append('world: "h0"')
+        for host, robots in placement:
+            lines.append(f'agents {{ host: "h{host}" robots: "{robots}" }}')
+        for s in servers:
+            lines.append(f'discovery_server: "h{s}"')
+        if discovery:
+            lines.append(f"discovery: {discovery}")
+        with open(path, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        return path
+
+    def cut(self, i):
+        subprocess.run([NETNS_HOSTS, "cut", self.tag, str(i)], check=True)
+
+    def heal(self, i):
+        subprocess.run([NETNS_HOSTS, "heal", self.tag, str(i)], check=True)
+
+
+def three_hosts_lockstep_equals_inproc(r):
+    """9 robots, 3 on each of 3 hosts, the world on a fourth: with the lan profile and
+    with the discovery-server profile (servers on two hosts), the summary equals the
+    in-process run's, and each process's log says its profile."""
+    domain = 101
+    shm = shm_files()
+    args = ["--scenario", r.scenario("small_5.pbtxt"), "--robots", "9", "--domain", str(domain),
+            "--log-level", "info"]
+    rc, log, inproc, _ = r.run(args + ["--inproc"])
+    if rc != 0 or inproc is None:
+        fail(f"in-process run: exit code {rc}\n{log}")
+    with Hosts(4, 78) as hosts:
+        manifest = hosts.manifest(os.path.join(r.tmp, "hosts.pbtxt"), [(1, "0-2"), (2, "3-5"), (3, "6-8")],
+                                  servers=(0, 1))
+        for profile in ("lan", "discovery-server"):
+            rc, log, s, _ = r.run(args + ["--hosts", manifest, "--discovery", profile], timeout=90)
+            if rc != 0 or s is None:
+                fail(f"{profile}: exit code {rc}\n{log[-4000:]}")
+            if comparable(s) != comparable(inproc):
+                diff = {k: (s.get(k), inproc.get(k)) for k in comparable(inproc) if s.get(k) != inproc.get(k)}
+                fail(f"{profile}: the summary differs from the in-process run: {diff}")
+            if not s.get("discovery", "").startswith(profile):
+                fail(f"{profile}: the summary says discovery '{s.get('discovery')}'")
+            for host in (1, 2, 3):
+                want = f"[h{host}] swarm_agent {3 * (host - 1)}: "
+                line = next((l for l in log.splitlines() if l.startswith(want) and "DDS discovery: " + profile in l), None)
+                if line is None or hosts.address(host) not in line:
+                    fail(f"{profile}: no log line '{want}... DDS discovery: {profile} (address {hosts.address(host)}'"
+                         f"\n{log[-3000:]}")
+            print(f"ok: {profile}: {s['steps_to_full_coverage']} steps as in process, {s['steps_per_s']:.0f} steps/s")
+    check_clean(domain, shm)
+
+
+def three_hosts_wall_clock_full_coverage(r):
+    """The wall-clock mission of wall_8 (8 robots at 20 Hz) on 3 hosts: full coverage,
+    no collision."""
+    domain = 102
+    shm = shm_files()
+    with Hosts(4, 79) as hosts:
+        manifest = hosts.manifest(os.path.join(r.tmp, "hosts.pbtxt"), [(1, "0-2"), (2, "3-5"), (3, "6,7")])
+        rc, log, s, _ = r.run(["--scenario", r.scenario("wall_8.pbtxt"), "--domain", str(domain), "--hosts", manifest],
+                              timeout=90)
+    if rc != 0 or s is None:
+        fail(f"exit code {rc}\n{log[-4000:]}")
+    if s["driver"] != "wall-dds" or not s["full_coverage"] or s["collisions"] != 0 or s["rejected_samples"] != 0:
+        fail(f"driver {s['driver']}, coverage {s['coverage_pct']} %, {s['collisions']} collisions, "
+             f"{s['rejected_samples']} rejected")
+    print(f"ok: wall clock on 3 hosts: full coverage in {s['steps_to_full_coverage']} steps, no collision")
+    check_clean(domain, shm)
+
+
+def host_link_cut_is_taken_over_and_rejoins(r):
+    """Host h3's link is cut for 10 s: the world declares its robots lost (their leases
+    expire) and the others take over; after the heal its agents learn they were declared
+    dead, the launcher starts them again on h3 with --rejoin, and they come back with a
+    peer's snapshot. Full coverage, every replica digest equal at the exchanges after."""
+    domain = 103
+    shm = shm_files()
+    with Hosts(4, 80) as hosts:
+        manifest = hosts.manifest(os.path.join(r.tmp, "hosts.pbtxt"), [(1, "0-1"), (2, "2-3"), (3, "4-5")])
+        args = ["--scenario", r.scenario("small_5.pbtxt"), "--robots", "6", "--domain", str(domain), "--hosts",
+                manifest, "--set", "field { width: 80 height: 80 }", "--step-period-ms", "20", "--log-level", "info"]
+        def cut_and_heal():
+            time.sleep(4.0)
+            hosts.cut(3)
+            time.sleep(10.0)
+            hosts.heal(3)
+        t = threading.Thread(target=cut_and_heal)
+        t.start()
+        rc, log, s, _ = r.run(args, timeout=100)
+        t.join()
+    if rc != 0 or s is None:
+        fail(f"exit code {rc}\n{log[-4000:]}")
+    lost = sorted(f["robot"] for f in s["failures"] if f["kind"] == "lost")
+    if lost != [4, 5] or sorted(int(k) for k in s["rejoins"]) != [4, 5]:
+        fail(f"lost {lost}, rejoined {s['rejoins']} (robots 4 and 5 expected in both)\n{log[-3000:]}")
+    if not s["full_coverage"] or s["collisions"] != 0:
+        fail(f"coverage {s['coverage_pct']} %, {s['collisions']} collisions")
+    for robot in (4, 5):
+        if f"[h3] swarm_agent {robot}: " not in log or f"agent {robot}: restored the replica of robot" not in log:
+            fail(f"robot {robot} was not started again on h3 with a snapshot\n{log[-3000:]}")
+    # After the rejoin every live agent's coverage digest agrees at each exchange.
+    back = max(s["rejoins"].values())
+    if s["replica_splits"] != 0:
+        splits = [line for line in log.splitlines() if "replicas differ" in line]
+        fail(f"{s['replica_splits']} exchanges with differing replicas: {splits[-3:]}")
+    print(f"ok: h3 cut 10 s: robots 4 and 5 lost at step {s['failures'][0]['step']}, taken over, back from step {back}; "
+          f"full coverage in {s['steps_to_full_coverage']} steps, {s['replica_checks']} exchanges all agreed")
+    check_clean(domain, shm)
+
+
+def discovery_server_kill_is_survived(r):
+    """One discovery server (on h0) is killed with -9 at step 40. The launcher starts it
+    again from its backup; the run goes on, and agent 4, killed at step 60 and started
+    again after the server's restart, still matches everyone (it rejoins)."""
+    domain = 104
+    shm = shm_files()
+    with Hosts(3, 81) as hosts:
+        manifest = hosts.manifest(os.path.join(r.tmp, "hosts.pbtxt"), [(1, "0-2"), (2, "3-5")], servers=(0,),
+                                  discovery="DISCOVERY_SERVER")
+        args = ["--scenario", r.scenario("small_5.pbtxt"), "--robots", "6", "--domain", str(domain), "--hosts",
+                manifest, "--set", "field { width: 60 height: 60 }", "--step-period-ms", "20", "--log-level", "info",
+                "--kill-discovery-server", "0@40", "--kill", "4@60", "--restart", "4@300"]
+        rc, log, s, _ = r.run(args, timeout=100)
+    if rc != 0 or s is None:
+        fail(f"exit code {rc}\n{log[-4000:]}")
+    if "killed discovery server 0 on h0" not in log or "starting it again from its backup" not in log:
+        fail(f"the discovery server was not killed and started again\n{log[-3000:]}")
+    if "4" not in s["rejoins"] or not s["full_coverage"]:
+        fail(f"rejoins {s['rejoins']}, coverage {s['coverage_pct']} %\n{log[-3000:]}")
+    print(f"ok: discovery server killed at step 40 and started from its backup; agent 4 restarted after it rejoined "
+          f"at step {s['rejoins']['4']}; full coverage in {s['steps_to_full_coverage']} steps")
+    check_clean(domain, shm)
+
+
+def unreachable_host_fails_fast(r):
+    """A host whose prefix fails (as ssh does for a host that is down) and a host without
+    the binaries: the launcher says which and what, starts nothing, and exits 4 at once."""
+    domain = 105
+    with Hosts(3, 82) as hosts:
+        def prefix(i):
+            if i == 2:
+                return "ip netns exec no-such-namespace sh -c"
+            return f"ip netns exec {hosts.tag}h{i} sh -c"
+        manifest = hosts.manifest(os.path.join(r.tmp, "hosts.pbtxt"), [(1, "0-2"), (2, "3-4")], prefix_of=prefix)
+        text = open(manifest).read().replace('name: "h1"', 'name: "h1" bin_dir: "/nonexistent/bin"')
+        with open(manifest, "w") as f:
+            f.write(text)
+        started = time.monotonic()
+        rc, log, s, seen = r.run(["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--hosts",
+                                  manifest], watch_domain=domain)
+        took = time.monotonic() - started
+    if rc != 4 or s is not None or seen:
+        fail(f"exit code {rc} (4 expected), summary {s is not None}, processes seen {seen}\n{log}")
+    for want in ("not every host is ready, nothing was started", "host h2 cannot be reached",
+                 "host h1 lacks /nonexistent/bin/swarm_agent"):
+        if want not in log:
+            fail(f"'{want}' not in the log:\n{log}")
+    print(f"ok: refused in {took:.1f} s, nothing started:\n" + "\n".join(l for l in log.splitlines() if "host h" in l))
+
+
+def main():
+    run_named((three_hosts_lockstep_equals_inproc, three_hosts_wall_clock_full_coverage,
+               host_link_cut_is_taken_over_and_rejoins, discovery_server_kill_is_survived,
+               unreachable_host_fails_fast))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,129 @@
+// The host manifest (swarm_launch --hosts) and the host plan made from it.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "deploy/host_plan.hpp"
+#include "idl/proto/host_manifest_loader.hpp"
+
+namespace swarm {
+namespace {
+
+const char* kThreeHosts = R"(host { name: "w" address: "10.0.0.1" command_prefix: "ip netns exec h0 sh -c" }
+host { name: "a" address: "10.0.0.2" ssh: "robot@a.local" }
+host { name: "b" address: "10.0.0.3" command_prefix: "ip netns exec h2 sh -c" bin_dir: "/opt/swarm/bin" }
+world: "w"
+agents { host: "a" robots: "0-2" }
+agents { host: "b" robots: "3,4" }
+discovery_server: "w"
+)";
+
+std::string error_of(const std::string& text, int robots) {
+  try {
+    parse_host_manifest(text, "m.pbtxt", robots);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(HostManifest, ReadsHostsPlacementAndAccess) {
+  const HostManifest m = parse_host_manifest(kThreeHosts, "m.pbtxt", 5);
+  ASSERT_EQ(m.hosts.size(), 3u);
+  EXPECT_EQ(m.world_host, "w");
+  EXPECT_EQ(m.robots_on("a"), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(m.robots_on("b"), (std::vector<int>{3, 4}));
+  EXPECT_EQ(m.host("w").prefix, (std::vector<std::string>{"ip", "netns", "exec", "h0", "sh", "-c"}));
+  EXPECT_EQ(m.host("a").prefix.front(), "ssh");
+  EXPECT_EQ(m.host("a").prefix.back(), "robot@a.local");
+  EXPECT_EQ(m.host("b").bin_dir, "/opt/swarm/bin");
+  // Every host has an address and none says otherwise: lan.
+  EXPECT_EQ(m.discovery, DiscoveryProfile::kLan);
+  EXPECT_FALSE(m.discovery_given);
+}
+
+TEST(HostManifest, ErrorsNameTheLineAndWhat) {
+  std::string text = kThreeHosts;
+  EXPECT_NE(error_of(text, 6).find("robot 5 has no host"), std::string::npos) << error_of(text, 6);
+  EXPECT_NE(error_of(text, 4).find("m.pbtxt:6: robot 4 is out of range"), std::string::npos) << error_of(text, 4);
+  const std::string twice = std::string(kThreeHosts) + "agents { host: \"w\" robots: \"2\" }\n";
+  EXPECT_NE(error_of(twice, 5).find("m.pbtxt:8: robot 2 is placed twice"), std::string::npos) << error_of(twice, 5);
+  const std::string unknown = "host { name: \"w\" local: true }\nworld: \"x\"\nagents { host: \"w\" robots: \"0\" }\n";
+  EXPECT_NE(error_of(unknown, 1).find("m.pbtxt:2: world names host 'x'"), std::string::npos) << error_of(unknown, 1);
+  const std::string bad_address = "host { name: \"w\"\n address: \"10.0.0\" local: true }\nworld: \"w\"\n";
+  EXPECT_NE(error_of(bad_address, 1).find("m.pbtxt:2: host 'w': address '10.0.0' is not an IPv4"), std::string::npos)
+      << error_of(bad_address, 1);
+  const std::string no_access = "host { name: \"w\" address: \"10.0.0.1\" }\nworld: \"w\"\n";
+  EXPECT_NE(error_of(no_access, 1).find("neither ssh, command_prefix nor local"), std::string::npos);
+  const std::string typo = "host { name: \"w\" adress: \"10.0.0.1\" }\n";
+  EXPECT_NE(error_of(typo, 1).find("m.pbtxt:1:"), std::string::npos) << error_of(typo, 1);
+  EXPECT_NE(error_of("host { name: \"w\" local: true }\nworld: \"w\"\nagents { host: \"w\" robots: \"3-1\" }\n", 4)
+                .find("runs backwards"),
+            std::string::npos);
+  // A remote host with discovery LOOPBACK cannot work.
+  const std::string loopback = std::string(kThreeHosts) + "discovery: LOOPBACK\n";
+  EXPECT_NE(error_of(loopback, 5).find("discovery LOOPBACK keeps every process on this host"), std::string::npos);
+}
+
+TEST(HostPlan, LanPeersAreEveryParticipantsDiscoveryPort) {
+  const HostManifest m = parse_host_manifest(kThreeHosts, "m.pbtxt", 5);
+  const HostPlan plan = HostPlan::from_manifest(m, "/usr/bin", std::nullopt, 5, false, 2);
+  const HostAccess agent3 = plan.host_for(Role::agent(3));
+  EXPECT_EQ(agent3.name, "b");
+  EXPECT_EQ(agent3.bin_dir, "/opt/swarm/bin");
+  const auto& args = agent3.extra_args;
+  ASSERT_EQ(args.size(), 6u);
+  EXPECT_EQ(args[1], "lan");
+  EXPECT_EQ(args[3], "10.0.0.3");
+  // Domain 2: 7400 + 500 + 10 + 2 id; the world (id 0) on w, agent i (id i+1) on its host.
+  EXPECT_EQ(args[5], "10.0.0.1:7910,10.0.0.2:7912,10.0.0.2:7914,10.0.0.2:7916,10.0.0.3:7918,10.0.0.3:7920");
+  EXPECT_EQ(plan.host_for(Role::world()).bin_dir, "/usr/bin");
+  EXPECT_EQ(plan.hosts_used().size(), 3u);
+}
+
+TEST(HostPlan, DiscoveryServerClientsGetEveryServer) {
+  const HostManifest m = parse_host_manifest(kThreeHosts, "m.pbtxt", 5);
+  const HostPlan plan = HostPlan::from_manifest(m, "/usr/bin", DiscoveryProfile::kDiscoveryServer, 5, false, 0);
+  ASSERT_EQ(plan.discovery_servers().size(), 1u);
+  EXPECT_EQ(plan.discovery_servers()[0].address, "10.0.0.1");
+  const auto args = plan.host_for(Role::agent(0)).extra_args;
+  EXPECT_EQ(args.back(), "10.0.0.1:11811");
+  const auto cmd = plan.discovery_server_command(0, "<type>UDPv4</type>", true);
+  ASSERT_EQ(cmd.size(), 3u);
+  EXPECT_NE(cmd[2].find("rm -f server-*"), std::string::npos);
+  EXPECT_NE(cmd[2].find("fast-discovery-server -i 0 -l 10.0.0.1 -p 11811 -b"), std::string::npos);
+  EXPECT_NE(cmd[2].find("<interfaceWhiteList><address>10.0.0.1</address>"), std::string::npos);
+  EXPECT_EQ(plan.discovery_server_command(0, "", false)[2].find("rm -f"), std::string::npos);
+}
+
+TEST(HostPlan, LanRefusesParticipantsWithoutAFixedId) {
+  std::string text = "host { name: \"w\" address: \"10.0.0.1\" command_prefix: \"sh -c\" }\nworld: \"w\"\n"
+                     "agents { host: \"w\" robots: \"0-129\" }\n";
+  const HostManifest m = parse_host_manifest(text, "m.pbtxt", 130);
+  EXPECT_THROW(HostPlan::from_manifest(m, "/usr/bin", std::nullopt, 130, false, 0), std::invalid_argument);
+  // No server named: the discovery server cannot be placed.
+  EXPECT_THROW(HostPlan::from_manifest(m, "/usr/bin", DiscoveryProfile::kDiscoveryServer, 130, false, 0),
+               std::invalid_argument);
+  const HostManifest with_server = parse_host_manifest(text + "discovery_server: \"w\"\n", "m.pbtxt", 130);
+  EXPECT_NO_THROW(HostPlan::from_manifest(with_server, "/usr/bin", DiscoveryProfile::kDiscoveryServer, 130, false, 0)
+                      .host_for(Role::agent(129)));
+}
+
+TEST(HostPlan, CheckHostsNamesWhatIsMissing) {
+  HostAccess ok;
+  ok.name = "here";
+  ok.prefix = {"sh", "-c"};
+  ok.bin_dir = "/bin";
+  HostAccess broken = ok;
+  broken.name = "gone";
+  broken.prefix = {"sh", "-c", "echo ssh: connect to host gone: No route to host; exit 255", "x"};
+  EXPECT_EQ(check_hosts({ok}, {"sh"}, {"/etc/hostname"}, 5.0), "");
+  const std::string problems = check_hosts({ok, broken}, {"sh", "swarm_nothing"}, {"/nonexistent.pbtxt"}, 5.0);
+  EXPECT_NE(problems.find("host here lacks /bin/swarm_nothing"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("host here lacks /nonexistent.pbtxt"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("host gone cannot be reached: ssh: connect to host gone: No route to host"), std::string::npos)
+      << problems;
+}
+
+}  // namespace
+}  // namespace swarm
