@@ -132,6 +132,7 @@ void MissionRun::start_world(bool resume) {
 void MissionRun::start_agent(int robot, bool rejoin) {
   const Role role = Role::agent(robot);
   auto args = command(role, "swarm_agent");
+  args.insert(args.end(), plan_.agent_args.begin(), plan_.agent_args.end());
   args.insert(args.end(), {"--id", std::to_string(robot)});
   if (rejoin) args.push_back("--rejoin");
   if (!plan_.stats_dir.empty()) {
@@ -194,7 +195,7 @@ void MissionRun::keep_discovery_servers() {
 void MissionRun::start() {
   for (std::size_t i = 0; i < plan_.discovery_servers.size(); ++i) start_discovery_server(static_cast<int>(i), false);
   start_world(false);
-  for (int i = 0; i < plan_.robots; ++i) start_agent(i, false);
+  for (int i = 0; plan_.start_agents && i < plan_.robots; ++i) start_agent(i, false);
   for (int i = 0; plan_.bridges && i < plan_.robots; ++i) {
     const Role role = Role::bridge(i);
     auto args = command(role, "swarm_bridge_sim");

@@ -34,6 +34,11 @@ struct LocalLaunchPlan {
   std::vector<std::string> child_args;
   /// Extra arguments for the world only (e.g. --record FILE); a restarted world gets them too.
   std::vector<std::string> world_args;
+  /// False: the agents run already (swarm_agent --await-mission, e.g. from systemd on
+  /// robot computers) and take the mission the world publishes; none is started here.
+  bool start_agents = true;
+  /// Extra arguments for every agent (e.g. --world-timeout S).
+  std::vector<std::string> agent_args;
   /// Polled about 10 times a second: robots whose agent to SIGKILL now (the live view's
   /// kill button). The world declares such a robot lost once its lease expires, as after
   /// a kill by hand, and the swarm takes over; it is not a failed run.

@@ -74,6 +74,14 @@ foreach(name three_hosts_lockstep_equals_inproc three_hosts_wall_clock_full_cove
                    --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
   set_tests_properties(process.${name} PROPERTIES TIMEOUT 150 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 endforeach()
+# Robot computers: agents that await their mission by DDS (tests/process/robot_computer_tests.py).
+set(ROBOT_COMPUTER_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/robot_computer_tests.py)
+foreach(name awaiting_agents_take_the_published_mission awaiting_agent_refuses_another_build)
+  add_test(NAME process.${name}
+           COMMAND ${Python3_EXECUTABLE} ${ROBOT_COMPUTER_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
+                   --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
+  set_tests_properties(process.${name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+endforeach()
 # The video of swarm_render; needs ffmpeg, says "skipped" (exit 77) without it.
 add_test(NAME process.render_video
          COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} render_video --bin-dir $<TARGET_FILE_DIR:swarm_launch>

@@ -20,6 +20,8 @@
 #include "world/world_node.hpp"
 #include "common/exit_codes.hpp"
 #include "idl/dds/dds_setup.hpp"
+#include "idl/dds/mission_channel.hpp"
+#include "world/mission_announcer.hpp"
 
 
 int main(int argc, char** argv) {
@@ -70,6 +72,13 @@ int main(int argc, char** argv) {
                  "swarm_launch --view")
       ->check(CLI::Range(0, 65535));
   app.add_option("--http-host", http_host, "address the live view listens on (default loopback only)");
+  bool publish_mission = false;
+  app.add_flag("--publish-mission", publish_mission,
+               "publish the mission by DDS to agents that await one (swarm_agent --await-mission, e.g. started at "
+               "boot on robot computers); a robot that refuses it stops the run");
+  std::string mission_version = swarm::dds::build_version();
+  app.add_option("--mission-version", mission_version,
+                 "the build the published mission says it is for (default: this one; tests pretend another)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   CLI11_PARSE(app, argc, argv);
@@ -111,6 +120,12 @@ int main(int argc, char** argv) {
     }
     swarm::WorldNode node(mission, options);
     const swarm::StopOnSignal<swarm::WorldNode> stop_on_signal(node);
+    std::unique_ptr<swarm::MissionAnnouncer> announcer;
+    if (publish_mission) {
+      announcer = std::make_unique<swarm::MissionAnnouncer>(mission.lockstep.domain_id, mission_options.scenario_bytes(),
+                                                            mission_version, mission.robots.count,
+                                                            [&node](const std::string&) { node.stop(); });
+    }
     std::signal(SIGPIPE, SIG_IGN);  // a closed progress pipe must not kill the run's end
     swarm::RunSummary summary = node.run();
     summary.discovery = swarm::dds::describe(swarm::dds::network());
@@ -127,6 +142,10 @@ int main(int argc, char** argv) {
     }
     if (!machine_progress) std::cout << swarm::to_table(summary);
     if (!stats_json.empty()) swarm::dds::write_process_stats(stats_json, "world", node.samples_taken());
+    if (announcer && !announcer->refusal().empty()) {
+      spdlog::error("the run was stopped: {}", announcer->refusal());
+      return swarm::kExitRunFailed;
+    }
     if (node.stopped()) {
       spdlog::error("the run was stopped at step {} before its end", summary.steps);
       return swarm::kExitInterrupted;

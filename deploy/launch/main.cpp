@@ -204,6 +204,19 @@ int main(int argc, char** argv) {
                  "discovery-server past " +
                      std::to_string(swarm::kMaxAgentsForSimpleDiscovery) + " agents)")
       ->check(CLI::IsMember({"loopback", "lan", "discovery-server"}));
+  bool await_agents = false;
+  app.add_flag("--await-agents", await_agents,
+               "start no agent: they run already (swarm_agent --id I --await-mission, e.g. a systemd unit on each "
+               "robot computer, deploy/systemd) and take the mission the world publishes by DDS");
+  std::string mission_version;
+  app.add_option("--mission-version", mission_version,
+                 "with --await-agents: the build the published mission says it is for (default: this one; for "
+                 "testing that agents refuse a mission of another build)");
+  double discovery_timeout_s = 0.0;
+  app.add_option("--discovery-timeout", discovery_timeout_s,
+                 "seconds the world waits for every agent to be discovered (default: 60, or 1.5 per agent past 40); "
+                 "the agents wait twice as long for the world")
+      ->check(CLI::PositiveNumber);
   std::vector<std::string> kill_servers;
   app.add_option("--kill-discovery-server", kill_servers,
                  "SIGKILL discovery server I at STEP (I@STEP, repeatable): the launcher starts it again from its "
@@ -314,6 +327,17 @@ int main(int argc, char** argv) {
                   "replicas agree at every exchange step");
     return swarm::kExitBadInput;
   }
+  const bool kills_agents = std::any_of(mission.failures.begin(), mission.failures.end(),
+                                        [](const swarm::FailureSpec& f) { return f.declares_dead(); });
+  if (await_agents && (inproc || bridges || kills_agents || !mission.restarts.empty() || live_view)) {
+    spdlog::error("--await-agents: the agents run already and are not this launcher's to kill or restart: no "
+                  "--inproc, --bridges, --kill, --stop, --restart or --view");
+    return swarm::kExitBadInput;
+  }
+  if (!mission_version.empty() && !await_agents) {
+    spdlog::error("--mission-version is for --await-agents");
+    return swarm::kExitBadInput;
+  }
   if (!kill_bridges.empty() && !bridges) {
     spdlog::error("--kill-bridge: there are bridges to kill only with --bridges");
     return swarm::kExitBadInput;
@@ -388,6 +412,14 @@ int main(int argc, char** argv) {
       if (!record.empty()) {
         plan.world_args = {"--record", record, "--record-every", std::to_string(record_every)};
       }
+      if (await_agents) {
+        plan.start_agents = false;
+        plan.world_args.push_back("--publish-mission");
+        if (!mission_version.empty()) plan.world_args.insert(plan.world_args.end(), {"--mission-version", mission_version});
+      }
+      if (discovery_timeout_s <= 0.0) discovery_timeout_s = std::max(60.0, 1.5 * mission.robots.count);
+      plan.world_args.insert(plan.world_args.end(), {"--discovery-timeout", swarm::number_text(discovery_timeout_s)});
+      plan.agent_args = {"--world-timeout", swarm::number_text(std::max(120.0, 2.0 * discovery_timeout_s))};
       if (step_period_ms > 0) plan.world_args.insert(plan.world_args.end(), {"--step-period-ms", std::to_string(step_period_ms)});
       if (view) plan.take_kill_requests = [&kill_requests] { return kill_requests.take(); };
       if (!qos_file.empty()) plan.child_args.insert(plan.child_args.end(), {"--qos", qos_file});

@@ -30,6 +30,13 @@ namespace fdds = eprosima::fastdds::dds;
 std::string profiles_path(const std::string& explicit_path) {
   if (!explicit_path.empty()) return explicit_path;
   if (const char* env = std::getenv("SWARM_QOS_FILE"); env != nullptr && *env != '\0') return env;
+  // Installed (deploy/packaging.cmake): <prefix>/share/swarm-bc/qos beside <prefix>/bin.
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto installed = exe.parent_path().parent_path() / "share" / "swarm-bc" / "qos" / "swarm_profiles.xml";
+    if (std::filesystem::is_regular_file(installed, ec)) return installed.string();
+  }
   return SWARM_DEFAULT_QOS_FILE;
 }
 

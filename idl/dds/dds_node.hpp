@@ -375,6 +375,8 @@ inline constexpr const char* kEventsTopic = "swarm/events";
 inline constexpr const char* kSnapshotTopic = "swarm/snapshot";
 inline constexpr const char* kTruthTopic = "swarm/truth";
 inline constexpr const char* kEStopTopic = "swarm/estop";
+inline constexpr const char* kMissionTopic = "swarm/mission";
+inline constexpr const char* kMissionAnswerTopic = "swarm/mission_answer";
 
 /// Run phase carried by tick and sensing.
 /// kDeclaredDead: the last frame a robot gets once the world declared it dead (its

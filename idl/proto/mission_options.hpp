@@ -211,6 +211,15 @@ struct MissionOptions {
   /// The scenario with the overrides applied, checked as a whole once all are merged.
   /// @throws ScenarioError if the file is invalid or an override conflicts with it; an
   ///         error in a field an option set names that option.
+  /// The mission as the bytes of its merged scenario (swarm_agent --await-mission).
+  std::string scenario_bytes() const { return merged_scenario_bytes(scenario, overrides()); }
+  /// What load() gives for the bytes of scenario_bytes().
+  static MissionConfig from_scenario_bytes(const std::string& bytes, const std::string& source) {
+    MissionConfig m = parse_scenario_bytes(bytes, source);
+    expand_random_failures(m);
+    validate_mission(m);
+    return m;
+  }
   MissionConfig load() const {
     const std::vector<ScenarioOverride> all = overrides();
     MissionConfig m = scenario.empty() ? default_scenario_with(all) : load_scenario_file(scenario, all);

@@ -476,12 +476,8 @@ MissionConfig load_scenario_file(const std::string& path, const std::vector<Scen
   return parse_scenario_with(text.str(), path, overrides);
 }
 
-MissionConfig default_scenario(const std::vector<std::string>& overrides) {
-  return default_scenario_with(set_overrides(overrides));
-}
-
-MissionConfig default_scenario_with(const std::vector<ScenarioOverride>& overrides) {
-  static const char* const kDefault = R"pb(
+namespace {
+const char* const kDefaultScenario = R"pb(
     name: "default"
     seed: 1
     field { width: 40 height: 40 }
@@ -491,7 +487,47 @@ MissionConfig default_scenario_with(const std::vector<ScenarioOverride>& overrid
     termination { max_steps: 20000 }
     lockstep { domain_id: 0 exchange_period: 10 }
   )pb";
-  return parse_scenario_with(kDefault, "<built-in default scenario>", overrides);
+}  // namespace
+
+std::string merged_scenario_bytes(const std::string& path, const std::vector<ScenarioOverride>& overrides) {
+  std::string text = kDefaultScenario;
+  std::string source = "<built-in default scenario>";
+  if (!path.empty()) {
+    std::ifstream in(path);
+    if (!in) throw ScenarioError(path + ": cannot open scenario file");
+    std::ostringstream file;
+    file << in.rdbuf();
+    text = file.str();
+    source = path;
+  }
+  parse_scenario_with(text, source, overrides);  // every check, with its file and line
+  scenario::Scenario merged;
+  pb::TextFormat::ParseFromString(text, &merged);
+  for (const ScenarioOverride& o : overrides) {
+    scenario::Scenario part;
+    pb::TextFormat::ParseFromString(o.text, &part);
+    merged.MergeFrom(part);
+  }
+  std::string bytes;
+  if (!merged.SerializeToString(&bytes)) throw ScenarioError(source + ": cannot serialize the scenario");
+  return bytes;
+}
+
+MissionConfig parse_scenario_bytes(const std::string& bytes, const std::string& source) {
+  scenario::Scenario msg;
+  if (!msg.ParseFromString(bytes)) throw ScenarioError(source + ": not the bytes of a swarm.scenario.Scenario");
+  // As text, so that every check names the field and its line in what is printed here.
+  std::string text;
+  pb::TextFormat::PrintToString(msg, &text);
+  return parse_scenario_with(text, source, {});
+}
+
+MissionConfig default_scenario(const std::vector<std::string>& overrides) {
+  return default_scenario_with(set_overrides(overrides));
+}
+
+MissionConfig default_scenario_with(const std::vector<ScenarioOverride>& overrides) {
+  return parse_scenario_with(kDefaultScenario, "<built-in default scenario>", overrides);
 }
 
 void expand_random_failures(MissionConfig& mission) {

@@ -36,6 +36,13 @@ MissionConfig parse_scenario_with(const std::string& text, const std::string& so
 /// The same, each override a `--set` option.
 MissionConfig parse_scenario(const std::string& text, const std::string& source,
                              const std::vector<std::string>& overrides = {});
+/// The scenario file at `path` ("" for the built-in default) with `overrides` merged, as
+/// the bytes of a swarm.scenario.Scenario: the mission swarm_launch publishes to agents
+/// that await one (swarm_agent --await-mission). @throws ScenarioError as load_scenario_file.
+std::string merged_scenario_bytes(const std::string& path, const std::vector<ScenarioOverride>& overrides);
+/// Reads such bytes. @throws ScenarioError (named `source`) if they are not a scenario
+/// or the scenario is invalid.
+MissionConfig parse_scenario_bytes(const std::string& bytes, const std::string& source);
 /// @throws ScenarioError if the file cannot be read or is invalid.
 MissionConfig load_scenario_file(const std::string& path, const std::vector<ScenarioOverride>& overrides = {});
 /// Draws the random failures (random_failures, from the mission's seed stream

@@ -1,0 +1,107 @@
+#!/usr/bin/env python3
+"""Process tests of what a robot computer runs: agents started before any mission
+exists (swarm_agent --id I --await-mission, as deploy/systemd's unit starts them at
+boot) take the mission the world publishes by DDS, and refuse one of another build.
+Usage: robot_computer_tests.py NAME --bin-dir DIR --scenarios DIR
+"""
+import os
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from process_tests import check_clean, comparable, fail, run_named, shm_files  # noqa: E402
+
+EXIT_MISSION_REFUSED = 77  # common/exit_codes.hpp
+
+
+def start_awaiting(bin_dir, domain, ids, log_dir):
+    """Starts swarm_agent --await-mission for each id, without a scenario; returns (id, process, log path)."""
+    procs = []
+    for i in ids:
+        log = os.path.join(log_dir, f"awaiting_{domain}_{i}.log")
+        p = subprocess.Popen([os.path.join(bin_dir, "swarm_agent"), "--id", str(i), "--await-mission", "--await-timeout",
+                              "60", "--log-level", "info"], env=dict(os.environ, SWARM_DOMAIN=str(domain)),
+                             stdout=subprocess.DEVNULL, stderr=open(log, "w"))
+        procs.append((i, p, log))
+    return procs
+
+
+def reap(procs, timeout=30):
+    codes = {}
+    for i, p, _ in procs:
+        try:
+            codes[i] = p.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            codes[i] = p.wait()
+    return codes
+
+
+def awaiting_agents_take_the_published_mission(r):
+    """5 agents await (no scenario file, the domain from SWARM_DOMAIN); swarm_launch
+    --await-agents starts only the world, which publishes the mission. Each agent takes
+    it, answers with its version, and the run equals the in-process one."""
+    domain = 106
+    shm = shm_files()
+    bin_dir = os.path.dirname(r.launch)
+    args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--log-level", "info"]
+    rc, log, inproc, _ = r.run(args + ["--inproc"])
+    if rc != 0 or inproc is None:
+        fail(f"in-process run: exit code {rc}\n{log}")
+    procs = start_awaiting(bin_dir, domain, range(5), r.tmp)
+    try:
+        time.sleep(0.5)  # they await before the mission exists
+        rc, log, s, _ = r.run(args + ["--await-agents"], watch_domain=domain)
+    finally:
+        codes = reap(procs)
+    agent_logs = {i: open(path).read() for i, _, path in procs}
+    if rc != 0 or s is None:
+        fail(f"exit code {rc}\n{log[-3000:]}\n{agent_logs[0][-2000:]}")
+    if any(c != 0 for c in codes.values()):
+        fail(f"agents' exit codes {codes}\n{agent_logs}")
+    if comparable(s) != comparable(inproc):
+        diff = {k: (s.get(k), inproc.get(k)) for k in comparable(inproc) if s.get(k) != inproc.get(k)}
+        fail(f"the summary differs from the in-process run: {diff}")
+    for i in range(5):
+        if f"robot {i} took the mission" not in log:
+            fail(f"the world did not log robot {i}'s answer:\n{log[-3000:]}")
+        if "awaits a mission on DDS domain 106" not in agent_logs[i] or "took mission" not in agent_logs[i]:
+            fail(f"agent {i} did not say it awaited and took the mission:\n{agent_logs[i][-2000:]}")
+    print(f"ok: 5 awaiting agents took the mission; {s['steps_to_full_coverage']} steps as in process")
+    check_clean(domain, shm)
+
+
+def awaiting_agent_refuses_another_build(r):
+    """The world publishes a mission that says it is for another build: the agent
+    refuses it (exit 77), and the launcher's log says which robot and why."""
+    domain = 107
+    shm = shm_files()
+    bin_dir = os.path.dirname(r.launch)
+    procs = start_awaiting(bin_dir, domain, [0], r.tmp)
+    try:
+        time.sleep(0.5)
+        rc, log, s, _ = r.run(["--scenario", r.scenario("small_5.pbtxt"), "--robots", "1", "--domain", str(domain),
+                               "--await-agents", "--mission-version", "swarm-bc 0.0.1 (wire 0)"], timeout=60)
+    finally:
+        codes = reap(procs)
+    agent_log = open(procs[0][2]).read()
+    if codes[0] != EXIT_MISSION_REFUSED:
+        fail(f"the agent ended with {codes[0]}, {EXIT_MISSION_REFUSED} expected:\n{agent_log[-2000:]}")
+    if rc == 0 or s is not None:
+        fail(f"the launcher ended with {rc} and a summary: the refusal must fail the run\n{log[-2000:]}")
+    want = "robot 0 (swarm-bc "
+    line = next((l for l in log.splitlines() if want in l and "refused the mission: it is for swarm-bc 0.0.1 (wire 0)" in l),
+                None)
+    if line is None:
+        fail(f"the launcher's log does not say robot 0 refused and why:\n{log[-3000:]}")
+    print(f"ok: refused, exit {codes[0]}; the launcher's log says: {line.strip()}")
+    check_clean(domain, shm)
+
+
+def main():
+    run_named((awaiting_agents_take_the_published_mission, awaiting_agent_refuses_another_build))
+
+
+if __name__ == "__main__":
+    main()
