@@ -29,6 +29,10 @@ if(SWARM_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Only what a robot computer runs (swarm_agent, the bridges, their libraries): the arm64
+# cross build of scripts/build --arch arm64 needs no test, view or rendering library.
+option(SWARM_AGENT_ONLY "build only the agent package's targets (robot computers)" OFF)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(fastcdr REQUIRED)
@@ -37,6 +41,21 @@ find_package(Protobuf REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+if(SWARM_AGENT_ONLY)
+  add_subdirectory(common)
+  add_subdirectory(agent)
+  add_subdirectory(world/core)
+  add_subdirectory(idl/proto)
+  add_subdirectory(idl/dds)
+  add_subdirectory(deploy/bridge)
+  if(CMAKE_CROSSCOMPILING)
+    # For running the arm64 agent under qemu-user in the tests only (not installed).
+    add_library(qemu_setsockopt_shim SHARED tests/qemu/setsockopt_shim.cpp)
+    target_link_libraries(qemu_setsockopt_shim PRIVATE dl)
+  endif()
+  include(deploy/packaging.cmake)
+  return()
+endif()
 find_package(GTest REQUIRED)
 
 enable_testing()

@@ -33,6 +33,8 @@ struct HostSpec {
   std::vector<std::string> prefix;
   /// "" for the launcher's own folder.
   std::string bin_dir;
+  /// What the binaries are run with there (e.g. {"qemu-aarch64"}); empty: run directly.
+  std::vector<std::string> run_with;
   /// Line of its `host { }` block in the manifest.
   int line = 0;
 };

@@ -19,7 +19,7 @@ namespace {
 
 bool any_segment_file() {
   std::error_code ec;
-  for (const auto &entry : std::filesystem::directory_iterator("/dev/shm", ec)) {
+  for (const auto& entry : std::filesystem::directory_iterator("/dev/shm", ec)) {
     const std::string name = entry.path().filename().string();
     if (name.rfind("fastrtps_", 0) == 0 && name.rfind("fastrtps_port", 0) != 0) return true;
   }
@@ -48,7 +48,7 @@ void clean_dead_shared_memory(int domain) {
   const std::regex port_file(R"(^(sem\.)?fastrtps_port(\d+)(_el|_mutex)?$)");
   std::set<int> ports;
   std::error_code ec;
-  for (const auto &entry : std::filesystem::directory_iterator("/dev/shm", ec)) {
+  for (const auto& entry : std::filesystem::directory_iterator("/dev/shm", ec)) {
     std::smatch m;
     const std::string name = entry.path().filename().string();
     if (!std::regex_match(name, m, port_file)) continue;
@@ -62,7 +62,7 @@ void clean_dead_shared_memory(int domain) {
       close(lock);  // held by a live participant
       continue;
     }
-    for (const std::string &f : {base, base + "_el", "/dev/shm/sem.fastrtps_port" + std::to_string(port) + "_mutex"}) {
+    for (const std::string& f : {base, base + "_el", "/dev/shm/sem.fastrtps_port" + std::to_string(port) + "_mutex"}) {
       std::filesystem::remove(f, ec);
     }
     if (lock >= 0) close(lock);

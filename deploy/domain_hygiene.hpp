@@ -13,8 +13,8 @@ class DomainLock {
   /// @throws std::runtime_error if another swarm_launch on this host holds it.
   explicit DomainLock(int domain);
   ~DomainLock();
-  DomainLock(const DomainLock &) = delete;
-  DomainLock &operator=(const DomainLock &) = delete;
+  DomainLock(const DomainLock&) = delete;
+  DomainLock& operator=(const DomainLock&) = delete;
 
  private:
   int fd_ = -1;

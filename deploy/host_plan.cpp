@@ -51,12 +51,14 @@ HostPlan HostPlan::local(const std::string& bin_dir, DiscoveryProfile discovery,
   HostAccess here;
   here.bin_dir = bin_dir;
   plan.hosts_.push_back(Placed{here, "127.0.0.1"});
-  if (discovery == DiscoveryProfile::kLan) throw std::invalid_argument("--discovery lan needs --hosts (a host manifest)");
+  if (discovery == DiscoveryProfile::kLan)
+    throw std::invalid_argument("--discovery lan needs --hosts (a host manifest)");
   if (discovery == DiscoveryProfile::kDiscoveryServer) {
     for (int i = 0; i < 2; ++i) {
       plan.servers_.push_back(DiscoveryServerSpec{
           i, "", "127.0.0.1", kDiscoveryServerBasePort + 10 * domain + i,
-          (std::filesystem::temp_directory_path() / ("swarm-ds-" + std::to_string(domain) + "-" + std::to_string(i))).string()});
+          (std::filesystem::temp_directory_path() / ("swarm-ds-" + std::to_string(domain) + "-" + std::to_string(i)))
+              .string()});
     }
   }
   return plan;
@@ -74,6 +76,7 @@ HostPlan HostPlan::from_manifest(const HostManifest& manifest, const std::string
     access.name = h.name;
     access.prefix = h.prefix;
     access.bin_dir = h.bin_dir.empty() ? bin_dir : h.bin_dir;
+    access.run_with = h.run_with;
     plan.hosts_.push_back(Placed{access, h.address});
     if (plan.discovery_ != DiscoveryProfile::kLoopback && h.address.empty()) {
       throw std::invalid_argument(manifest.source + ":" + std::to_string(h.line) + ": host '" + h.name +
@@ -108,9 +111,9 @@ HostPlan HostPlan::from_manifest(const HostManifest& manifest, const std::string
     }
     for (std::size_t i = 0; i < manifest.discovery_servers.size(); ++i) {
       const auto& host = manifest.host(manifest.discovery_servers[i]);
-      plan.servers_.push_back(DiscoveryServerSpec{
-          static_cast<int>(i), host.name, host.address, kDiscoveryServerBasePort + 10 * domain + static_cast<int>(i),
-          "/tmp/swarm-ds-" + std::to_string(domain) + "-" + std::to_string(i)});
+      plan.servers_.push_back(DiscoveryServerSpec{static_cast<int>(i), host.name, host.address,
+                                                  kDiscoveryServerBasePort + 10 * domain + static_cast<int>(i),
+                                                  "/tmp/swarm-ds-" + std::to_string(domain) + "-" + std::to_string(i)});
     }
   }
   return plan;
@@ -138,7 +141,10 @@ const HostPlan::Placed& HostPlan::placed(const Role& role) const {
 HostAccess HostPlan::host_for(const Role& role) const {
   const Placed& p = placed(role);
   HostAccess access = p.access;
-  if (role.kind == Role::Kind::kDiscoveryServer) return access;
+  if (role.kind == Role::Kind::kDiscoveryServer) {
+    access.run_with.clear();  // the host's own fast-discovery-server
+    return access;
+  }
   access.extra_args = {"--discovery", to_string(discovery_)};
   if (discovery_ == DiscoveryProfile::kLoopback) return access;
   access.extra_args.insert(access.extra_args.end(), {"--address", p.address});
@@ -165,26 +171,34 @@ std::vector<std::string> HostPlan::discovery_server_command(int index, const std
     xml.insert(at + marker.size(), "<interfaceWhiteList><address>" + s.address + "</address></interfaceWhiteList>");
   }
   const std::string line = "mkdir -p " + shell_quote(s.dir) + " && cd " + shell_quote(s.dir) +
-                           (fresh ? " && rm -f server-*" : "") + " && printf %s " +
-                           shell_quote(xml) + " > profile.xml && exec fast-discovery-server -i " +
-                           std::to_string(s.index) + " -l " + s.address + " -p " + std::to_string(s.port) +
-                           " -b -x profile.xml";
+                           (fresh ? " && rm -f server-*" : "") + " && printf %s " + shell_quote(xml) +
+                           " > profile.xml && exec fast-discovery-server -i " + std::to_string(s.index) + " -l " +
+                           s.address + " -p " + std::to_string(s.port) + " -b -x profile.xml";
   return {"/bin/sh", "-c", line};
 }
 
-std::vector<HostAccess> HostPlan::hosts_used() const {
-  std::vector<std::size_t> used{world_host_};
-  used.insert(used.end(), robot_host_.begin(), robot_host_.end());
+std::vector<HostCheck> HostPlan::host_checks() const {
+  std::vector<HostCheck> checks;
+  auto need = [&](std::size_t host, const std::string& binary) {
+    for (auto& c : checks) {
+      if (c.host.name == hosts_[host].access.name) {
+        if (std::find(c.binaries.begin(), c.binaries.end(), binary) == c.binaries.end()) c.binaries.push_back(binary);
+        return;
+      }
+    }
+    checks.push_back(HostCheck{hosts_[host].access, {binary}});
+  };
+  need(world_host_, bridges_ ? "swarm_observe" : "swarm_world");
+  for (std::size_t host : robot_host_) {
+    need(host, "swarm_agent");
+    if (bridges_) need(host, "swarm_bridge_sim");
+  }
   for (const auto& s : servers_) {
     for (std::size_t i = 0; i < hosts_.size(); ++i) {
-      if (hosts_[i].access.name == s.host) used.push_back(i);
+      if (hosts_[i].access.name == s.host) need(i, "/usr/bin/fast-discovery-server");
     }
   }
-  std::sort(used.begin(), used.end());
-  used.erase(std::unique(used.begin(), used.end()), used.end());
-  std::vector<HostAccess> out;
-  for (auto i : used) out.push_back(hosts_[i].access);
-  return out;
+  return checks;
 }
 
 std::string HostPlan::describe() const {
@@ -205,10 +219,9 @@ std::string HostPlan::describe() const {
   return text;
 }
 
-std::string check_hosts(const std::vector<HostAccess>& hosts, const std::vector<std::string>& binaries,
-                        const std::vector<std::string>& files, double timeout_s) {
+std::string check_hosts(const std::vector<HostCheck>& checks, const std::vector<std::string>& files, double timeout_s) {
   std::string problems;
-  for (const auto& h : hosts) {
+  for (const auto& [h, binaries] : checks) {
     std::string line = "echo reached";
     for (const auto& b : binaries) {
       const std::string path = b.find('/') == std::string::npos ? (std::filesystem::path(h.bin_dir) / b).string() : b;
@@ -229,7 +242,8 @@ std::string check_hosts(const std::vector<HostAccess>& hosts, const std::vector<
     std::size_t at = 0;
     while ((at = r.output.find("missing: ", at)) != std::string::npos) {
       const auto end = r.output.find('\n', at);
-      problems += name + " lacks " + r.output.substr(at + 9, end == std::string::npos ? std::string::npos : end - at - 9) + "\n";
+      problems += name + " lacks " +
+                  r.output.substr(at + 9, end == std::string::npos ? std::string::npos : end - at - 9) + "\n";
       at = end == std::string::npos ? r.output.size() : end;
     }
   }

@@ -30,6 +30,12 @@ struct DiscoveryServerSpec {
   std::string dir;
 };
 
+/// A host and the binaries (names in its bin_dir, or absolute paths) it must have.
+struct HostCheck {
+  HostAccess host;
+  std::vector<std::string> binaries;
+};
+
 class HostPlan {
  public:
   /// All on this host: loopback, or (discovery-server) servers on 127.0.0.1.
@@ -49,8 +55,8 @@ class HostPlan {
   /// runs in its folder and writes its profile there first). `fresh`: the backup of an
   /// earlier mission is removed first; otherwise the server resumes from its backup.
   std::vector<std::string> discovery_server_command(int index, const std::string& profile_xml, bool fresh) const;
-  /// The hosts any process runs on, each once.
-  std::vector<HostAccess> hosts_used() const;
+  /// The hosts any process runs on, each once, with the binaries it runs there.
+  std::vector<HostCheck> host_checks() const;
   /// "lan: world on w, agents 0-9 on a, ..." for the log.
   std::string describe() const;
 
@@ -73,10 +79,9 @@ class HostPlan {
   std::vector<std::string> peers_;
 };
 
-/// Checks that every host answers through its prefix and holds `binaries` (in its
-/// bin_dir) and `files` (paths every host must read, e.g. the scenario), each within
-/// `timeout_s`. @returns "" if all is there, else one line per problem, naming the host.
-std::string check_hosts(const std::vector<HostAccess>& hosts, const std::vector<std::string>& binaries,
-                        const std::vector<std::string>& files, double timeout_s);
+/// Checks that every host answers through its prefix and holds its binaries and `files`
+/// (paths every host must read, e.g. the scenario), each within `timeout_s`.
+/// @returns "" if all is there, else one line per problem, naming the host.
+std::string check_hosts(const std::vector<HostCheck>& checks, const std::vector<std::string>& files, double timeout_s);
 
 }  // namespace swarm

@@ -31,16 +31,16 @@ constexpr auto kRestartAfterKill = std::chrono::milliseconds(3500);
 constexpr Step kRestartLeadSteps = 100;
 
 /// The robots `summary` lists as dead (killed, stopped or lost) and not back.
-std::set<int> robots_declared_dead(const std::optional<std::string> &summary_json) {
+std::set<int> robots_declared_dead(const std::optional<std::string>& summary_json) {
   std::set<int> dead;
   if (!summary_json) return dead;
   try {
     const RunSummary s = summary_from_json(*summary_json);
-    for (const auto &f : s.failures) {
+    for (const auto& f : s.failures) {
       // One that came back (a new incarnation) must end well like any other.
       if (declares_dead(f.kind) && s.rejoins.count(f.robot) == 0) dead.insert(f.robot);
     }
-  } catch (const std::exception &e) {
+  } catch (const std::exception& e) {
     spdlog::warn("the world's summary cannot be read: {}", e.what());
   }
   return dead;
@@ -51,32 +51,32 @@ std::set<int> robots_declared_dead(const std::optional<std::string> &summary_jso
 /// an index.
 class MissionRun {
  public:
-  MissionRun(const LocalLaunchPlan &plan, const ProgressFn &progress, LocalLaunchResult &result)
+  MissionRun(const LocalLaunchPlan& plan, const ProgressFn& progress, LocalLaunchResult& result)
       : plan_(plan),
         progress_(progress),
         result_(result),
-        supervisor_([this](Process &p, const std::string &line) { on_stdout_line(p, line); }),
+        supervisor_([this](Process& p, const std::string& line) { on_stdout_line(p, line); }),
         checkpoint_path_(
             (std::filesystem::temp_directory_path() / ("swarm_launch_" + std::to_string(getpid()) + "_world.ckpt"))
                 .string()) {}
   ~MissionRun() { std::filesystem::remove(checkpoint_path_); }
-  MissionRun(const MissionRun &) = delete;
-  MissionRun &operator=(const MissionRun &) = delete;
+  MissionRun(const MissionRun&) = delete;
+  MissionRun& operator=(const MissionRun&) = delete;
 
   /// @throws std::runtime_error if a process cannot be started.
   void start();
-  void run(const std::atomic<bool> &interrupt);
+  void run(const std::atomic<bool>& interrupt);
   /// Stops what still runs and gives the verdict on every process's end.
   void finish();
 
  private:
   Role world_role() const { return plan_.bridges ? Role::observer() : Role::world(); }
-  HostAccess host_for(const Role &role) const;
-  std::vector<std::string> command(const Role &role, const char *binary) const;
-  std::string stats_file(const std::string &name) const;
+  HostAccess host_for(const Role& role) const;
+  std::vector<std::string> command(const Role& role, const char* binary) const;
+  std::string stats_file(const std::string& name) const;
   void start_world(bool resume);
   void start_agent(int robot, bool rejoin);
-  void on_stdout_line(Process &p, const std::string &line);
+  void on_stdout_line(Process& p, const std::string& line);
 
   void start_discovery_server(int index, bool restart);
   /// Starts again every discovery server that ended.
@@ -87,9 +87,9 @@ class MissionRun {
   /// The verdict on processes that ended: @returns false when the run is over.
   bool check_ended();
 
-  const LocalLaunchPlan &plan_;
-  const ProgressFn &progress_;
-  LocalLaunchResult &result_;
+  const LocalLaunchPlan& plan_;
+  const ProgressFn& progress_;
+  LocalLaunchResult& result_;
   Supervisor supervisor_;
   std::string checkpoint_path_;
   Step world_step_ = 0;
@@ -98,18 +98,18 @@ class MissionRun {
   std::set<int> servers_killed_;
 };
 
-HostAccess MissionRun::host_for(const Role &role) const {
+HostAccess MissionRun::host_for(const Role& role) const {
   if (plan_.host_for) return plan_.host_for(role);
   HostAccess local;
   local.bin_dir = plan_.bin_dir;
   return local;
 }
 
-std::string MissionRun::stats_file(const std::string &name) const {
+std::string MissionRun::stats_file(const std::string& name) const {
   return (std::filesystem::path(plan_.stats_dir) / (name + ".json")).string();
 }
 
-std::vector<std::string> MissionRun::command(const Role &role, const char *binary) const {
+std::vector<std::string> MissionRun::command(const Role& role, const char* binary) const {
   const HostAccess host = host_for(role);
   std::vector<std::string> a{(std::filesystem::path(host.bin_dir) / binary).string()};
   a.insert(a.end(), plan_.mission_args.begin(), plan_.mission_args.end());
@@ -146,7 +146,7 @@ void MissionRun::start_agent(int robot, bool rejoin) {
         {"--replica-trace",
          (std::filesystem::path(plan_.replica_trace_dir) / ("agent_" + std::to_string(robot) + ".jsonl")).string()});
   }
-  Process &p = supervisor_.start(role, host_for(role), args, false);
+  Process& p = supervisor_.start(role, host_for(role), args, false);
   if (rejoin) {
     p.fate.restarted = true;
     result_.restarted_pids[robot] = p.pid();
@@ -156,7 +156,7 @@ void MissionRun::start_agent(int robot, bool rejoin) {
   spdlog::debug("started {}", p.label());
 }
 
-void MissionRun::on_stdout_line(Process &, const std::string &line) {
+void MissionRun::on_stdout_line(Process&, const std::string& line) {
   if (line.rfind(kSummaryLinePrefix, 0) == 0) {
     result_.summary_json = line.substr(std::string(kSummaryLinePrefix).size());
     return;
@@ -185,8 +185,8 @@ void MissionRun::keep_discovery_servers() {
     const int index = static_cast<int>(i);
     Process* p = supervisor_.find(Role::discovery_server(index));
     if (p == nullptr || p->running()) continue;
-    spdlog::warn("{} ended ({}) at step {}: starting it again from its backup", p->label(), describe_status(p->status()),
-                 world_step_);
+    spdlog::warn("{} ended ({}) at step {}: starting it again from its backup", p->label(),
+                 describe_status(p->status()), world_step_);
     start_discovery_server(index, true);
     result_.discovery_server_restarts[index].push_back(world_step_);
   }
@@ -205,7 +205,7 @@ void MissionRun::start() {
 }
 
 /// SIGCONT for a process stopped on schedule.
-void go_on(Process &p, Step world_step) {
+void go_on(Process& p, Step world_step) {
   if (!p.fate.stopped || p.fate.continued) return;
   p.fate.continued = true;
   p.signal(SIGCONT);
@@ -213,9 +213,9 @@ void go_on(Process &p, Step world_step) {
 }
 
 void MissionRun::act_on_schedule() {
-  for (const auto &f : plan_.kills) {
+  for (const auto& f : plan_.kills) {
     if (!f.declares_dead()) continue;  // hardware failures: the world simulates them
-    Process *p = supervisor_.find(Role::agent(f.robot));
+    Process* p = supervisor_.find(Role::agent(f.robot));
     if (p == nullptr || world_step_ < static_cast<Step>(f.step)) continue;
     if (f.kind == FailureSpec::Kind::kStop) {
       if (!p->fate.stopped) {
@@ -231,8 +231,8 @@ void MissionRun::act_on_schedule() {
     if (p->signal(SIGKILL)) result_.killed_at_s[f.robot] = steady_now_s();
     spdlog::info("killed {} at step {} as scheduled", p->label(), world_step_);
   }
-  for (const auto &[robot, step] : plan_.bridge_kills) {
-    Process *p = supervisor_.find(Role::bridge(robot));
+  for (const auto& [robot, step] : plan_.bridge_kills) {
+    Process* p = supervisor_.find(Role::bridge(robot));
     if (p == nullptr || world_step_ < step || p->fate.killed_on_schedule) continue;
     p->fate.killed_on_schedule = true;
     if (p->signal(SIGKILL)) result_.bridge_killed_at_s[robot] = steady_now_s();
@@ -246,7 +246,7 @@ void MissionRun::act_on_schedule() {
   }
   if (!plan_.take_kill_requests) return;
   for (int robot : plan_.take_kill_requests()) {
-    Process *p = supervisor_.find(Role::agent(robot));
+    Process* p = supervisor_.find(Role::agent(robot));
     if (p == nullptr || !p->running() || p->fate.end_expected()) continue;
     p->fate.killed_on_request = true;
     p->signal(SIGKILL);
@@ -256,8 +256,8 @@ void MissionRun::act_on_schedule() {
 }
 
 void MissionRun::restart_agents() {
-  for (const auto &r : plan_.restarts) {
-    Process *p = supervisor_.find(Role::agent(r.robot));
+  for (const auto& r : plan_.restarts) {
+    Process* p = supervisor_.find(Role::agent(r.robot));
     const auto killed = result_.killed_at_s.find(r.robot);
     if (p == nullptr || !p->fate.killed_on_schedule || p->running() || p->fate.restarted ||
         killed == result_.killed_at_s.end() || world_step_ + kRestartLeadSteps + 1 < static_cast<Step>(r.step)) {
@@ -272,7 +272,7 @@ void MissionRun::restart_agents() {
 }
 
 void MissionRun::restart_world_if_due() {
-  Process *world = supervisor_.find(Role::world());
+  Process* world = supervisor_.find(Role::world());
   if (!plan_.kill_world_at || !result_.world_restarts.empty() || world_step_ < *plan_.kill_world_at ||
       world == nullptr || !world->running()) {
     return;
@@ -289,10 +289,10 @@ void MissionRun::restart_world_if_due() {
 
 bool MissionRun::check_ended() {
   supervisor_.reap();
-  const Process *world = supervisor_.find(world_role());
+  const Process* world = supervisor_.find(world_role());
   if (world == nullptr || !world->running()) return false;  // the world ended the run
-  for (auto &owned : supervisor_.processes()) {
-    Process &p = *owned;
+  for (auto& owned : supervisor_.processes()) {
+    Process& p = *owned;
     if (p.running() || p.role() == world_role() || p.fate.end_expected()) continue;
     if (p.killed_by(SIGKILL)) {
       p.fate.killed_from_outside = true;
@@ -330,7 +330,7 @@ bool MissionRun::check_ended() {
   return true;
 }
 
-void MissionRun::run(const std::atomic<bool> &interrupt) {
+void MissionRun::run(const std::atomic<bool>& interrupt) {
   const auto deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(plan_.timeout_s));
   while (result_.failure.empty()) {
@@ -351,7 +351,7 @@ void MissionRun::run(const std::atomic<bool> &interrupt) {
 }
 
 void MissionRun::finish() {
-  const Process *world = supervisor_.find(world_role());
+  const Process* world = supervisor_.find(world_role());
   if (world != nullptr && !world->running()) {
     const int status = world->status();
     result_.world_exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -361,13 +361,13 @@ void MissionRun::finish() {
     }
     // The agents end on their own once they read the end of the run (a stopped
     // one, once it goes on and reads that it was declared dead).
-    for (auto &p : supervisor_.processes()) go_on(*p, world_step_);
+    for (auto& p : supervisor_.processes()) go_on(*p, world_step_);
     supervisor_.await_end(std::chrono::seconds(5));
   }
   supervisor_.stop_all(std::chrono::milliseconds(5000));
   const std::set<int> dead = robots_declared_dead(result_.summary_json);
-  for (const auto &owned : supervisor_.processes()) {
-    const Process &p = *owned;
+  for (const auto& owned : supervisor_.processes()) {
+    const Process& p = *owned;
     if (!result_.failure.empty()) break;
     if (p.role() == world_role()) continue;
     // A robot the world declared dead may end any way (one stopped by hand and
@@ -385,15 +385,15 @@ void MissionRun::finish() {
 
 }  // namespace
 
-LocalLaunchResult launch_local(const LocalLaunchPlan &plan, const ProgressFn &progress,
-                               const std::atomic<bool> &interrupt) {
+LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& progress,
+                               const std::atomic<bool>& interrupt) {
   LocalLaunchResult result;
   std::signal(SIGCHLD,
               SIG_DFL);  // an inherited SIG_IGN would make waitpid lose the children
   std::optional<DomainLock> domain_lock;
   try {
     domain_lock.emplace(plan.domain);
-  } catch (const std::exception &e) {
+  } catch (const std::exception& e) {
     result.failure = e.what();
     return result;
   }
@@ -402,7 +402,7 @@ LocalLaunchResult launch_local(const LocalLaunchPlan &plan, const ProgressFn &pr
     try {
       run.start();
       run.run(interrupt);
-    } catch (const std::exception &e) {
+    } catch (const std::exception& e) {
       result.failure = e.what();
     }
     run.finish();

@@ -27,12 +27,17 @@ install(FILES ${PROJECT_SOURCE_DIR}/idl/dds/dds_node.hpp ${PROJECT_SOURCE_DIR}/i
 install(DIRECTORY ${PROJECT_BINARY_DIR}/idl/dds/gen/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/swarm-bc COMPONENT agent
         FILES_MATCHING PATTERN "*.h")
 
+if(SWARM_AGENT_ONLY)
+  set(CPACK_COMPONENTS_ALL agent)
+else()
 install(TARGETS swarm_world swarm_launch swarm_observe swarm_render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         COMPONENT world)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/swarm-bc/scenarios
         COMPONENT world FILES_MATCHING PATTERN "*.pbtxt")
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/hosts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/swarm-bc/hosts
         COMPONENT world FILES_MATCHING PATTERN "*.pbtxt")
+  set(CPACK_COMPONENTS_ALL agent world)
+endif()
 
 set(CPACK_PACKAGE_NAME swarm-bc)
 set(CPACK_PACKAGE_VENDOR "swarm-bc")
@@ -51,7 +56,6 @@ set(CPACK_DEBIAN_WORLD_PACKAGE_SECTION science)
 set(CPACK_COMPONENT_WORLD_DESCRIPTION "swarm-bc simulator, launcher and tools: swarm_world, swarm_launch, swarm_observe, swarm_render")
 # The launcher starts agents (and discovery servers) on its own host too.
 set(CPACK_DEBIAN_WORLD_PACKAGE_DEPENDS "swarm-bc-agent (= ${PROJECT_VERSION}), fastdds-tools")
-set(CPACK_COMPONENTS_ALL agent world)
 if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR STREQUAL "aarch64")
   set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE arm64)
 endif()

@@ -16,7 +16,7 @@
 
 #include "common/clock_seconds.hpp"
 
-extern char **environ;
+extern char** environ;
 
 namespace swarm {
 namespace {
@@ -24,13 +24,13 @@ namespace {
 /// Starts `argv` with stdout and stderr to the given descriptors (-1:
 /// inherited).
 /// @throws std::runtime_error.
-pid_t spawn(const std::vector<std::string> &argv, int stdout_fd, int stderr_fd) {
+pid_t spawn(const std::vector<std::string>& argv, int stdout_fd, int stderr_fd) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   if (stdout_fd >= 0) posix_spawn_file_actions_adddup2(&actions, stdout_fd, STDOUT_FILENO);
   if (stderr_fd >= 0) posix_spawn_file_actions_adddup2(&actions, stderr_fd, STDERR_FILENO);
-  std::vector<char *> args;
-  for (const auto &a : argv) args.push_back(const_cast<char *>(a.c_str()));
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   pid_t pid = -1;
   // posix_spawnp: a host's prefix names its command (ssh, ip) by name.
@@ -48,11 +48,11 @@ std::pair<Fd, Fd> make_pipe() {
 
 /// Runs `argv` to its end, at most `timeout_s`. @returns its waitpid status, or
 /// nullopt if it could not start or did not end in time (then it is killed).
-std::optional<int> run_to_end(const std::vector<std::string> &argv, double timeout_s) {
+std::optional<int> run_to_end(const std::vector<std::string>& argv, double timeout_s) {
   pid_t pid = -1;
   try {
     pid = spawn(argv, -1, -1);
-  } catch (const std::exception &) {
+  } catch (const std::exception&) {
     return std::nullopt;
   }
   const double deadline = steady_now_s() + timeout_s;
@@ -86,7 +86,7 @@ std::string Role::name() const {
   return "?";
 }
 
-std::string shell_quote(const std::string &text) {
+std::string shell_quote(const std::string& text) {
   std::string out = "'";
   for (char c : text) {
     if (c == '\'') {
@@ -98,17 +98,19 @@ std::string shell_quote(const std::string &text) {
   return out + "'";
 }
 
-std::vector<std::string> HostAccess::wrap_shell(const std::string &line) const {
+std::vector<std::string> HostAccess::wrap_shell(const std::string& line) const {
   std::vector<std::string> argv = prefix;
   argv.push_back(line);
   return argv;
 }
 
-std::vector<std::string> HostAccess::wrap(const std::vector<std::string> &command) const {
-  if (local()) return command;
+std::vector<std::string> HostAccess::wrap(const std::vector<std::string>& command) const {
+  std::vector<std::string> full = run_with;
+  full.insert(full.end(), command.begin(), command.end());
+  if (local()) return full;
   // The pid first, on stderr, then the binary in the shell's place (same pid).
   std::string line = "echo swarm-pid $$ >&2; exec";
-  for (const auto &word : command) line += " " + shell_quote(word);
+  for (const auto& word : full) line += " " + shell_quote(word);
   return wrap_shell(line);
 }
 
@@ -117,7 +119,7 @@ void Fd::reset(int fd) {
   fd_ = fd;
 }
 
-Process::Process(Role role, HostAccess host, const std::vector<std::string> &command, bool capture_stdout)
+Process::Process(Role role, HostAccess host, const std::vector<std::string>& command, bool capture_stdout)
     : role_(role), host_(std::move(host)) {
   std::pair<Fd, Fd> out;
   std::pair<Fd, Fd> log;
@@ -160,7 +162,7 @@ std::optional<pid_t> Process::remote_pid(double timeout_s) {
       if (line.rfind("swarm-pid ", 0) == 0) {
         try {
           remote_pid_ = static_cast<pid_t>(std::stol(line.substr(10)));
-        } catch (const std::exception &) {
+        } catch (const std::exception&) {
           return std::nullopt;
         }
         early_log_.erase(0, nl + 1);
@@ -215,7 +217,8 @@ bool HostCommandResult::ok() const { return finished && WIFEXITED(status) && WEX
 HostCommandResult run_on_host(const HostAccess& host, const std::string& line, double timeout_s) {
   HostCommandResult result;
   auto [read_end, write_end] = make_pipe();
-  const std::vector<std::string> argv = host.local() ? std::vector<std::string>{"/bin/sh", "-c", line} : host.wrap_shell(line);
+  const std::vector<std::string> argv =
+      host.local() ? std::vector<std::string>{"/bin/sh", "-c", line} : host.wrap_shell(line);
   pid_t pid = -1;
   try {
     pid = spawn(argv, write_end.get(), write_end.get());

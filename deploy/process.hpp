@@ -24,7 +24,7 @@ struct Role {
   static Role discovery_server(int index) { return {Kind::kDiscoveryServer, index}; }
   /// "swarm_world", "swarm_agent 3", "discovery server 1", ...
   std::string name() const;
-  bool operator==(const Role &other) const { return kind == other.kind && index == other.index; }
+  bool operator==(const Role& other) const { return kind == other.kind && index == other.index; }
 };
 
 /// How a host is reached. Local: `prefix` empty, a binary runs as a child of
@@ -41,17 +41,19 @@ struct HostAccess {
   /// Arguments every swarm-bc process on that host gets (discovery profile,
   /// peers, ...).
   std::vector<std::string> extra_args;
+  /// What swarm-bc binaries are run with there (an emulator such as qemu-aarch64).
+  std::vector<std::string> run_with;
 
   bool local() const { return prefix.empty(); }
   /// The argv that runs `command` (argv[0] a path on the host) on the host.
-  std::vector<std::string> wrap(const std::vector<std::string> &command) const;
+  std::vector<std::string> wrap(const std::vector<std::string>& command) const;
   /// The argv that runs a shell command line on the host (e.g. a check before
   /// the run).
-  std::vector<std::string> wrap_shell(const std::string &line) const;
+  std::vector<std::string> wrap_shell(const std::string& line) const;
 };
 
 /// `text` quoted for a POSIX shell ('...' with ' written as '\'').
-std::string shell_quote(const std::string &text);
+std::string shell_quote(const std::string& text);
 
 /// A pipe end that closes itself.
 class Fd {
@@ -59,13 +61,13 @@ class Fd {
   Fd() = default;
   explicit Fd(int fd) : fd_(fd) {}
   ~Fd() { reset(); }
-  Fd(Fd &&other) noexcept : fd_(other.release()) {}
-  Fd &operator=(Fd &&other) noexcept {
+  Fd(Fd&& other) noexcept : fd_(other.release()) {}
+  Fd& operator=(Fd&& other) noexcept {
     if (this != &other) reset(other.release());
     return *this;
   }
-  Fd(const Fd &) = delete;
-  Fd &operator=(const Fd &) = delete;
+  Fd(const Fd&) = delete;
+  Fd& operator=(const Fd&) = delete;
   int get() const { return fd_; }
   int release() {
     const int fd = fd_;
@@ -113,15 +115,15 @@ class Process {
  public:
   /// Starts `command` (argv[0] a path on `host`). @throws std::runtime_error if
   /// it cannot be started.
-  Process(Role role, HostAccess host, const std::vector<std::string> &command, bool capture_stdout);
+  Process(Role role, HostAccess host, const std::vector<std::string>& command, bool capture_stdout);
   ~Process();
-  Process(const Process &) = delete;
-  Process &operator=(const Process &) = delete;
-  Process(Process &&) = delete;
-  Process &operator=(Process &&) = delete;
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+  Process(Process&&) = delete;
+  Process& operator=(Process&&) = delete;
 
-  const Role &role() const { return role_; }
-  const HostAccess &host() const { return host_; }
+  const Role& role() const { return role_; }
+  const HostAccess& host() const { return host_; }
   /// The local pid: the process itself, or the command that reaches its host.
   pid_t pid() const { return pid_; }
   /// "swarm_agent 3 (pid 1234)" or "swarm_agent 3 on host2 (pid 77)".

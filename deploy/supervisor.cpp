@@ -15,18 +15,18 @@ namespace {
 /// first).
 constexpr double kRemoteStartTimeoutS = 15.0;
 
-void print_log_line(const Process &p, const std::string &line) {
+void print_log_line(const Process& p, const std::string& line) {
   std::fprintf(stderr, "[%s] %s: %s\n", p.host().name.c_str(), p.role().name().c_str(), line.c_str());
 }
 
 }  // namespace
 
-Supervisor::Supervisor(std::function<void(Process &, const std::string &)> on_stdout_line)
+Supervisor::Supervisor(std::function<void(Process&, const std::string&)> on_stdout_line)
     : on_stdout_line_(std::move(on_stdout_line)) {}
 
 Supervisor::~Supervisor() { stop_all(std::chrono::milliseconds(2000)); }
 
-Process &Supervisor::start(Role role, const HostAccess &host, const std::vector<std::string> &command,
+Process& Supervisor::start(Role role, const HostAccess& host, const std::vector<std::string>& command,
                            bool capture_stdout) {
   auto process = std::make_unique<Process>(role, host, command, capture_stdout);
   if (!host.local()) {
@@ -54,14 +54,14 @@ Process &Supervisor::start(Role role, const HostAccess &host, const std::vector<
   return *processes_.back();
 }
 
-Process *Supervisor::find(const Role &role) {
-  for (auto &p : processes_) {
+Process* Supervisor::find(const Role& role) {
+  for (auto& p : processes_) {
     if (p->role() == role) return p.get();
   }
   return nullptr;
 }
 
-void Supervisor::read_from(Process &p, int fd, std::string &buffer, bool is_log) {
+void Supervisor::read_from(Process& p, int fd, std::string& buffer, bool is_log) {
   char chunk[4096];
   const ssize_t n = read(fd, chunk, sizeof chunk);
   if (n <= 0) {
@@ -104,21 +104,21 @@ void Supervisor::pump(std::chrono::milliseconds timeout) {
   for (std::size_t k = 0; k < fds.size(); ++k) {
     if ((fds[k].revents & (POLLIN | POLLHUP | POLLERR)) == 0) continue;
     const auto [i, is_log] = owner[k];
-    Process &p = *processes_[i];
+    Process& p = *processes_[i];
     read_from(p, fds[k].fd, is_log ? buffers_[i].log_text : buffers_[i].stdout_text, is_log);
   }
 }
 
-std::vector<Process *> Supervisor::reap() {
-  std::vector<Process *> ended;
-  for (auto &p : processes_) {
+std::vector<Process*> Supervisor::reap() {
+  std::vector<Process*> ended;
+  for (auto& p : processes_) {
     if (p->poll_exit()) ended.push_back(p.get());
   }
   return ended;
 }
 
 bool Supervisor::any_running() const {
-  for (const auto &p : processes_) {
+  for (const auto& p : processes_) {
     if (p->running()) return true;
   }
   return false;
@@ -133,14 +133,14 @@ void Supervisor::await_end(std::chrono::milliseconds grace) {
 }
 
 void Supervisor::stop_all(std::chrono::milliseconds grace) {
-  for (auto &p : processes_) {
+  for (auto& p : processes_) {
     if (!p->running()) continue;
     p->signal(SIGTERM);
     p->signal(SIGCONT);  // one stopped on schedule acts on SIGTERM only once it
                          // goes on
   }
   await_end(grace);
-  for (auto &p : processes_) {
+  for (auto& p : processes_) {
     if (!p->running()) continue;
     p->signal(SIGKILL);
     // The prefix of a host that cannot be reached any more: end it here.

@@ -16,24 +16,24 @@ class Supervisor {
  public:
   /// `on_stdout_line(process, line)`: a line a captured stdout wrote (the
   /// world's progress).
-  explicit Supervisor(std::function<void(Process &, const std::string &)> on_stdout_line);
+  explicit Supervisor(std::function<void(Process&, const std::string&)> on_stdout_line);
   ~Supervisor();
-  Supervisor(const Supervisor &) = delete;
-  Supervisor &operator=(const Supervisor &) = delete;
+  Supervisor(const Supervisor&) = delete;
+  Supervisor& operator=(const Supervisor&) = delete;
 
   /// Starts a process in `role` (replacing an ended one of that role). @throws
   /// std::runtime_error if it cannot be started, or, on a remote host, if it
   /// does not report its pid there.
-  Process &start(Role role, const HostAccess &host, const std::vector<std::string> &command, bool capture_stdout);
+  Process& start(Role role, const HostAccess& host, const std::vector<std::string>& command, bool capture_stdout);
   /// The process of `role`; nullptr if none was started.
-  Process *find(const Role &role);
-  std::vector<std::unique_ptr<Process>> &processes() { return processes_; }
+  Process* find(const Role& role);
+  std::vector<std::unique_ptr<Process>>& processes() { return processes_; }
 
   /// Waits up to `timeout` for output, reads it, and hands out whole lines:
   /// captured stdout to the callback, logs to stderr as "[host] role: line".
   void pump(std::chrono::milliseconds timeout);
   /// Reaps ended processes; @returns those that ended just now.
-  std::vector<Process *> reap();
+  std::vector<Process*> reap();
   bool any_running() const;
   /// Waits up to `grace` for every process to end by itself, reading its
   /// output.
@@ -47,9 +47,9 @@ class Supervisor {
     std::string stdout_text;
     std::string log_text;
   };
-  void read_from(Process &p, int fd, std::string &buffer, bool is_log);
+  void read_from(Process& p, int fd, std::string& buffer, bool is_log);
 
-  std::function<void(Process &, const std::string &)> on_stdout_line_;
+  std::function<void(Process&, const std::string&)> on_stdout_line_;
   std::vector<std::unique_ptr<Process>> processes_;
   std::vector<Buffers> buffers_;  // beside processes_
 };

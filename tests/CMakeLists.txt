@@ -76,11 +76,12 @@ foreach(name three_hosts_lockstep_equals_inproc three_hosts_wall_clock_full_cove
 endforeach()
 # Robot computers: agents that await their mission by DDS (tests/process/robot_computer_tests.py).
 set(ROBOT_COMPUTER_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/robot_computer_tests.py)
-foreach(name awaiting_agents_take_the_published_mission awaiting_agent_refuses_another_build)
+foreach(name awaiting_agents_take_the_published_mission awaiting_agent_refuses_another_build
+        arm64_agents_under_qemu_equal_x86)
   add_test(NAME process.${name}
            COMMAND ${Python3_EXECUTABLE} ${ROBOT_COMPUTER_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
                    --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
-  set_tests_properties(process.${name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+  set_tests_properties(process.${name} PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 endforeach()
 # The video of swarm_render; needs ffmpeg, says "skipped" (exit 77) without it.
 add_test(NAME process.render_video

@@ -32,8 +32,8 @@ void MissionAnnouncer::watch() {
         spdlog::info("world: robot {} took the mission ({})", robot, answer.version);
         continue;
       }
-      const std::string what = "robot " + std::to_string(robot) + " (" + answer.version + ") refused the mission: " +
-                               answer.reason;
+      const std::string what =
+          "robot " + std::to_string(robot) + " (" + answer.version + ") refused the mission: " + answer.reason;
       spdlog::error("world: {}", what);
       {
         std::lock_guard lock(mutex_);

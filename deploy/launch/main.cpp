@@ -141,12 +141,6 @@ swarm::HostPlan make_host_plan(const std::string& hosts_file, const std::string&
   return swarm::HostPlan::local(bin_dir, *discovery, domain);
 }
 
-std::vector<std::string> needed_binaries(bool bridges, const swarm::HostPlan& plan) {
-  std::vector<std::string> binaries{"swarm_agent", bridges ? "swarm_observe" : "swarm_world"};
-  if (bridges) binaries.push_back("swarm_bridge_sim");
-  if (!plan.discovery_servers().empty()) binaries.push_back("/usr/bin/fast-discovery-server");
-  return binaries;
-}
 
 /// deploy/qos/discovery_server.xml, the profile of the discovery servers (its text is
 /// handed to each server's host with the command).
@@ -288,7 +282,7 @@ int main(int argc, char** argv) {
         files.push_back(mission_options.scenario);
       }
       const std::string problems =
-          swarm::check_hosts(host_plan->hosts_used(), needed_binaries(bridges, *host_plan), files, kHostCheckTimeoutS);
+          swarm::check_hosts(host_plan->host_checks(), files, kHostCheckTimeoutS);
       if (!problems.empty()) {
         spdlog::error("{}: not every host is ready, nothing was started:\n{}", hosts_file, problems);
         return swarm::kExitRunFailed;

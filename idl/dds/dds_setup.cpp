@@ -89,7 +89,8 @@ void set_network(const NetworkOptions& options) {
 const NetworkOptions& network() { return current(); }
 
 void DdsSetup::add_to(CLI::App& app) {
-  app.add_option("--qos", qos_file_, "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
+  app.add_option("--qos", qos_file_,
+                 "Fast DDS XML profiles (default: $SWARM_QOS_FILE or deploy/qos/swarm_profiles.xml)");
   app.add_option("--discovery", discovery_,
                  "how participants find each other: loopback (this host only), lan (UDP unicast to --peers, no "
                  "multicast) or discovery-server (clients of --discovery-servers)")

@@ -3,7 +3,6 @@
 /// --discovery-servers; each also from the environment, so a systemd unit's
 /// EnvironmentFile can set them), and their use before any participant exists.
 #include <CLI/CLI.hpp>
-
 #include <string>
 #include <vector>
 

@@ -13,7 +13,9 @@ constexpr int kWireProtocol = 1;
 
 }  // namespace
 
-std::string build_version() { return std::string("swarm-bc ") + SWARM_VERSION + " (wire " + std::to_string(kWireProtocol) + ")"; }
+std::string build_version() {
+  return std::string("swarm-bc ") + SWARM_VERSION + " (wire " + std::to_string(kWireProtocol) + ")";
+}
 
 MissionPublisher::MissionPublisher(int domain, const std::string& scenario_bytes, const std::string& version)
     : participant_(domain, "swarm_launch"), inbox_(waker_) {
@@ -42,8 +44,8 @@ std::map<int, MissionAnswerSeen> MissionPublisher::answers() {
 
 MissionInbox::MissionInbox(int domain, int robot)
     : robot_(robot), participant_(domain, "swarm_agent_" + std::to_string(robot) + "_awaiting"), inbox_(waker_) {
-  answers_ = participant_.writer(participant_.topic<swarm_dds::MissionAnswerPubSubType>(kMissionAnswerTopic),
-                                 "agent_writer");
+  answers_ =
+      participant_.writer(participant_.topic<swarm_dds::MissionAnswerPubSubType>(kMissionAnswerTopic), "agent_writer");
   participant_.reader(participant_.topic<swarm_dds::MissionAnnouncementPubSubType>(kMissionTopic), "world_reader",
                       &inbox_);
 }
@@ -82,7 +84,8 @@ void MissionInbox::answer(const MissionOffer& offer, bool accepted, const std::s
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   eprosima::fastrtps::Duration_t wait(1, 0);
-  for (int i = 0; i < 4 && answers_->wait_for_acknowledgments(wait) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK; ++i) {
+  for (int i = 0;
+       i < 4 && answers_->wait_for_acknowledgments(wait) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK; ++i) {
   }
 }
 

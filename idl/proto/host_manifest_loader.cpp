@@ -19,7 +19,8 @@ class FirstError final : public pb::io::ErrorCollector {
  public:
   explicit FirstError(std::string source) : source_(std::move(source)) {}
   void AddError(int line, pb::io::ColumnNumber column, const std::string& message) override {
-    if (first_.empty()) first_ = source_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
+    if (first_.empty())
+      first_ = source_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
   }
   void AddWarning(int, pb::io::ColumnNumber, const std::string&) override {}
   const std::string& first() const { return first_; }
@@ -56,7 +57,8 @@ class Checker {
     if (!inner.empty() && f->type() == pb::FieldDescriptor::TYPE_MESSAGE && index >= 0) {
       const pb::TextFormat::ParseInfoTree* nested = tree_.GetTreeForNested(f, index);
       const pb::FieldDescriptor* g = f->message_type()->FindFieldByName(inner);
-      if (nested != nullptr && g != nullptr && nested->GetLocation(g, -1).line >= 0) line = nested->GetLocation(g, -1).line;
+      if (nested != nullptr && g != nullptr && nested->GetLocation(g, -1).line >= 0)
+        line = nested->GetLocation(g, -1).line;
     }
     return line + 1;
   }
@@ -93,22 +95,24 @@ HostManifest parse_host_manifest(const std::string& text, const std::string& sou
     spec.line = check.line_of("host", i);
     spec.name = h.name();
     if (spec.name.empty()) check.fail(spec.line, "host " + std::to_string(i) + " has no name");
-    if (!names.insert(spec.name).second) check.fail(check.line_of("host", i, "name"), "a second host named '" + spec.name + "'");
+    if (!names.insert(spec.name).second)
+      check.fail(check.line_of("host", i, "name"), "a second host named '" + spec.name + "'");
     if (h.has_address()) {
       if (!is_ipv4(h.address())) {
-        check.fail(check.line_of("host", i, "address"), "host '" + spec.name + "': address '" + h.address() +
-                                                            "' is not an IPv4 address (like 10.0.0.7)");
+        check.fail(check.line_of("host", i, "address"),
+                   "host '" + spec.name + "': address '" + h.address() + "' is not an IPv4 address (like 10.0.0.7)");
       }
       if (!addresses.insert(h.address()).second) {
-        check.fail(check.line_of("host", i, "address"), "host '" + spec.name + "': address " + h.address() +
-                                                            " is another host's too");
+        check.fail(check.line_of("host", i, "address"),
+                   "host '" + spec.name + "': address " + h.address() + " is another host's too");
       }
       spec.address = h.address();
     }
     switch (h.access_case()) {
       case hosts::Host::kSsh:
         if (h.ssh().empty() || h.ssh().find(' ') != std::string::npos) {
-          check.fail(check.line_of("host", i, "ssh"), "host '" + spec.name + "': ssh wants user@host, got '" + h.ssh() + "'");
+          check.fail(check.line_of("host", i, "ssh"),
+                     "host '" + spec.name + "': ssh wants user@host, got '" + h.ssh() + "'");
         }
         spec.access = HostSpec::Access::kSsh;
         spec.ssh = h.ssh();
@@ -117,15 +121,18 @@ HostManifest parse_host_manifest(const std::string& text, const std::string& sou
       case hosts::Host::kCommandPrefix:
         spec.access = HostSpec::Access::kCommandPrefix;
         spec.prefix = split_words(h.command_prefix());
-        if (spec.prefix.empty()) check.fail(check.line_of("host", i, "command_prefix"), "host '" + spec.name + "': empty command_prefix");
+        if (spec.prefix.empty())
+          check.fail(check.line_of("host", i, "command_prefix"), "host '" + spec.name + "': empty command_prefix");
         break;
       case hosts::Host::kLocal:
         spec.access = HostSpec::Access::kLocal;
         break;
       case hosts::Host::ACCESS_NOT_SET:
-        check.fail(spec.line, "host '" + spec.name + "' says neither ssh, command_prefix nor local: how is it reached?");
+        check.fail(spec.line,
+                   "host '" + spec.name + "' says neither ssh, command_prefix nor local: how is it reached?");
     }
     spec.bin_dir = h.bin_dir();
+    spec.run_with = split_words(h.run_with());
     m.hosts.push_back(std::move(spec));
   }
   if (m.hosts.empty()) check.fail(1, "no host { } in the manifest");
@@ -146,19 +153,20 @@ HostManifest parse_host_manifest(const std::string& text, const std::string& sou
     }
     for (int r : ids) {
       if (r >= robots) {
-        check.fail(check.line_of("agents", i, "robots"), "robot " + std::to_string(r) + " is out of range: the mission has " +
-                                                            std::to_string(robots) + " robots (ids 0.." + std::to_string(robots - 1) + ")");
+        check.fail(check.line_of("agents", i, "robots"),
+                   "robot " + std::to_string(r) + " is out of range: the mission has " + std::to_string(robots) +
+                       " robots (ids 0.." + std::to_string(robots - 1) + ")");
       }
       if (!m.robot_host.emplace(r, p.host()).second) {
-        check.fail(check.line_of("agents", i, "robots"), "robot " + std::to_string(r) + " is placed twice (on " +
-                                                            m.robot_host[r] + " and " + p.host() + ")");
+        check.fail(check.line_of("agents", i, "robots"),
+                   "robot " + std::to_string(r) + " is placed twice (on " + m.robot_host[r] + " and " + p.host() + ")");
       }
     }
   }
   for (int r = 0; r < robots; ++r) {
     if (m.robot_host.count(r) == 0) {
-      check.fail(check.line_of("agents", msg.agents_size() - 1), "robot " + std::to_string(r) +
-                                                                  " has no host: every robot needs one 'agents { host: .. robots: .. }'");
+      check.fail(check.line_of("agents", msg.agents_size() - 1),
+                 "robot " + std::to_string(r) + " has no host: every robot needs one 'agents { host: .. robots: .. }'");
     }
   }
   if (msg.discovery_server_size() > 2) check.fail(check.line_of("discovery_server", 2), "at most 2 discovery servers");
@@ -187,7 +195,8 @@ HostManifest parse_host_manifest(const std::string& text, const std::string& sou
   if (m.discovery != DiscoveryProfile::kLoopback) {
     for (const auto& h : m.hosts) {
       if (h.address.empty()) {
-        check.fail(h.line, "host '" + h.name + "' has no address, which discovery " + to_string(m.discovery) + " needs");
+        check.fail(h.line,
+                   "host '" + h.name + "' has no address, which discovery " + to_string(m.discovery) + " needs");
       }
     }
   }
@@ -197,7 +206,8 @@ HostManifest parse_host_manifest(const std::string& text, const std::string& sou
   if (m.discovery == DiscoveryProfile::kLoopback) {
     for (const auto& h : m.hosts) {
       if (h.access != HostSpec::Access::kLocal) {
-        check.fail(h.line, "host '" + h.name + "' is not this host, but discovery LOOPBACK keeps every process on this host");
+        check.fail(h.line,
+                   "host '" + h.name + "' is not this host, but discovery LOOPBACK keeps every process on this host");
       }
     }
   }

@@ -5,12 +5,13 @@ boot) take the mission the world publishes by DDS, and refuse one of another bui
 Usage: robot_computer_tests.py NAME --bin-dir DIR --scenarios DIR
 """
 import os
+import shutil
 import subprocess
 import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from process_tests import check_clean, comparable, fail, run_named, shm_files  # noqa: E402
+from process_tests import check_clean, comparable, fail, run_named, shm_files, skip  # noqa: E402
 
 EXIT_MISSION_REFUSED = 77  # common/exit_codes.hpp
 
@@ -99,8 +100,49 @@ def awaiting_agent_refuses_another_build(r):
     check_clean(domain, shm)
 
 
+def arm64_agents_under_qemu_equal_x86(r):
+    """Agents 2-4 are the arm64 build (scripts/build --arch arm64), run under
+    qemu-aarch64 on a host of the manifest; agents 0-1 and the world are x86. Lockstep:
+    the summary equals the all-x86 in-process run. Prints the steps per second."""
+    arm64_dir = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "build-arm64", "bin")
+    arm64_agent = os.path.join(arm64_dir, "swarm_agent")
+    if not os.path.exists(arm64_agent):
+        skip("no arm64 build (scripts/build --arch arm64 makes build-arm64/bin/swarm_agent)")
+    if shutil.which("qemu-aarch64") is None:
+        skip("qemu-aarch64 is not installed (Debian package qemu-user; scripts/setup --test installs it)")
+    # qemu-user 7.2 fails setsockopt(IP_MULTICAST_IF), which Fast DDS sets on every UDP
+    # socket; the shim ignores that failure (tests/qemu/setsockopt_shim.cpp).
+    shim = os.path.abspath(os.path.join(arm64_dir, "..", "libqemu_setsockopt_shim.so"))
+    if not os.path.exists(shim):
+        skip(f"no {shim} (scripts/build --arch arm64 makes it)")
+    domain = 108
+    shm = shm_files()
+    manifest = os.path.join(r.tmp, "arm64.pbtxt")
+    with open(manifest, "w") as f:
+        f.write('host { name: "x86" local: true }\n'
+                f'host {{ name: "pi" local: true run_with: "qemu-aarch64 -E LD_PRELOAD={shim}" '
+                f'bin_dir: "{os.path.abspath(arm64_dir)}" }}\n'
+                'world: "x86"\nagents { host: "x86" robots: "0-1" }\nagents { host: "pi" robots: "2-4" }\n')
+    args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--log-level", "info"]
+    rc, log, inproc, _ = r.run(args + ["--inproc"])
+    if rc != 0 or inproc is None:
+        fail(f"in-process run: exit code {rc}\n{log}")
+    rc, log, s, _ = r.run(args + ["--hosts", manifest], timeout=120)
+    if rc != 0 or s is None:
+        fail(f"exit code {rc}\n{log[-4000:]}")
+    if comparable(s) != comparable(inproc):
+        diff = {k: (s.get(k), inproc.get(k)) for k in comparable(inproc) if s.get(k) != inproc.get(k)}
+        fail(f"the arm64 agents' run differs from the in-process run: {diff}")
+    if "robots 2-4 on pi" not in log:
+        fail(f"the launcher did not place robots 2-4 on pi:\n{log[-2000:]}")
+    print(f"ok: arm64 agents 2-4 under qemu-aarch64 with x86 agents 0-1 and world: {s['steps_to_full_coverage']} "
+          f"steps as in process, {s['steps_per_s']:.1f} steps/s")
+    check_clean(domain, shm)
+
+
 def main():
-    run_named((awaiting_agents_take_the_published_mission, awaiting_agent_refuses_another_build))
+    run_named((awaiting_agents_take_the_published_mission, awaiting_agent_refuses_another_build,
+               arm64_agents_under_qemu_equal_x86))
 
 
 if __name__ == "__main__":

@@ -78,7 +78,11 @@ TEST(HostPlan, LanPeersAreEveryParticipantsDiscoveryPort) {
   // Domain 2: 7400 + 500 + 10 + 2 id; the world (id 0) on w, agent i (id i+1) on its host.
   EXPECT_EQ(args[5], "10.0.0.1:7910,10.0.0.2:7912,10.0.0.2:7914,10.0.0.2:7916,10.0.0.3:7918,10.0.0.3:7920");
   EXPECT_EQ(plan.host_for(Role::world()).bin_dir, "/usr/bin");
-  EXPECT_EQ(plan.hosts_used().size(), 3u);
+  const auto checks = plan.host_checks();
+  ASSERT_EQ(checks.size(), 3u);
+  EXPECT_EQ(checks[0].host.name, "w");
+  EXPECT_EQ(checks[0].binaries, std::vector<std::string>{"swarm_world"});
+  EXPECT_EQ(checks[1].binaries, std::vector<std::string>{"swarm_agent"});
 }
 
 TEST(HostPlan, DiscoveryServerClientsGetEveryServer) {
@@ -97,8 +101,9 @@ TEST(HostPlan, DiscoveryServerClientsGetEveryServer) {
 }
 
 TEST(HostPlan, LanRefusesParticipantsWithoutAFixedId) {
-  std::string text = "host { name: \"w\" address: \"10.0.0.1\" command_prefix: \"sh -c\" }\nworld: \"w\"\n"
-                     "agents { host: \"w\" robots: \"0-129\" }\n";
+  std::string text =
+      "host { name: \"w\" address: \"10.0.0.1\" command_prefix: \"sh -c\" }\nworld: \"w\"\n"
+      "agents { host: \"w\" robots: \"0-129\" }\n";
   const HostManifest m = parse_host_manifest(text, "m.pbtxt", 130);
   EXPECT_THROW(HostPlan::from_manifest(m, "/usr/bin", std::nullopt, 130, false, 0), std::invalid_argument);
   // No server named: the discovery server cannot be placed.
@@ -117,11 +122,13 @@ TEST(HostPlan, CheckHostsNamesWhatIsMissing) {
   HostAccess broken = ok;
   broken.name = "gone";
   broken.prefix = {"sh", "-c", "echo ssh: connect to host gone: No route to host; exit 255", "x"};
-  EXPECT_EQ(check_hosts({ok}, {"sh"}, {"/etc/hostname"}, 5.0), "");
-  const std::string problems = check_hosts({ok, broken}, {"sh", "swarm_nothing"}, {"/nonexistent.pbtxt"}, 5.0);
+  EXPECT_EQ(check_hosts({HostCheck{ok, {"sh"}}}, {"/etc/hostname"}, 5.0), "");
+  const std::string problems = check_hosts({HostCheck{ok, {"sh", "swarm_nothing"}}, HostCheck{broken, {"sh"}}},
+                                           {"/nonexistent.pbtxt"}, 5.0);
   EXPECT_NE(problems.find("host here lacks /bin/swarm_nothing"), std::string::npos) << problems;
   EXPECT_NE(problems.find("host here lacks /nonexistent.pbtxt"), std::string::npos) << problems;
-  EXPECT_NE(problems.find("host gone cannot be reached: ssh: connect to host gone: No route to host"), std::string::npos)
+  EXPECT_NE(problems.find("host gone cannot be reached: ssh: connect to host gone: No route to host"),
+            std::string::npos)
       << problems;
 }
 

@@ -53,7 +53,7 @@ TEST(Process, RemoteProcessIsSignalledThroughItsHost) {
 
 TEST(Supervisor, RemoteLogsAndStdoutLines) {
   std::vector<std::string> lines;
-  Supervisor s([&lines](Process &, const std::string &line) { lines.push_back(line); });
+  Supervisor s([&lines](Process&, const std::string& line) { lines.push_back(line); });
   s.start(Role::world(), shell_host(), {"sh", "-c", "echo progress 1 2.0 3; echo to-the-log >&2"}, true);
   ASSERT_NE(s.find(Role::world()), nullptr);
   EXPECT_EQ(s.find(Role::agent(0)), nullptr);
@@ -69,7 +69,7 @@ TEST(Supervisor, HostThatCannotStartTheBinaryIsAClearError) {
   try {
     s.start(Role::agent(1), host, {"/nonexistent/swarm_agent"}, false);
     FAIL() << "no error";
-  } catch (const std::runtime_error &e) {
+  } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("did not start on host shellhost"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("no route to host"), std::string::npos) << e.what();
   }
