@@ -46,6 +46,8 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Swarm search and trapping by bacterial ch
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_GENERATOR DEB)
 set(CPACK_DEB_COMPONENT_INSTALL ON)
+# Without the debug information of RelWithDebInfo builds (50 MB a package otherwise).
+set(CPACK_STRIP_FILES TRUE)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_AGENT_PACKAGE_NAME swarm-bc-agent)

@@ -83,6 +83,12 @@ foreach(name awaiting_agents_take_the_published_mission awaiting_agent_refuses_a
                    --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
   set_tests_properties(process.${name} PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 endforeach()
+# The Debian packages (tests/process/package_tests.py).
+add_test(NAME process.debian_packages_install_and_run
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/process/package_tests.py
+                 debian_packages_install_and_run --bin-dir $<TARGET_FILE_DIR:swarm_launch>
+                 --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
+set_tests_properties(process.debian_packages_install_and_run PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 # The video of swarm_render; needs ffmpeg, says "skipped" (exit 77) without it.
 add_test(NAME process.render_video
          COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} render_video --bin-dir $<TARGET_FILE_DIR:swarm_launch>

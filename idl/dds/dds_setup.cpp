@@ -107,7 +107,9 @@ void DdsSetup::add_to(CLI::App& app) {
 }
 
 void DdsSetup::apply() const {
-  load_profiles(profiles_path(qos_file_));
+  const std::string path = profiles_path(qos_file_);
+  load_profiles(path);
+  spdlog::info("DDS profiles: {}", path);
   NetworkOptions options;
   options.discovery = discovery_profile_from(discovery_);
   options.address = address_;

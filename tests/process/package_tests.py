@@ -1,0 +1,74 @@
+#!/usr/bin/env python3
+"""The Debian packages (deploy/packaging.cmake): cpack makes swarm-bc-agent and
+swarm-bc-world, with what each must hold; unpacked into a folder, their binaries run a
+mission with the QoS profiles installed beside them (not the source tree's).
+Usage: package_tests.py NAME --bin-dir DIR --scenarios DIR
+"""
+import glob
+import os
+import shutil
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from process_tests import check_clean, fail, run_named, shm_files, skip  # noqa: E402
+
+AGENT_FILES = ["./usr/bin/swarm_agent", "./usr/bin/swarm_bridge_sim", "./usr/bin/swarm_estop",
+               "./usr/share/swarm-bc/qos/swarm_profiles.xml", "./usr/share/swarm-bc/qos/discovery_server.xml",
+               "./usr/lib/systemd/system/swarm-agent@.service", "./usr/share/swarm-bc/systemd/agent.env.example",
+               "./usr/lib/swarm-bc/libswarm_bridge.a", "./usr/include/swarm-bc/deploy/bridge/robot_bridge.hpp",
+               "./usr/include/swarm-bc/swarmPubSubTypes.h"]
+WORLD_FILES = ["./usr/bin/swarm_world", "./usr/bin/swarm_launch", "./usr/bin/swarm_observe", "./usr/bin/swarm_render",
+               "./usr/share/swarm-bc/scenarios/small_5.pbtxt"]
+
+
+def debian_packages_install_and_run(r):
+    for tool in ("cpack", "dpkg-deb", "dpkg-shlibdeps"):
+        if shutil.which(tool) is None:
+            skip(f"{tool} is not installed (Debian packages cmake, dpkg-dev; scripts/setup --test installs them)")
+    build = os.path.dirname(os.path.dirname(os.path.abspath(r.launch)))  # <build>/bin/swarm_launch
+    out = os.path.join(r.tmp, "packages")
+    p = subprocess.run(["cpack", "-G", "DEB", "-B", out], cwd=build, capture_output=True, text=True, timeout=240)
+    if p.returncode != 0:
+        fail(f"cpack failed:\n{p.stdout[-3000:]}\n{p.stderr[-3000:]}")
+    debs = {os.path.basename(d).split("_")[0]: d for d in glob.glob(os.path.join(out, "*.deb"))}
+    if set(debs) != {"swarm-bc-agent", "swarm-bc-world"}:
+        fail(f"packages made: {sorted(debs)}")
+    root = os.path.join(r.tmp, "root")
+    for name, wanted in (("swarm-bc-agent", AGENT_FILES), ("swarm-bc-world", WORLD_FILES)):
+        listing = subprocess.run(["dpkg-deb", "-c", debs[name]], capture_output=True, text=True, check=True).stdout
+        paths = {line.split()[-1] for line in listing.splitlines()}
+        missing = [f for f in wanted if f not in paths]
+        if missing:
+            fail(f"{name} lacks {missing}")
+        depends = subprocess.run(["dpkg-deb", "-f", debs[name], "Depends"], capture_output=True, text=True).stdout
+        if "libfastrtps" not in depends:
+            fail(f"{name}: Depends does not name Fast DDS: {depends}")
+        subprocess.run(["dpkg-deb", "-x", debs[name], root], check=True)
+    world_depends = subprocess.run(["dpkg-deb", "-f", debs["swarm-bc-world"], "Depends"], capture_output=True,
+                                   text=True).stdout
+    if "swarm-bc-agent" not in world_depends or "fastdds-tools" not in world_depends:
+        fail(f"swarm-bc-world: Depends {world_depends}")
+    # The unpacked launcher runs the unpacked world and agents, with the installed profiles.
+    domain = 110
+    shm = shm_files()
+    launch = os.path.join(root, "usr", "bin", "swarm_launch")
+    p = subprocess.run([launch, "-q", "--scenario", os.path.join(root, "usr/share/swarm-bc/scenarios/small_5.pbtxt"),
+                        "--domain", str(domain), "--log-level", "info"], capture_output=True, text=True, timeout=120)
+    if p.returncode != 0 or "steps_to_full_coverage" not in p.stdout:
+        fail(f"the installed swarm_launch ended with {p.returncode}:\n{p.stderr[-3000:]}")
+    installed_qos = os.path.join(root, "usr", "share", "swarm-bc", "qos", "swarm_profiles.xml")
+    used = [line for line in p.stderr.splitlines() if "DDS profiles: " in line]
+    if len(used) != 6 or any(installed_qos not in line for line in used):
+        fail(f"the installed processes did not all use {installed_qos}:\n" + "\n".join(used))
+    sizes = {n: os.path.getsize(d) // 1024 for n, d in debs.items()}
+    print(f"ok: {sizes} KiB; the unpacked binaries ran a mission with the installed profiles")
+    check_clean(domain, shm)
+
+
+def main():
+    run_named((debian_packages_install_and_run,))
+
+
+if __name__ == "__main__":
+    main()
