@@ -33,6 +33,7 @@ target_link_libraries(swarm_unit_tests PRIVATE PkgConfig::HTTPLIB nlohmann_json:
 # The recording's generated Protobuf classes, to write hostile frames.
 target_include_directories(swarm_unit_tests PRIVATE ${PROJECT_BINARY_DIR}/idl/proto)
 target_compile_options(swarm_unit_tests PRIVATE ${SWARM_WARNINGS})
+target_compile_definitions(swarm_unit_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GoogleTest)
 gtest_discover_tests(swarm_unit_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
 

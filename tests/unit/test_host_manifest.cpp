@@ -134,3 +134,19 @@ TEST(HostPlan, CheckHostsNamesWhatIsMissing) {
 
 }  // namespace
 }  // namespace swarm
+
+namespace swarm {
+namespace {
+
+// The examples shipped in deploy/hosts stay valid (parsed only: nothing is reached).
+TEST(HostManifest, ShippedExamplesParse) {
+  const HostManifest netns = load_host_manifest(SWARM_SOURCE_DIR "/deploy/hosts/netns-4.pbtxt", 30);
+  EXPECT_EQ(netns.robots_on("h3").size(), 10u);
+  EXPECT_EQ(netns.discovery_servers.size(), 2u);
+  const HostManifest lan = load_host_manifest(SWARM_SOURCE_DIR "/deploy/hosts/robots-lan.pbtxt", 3);
+  EXPECT_EQ(lan.discovery, DiscoveryProfile::kLan);
+  EXPECT_EQ(lan.host("robot-b").access, HostSpec::Access::kSsh);
+}
+
+}  // namespace
+}  // namespace swarm
