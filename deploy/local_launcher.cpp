@@ -362,7 +362,9 @@ void MissionRun::finish() {
     // The agents end on their own once they read the end of the run (a stopped
     // one, once it goes on and reads that it was declared dead).
     for (auto& p : supervisor_.processes()) go_on(*p, world_step_);
-    supervisor_.await_end(std::chrono::seconds(5));
+    // Not for the discovery servers: they serve until stopped.
+    supervisor_.await_end(std::chrono::seconds(5),
+                          [](const Process& p) { return p.role().kind != Role::Kind::kDiscoveryServer; });
   }
   supervisor_.stop_all(std::chrono::milliseconds(5000));
   const std::set<int> dead = robots_declared_dead(result_.summary_json);

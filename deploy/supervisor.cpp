@@ -117,16 +117,16 @@ std::vector<Process*> Supervisor::reap() {
   return ended;
 }
 
-bool Supervisor::any_running() const {
+bool Supervisor::any_running(const std::function<bool(const Process&)>& which) const {
   for (const auto& p : processes_) {
-    if (p->running()) return true;
+    if (p->running() && (!which || which(*p))) return true;
   }
   return false;
 }
 
-void Supervisor::await_end(std::chrono::milliseconds grace) {
+void Supervisor::await_end(std::chrono::milliseconds grace, const std::function<bool(const Process&)>& which) {
   const auto deadline = std::chrono::steady_clock::now() + grace;
-  while (any_running() && std::chrono::steady_clock::now() < deadline) {
+  while (any_running(which) && std::chrono::steady_clock::now() < deadline) {
     pump(std::chrono::milliseconds(20));
     reap();
   }

@@ -34,10 +34,11 @@ class Supervisor {
   void pump(std::chrono::milliseconds timeout);
   /// Reaps ended processes; @returns those that ended just now.
   std::vector<Process*> reap();
-  bool any_running() const;
+  /// Whether a process runs (of those `which` picks; all when unset).
+  bool any_running(const std::function<bool(const Process&)>& which = nullptr) const;
   /// Waits up to `grace` for every process to end by itself, reading its
   /// output.
-  void await_end(std::chrono::milliseconds grace);
+  void await_end(std::chrono::milliseconds grace, const std::function<bool(const Process&)>& which = nullptr);
   /// SIGTERM (and SIGCONT, for a stopped one), then SIGKILL after `grace`, and
   /// reap.
   void stop_all(std::chrono::milliseconds grace);
