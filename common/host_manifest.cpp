@@ -1,5 +1,7 @@
 #include "common/host_manifest.hpp"
 
+#include <arpa/inet.h>
+
 #include <sstream>
 #include <stdexcept>
 
@@ -37,6 +39,11 @@ std::vector<int> HostManifest::robots_on(const std::string& host) const {
     if (h == host) robots.push_back(robot);
   }
   return robots;
+}
+
+bool is_ipv4_address(const std::string& text) {
+  in_addr a{};
+  return inet_pton(AF_INET, text.c_str(), &a) == 1;
 }
 
 std::vector<int> parse_robot_ranges(const std::string& text) {

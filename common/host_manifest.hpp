@@ -57,6 +57,9 @@ struct HostManifest {
   std::vector<int> robots_on(const std::string& host) const;
 };
 
+/// Whether `text` is a dotted IPv4 address ("10.0.0.7").
+bool is_ipv4_address(const std::string& text);
+
 /// Parses "0-9,12" into robot ids. @throws std::invalid_argument saying what is wrong.
 std::vector<int> parse_robot_ranges(const std::string& text);
 

@@ -18,4 +18,9 @@ inline int bridge_participant_id(int robot_id) {
 }
 inline int observer_participant_id() { return world_participant_id(); }
 
+/// RTPS well-known unicast ports of a participant (Fast DDS's defaults: port base 7400,
+/// domain gain 250, participant gain 2): discovery (metatraffic) and user data.
+inline int discovery_unicast_port(int domain, int participant_id) { return 7400 + 250 * domain + 2 * participant_id + 10; }
+inline int user_unicast_port(int domain, int participant_id) { return 7400 + 250 * domain + 2 * participant_id + 11; }
+
 }  // namespace swarm

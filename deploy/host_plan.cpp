@@ -12,8 +12,6 @@ namespace {
 /// Discovery servers listen on this port + 10 * domain + their index (two launches on
 /// other domains never meet on one host).
 constexpr int kDiscoveryServerBasePort = 11811;
-/// RTPS well-known discovery (metatraffic unicast) port of a participant.
-int discovery_port(int domain, int participant_id) { return 7400 + 250 * domain + 10 + 2 * participant_id; }
 
 std::string ranges_of(const std::vector<int>& ids) {
   std::string out;
@@ -102,7 +100,7 @@ HostPlan HostPlan::from_manifest(const HostManifest& manifest, const std::string
                                     " has no fixed participant id (ids 0..119), which discovery lan needs: use "
                                     "discovery DISCOVERY_SERVER");
       }
-      plan.peers_.push_back(plan.placed(role).address + ":" + std::to_string(discovery_port(domain, id)));
+      plan.peers_.push_back(plan.placed(role).address + ":" + std::to_string(discovery_unicast_port(domain, id)));
     }
   }
   if (plan.discovery_ == DiscoveryProfile::kDiscoveryServer) {

@@ -46,27 +46,6 @@ std::pair<Fd, Fd> make_pipe() {
   return {Fd(fds[0]), Fd(fds[1])};
 }
 
-/// Runs `argv` to its end, at most `timeout_s`. @returns its waitpid status, or
-/// nullopt if it could not start or did not end in time (then it is killed).
-std::optional<int> run_to_end(const std::vector<std::string>& argv, double timeout_s) {
-  pid_t pid = -1;
-  try {
-    pid = spawn(argv, -1, -1);
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-  const double deadline = steady_now_s() + timeout_s;
-  int status = 0;
-  while (waitpid(pid, &status, WNOHANG) == 0) {
-    if (steady_now_s() > deadline) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      return std::nullopt;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return status;
-}
 
 }  // namespace
 
@@ -189,9 +168,7 @@ bool Process::signal(int sig) {
   if (host_.local()) return kill(pid_, sig) == 0;
   const auto target = remote_pid();
   if (!target) return false;
-  const auto status =
-      run_to_end(host_.wrap_shell("kill -" + std::to_string(sig) + " " + std::to_string(*target)), 10.0);
-  return status && WIFEXITED(*status) && WEXITSTATUS(*status) == 0;
+  return run_on_host(host_, "kill -" + std::to_string(sig) + " " + std::to_string(*target), 10.0).ok();
 }
 
 bool Process::poll_exit() {

@@ -401,7 +401,15 @@ int main(int argc, char** argv) {
         plan.discovery_servers.push_back({host_plan->discovery_server_command(server.index, profile, true),
                                           host_plan->discovery_server_command(server.index, profile, false)});
       }
-      for (const auto& spec : kill_servers) plan.discovery_server_kills.push_back(swarm::robot_at_step("--kill-discovery-server", spec));
+      for (const auto& spec : kill_servers) {
+        const auto kill = swarm::robot_at_step("--kill-discovery-server", spec);
+        if (kill.first >= static_cast<int>(plan.discovery_servers.size())) {
+          spdlog::error("--kill-discovery-server {}: the run has {} discovery server(s) (discovery {})", spec,
+                        plan.discovery_servers.size(), swarm::to_string(host_plan->discovery()));
+          return swarm::kExitBadInput;
+        }
+        plan.discovery_server_kills.push_back(kill);
+      }
       plan.child_args = {"--log-level", log_level};
       if (!record.empty()) {
         plan.world_args = {"--record", record, "--record-every", std::to_string(record_every)};

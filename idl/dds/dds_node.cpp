@@ -75,12 +75,6 @@ Locator_t udp_locator(const std::string& text) {
   return loc;
 }
 
-/// The RTPS well-known unicast port (PB + DG·domain + PG·participant + offset: 10 for
-/// discovery, 11 for user data; Fast DDS's defaults).
-std::uint32_t well_known_port(int domain_id, int participant_id, int offset) {
-  return static_cast<std::uint32_t>(7400 + 250 * domain_id + 2 * participant_id + offset);
-}
-
 /// Fills in what deploy/qos's profile for network().discovery leaves to the host: the
 /// address to listen on, the peers, the servers.
 void apply_network(fdds::DomainParticipantQos& qos, int domain_id, int participant_id) {
@@ -98,9 +92,9 @@ void apply_network(fdds::DomainParticipantQos& qos, int domain_id, int participa
     // discovery traffic goes to multicast (unreliable on Wi-Fi).
     if (participant_id >= 0) {
       Locator_t meta = udp_locator(net.address);
-      meta.port = well_known_port(domain_id, participant_id, 10);
+      meta.port = static_cast<std::uint32_t>(discovery_unicast_port(domain_id, participant_id));
       Locator_t user = udp_locator(net.address);
-      user.port = well_known_port(domain_id, participant_id, 11);
+      user.port = static_cast<std::uint32_t>(user_unicast_port(domain_id, participant_id));
       builtin.metatrafficUnicastLocatorList.clear();
       builtin.metatrafficUnicastLocatorList.push_back(meta);
       qos.wire_protocol().default_unicast_locator_list.clear();

@@ -1,6 +1,5 @@
 #include "idl/dds/dds_setup.hpp"
 
-#include <arpa/inet.h>
 #include <spdlog/spdlog.h>
 
 #include <stdexcept>
@@ -15,16 +14,12 @@ NetworkOptions& current() {
   return options;
 }
 
-bool is_ipv4(const std::string& text) {
-  in_addr a{};
-  return inet_pton(AF_INET, text.c_str(), &a) == 1;
-}
 
 /// "ADDR" or "ADDR:PORT" (port 1..65535; with `port_required` the port must be there).
 void check_locator(const std::string& what, const std::string& text, bool port_required) {
   const auto colon = text.find(':');
   const std::string addr = text.substr(0, colon);
-  if (!is_ipv4(addr)) throw std::invalid_argument(what + " '" + text + "': '" + addr + "' is not an IPv4 address");
+  if (!is_ipv4_address(addr)) throw std::invalid_argument(what + " '" + text + "': '" + addr + "' is not an IPv4 address");
   if (colon == std::string::npos) {
     if (port_required) throw std::invalid_argument(what + " '" + text + "': give ADDR:PORT");
     return;
@@ -68,7 +63,7 @@ std::string describe(const NetworkOptions& o) {
 }
 
 void set_network(const NetworkOptions& options) {
-  if (!options.address.empty() && !is_ipv4(options.address)) {
+  if (!options.address.empty() && !is_ipv4_address(options.address)) {
     throw std::invalid_argument("--address '" + options.address + "' is not an IPv4 address");
   }
   for (const auto& p : options.peers) check_locator("--peers", p, false);

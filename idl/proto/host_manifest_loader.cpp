@@ -1,6 +1,5 @@
 #include "idl/proto/host_manifest_loader.hpp"
 
-#include <arpa/inet.h>
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
@@ -9,26 +8,13 @@
 #include <sstream>
 
 #include "hosts.pb.h"
+#include "idl/proto/text_format_errors.hpp"
 
 namespace swarm {
 namespace {
 
 namespace pb = google::protobuf;
 
-class FirstError final : public pb::io::ErrorCollector {
- public:
-  explicit FirstError(std::string source) : source_(std::move(source)) {}
-  void AddError(int line, pb::io::ColumnNumber column, const std::string& message) override {
-    if (first_.empty())
-      first_ = source_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
-  }
-  void AddWarning(int, pb::io::ColumnNumber, const std::string&) override {}
-  const std::string& first() const { return first_; }
-
- private:
-  std::string source_;
-  std::string first_;
-};
 
 std::vector<std::string> split_words(const std::string& text) {
   std::istringstream in(text);
@@ -37,10 +23,6 @@ std::vector<std::string> split_words(const std::string& text) {
   return words;
 }
 
-bool is_ipv4(const std::string& text) {
-  in_addr a{};
-  return inet_pton(AF_INET, text.c_str(), &a) == 1;
-}
 
 /// Errors that name the line of a field of the manifest.
 class Checker {
@@ -77,7 +59,7 @@ class Checker {
 HostManifest parse_host_manifest(const std::string& text, const std::string& source, int robots) {
   hosts::Manifest msg;
   pb::TextFormat::Parser parser;
-  FirstError errors(source);
+  FirstParseError errors(source);
   pb::TextFormat::ParseInfoTree tree;
   parser.RecordErrorsTo(&errors);
   parser.WriteLocationsTo(&tree);
@@ -98,7 +80,7 @@ HostManifest parse_host_manifest(const std::string& text, const std::string& sou
     if (!names.insert(spec.name).second)
       check.fail(check.line_of("host", i, "name"), "a second host named '" + spec.name + "'");
     if (h.has_address()) {
-      if (!is_ipv4(h.address())) {
+      if (!is_ipv4_address(h.address())) {
         check.fail(check.line_of("host", i, "address"),
                    "host '" + spec.name + "': address '" + h.address() + "' is not an IPv4 address (like 10.0.0.7)");
       }

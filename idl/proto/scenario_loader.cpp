@@ -16,6 +16,7 @@
 #include "agent/core/controller.hpp"
 #include "common/rng.hpp"
 #include "common/obstacle_geometry.hpp"
+#include "idl/proto/text_format_errors.hpp"
 #include "scenario.pb.h"
 
 namespace swarm {
@@ -23,19 +24,6 @@ namespace {
 
 namespace pb = google::protobuf;
 
-class CollectErrors final : public pb::io::ErrorCollector {
- public:
-  explicit CollectErrors(std::string source) : source_(std::move(source)) {}
-  void AddError(int line, pb::io::ColumnNumber column, const std::string& message) override {
-    if (first_.empty()) first_ = source_ + ":" + std::to_string(line + 1) + ":" + std::to_string(column + 1) + ": " + message;
-  }
-  void AddWarning(int, pb::io::ColumnNumber, const std::string&) override {}
-  const std::string& first() const { return first_; }
-
- private:
-  std::string source_;
-  std::string first_;
-};
 
 /// Where scenario text came from: the file, or a command-line option merged over it.
 struct TextSource {
@@ -433,7 +421,7 @@ MissionConfig parse_scenario_with(const std::string& text, const std::string& so
     src->name = name;
     src->is_file = is_file;
     pb::TextFormat::Parser parser;
-    CollectErrors errors(name);
+    FirstParseError errors(name);
     parser.RecordErrorsTo(&errors);
     parser.WriteLocationsTo(&src->tree);
     if (!parser.ParseFromString(what, &src->msg)) {
