@@ -1,4 +1,5 @@
 #include "agent/agent_node.hpp"
+#include "common/discovery_timing.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -26,10 +27,12 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
       snapshot_inbox_(waker_),
       peer_watch_(mission.robots.count, &waker_, true),
       estop_inbox_(waker_),
-      participant_(mission.lockstep.domain_id, "swarm_agent_" + std::to_string(id), dds::agent_participant_id(id)),
+      participant_(mission.lockstep.domain_id, "swarm_agent_" + std::to_string(id), dds::agent_participant_id(id),
+                   mission_participants(mission.robots.count)),
       // On the wall clock the robot's sensing may come from its bridge instead of the world.
       sensing_binding_(mission.clock.wall() ? dds::WriterBinding::Speaker::kWorldOrBridge
-                                            : dds::WriterBinding::Speaker::kWorld) {
+                                            : dds::WriterBinding::Speaker::kWorld,
+                       mission.robots.count) {
   using namespace swarm_dds;
   sensing_reader_ = participant_.reader(participant_.topic<SensingPubSubType>(dds::sensing_topic(id)), "world_reader",
                                         &sensing_inbox_);
@@ -324,7 +327,9 @@ void AgentNode::wait_for_peers_matched() {
       throw std::runtime_error("discovery timed out: " + std::to_string(dds::matched_writers(coverage_reader_)) + " of " +
                                std::to_string(n) + " coverage writers matched");
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    // Seven statuses, each behind a lock of Fast DDS: with 200 agents polling every 10 ms
+    // they took a tenth of the CPU that discovery needed.
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   command_writer_ = participant_.writer(participant_.topic<swarm_dds::CommandPubSubType>(dds::kCommandTopic),
                                         "agent_writer");

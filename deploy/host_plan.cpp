@@ -26,7 +26,7 @@ std::string ranges_of(const std::vector<int>& ids) {
 
 }  // namespace
 
-int participant_id_of(const Role& role) {
+int participant_id_of(const Role& role, int robots) {
   switch (role.kind) {
     case Role::Kind::kWorld:
       return world_participant_id();
@@ -35,7 +35,7 @@ int participant_id_of(const Role& role) {
     case Role::Kind::kAgent:
       return agent_participant_id(role.index);
     case Role::Kind::kBridge:
-      return bridge_participant_id(role.index);
+      return bridge_participant_id(role.index, robots);
     case Role::Kind::kDiscoveryServer:
       return -1;
   }
@@ -94,12 +94,7 @@ HostPlan HostPlan::from_manifest(const HostManifest& manifest, const std::string
     for (int r = 0; r < robots; ++r) roles.push_back(Role::agent(r));
     for (int r = 0; bridges && r < robots; ++r) roles.push_back(Role::bridge(r));
     for (const auto& role : roles) {
-      const int id = participant_id_of(role);
-      if (id < 0) {
-        throw std::invalid_argument(manifest.source + ": " + role.name() +
-                                    " has no fixed participant id (ids 0..119), which discovery lan needs: use "
-                                    "discovery DISCOVERY_SERVER");
-      }
+      const int id = participant_id_of(role, robots);
       plan.peers_.push_back(plan.placed(role).address + ":" + std::to_string(discovery_unicast_port(domain, id)));
     }
   }

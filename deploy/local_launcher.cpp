@@ -8,12 +8,14 @@
 #include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <list>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include "common/clock_seconds.hpp"
 #include "common/exit_codes.hpp"
+#include "common/participant_ids.hpp"
 #include "common/summary.hpp"
 #include "deploy/domain_hygiene.hpp"
 #include "deploy/supervisor.hpp"
@@ -392,9 +394,11 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
   LocalLaunchResult result;
   std::signal(SIGCHLD,
               SIG_DFL);  // an inherited SIG_IGN would make waitpid lose the children
-  std::optional<DomainLock> domain_lock;
+  // Participant ids past 119 take the next domains' ports (common/participant_ids.hpp).
+  std::list<DomainLock> domain_locks;
   try {
-    domain_lock.emplace(plan.domain);
+    const int last = last_domain_of_ports(plan.domain, highest_participant_id(plan.robots, plan.bridges));
+    for (int domain = plan.domain; domain <= last; ++domain) domain_locks.emplace_back(domain);
   } catch (const std::exception& e) {
     result.failure = e.what();
     return result;

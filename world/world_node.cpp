@@ -1,4 +1,5 @@
 #include "world/world_node.hpp"
+#include "common/discovery_timing.hpp"
 #include "common/clock_seconds.hpp"
 
 #include <spdlog/spdlog.h>
@@ -29,7 +30,7 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
       commands_inbox_(waker_),
       estop_inbox_(waker_),
       liveliness_watch_(mission.robots.count, &waker_),
-      participant_(mission.lockstep.domain_id, "swarm_world", dds::world_participant_id()),
+      participant_(mission.lockstep.domain_id, "swarm_world", dds::world_participant_id(), mission_participants(mission.robots.count)),
       noise_rng_(make_stream(mission.seed, kWorldStream ^ 0x4E4F495345ULL)) {
   for (int i = 0; i < mission_.robots.count; ++i) {
     auto* topic = participant_.topic<swarm_dds::SensingPubSubType>(dds::sensing_topic(i));
@@ -339,6 +340,7 @@ RunSummary WorldNode::run_lockstep() {
   wait_for_agents();
   notify_declared_dead(sim_.step());  // a resumed world: notices that fell due before
   const auto t_start = Clock::now();
+  discovery_s_ = std::chrono::duration<double>(t_start - t0).count();
   auto next_step_at = Clock::now();
   while (!sim_.done() && !stop_requested_) {
     const Step k = sim_.step();
@@ -396,7 +398,7 @@ RunSummary WorldNode::run_lockstep() {
   s.rejected_samples += static_cast<std::int64_t>(dds::undecodable_payloads().load());
   s.wall_s = std::chrono::duration<double>(t_end - t_start).count();
   s.steps_per_s = s.wall_s > 0.0 ? static_cast<double>(s.steps) / s.wall_s : 0.0;
-  spdlog::debug("world: discovery took {:.2f} s", std::chrono::duration<double>(t_start - t0).count());
+  spdlog::info("world: every agent was matched in {:.2f} s", discovery_s_);
   if (recorder_) {
     recorder_->write_current(sim_);
     recorder_->finish(s);

@@ -4,6 +4,7 @@
 // period, publishes the run's ticks (their phase ends the run for the bridges and so the
 // agents), and writes the summary.
 #include <CLI/CLI.hpp>
+#include "common/discovery_timing.hpp"
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -69,7 +70,8 @@ int main(int argc, char** argv) {
     swarm::dds::Inbox<swarm_dds::RobotTruth> truths(waker);
     // The agents' leases, as their peers see them: when each robot was found gone.
     swarm::dds::LivelinessWatch leases(mission.robots.count, &waker);
-    swarm::dds::Participant participant(mission.lockstep.domain_id, "swarm_observe", swarm::dds::observer_participant_id());
+    swarm::dds::Participant participant(mission.lockstep.domain_id, "swarm_observe", swarm::dds::observer_participant_id(),
+                                        swarm::mission_participants(mission.robots.count, true));
     auto* truth_reader =
         participant.reader(participant.topic<swarm_dds::RobotTruthPubSubType>(swarm::dds::kTruthTopic), "truth_reader", &truths);
     // The e-stop, to check that it holds: a robot that still moves two periods after it

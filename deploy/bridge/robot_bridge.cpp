@@ -1,4 +1,5 @@
 #include "deploy/bridge/robot_bridge.hpp"
+#include "common/discovery_timing.hpp"
 
 #include <spdlog/spdlog.h>
 
@@ -17,7 +18,8 @@ RobotBridge::RobotBridge(const MissionConfig& mission, RobotId robot, double wat
       estops_(waker_),
       truths_(waker_),
       ticks_(waker_),
-      participant_(mission.lockstep.domain_id, "swarm_bridge_" + std::to_string(robot), dds::bridge_participant_id(robot)) {
+      participant_(mission.lockstep.domain_id, "swarm_bridge_" + std::to_string(robot),
+                   dds::bridge_participant_id(robot, mission.robots.count), mission_participants(mission.robots.count, true)) {
   if (robot >= mission.robots.count) {
     throw std::invalid_argument("bridge: robot id " + std::to_string(robot) + " out of range (robots: " +
                                 std::to_string(mission.robots.count) + ")");

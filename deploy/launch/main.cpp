@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/exit_codes.hpp"
+#include "common/participant_ids.hpp"
 #include "deploy/host_plan.hpp"
 #include "deploy/inproc_driver.hpp"
 #include "deploy/local_launcher.hpp"
@@ -125,6 +126,10 @@ swarm::HostPlan make_host_plan(const std::string& hosts_file, const std::string&
   if (!discovery_name.empty()) discovery = swarm::discovery_profile_from(discovery_name);
   const int robots = mission.robots.count;
   const int domain = mission.lockstep.domain_id;
+  if (const std::string why = swarm::participant_ports_problem(domain, swarm::highest_participant_id(robots, bridges));
+      !why.empty()) {
+    throw std::invalid_argument(why);
+  }
   if (!hosts_file.empty()) {
     const swarm::HostManifest manifest = swarm::load_host_manifest(hosts_file, robots);
     return swarm::HostPlan::from_manifest(manifest, bin_dir, discovery, robots, bridges, domain);
@@ -133,11 +138,7 @@ swarm::HostPlan make_host_plan(const std::string& hosts_file, const std::string&
     discovery = robots > swarm::kMaxAgentsForSimpleDiscovery ? swarm::DiscoveryProfile::kDiscoveryServer
                                                              : swarm::DiscoveryProfile::kLoopback;
   }
-  if (*discovery == swarm::DiscoveryProfile::kLoopback && robots > 119) {
-    throw std::invalid_argument("--robots " + std::to_string(robots) +
-                                ": discovery loopback reaches participant ids 0..119 (the world and 119 agents); use "
-                                "--discovery discovery-server");
-  }
+
   return swarm::HostPlan::local(bin_dir, *discovery, domain);
 }
 

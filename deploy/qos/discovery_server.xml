@@ -21,11 +21,16 @@
         <builtin>
           <discovery_config>
             <discoveryProtocol>SERVER</discoveryProtocol>
+            <!-- A long lease: a server busy with a hundred clients may not announce itself in
+                 time, and clients that drop it start their discovery over (the clients'
+                 own lease grows with the mission, common/discovery_timing.hpp). A killed
+                 server is restarted by swarm_launch from its backup, with the same
+                 identity, so the clients never need to drop it. -->
             <leaseDuration>
-              <sec>3</sec>
+              <sec>30</sec>
             </leaseDuration>
             <leaseAnnouncement>
-              <sec>1</sec>
+              <sec>5</sec>
             </leaseAnnouncement>
           </discovery_config>
         </builtin>

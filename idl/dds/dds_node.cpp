@@ -19,6 +19,7 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include "common/discovery_timing.hpp"
 #include "idl/dds/dds_setup.hpp"
 
 namespace swarm::dds {
@@ -117,7 +118,12 @@ void apply_network(fdds::DomainParticipantQos& qos, int domain_id, int participa
 
 }  // namespace
 
-Participant::Participant(int domain_id, const std::string& name, int participant_id) {
+Participant::Participant(int domain_id, const std::string& name, int participant_id, int participants) {
+  if (participant_id >= 0) {
+    if (const std::string why = participant_ports_problem(domain_id, participant_id); !why.empty()) {
+      throw std::runtime_error(name + ": " + why);
+    }
+  }
   auto* factory = DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
   const std::string profile = participant_profile(network().discovery);
@@ -128,6 +134,14 @@ Participant::Participant(int domain_id, const std::string& name, int participant
   qos.name(name);
   if (participant_id >= 0) qos.wire_protocol().participant_id = participant_id;
   apply_network(qos, domain_id, participant_id);
+  if (participants > kMaxParticipantsForShortLease) {
+    const DiscoveryTiming timing = discovery_timing_for(participants);
+    auto& discovery = qos.wire_protocol().builtin.discovery_config;
+    discovery.leaseDuration = eprosima::fastrtps::Duration_t(timing.lease_s);
+    discovery.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(timing.announcement_s);
+    spdlog::debug("{}: participant lease {:.0f} s, announcements every {:.0f} s ({} participants)", name,
+                  timing.lease_s, timing.announcement_s, participants);
+  }
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos);
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id));
@@ -178,17 +192,19 @@ fdds::DataReader* Participant::reader(fdds::Topic* topic, const std::string& pro
   return r;
 }
 
-bool write_process_stats(const std::string& path, const std::string& process, const TakenByTopic& taken) {
+bool write_process_stats(const std::string& path, const std::string& process, const TakenByTopic& taken,
+                         const std::map<std::string, double>& extra) {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
-  const nlohmann::json stats{{"process", process},
+  nlohmann::json stats{{"process", process},
                              {"samples_taken", taken},
                              {"voluntary_context_switches", usage.ru_nvcsw},
                              {"involuntary_context_switches", usage.ru_nivcsw},
                              {"user_s", seconds(usage.ru_utime)},
                              {"system_s", seconds(usage.ru_stime)},
                              {"max_rss_kb", usage.ru_maxrss}};
+  for (const auto& [key, value] : extra) stats[key] = value;
   std::ofstream out(path, std::ios::trunc);
   out << stats.dump() << '\n';
   out.flush();
@@ -324,12 +340,12 @@ bool written_by_fast_dds(const eprosima::fastrtps::rtps::InstanceHandle_t& write
 std::string WriterBinding::claim(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, int robot) {
   const int world = world_participant_id(), agent = agent_participant_id(robot);
   // A bridge of another vendor has no participant id to check: trust on first use.
-  const int bridge = written_by_fast_dds(writer) ? bridge_participant_id(robot) : -1;
+  const int bridge = written_by_fast_dds(writer) ? bridge_participant_id(robot, robots_) : -1;
   const int id = participant_id_of(writer);
   bool allowed = true;
   std::string who;
   switch (speaker_) {
-    case Speaker::kAgent: allowed = agent < 0 || id == agent; who = "agent is participant " + std::to_string(agent); break;
+    case Speaker::kAgent: allowed = id == agent; who = "agent is participant " + std::to_string(agent); break;
     case Speaker::kWorld: allowed = id == world; who = "world is participant " + std::to_string(world); break;
     case Speaker::kBridge: allowed = bridge < 0 || id == bridge; who = "bridge is participant " + std::to_string(bridge); break;
     case Speaker::kWorldOrBridge:

@@ -106,7 +106,7 @@ class Waker {
   bool forced_ = false;
 };
 
-// The participant id scheme (world 0, agent i i+1, bridge i 60+i) is in
+// The participant id scheme (world 0, agent i i+1, bridges after them) is in
 // common/participant_ids.hpp, where the launcher reads it too.
 using swarm::world_participant_id;
 using swarm::agent_participant_id;
@@ -122,20 +122,21 @@ int participant_id_of(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
 /// its GUID prefix): only then does participant_id_of mean anything.
 bool written_by_fast_dds(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
 
-/// Which writer speaks for which robot, on one topic. With fixed participant ids (up
-/// to 119 robots, world_participant_id and agent_participant_id below), only a writer of
-/// the speaker's own participant may: robot i's agent, or the world. Beyond that, the
-/// first writer a robot's id comes from owns it (trust on first use: without DDS
-/// Security no sender can be proven), and a sample of that id from another writer, or
-/// of another id from that writer, is refused. A robot bridge built on another DDS
-/// (whose GUID prefix holds no participant id) is taken on first use the same way.
+/// Which writer speaks for which robot, on one topic. Participant ids being fixed
+/// (world_participant_id, agent_participant_id, bridge_participant_id below), only a
+/// writer of the speaker's own participant may: robot i's agent, the world, or robot i's
+/// bridge. Of those, the first writer a robot's id comes from owns it, and a sample of
+/// that id from another writer, or of another id from that writer, is refused. A robot
+/// bridge built on another DDS (whose GUID prefix holds no participant id) is taken on
+/// first use (trust on first use: without DDS Security no sender can be proven).
 /// Not thread-safe: used from the node's own thread.
 class WriterBinding {
  public:
   /// Whose participant writes the robots' samples on this topic: robot i's agent, the
   /// world, robot i's bridge, or (sensing) the world or robot i's bridge.
   enum class Speaker { kAgent, kWorld, kBridge, kWorldOrBridge };
-  explicit WriterBinding(Speaker speaker = Speaker::kAgent) : speaker_(speaker) {}
+  /// `robots`: the mission's robot count, which places the bridges' participant ids.
+  explicit WriterBinding(Speaker speaker = Speaker::kAgent, int robots = 0) : speaker_(speaker), robots_(robots) {}
 
   /// @returns empty if `writer` may speak for `robot` (binding both on first use), else why not
   std::string claim(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, int robot);
@@ -145,6 +146,7 @@ class WriterBinding {
 
  private:
   Speaker speaker_;
+  int robots_;
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, int> robot_of_writer_;
   std::map<int, eprosima::fastrtps::rtps::InstanceHandle_t> writer_of_robot_;
 };
@@ -300,7 +302,8 @@ using TakenByTopic = std::map<std::string, std::uint64_t>;
 /// "voluntary_context_switches", "involuntary_context_switches", "user_s", "system_s",
 /// "max_rss_kb"}, the latter of all the process's threads so far (getrusage).
 /// @returns false (and logs) if the file cannot be written.
-bool write_process_stats(const std::string& path, const std::string& process, const TakenByTopic& taken);
+bool write_process_stats(const std::string& path, const std::string& process, const TakenByTopic& taken,
+                         const std::map<std::string, double>& extra = {});
 
 /// A participant with one publisher and one subscriber; owns every entity it creates
 /// and deletes them in its destructor.
@@ -330,8 +333,12 @@ class Participant {
   /// @param participant_id fixes the RTPS participant id (and so its ports); processes
   ///        started at once may otherwise pick the same id over shared memory and steal
   ///        each other's samples. -1 lets Fast DDS choose.
-  /// @throws std::runtime_error if the participant cannot be created.
-  Participant(int domain_id, const std::string& name, int participant_id = -1);
+  /// @param participants processes of the mission on this domain (0: not known): past
+  ///        kMaxParticipantsForShortLease it sets the lease and announcement period
+  ///        (common/discovery_timing.hpp) over the profile's.
+  /// @throws std::runtime_error if the participant cannot be created, or its id's ports
+  ///         pass 65535 on this domain.
+  Participant(int domain_id, const std::string& name, int participant_id = -1, int participants = 0);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

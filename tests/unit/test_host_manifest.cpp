@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include "common/discovery_timing.hpp"
+#include "common/participant_ids.hpp"
 #include "deploy/host_plan.hpp"
 #include "idl/proto/host_manifest_loader.hpp"
 
@@ -100,18 +102,65 @@ TEST(HostPlan, DiscoveryServerClientsGetEveryServer) {
   EXPECT_EQ(plan.discovery_server_command(0, "", false)[2].find("rm -f"), std::string::npos);
 }
 
-TEST(HostPlan, LanRefusesParticipantsWithoutAFixedId) {
+TEST(HostPlan, LanReachesAgentsPastParticipantId119) {
   std::string text =
       "host { name: \"w\" address: \"10.0.0.1\" command_prefix: \"sh -c\" }\nworld: \"w\"\n"
       "agents { host: \"w\" robots: \"0-129\" }\n";
   const HostManifest m = parse_host_manifest(text, "m.pbtxt", 130);
-  EXPECT_THROW(HostPlan::from_manifest(m, "/usr/bin", std::nullopt, 130, false, 0), std::invalid_argument);
+  const HostPlan lan = HostPlan::from_manifest(m, "/usr/bin", std::nullopt, 130, false, 0);
+  // Agent 129 is participant 130: 7400 + 10 + 2 * 130, in domain 1's range of ports.
+  const std::string peers = lan.host_for(Role::agent(0)).extra_args.back();
+  EXPECT_NE(peers.find("10.0.0.1:7670"), std::string::npos) << peers;
   // No server named: the discovery server cannot be placed.
   EXPECT_THROW(HostPlan::from_manifest(m, "/usr/bin", DiscoveryProfile::kDiscoveryServer, 130, false, 0),
                std::invalid_argument);
   const HostManifest with_server = parse_host_manifest(text + "discovery_server: \"w\"\n", "m.pbtxt", 130);
   EXPECT_NO_THROW(HostPlan::from_manifest(with_server, "/usr/bin", DiscoveryProfile::kDiscoveryServer, 130, false, 0)
                       .host_for(Role::agent(129)));
+}
+
+TEST(ParticipantIds, BridgesComeAfterTheAgentsPast59Robots) {
+  EXPECT_EQ(agent_participant_id(0), 1);
+  EXPECT_EQ(agent_participant_id(199), 200);
+  EXPECT_EQ(bridge_participant_id(0, 59), 60);  // the ids of the tests and examples
+  EXPECT_EQ(bridge_participant_id(58, 59), 118);
+  // 60 robots: agent 59 is participant 60, so the bridges start at 61.
+  EXPECT_EQ(bridge_participant_id(0, 60), 61);
+  EXPECT_EQ(highest_participant_id(60, true), 120);
+  EXPECT_EQ(highest_participant_id(200, false), 200);
+  EXPECT_EQ(participant_id_of(Role::bridge(3), 100), 104);
+}
+
+TEST(ParticipantIds, PortsPastTheDomainsRangeAreNamed) {
+  // Ids 0..119 keep to their domain; id 120 is the first of the next domain's ports.
+  EXPECT_EQ(last_domain_of_ports(7, 119), 7);
+  EXPECT_EQ(last_domain_of_ports(7, 120), 8);
+  EXPECT_EQ(last_domain_of_ports(7, 200), 8);
+  EXPECT_EQ(last_domain_of_ports(7, 245), 9);
+  EXPECT_EQ(participant_ports_problem(0, 200), "");
+  // Domain 232: 7400 + 58000 + 11 + 2 id passes 65535 from id 63 on.
+  EXPECT_EQ(participant_ports_problem(232, 62), "");
+  const std::string why = participant_ports_problem(232, 63);
+  EXPECT_NE(why.find("participant id 63 on DDS domain 232 needs UDP port 65537"), std::string::npos) << why;
+}
+
+TEST(DiscoveryTiming, LeaseGrowsWithTheMissionPast40Participants) {
+  EXPECT_EQ(mission_participants(30), 31);
+  EXPECT_EQ(mission_participants(30, true), 61);
+  const DiscoveryTiming small = discovery_timing_for(40);
+  EXPECT_DOUBLE_EQ(small.lease_s, 3.0);
+  EXPECT_DOUBLE_EQ(small.announcement_s, 1.0);
+  const DiscoveryTiming hundred = discovery_timing_for(100);
+  EXPECT_DOUBLE_EQ(hundred.lease_s, 30.0);
+  EXPECT_DOUBLE_EQ(hundred.announcement_s, 5.0);
+  const DiscoveryTiming fifty = discovery_timing_for(50);
+  EXPECT_DOUBLE_EQ(fifty.lease_s, 15.0);
+  EXPECT_DOUBLE_EQ(fifty.announcement_s, 5.0);
+  // Never shorter than the profiles' own.
+  for (int n = 1; n <= 1000; ++n) {
+    EXPECT_GE(discovery_timing_for(n).lease_s, 3.0);
+    EXPECT_GE(discovery_timing_for(n).lease_s + 1e-9, 3.0 * discovery_timing_for(n).announcement_s);
+  }
 }
 
 TEST(HostPlan, CheckHostsNamesWhatIsMissing) {

@@ -182,11 +182,19 @@ TEST(WriterBinding, SensingComesFromTheWorldsParticipantOnly) {
   EXPECT_EQ(binding.claim(writer_of(0, 9), 2), "");
 }
 
-TEST(WriterBinding, BeyondFixedIdsTheFirstWriterOwnsTheRobot) {
+TEST(WriterBinding, AgentsPastParticipantId119AreCheckedToo) {
   dds::WriterBinding binding;
-  const int robot = 200;  // no fixed participant id: trust on first use
-  EXPECT_EQ(binding.claim(writer_of(140, 3), robot), "");
-  EXPECT_NE(binding.claim(writer_of(141, 3), robot), "");
+  const int robot = 200;  // participant 201, in the next domain's range of ports
+  EXPECT_NE(binding.claim(writer_of(140, 3), robot), "");
+  EXPECT_EQ(binding.claim(writer_of(201, 3), robot), "");
+}
+
+TEST(WriterBinding, BridgesArePlacedByTheMissionsRobotCount) {
+  dds::WriterBinding few(dds::WriterBinding::Speaker::kWorldOrBridge, 10);
+  EXPECT_EQ(few.claim(writer_of(62, 5), 2), "");  // bridge 2 of 10 robots: 60 + 2
+  dds::WriterBinding many(dds::WriterBinding::Speaker::kWorldOrBridge, 100);
+  EXPECT_NE(many.claim(writer_of(62, 5), 2), "");  // agent 61's participant
+  EXPECT_EQ(many.claim(writer_of(103, 5), 2), "");  // 100 + 1 + 2
 }
 
 }  // namespace

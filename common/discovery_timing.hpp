@@ -1,0 +1,41 @@
+#pragma once
+#include <algorithm>
+
+/// How long a DDS participant of a mission stays known without news (its lease), and how
+/// often it announces itself, by the number of participants on the domain.
+///
+/// Small missions keep the XML profiles' 3 s lease and 1 s announcements
+/// (deploy/qos/swarm_profiles.xml), so that a killed process leaves discovery quickly.
+/// With many processes on few cores, discovery itself starves the processes for seconds:
+/// a 3 s lease then expires, the peer is dropped and discovered again, and discovery
+/// never settles (100 agents on 2 cores: not settled in 400 s, and Fast DDS 2.9.1 aborts
+/// on an assertion in PDP::check_remote_participant_liveliness when a lease fires for a
+/// participant it just dropped). With 30 s and 5 s, the same 100 agents matched in about
+/// 20 s (docs/hosts.md, scripts/bench scale). A robot's failure is still detected by its
+/// robot_state writer's 1 s liveliness lease, which this does not change.
+namespace swarm {
+
+struct DiscoveryTiming {
+  /// Seconds a participant stays known after its last message.
+  double lease_s = 3.0;
+  /// Seconds between its announcements.
+  double announcement_s = 1.0;
+};
+
+/// The processes of a mission of `robots` robots on its domain: the world or observer,
+/// the agents, and the robots' bridges with `bridges`.
+inline int mission_participants(int robots, bool bridges = false) { return 1 + robots * (bridges ? 2 : 1); }
+
+/// Participants up to which the profiles' own timing (DiscoveryTiming{}) is kept.
+inline constexpr int kMaxParticipantsForShortLease = 40;
+
+/// The timing for a mission of `participants` processes on one domain: the profiles' 3 s
+/// and 1 s up to kMaxParticipantsForShortLease, then a lease of 0.3 s per participant
+/// (30 s at 100) with announcements a third of it, at most every 5 s.
+inline DiscoveryTiming discovery_timing_for(int participants) {
+  if (participants <= kMaxParticipantsForShortLease) return {};
+  const double lease = 0.3 * participants;
+  return {lease, std::min(5.0, lease / 3.0)};
+}
+
+}  // namespace swarm
