@@ -7,17 +7,9 @@
 #include <vector>
 
 #include "common/host_manifest.hpp"
-#include "common/participant_ids.hpp"
 #include "deploy/process.hpp"
 
 namespace swarm {
-
-/// Above this many agents on one host, the launcher uses the discovery-server profile by
-/// itself: the unicast initial peers of the loopback profile reach participant ids 0..119
-/// (the world and 119 agents). With the lease of common/discovery_timing.hpp, simple
-/// discovery settled faster than the server up to 100 agents on 2 cores (docs/hosts.md,
-/// scripts/bench scale).
-inline constexpr int kMaxAgentsForSimpleDiscovery = kMaxUnicastPeerId;
 
 /// The RTPS participant ids that name the mission's processes (common/participant_ids.hpp:
 /// the world or observer 0, agent i i+1, the bridges after them); -1 for a discovery server.

@@ -55,10 +55,10 @@ void WorldNode::wait_for_agents() {
     const auto live = sim_.live_robots();
     int sensing = 0;
     for (RobotId i : live) sensing += dds::matched_readers(sensing_writers_[i]) > 0 ? 1 : 0;
-    throw std::runtime_error("discovery timed out after " + std::to_string(options_.discovery_timeout_s) +
-                             " s: " + std::to_string(dds::matched_writers(command_reader_)) + " of " +
-                             std::to_string(live.size()) + " command writers and " + std::to_string(sensing) +
-                             " sensing readers matched");
+    throw std::runtime_error(fmt::format("discovery timed out after {:g} s: {} of {} command writers and {} sensing "
+                                         "readers matched",
+                                         options_.discovery_timeout_s, dds::matched_writers(command_reader_),
+                                         live.size(), sensing));
   }
 }
 

@@ -134,10 +134,10 @@ swarm::HostPlan make_host_plan(const std::string& hosts_file, const std::string&
     const swarm::HostManifest manifest = swarm::load_host_manifest(hosts_file, robots);
     return swarm::HostPlan::from_manifest(manifest, bin_dir, discovery, robots, bridges, domain);
   }
-  if (!discovery) {
-    discovery = robots > swarm::kMaxAgentsForSimpleDiscovery ? swarm::DiscoveryProfile::kDiscoveryServer
-                                                             : swarm::DiscoveryProfile::kLoopback;
-  }
+  // Loopback at every size: on one host simple discovery (with the lease of
+  // common/discovery_timing.hpp) settled sooner than Fast DDS 2.9.1's discovery server at
+  // 30, 60, 100 and 200 agents (docs/hosts.md, "Scale on one host").
+  if (!discovery) discovery = swarm::DiscoveryProfile::kLoopback;
 
   return swarm::HostPlan::local(bin_dir, *discovery, domain);
 }
@@ -195,9 +195,7 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   std::string discovery_name;
   app.add_option("--discovery", discovery_name,
-                 "loopback, lan or discovery-server (default: the manifest's; without --hosts loopback, or "
-                 "discovery-server past " +
-                     std::to_string(swarm::kMaxAgentsForSimpleDiscovery) + " agents)")
+                 "loopback, lan or discovery-server (default: the manifest's; without --hosts loopback)")
       ->check(CLI::IsMember({"loopback", "lan", "discovery-server"}));
   bool await_agents = false;
   app.add_flag("--await-agents", await_agents,
