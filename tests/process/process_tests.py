@@ -88,11 +88,17 @@ class Runner:
         return proc.returncode, out + err, summary, seen
 
 
+# Steps of at least this many ms in the tests that act on a run while it goes on: its
+# length in seconds is then bounded from below on any machine (a fast one ran E1 with 3
+# robots in 1.2 s, before the test's action), and the summary does not change.
+PACED = ["--step-period-ms", "2"]
+
+
 def start_mission(r, domain, robots, extra=()):
-    """Starts a long paper_e1 mission in the background; returns (process, agent PIDs) once
-    the world and every agent run."""
+    """Starts a long paper_e1 mission in the background (paced: PACED); returns (process,
+    agent PIDs) once the world and every agent run."""
     cmd = [r.launch, "-q", "--scenario", r.scenario("paper_e1.pbtxt"), "--robots", str(robots),
-           "--domain", str(domain)] + list(extra)
+           "--domain", str(domain)] + PACED + list(extra)
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.monotonic() + 30
     while True:
@@ -273,8 +279,8 @@ def crashed_agent_fails_the_run(r):
 def timeout_fails_the_run(r):
     domain = 56
     shm = shm_files()
-    rc, log, s, _ = r.run(["--scenario", r.scenario("paper_e1.pbtxt"), "--robots", "3", "--domain", str(domain)],
-                          timeout=4)
+    rc, log, s, _ = r.run(["--scenario", r.scenario("paper_e1.pbtxt"), "--robots", "3", "--domain", str(domain)]
+                          + PACED, timeout=4)
     if rc != 4 or "timed out" not in log:
         fail(f"exit code {rc} for a run past --timeout, expected 4: {log[-500:]}")
     check_clean(domain, shm)
@@ -412,7 +418,8 @@ def hostile_samples_are_rejected(r):
     domain = 62
     shm = shm_files()
     args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--set",
-            "termination { stop_on_full_coverage: false require_full_coverage: false max_steps: 20000 }"]
+            "termination { stop_on_full_coverage: false require_full_coverage: false max_steps: 20000 }",
+            "--step-period-ms", "1"]  # at least 20 s on any machine: longer than swarm_hostile
     result = {}
     worker = threading.Thread(target=lambda: result.update(run=r.run(args, watch_domain=domain)))
     worker.start()
@@ -519,7 +526,8 @@ def robot_2_lost_by_hand(r, domain, act, steps, live_at_end=4):
     outlast `act`), calls act(PID) on agent 2 1.5 s in (discovery is over by then), and checks that the world recorded robot 2 as lost and the others covered
     the field. Returns (log, summary)."""
     args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--log-level", "info", "--set",
-            "termination { stop_on_full_coverage: false require_full_coverage: false max_steps: %d }" % steps]
+            "termination { stop_on_full_coverage: false require_full_coverage: false max_steps: %d }" % steps,
+            "--step-period-ms", "1"]  # at least `steps` ms on any machine
     result = {}
     worker = threading.Thread(target=lambda: result.update(run=r.run(args, timeout=60, watch_domain=domain)))
     worker.start()
