@@ -4,9 +4,11 @@
 /// RTPS participant ids of a mission's processes. Fixed ids let unicast discovery reach
 /// every participant at a known port (7400 + 250 domain + 10 + 2 id), and let a reader
 /// tell which robot a writer belongs to (idl/dds/dds_node.hpp). Unicast initial peers
-/// reach ids 0..kMaxUnicastPeerId (the transports' maxInitialPeersRange); a participant
-/// of a higher id is found all the same once it announces itself to those. Ids past 119
-/// take the ports of the next domain (250 apart), which swarm_launch then locks too.
+/// reach ids 0..kMaxUnicastPeerId (the transports' maxInitialPeersRange). A participant
+/// of a higher id announces itself to those, so they find it, but two of them would never
+/// hear each other: every participant of a mission that has them also takes their ports
+/// as initial peers (ids_past_unicast_range). Ids past 119 take the ports of the next
+/// domain (250 apart), which swarm_launch then locks too.
 namespace swarm {
 
 /// The highest participant id an initial peer given as an address alone reaches
@@ -31,6 +33,15 @@ inline int highest_participant_id(int robots, bool bridges) {
   return bridges ? bridge_participant_id(robots - 1, robots) : agent_participant_id(robots - 1);
 }
 
+/// Participant ids first..last (none when last < first).
+struct ParticipantIdRange {
+  int first = 0;
+  int last = -1;
+};
+/// The ids past kMaxUnicastPeerId of a mission of `participants` processes on one domain
+/// (mission_participants): they are contiguous up to participants - 1, since past 59
+/// robots the bridges follow the agents (bridge_participant_id).
+inline ParticipantIdRange ids_past_unicast_range(int participants) { return {kMaxUnicastPeerId + 1, participants - 1}; }
 /// RTPS well-known unicast ports of a participant (Fast DDS's defaults: port base 7400,
 /// domain gain 250, participant gain 2): discovery (metatraffic) and user data.
 inline int discovery_unicast_port(int domain, int participant_id) { return 7400 + 250 * domain + 2 * participant_id + 10; }

@@ -25,6 +25,7 @@ add_executable(swarm_unit_tests
   unit/test_replica_trace.cpp
   unit/test_process.cpp
   unit/test_host_manifest.cpp
+  unit/test_discovery.cpp
   ${PROJECT_SOURCE_DIR}/agent/replica_trace.cpp
 )
 target_link_libraries(swarm_unit_tests PRIVATE swarm_bridge swarm_agent_core swarm_world_core swarm_scenario_io swarm_idl swarm_deploy swarm_render_core swarm_view
@@ -69,7 +70,8 @@ endforeach()
 # Across hosts: network namespaces reached through the manifest (tests/process/hosts_tests.py).
 set(HOSTS_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/hosts_tests.py)
 foreach(name three_hosts_lockstep_equals_inproc three_hosts_wall_clock_full_coverage
-        host_link_cut_is_taken_over_and_rejoins discovery_server_kill_is_survived unreachable_host_fails_fast)
+        host_link_cut_is_taken_over_and_rejoins discovery_server_kill_is_survived unreachable_host_fails_fast
+        ssh_hosts_lockstep_equals_inproc)
   add_test(NAME process.${name}
            COMMAND ${Python3_EXECUTABLE} ${HOSTS_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
                    --scenarios ${PROJECT_SOURCE_DIR}/scenarios)

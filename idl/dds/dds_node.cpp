@@ -76,12 +76,27 @@ Locator_t udp_locator(const std::string& text) {
   return loc;
 }
 
+/// Loopback: the discovery ports of the mission's participant ids past 119 as initial
+/// peers too (the profile's 127.0.0.1 reaches 0..119 only), so that those participants
+/// also find each other. Ports past 65535 (a domain the launcher refuses) are left out.
+void add_loopback_peers_past_unicast_range(fdds::DomainParticipantQos& qos, int domain_id, int participants) {
+  const ParticipantIdRange past = ids_past_unicast_range(participants);
+  for (int id = past.first; id <= past.last; ++id) {
+    const int port = discovery_unicast_port(domain_id, id);
+    if (port > kHighestUdpPort) break;
+    qos.wire_protocol().builtin.initialPeersList.push_back(udp_locator("127.0.0.1:" + std::to_string(port)));
+  }
+}
+
 /// Fills in what deploy/qos's profile for network().discovery leaves to the host: the
-/// address to listen on, the peers, the servers.
-void apply_network(fdds::DomainParticipantQos& qos, int domain_id, int participant_id) {
+/// address to listen on, the peers (past id 119 on loopback), the servers.
+void apply_network(fdds::DomainParticipantQos& qos, int domain_id, int participant_id, int participants) {
   const NetworkOptions& net = network();
   auto& builtin = qos.wire_protocol().builtin;
-  if (net.discovery == DiscoveryProfile::kLoopback) return;
+  if (net.discovery == DiscoveryProfile::kLoopback) {
+    add_loopback_peers_past_unicast_range(qos, domain_id, participants);
+    return;
+  }
   if (!net.address.empty()) {
     // Only this address, on the transport the profile made.
     for (auto& transport : qos.transport().user_transports) {
@@ -133,7 +148,7 @@ Participant::Participant(int domain_id, const std::string& name, int participant
   }
   qos.name(name);
   if (participant_id >= 0) qos.wire_protocol().participant_id = participant_id;
-  apply_network(qos, domain_id, participant_id);
+  apply_network(qos, domain_id, participant_id, participants);
   if (participants > kMaxParticipantsForShortLease) {
     const DiscoveryTiming timing = discovery_timing_for(participants);
     auto& discovery = qos.wire_protocol().builtin.discovery_config;

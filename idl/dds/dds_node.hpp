@@ -335,7 +335,8 @@ class Participant {
   ///        each other's samples. -1 lets Fast DDS choose.
   /// @param participants processes of the mission on this domain (0: not known): past
   ///        kMaxParticipantsForShortLease it sets the lease and announcement period
-  ///        (common/discovery_timing.hpp) over the profile's.
+  ///        (common/discovery_timing.hpp) over the profile's; on loopback, past 120 it
+  ///        adds the ids past 119 as initial peers (common/participant_ids.hpp).
   /// @throws std::runtime_error if the participant cannot be created, or its id's ports
   ///         pass 65535 on this domain.
   Participant(int domain_id, const std::string& name, int participant_id = -1, int participants = 0);

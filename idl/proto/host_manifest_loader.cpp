@@ -3,6 +3,7 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -98,7 +99,17 @@ HostManifest parse_host_manifest(const std::string& text, const std::string& sou
         }
         spec.access = HostSpec::Access::kSsh;
         spec.ssh = h.ssh();
-        spec.prefix = {"ssh", "-o", "BatchMode=yes", "-o", "ConnectTimeout=5", h.ssh()};
+        spec.prefix = {"ssh", "-o", "BatchMode=yes", "-o", "ConnectTimeout=5"};
+        if (h.has_ssh_config()) {
+          std::filesystem::path config(h.ssh_config());
+          if (config.is_relative()) config = std::filesystem::path(source).parent_path() / config;
+          if (!std::filesystem::is_regular_file(config)) {
+            check.fail(check.line_of("host", i, "ssh_config"),
+                       "host '" + spec.name + "': ssh_config " + config.string() + " is not a file");
+          }
+          spec.prefix.insert(spec.prefix.end(), {"-F", config.string()});
+        }
+        spec.prefix.push_back(h.ssh());
         break;
       case hosts::Host::kCommandPrefix:
         spec.access = HostSpec::Access::kCommandPrefix;
@@ -112,6 +123,9 @@ HostManifest parse_host_manifest(const std::string& text, const std::string& sou
       case hosts::Host::ACCESS_NOT_SET:
         check.fail(spec.line,
                    "host '" + spec.name + "' says neither ssh, command_prefix nor local: how is it reached?");
+    }
+    if (h.has_ssh_config() && h.access_case() != hosts::Host::kSsh) {
+      check.fail(check.line_of("host", i, "ssh_config"), "host '" + spec.name + "': ssh_config without ssh");
     }
     spec.bin_dir = h.bin_dir();
     spec.run_with = split_words(h.run_with());

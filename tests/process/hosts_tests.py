@@ -181,6 +181,113 @@ def discovery_server_kill_is_survived(r):
     check_clean(domain, shm)
 
 
+class SshServers:
+    """An sshd in each of `hosts`' namespaces 1..n-1, listening on its address only, with a
+    host key, a client key and an ssh client configuration (ssh_config) made for the test."""
+
+    def __init__(self, hosts, folder):
+        self.hosts = hosts
+        self.folder = folder
+        self.servers = []
+
+    def __enter__(self):
+        sshd = "/usr/sbin/sshd"
+        if not os.path.exists(sshd) or subprocess.run(["which", "ssh"], capture_output=True).returncode != 0:
+            skip("the ssh hosts test needs sshd and ssh (Debian openssh-server, openssh-client; scripts/setup --test)")
+        os.makedirs(self.folder, mode=0o700, exist_ok=True)
+        # sshd's privilege separation folder (Debian's service makes it at start).
+        os.makedirs("/run/sshd", mode=0o755, exist_ok=True)
+        host_key = os.path.join(self.folder, "host_key")
+        client_key = os.path.join(self.folder, "client_key")
+        for key in (host_key, client_key):
+            subprocess.run(["ssh-keygen", "-q", "-t", "ed25519", "-N", "", "-f", key], check=True)
+        authorized = os.path.join(self.folder, "authorized_keys")
+        with open(client_key + ".pub") as pub, open(authorized, "w") as out:
+            out.write(pub.read())
+        for i in range(1, self.hosts.n):
+            config = os.path.join(self.folder, f"sshd_config_{i}")
+            with open(config, "w") as f:
+                f.write(f"ListenAddress {self.hosts.address(i)}\nHostKey {host_key}\n"
+                        f"AuthorizedKeysFile {authorized}\nPidFile {self.folder}/sshd_{i}.pid\n"
+                        "PermitRootLogin prohibit-password\nPasswordAuthentication no\n"
+                        "KbdInteractiveAuthentication no\nUsePAM no\nStrictModes no\n")
+            self.servers.append(subprocess.Popen(
+                ["ip", "netns", "exec", f"{self.hosts.tag}h{i}", sshd, "-D", "-e", "-f", config],
+                stdout=subprocess.DEVNULL, stderr=open(os.path.join(self.folder, f"sshd_{i}.log"), "w")))
+        self.client_config = os.path.join(self.folder, "ssh_config")
+        with open(self.client_config, "w") as f:
+            f.write(f"Host *\n  User root\n  IdentityFile {client_key}\n  IdentitiesOnly yes\n"
+                    f"  UserKnownHostsFile {self.folder}/known_hosts\n  StrictHostKeyChecking accept-new\n"
+                    "  LogLevel ERROR\n")
+        # Wait until every server answers (from the world's host, as the launcher will).
+        deadline = time.monotonic() + 20
+        for i in range(1, self.hosts.n):
+            while subprocess.run(["ip", "netns", "exec", f"{self.hosts.tag}h0", "ssh", "-F", self.client_config,
+                                  "-o", "BatchMode=yes", "-o", "ConnectTimeout=2", self.hosts.address(i), "true"],
+                                 capture_output=True).returncode != 0:
+                if time.monotonic() > deadline:
+                    fail(f"sshd on h{i} does not answer:\n" + open(os.path.join(self.folder, f"sshd_{i}.log")).read())
+                time.sleep(0.2)
+        return self
+
+    def __exit__(self, *exc):
+        for server in self.servers:
+            server.terminate()
+        for server in self.servers:
+            try:
+                server.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                server.kill()
+
+
+def ssh_hosts_lockstep_equals_inproc(r):
+    """9 robots on 3 hosts reached through real ssh (an sshd in each namespace, the
+    manifest's ssh and ssh_config), the launcher and the world on a fourth: the summary
+    equals the in-process run's, and an agent killed on its host through ssh is taken
+    over as on one host."""
+    domain = 106
+    shm = shm_files()
+    args = ["--scenario", r.scenario("small_5.pbtxt"), "--robots", "9", "--domain", str(domain), "--log-level", "info"]
+    rc, log, inproc, _ = r.run(args + ["--inproc"])
+    if rc != 0 or inproc is None:
+        fail(f"in-process run: exit code {rc}\n{log}")
+    with Hosts(4, 83) as hosts, SshServers(hosts, os.path.join(r.tmp, "ssh")) as ssh:
+        lines = [f'host {{ name: "h0" address: "{hosts.address(0)}" local: true }}']
+        for i in (1, 2, 3):
+            lines.append(f'host {{ name: "h{i}" address: "{hosts.address(i)}" ssh: "root@{hosts.address(i)}" '
+                         f'ssh_config: "{ssh.client_config}" }}')
+        lines += ['world: "h0"', 'agents { host: "h1" robots: "0-2" }', 'agents { host: "h2" robots: "3-5" }',
+                  'agents { host: "h3" robots: "6-8" }']
+        manifest = os.path.join(r.tmp, "ssh_hosts.pbtxt")
+        with open(manifest, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        in_h0 = ["ip", "netns", "exec", f"{hosts.tag}h0"]
+        rc, log, s, _ = r.run(args + ["--hosts", manifest], timeout=90, prefix=in_h0)
+        if rc != 0 or s is None:
+            fail(f"exit code {rc}\n{log[-4000:]}")
+        if comparable(s) != comparable(inproc):
+            diff = {k: (s.get(k), inproc.get(k)) for k in comparable(inproc) if s.get(k) != inproc.get(k)}
+            fail(f"the summary differs from the in-process run: {diff}")
+        if not any(l.startswith("[h2] swarm_agent 4: ") for l in log.splitlines()):
+            fail(f"no log line of h2's swarm_agent 4 through ssh:\n{log[-3000:]}")
+        print(f"ok: through ssh: {s['steps_to_full_coverage']} steps as in process, {s['steps_per_s']:.0f} steps/s")
+        kill = ["--kill", "4@20"]
+        rc, log, s, _ = r.run(args + ["--hosts", manifest, "--step-period-ms", "20"] + kill, timeout=90, prefix=in_h0)
+        if rc != 0 or s is None:
+            fail(f"kill through ssh: exit code {rc}\n{log[-4000:]}")
+        if "killed swarm_agent 4" not in log:
+            fail(f"the launcher did not kill agent 4 on h2:\n{log[-3000:]}")
+        rc, in_log, inproc_kill, _ = r.run(args + kill + ["--inproc"])
+        if rc != 0 or inproc_kill is None:
+            fail(f"in-process run with the kill: exit code {rc}\n{in_log}")
+        if comparable(s) != comparable(inproc_kill):
+            diff = {k: (s.get(k), inproc_kill.get(k)) for k in comparable(s) if s.get(k) != inproc_kill.get(k)}
+            fail(f"with robot 4 killed, the summary differs from the in-process run: {diff}")
+        print(f"ok: robot 4 killed on h2 through ssh at step 20 as in process: {s['failures']}, full coverage in "
+              f"{s['steps_to_full_coverage']} steps")
+    check_clean(domain, shm)
+
+
 def unreachable_host_fails_fast(r):
     """A host whose prefix fails (as ssh does for a host that is down) and a host without
     the binaries: the launcher says which and what, starts nothing, and exits 4 at once."""
@@ -210,7 +317,7 @@ def unreachable_host_fails_fast(r):
 def main():
     run_named((three_hosts_lockstep_equals_inproc, three_hosts_wall_clock_full_coverage,
                host_link_cut_is_taken_over_and_rejoins, discovery_server_kill_is_survived,
-               unreachable_host_fails_fast))
+               unreachable_host_fails_fast, ssh_hosts_lockstep_equals_inproc))
 
 
 if __name__ == "__main__":

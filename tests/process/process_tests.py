@@ -63,13 +63,14 @@ class Runner:
     def scenario(self, name):
         return os.path.join(self.scenarios, name)
 
-    def run(self, args, timeout=90, watch_domain=None):
-        """Runs swarm_launch; returns (rc, stderr, summary or None, PIDs seen on the domain)."""
+    def run(self, args, timeout=90, watch_domain=None, prefix=()):
+        """Runs swarm_launch (through `prefix`, such as "ip netns exec NS"); returns (rc,
+        stderr, summary or None, PIDs seen on the domain)."""
         stamp = time.monotonic_ns()
         summary_path = os.path.join(self.tmp, f"summary_{stamp}.json")
         self.processes_path = os.path.join(self.tmp, f"processes_{stamp}.json")
-        cmd = [self.launch, "-q", "--summary-json", summary_path, "--processes-json", self.processes_path,
-               "--timeout", str(timeout)] + args
+        cmd = list(prefix) + [self.launch, "-q", "--summary-json", summary_path, "--processes-json",
+                              self.processes_path, "--timeout", str(timeout)] + args
         proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         seen = {}
         deadline = time.monotonic() + timeout + 15

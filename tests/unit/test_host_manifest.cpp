@@ -1,6 +1,8 @@
 // The host manifest (swarm_launch --hosts) and the host plan made from it.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "common/discovery_timing.hpp"
@@ -67,6 +69,26 @@ TEST(HostManifest, ErrorsNameTheLineAndWhat) {
   EXPECT_NE(error_of(loopback, 5).find("discovery LOOPBACK keeps every process on this host"), std::string::npos);
 }
 
+TEST(HostManifest, SshConfigIsPassedWithMinusFRelativeToTheManifest) {
+  const std::string dir = ::testing::TempDir() + "swarm_manifest_ssh";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/robots.ssh_config") << "Host *\n  Port 2222\n";
+  const std::string text =
+      "host { name: \"w\" address: \"10.0.0.1\" local: true }\n"
+      "host { name: \"a\" address: \"10.0.0.2\" ssh: \"robot@a.local\" ssh_config: \"robots.ssh_config\" }\n"
+      "world: \"w\"\nagents { host: \"a\" robots: \"0\" }\n";
+  const HostManifest m = parse_host_manifest(text, dir + "/m.pbtxt", 1);
+  EXPECT_EQ(m.host("a").prefix, (std::vector<std::string>{"ssh", "-o", "BatchMode=yes", "-o", "ConnectTimeout=5", "-F",
+                                                          dir + "/robots.ssh_config", "robot@a.local"}));
+  // A missing file, and a config for a host that is not reached by ssh, are named.
+  const std::string missing = error_of(
+      "host { name: \"a\" ssh: \"robot@a\"\n ssh_config: \"nowhere/x\" }\nworld: \"a\"\n", 1);
+  EXPECT_NE(missing.find("m.pbtxt:2: host 'a': ssh_config nowhere/x is not a file"), std::string::npos) << missing;
+  const std::string local = error_of("host { name: \"a\" local: true ssh_config: \"x\" }\nworld: \"a\"\n", 1);
+  EXPECT_NE(local.find("m.pbtxt:1: host 'a': ssh_config without ssh"), std::string::npos) << local;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(HostPlan, LanPeersAreEveryParticipantsDiscoveryPort) {
   const HostManifest m = parse_host_manifest(kThreeHosts, "m.pbtxt", 5);
   const HostPlan plan = HostPlan::from_manifest(m, "/usr/bin", std::nullopt, 5, false, 2);
@@ -129,6 +151,23 @@ TEST(ParticipantIds, BridgesComeAfterTheAgentsPast59Robots) {
   EXPECT_EQ(highest_participant_id(60, true), 120);
   EXPECT_EQ(highest_participant_id(200, false), 200);
   EXPECT_EQ(participant_id_of(Role::bridge(3), 100), 104);
+}
+
+TEST(ParticipantIds, IdsPastTheUnicastRangeEndAtTheMissionsHighest) {
+  // Up to 119 participants' ids (59 robots with bridges) there are none.
+  EXPECT_LT(ids_past_unicast_range(mission_participants(59, true)).last,
+            ids_past_unicast_range(mission_participants(59, true)).first);
+  EXPECT_LT(ids_past_unicast_range(mission_participants(100)).last, 120);
+  for (int robots = 1; robots <= 400; ++robots) {
+    for (const bool bridges : {false, true}) {
+      const ParticipantIdRange past = ids_past_unicast_range(mission_participants(robots, bridges));
+      EXPECT_EQ(past.first, 120);
+      const int highest = highest_participant_id(robots, bridges);
+      // Every id past 119 that the mission uses is in the range, and none past it.
+      if (highest > kMaxUnicastPeerId) EXPECT_EQ(past.last, highest) << robots << " robots, bridges " << bridges;
+      else EXPECT_LT(past.last, past.first) << robots << " robots, bridges " << bridges;
+    }
+  }
 }
 
 TEST(ParticipantIds, PortsPastTheDomainsRangeAreNamed) {

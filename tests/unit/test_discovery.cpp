@@ -1,0 +1,58 @@
+// DDS discovery on this host between real participants: ids past the initial peers'
+// range of 0..119 (common/participant_ids.hpp) find each other on loopback.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <memory>
+#include <thread>
+
+#include "common/participant_ids.hpp"
+#include "deploy/domain_hygiene.hpp"
+#include "idl/dds/dds_node.hpp"
+#include "idl/dds/dds_setup.hpp"
+#include "swarmPubSubTypes.h"
+
+namespace swarm {
+namespace {
+
+/// A domain of its own (and the next one, whose ports ids past 119 take), locked as
+/// swarm_launch locks it, so no process test on this host shares it.
+constexpr int kTestDomain = 170;
+
+/// One participant with a writer and a reader of one topic.
+struct Node {
+  Node(const std::string& name, int id, int participants)
+      : participant(kTestDomain, name, id, participants),
+        topic(participant.topic<swarm_dds::TickPubSubType>("swarm_test/discovery")),
+        writer(participant.writer(topic, "world_writer")),
+        reader(participant.reader(topic, "world_reader", nullptr)) {}
+  dds::Participant participant;
+  eprosima::fastdds::dds::Topic* topic;
+  eprosima::fastdds::dds::DataWriter* writer;
+  eprosima::fastdds::dds::DataReader* reader;
+};
+
+TEST(Discovery, ParticipantsPastId119FindEachOtherOnLoopback) {
+  const DomainLock lock(kTestDomain);
+  const DomainLock next_lock(kTestDomain + 1);
+  dds::load_profiles(std::string(SWARM_SOURCE_DIR) + "/deploy/qos/swarm_profiles.xml");
+  dds::set_network(dds::NetworkOptions{});
+  // A mission of 122 participants (ids 0..121): 120 and 121 are both past the range
+  // that the profile's initial peer 127.0.0.1 reaches.
+  constexpr int kParticipants = 122;
+  ASSERT_EQ(ids_past_unicast_range(kParticipants).first, 120);
+  ASSERT_EQ(ids_past_unicast_range(kParticipants).last, 121);
+  const auto a = std::make_unique<Node>("past_119_a", 120, kParticipants);
+  const auto b = std::make_unique<Node>("past_119_b", 121, kParticipants);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (std::chrono::steady_clock::now() < deadline &&
+         (dds::matched_writers(a->reader) < 2 || dds::matched_writers(b->reader) < 2)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  // Each reader matches its own participant's writer and the other's.
+  EXPECT_EQ(dds::matched_writers(a->reader), 2);
+  EXPECT_EQ(dds::matched_writers(b->reader), 2);
+}
+
+}  // namespace
+}  // namespace swarm
