@@ -92,6 +92,13 @@ add_test(NAME process.debian_packages_install_and_run
                  debian_packages_install_and_run --bin-dir $<TARGET_FILE_DIR:swarm_launch>
                  --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
 set_tests_properties(process.debian_packages_install_and_run PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+# The arm64 agent package (build-arm64, made by scripts/test), run under qemu-aarch64.
+add_test(NAME process.arm64_agent_package_runs_under_qemu
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/process/package_tests.py
+                 arm64_agent_package_runs_under_qemu --bin-dir $<TARGET_FILE_DIR:swarm_launch>
+                 --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
+set_tests_properties(process.arm64_agent_package_runs_under_qemu PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
+                     SKIP_RETURN_CODE 77)
 # The video of swarm_render; needs ffmpeg, says "skipped" (exit 77) without it.
 add_test(NAME process.render_video
          COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} render_video --bin-dir $<TARGET_FILE_DIR:swarm_launch>

@@ -100,6 +100,29 @@ def awaiting_agent_refuses_another_build(r):
     check_clean(domain, shm)
 
 
+def run_arm64_beside_x86(r, arm64_bin_dir, shim, domain):
+    """small_5 with agents 2-4 from `arm64_bin_dir` under qemu-aarch64 (with the setsockopt
+    `shim` preloaded) on host "pi", agents 0-1 and the world x86 on "x86", both this host.
+    Fails unless the lockstep summary equals the in-process run's; returns (summary, log)."""
+    manifest = os.path.join(r.tmp, f"arm64_{domain}.pbtxt")
+    with open(manifest, "w") as f:
+        f.write('host { name: "x86" local: true }\n'
+                f'host {{ name: "pi" local: true run_with: "qemu-aarch64 -E LD_PRELOAD={shim}" '
+                f'bin_dir: "{os.path.abspath(arm64_bin_dir)}" }}\n'
+                'world: "x86"\nagents { host: "x86" robots: "0-1" }\nagents { host: "pi" robots: "2-4" }\n')
+    args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--log-level", "info"]
+    rc, log, inproc, _ = r.run(args + ["--inproc"])
+    if rc != 0 or inproc is None:
+        fail(f"in-process run: exit code {rc}\n{log}")
+    rc, log, s, _ = r.run(args + ["--hosts", manifest], timeout=120)
+    if rc != 0 or s is None:
+        fail(f"exit code {rc}\n{log[-4000:]}")
+    if comparable(s) != comparable(inproc):
+        diff = {k: (s.get(k), inproc.get(k)) for k in comparable(inproc) if s.get(k) != inproc.get(k)}
+        fail(f"the arm64 agents' run differs from the in-process run: {diff}")
+    return s, log
+
+
 def arm64_agents_under_qemu_equal_x86(r):
     """Agents 2-4 are the arm64 build (scripts/build --arch arm64), run under
     qemu-aarch64 on a host of the manifest; agents 0-1 and the world are x86. Lockstep:
@@ -117,22 +140,7 @@ def arm64_agents_under_qemu_equal_x86(r):
         skip(f"no {shim} (scripts/build --arch arm64 makes it)")
     domain = 108
     shm = shm_files()
-    manifest = os.path.join(r.tmp, "arm64.pbtxt")
-    with open(manifest, "w") as f:
-        f.write('host { name: "x86" local: true }\n'
-                f'host {{ name: "pi" local: true run_with: "qemu-aarch64 -E LD_PRELOAD={shim}" '
-                f'bin_dir: "{os.path.abspath(arm64_dir)}" }}\n'
-                'world: "x86"\nagents { host: "x86" robots: "0-1" }\nagents { host: "pi" robots: "2-4" }\n')
-    args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--log-level", "info"]
-    rc, log, inproc, _ = r.run(args + ["--inproc"])
-    if rc != 0 or inproc is None:
-        fail(f"in-process run: exit code {rc}\n{log}")
-    rc, log, s, _ = r.run(args + ["--hosts", manifest], timeout=120)
-    if rc != 0 or s is None:
-        fail(f"exit code {rc}\n{log[-4000:]}")
-    if comparable(s) != comparable(inproc):
-        diff = {k: (s.get(k), inproc.get(k)) for k in comparable(inproc) if s.get(k) != inproc.get(k)}
-        fail(f"the arm64 agents' run differs from the in-process run: {diff}")
+    s, log = run_arm64_beside_x86(r, arm64_dir, shim, domain)
     if "robots 2-4 on pi" not in log:
         fail(f"the launcher did not place robots 2-4 on pi:\n{log[-2000:]}")
     print(f"ok: arm64 agents 2-4 under qemu-aarch64 with x86 agents 0-1 and world: {s['steps_to_full_coverage']} "
