@@ -157,6 +157,23 @@ void WorldNode::file_command(const dds::Received<swarm_dds::Command>& received, 
   digests_[step][id] = sample.replica_digest();
 }
 
+void WorldNode::await_final_frames(const StepCommands& goodbyes) {
+  // An agent that did not answer may have lost the final frame; were this process gone
+  // before the 1 s heartbeat repaired it, the agent would wait world_timeout_s for a
+  // world that is not coming back. So its sensing writer gets up to 3 s in all for the
+  // frame to be acknowledged.
+  const auto deadline = Clock::now() + std::chrono::seconds(3);
+  for (RobotId i : sim_.live_robots()) {
+    if (goodbyes[i].has_value()) continue;
+    const double left_s = std::chrono::duration<double>(deadline - Clock::now()).count();
+    if (left_s <= 0.0 ||
+        sensing_writers_[i]->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(left_s)) !=
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      spdlog::warn("world: robot {} did not acknowledge the end of the run", i);
+    }
+  }
+}
+
 JournalStep WorldNode::collect_commands(Step k, const std::vector<RobotId>& live, Clock::duration timeout) {
   StepCommands commands(static_cast<std::size_t>(mission_.robots.count));
   std::vector<bool> expected(commands.size(), false);
@@ -381,6 +398,7 @@ RunSummary WorldNode::run_lockstep() {
   spdlog::debug("world: {} of {} agents acknowledged the end of the run",
                 std::count_if(goodbyes.begin(), goodbyes.end(), [](const auto& c) { return c.has_value(); }),
                 sim_.live_robots().size());
+  await_final_frames(goodbyes);
 
   RunSummary s = sim_.summary();
   // The leases of agents that died late in the run may still be running: wait for them

@@ -100,6 +100,9 @@ class WorldNode {
   /// Tells the stopped robots whose notice is due by step `now` (all of them if none
   /// given) that they were declared dead: one frame of phase kDeclaredDead each.
   void notify_declared_dead(std::optional<Step> now);
+  /// After the final frame: waits (at most 3 s in all) until the sensing writer of each
+  /// live robot that sent no command for it (`goodbyes`) has the frame acknowledged.
+  void await_final_frames(const StepCommands& goodbyes);
   /// The commands for step `k` of the robots in `live` (indexed by robot id), waiting at
   /// most `timeout`; a robot that sent none in time has no value. A robot whose lease
   /// expired is not waited for: without a command it is lost.

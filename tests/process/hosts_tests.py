@@ -245,7 +245,7 @@ def ssh_hosts_lockstep_equals_inproc(r):
     manifest's ssh and ssh_config), the launcher and the world on a fourth: the summary
     equals the in-process run's, and an agent killed on its host through ssh is taken
     over as on one host."""
-    domain = 106
+    domain = 109
     shm = shm_files()
     args = ["--scenario", r.scenario("small_5.pbtxt"), "--robots", "9", "--domain", str(domain), "--log-level", "info"]
     rc, log, inproc, _ = r.run(args + ["--inproc"])
