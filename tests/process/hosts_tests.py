@@ -11,7 +11,7 @@ import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from process_tests import check_clean, comparable, fail, run_named, shm_files, skip  # noqa: E402
+from process_tests import check_clean, check_same_summary, fail, run_named, shm_files, skip  # noqa: E402
 
 NETNS_HOSTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "netns-hosts")
 
@@ -84,9 +84,7 @@ def three_hosts_lockstep_equals_inproc(r):
             rc, log, s, _ = r.run(args + ["--hosts", manifest, "--discovery", profile], timeout=90)
             if rc != 0 or s is None:
                 fail(f"{profile}: exit code {rc}\n{log[-4000:]}")
-            if comparable(s) != comparable(inproc):
-                diff = {k: (s.get(k), inproc.get(k)) for k in comparable(inproc) if s.get(k) != inproc.get(k)}
-                fail(f"{profile}: the summary differs from the in-process run: {diff}")
+            check_same_summary(s, inproc, f"{profile}: the summary differs from the in-process run")
             if not s.get("discovery", "").startswith(profile):
                 fail(f"{profile}: the summary says discovery '{s.get('discovery')}'")
             for host in (1, 2, 3):
@@ -189,6 +187,7 @@ class SshServers:
         self.hosts = hosts
         self.folder = folder
         self.servers = []
+        self.logs = []
 
     def __enter__(self):
         sshd = "/usr/sbin/sshd"
@@ -211,9 +210,10 @@ class SshServers:
                         f"AuthorizedKeysFile {authorized}\nPidFile {self.folder}/sshd_{i}.pid\n"
                         "PermitRootLogin prohibit-password\nPasswordAuthentication no\n"
                         "KbdInteractiveAuthentication no\nUsePAM no\nStrictModes no\n")
+            self.logs.append(open(os.path.join(self.folder, f"sshd_{i}.log"), "w"))
             self.servers.append(subprocess.Popen(
                 ["ip", "netns", "exec", f"{self.hosts.tag}h{i}", sshd, "-D", "-e", "-f", config],
-                stdout=subprocess.DEVNULL, stderr=open(os.path.join(self.folder, f"sshd_{i}.log"), "w")))
+                stdout=subprocess.DEVNULL, stderr=self.logs[-1]))
         self.client_config = os.path.join(self.folder, "ssh_config")
         with open(self.client_config, "w") as f:
             f.write(f"Host *\n  User root\n  IdentityFile {client_key}\n  IdentitiesOnly yes\n"
@@ -238,6 +238,8 @@ class SshServers:
                 server.wait(timeout=5)
             except subprocess.TimeoutExpired:
                 server.kill()
+        for log in self.logs:
+            log.close()
 
 
 def ssh_hosts_lockstep_equals_inproc(r):
@@ -265,9 +267,7 @@ def ssh_hosts_lockstep_equals_inproc(r):
         rc, log, s, _ = r.run(args + ["--hosts", manifest], timeout=90, prefix=in_h0)
         if rc != 0 or s is None:
             fail(f"exit code {rc}\n{log[-4000:]}")
-        if comparable(s) != comparable(inproc):
-            diff = {k: (s.get(k), inproc.get(k)) for k in comparable(inproc) if s.get(k) != inproc.get(k)}
-            fail(f"the summary differs from the in-process run: {diff}")
+        check_same_summary(s, inproc, "the summary differs from the in-process run")
         if not any(l.startswith("[h2] swarm_agent 4: ") for l in log.splitlines()):
             fail(f"no log line of h2's swarm_agent 4 through ssh:\n{log[-3000:]}")
         print(f"ok: through ssh: {s['steps_to_full_coverage']} steps as in process, {s['steps_per_s']:.0f} steps/s")
@@ -280,9 +280,7 @@ def ssh_hosts_lockstep_equals_inproc(r):
         rc, in_log, inproc_kill, _ = r.run(args + kill + ["--inproc"])
         if rc != 0 or inproc_kill is None:
             fail(f"in-process run with the kill: exit code {rc}\n{in_log}")
-        if comparable(s) != comparable(inproc_kill):
-            diff = {k: (s.get(k), inproc_kill.get(k)) for k in comparable(s) if s.get(k) != inproc_kill.get(k)}
-            fail(f"with robot 4 killed, the summary differs from the in-process run: {diff}")
+        check_same_summary(s, inproc_kill, "with robot 4 killed, the summary differs from the in-process run")
         print(f"ok: robot 4 killed on h2 through ssh at step 20 as in process: {s['failures']}, full coverage in "
               f"{s['steps_to_full_coverage']} steps")
     check_clean(domain, shm)

@@ -117,6 +117,14 @@ def comparable(summary):
     return {k: v for k, v in summary.items() if k not in IGNORED_KEYS}
 
 
+def check_same_summary(s, reference, what):
+    """Fails, naming `what` and each key that differs, unless the comparable parts of
+    summary `s` and of `reference` are equal."""
+    a, b = comparable(s), comparable(reference)
+    if a != b:
+        fail(f"{what}: " + str({k: (a.get(k), b.get(k)) for k in a.keys() | b.keys() if a.get(k) != b.get(k)}))
+
+
 def run_multi_and_inproc(r, args, watch_domain=None, agents=None):
     """Runs `args` as processes and --inproc; fails unless both succeed with equal
     summaries (and, with `agents`, unless that many swarm_agent processes were seen).
@@ -125,9 +133,7 @@ def run_multi_and_inproc(r, args, watch_domain=None, agents=None):
     rc2, log2, inproc, _ = r.run(args + ["--inproc"])
     if rc1 != 0 or rc2 != 0 or multi is None or inproc is None:
         fail(f"exit codes {rc1} / {rc2}\n{log1}\n{log2}")
-    a, b = comparable(multi), comparable(inproc)
-    if a != b:
-        fail("multi-process and in-process differ: " + str({k: (a[k], b[k]) for k in a if a[k] != b.get(k)}))
+    check_same_summary(multi, inproc, "multi-process and in-process differ")
     if multi["driver"] != "lockstep-dds" or inproc["driver"] != "inproc":
         fail("drivers not as expected")
     if agents is not None and len([p for p, exe in seen.items() if exe == "swarm_agent"]) != agents:

@@ -11,7 +11,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from process_tests import check_clean, comparable, fail, run_named, shm_files, skip  # noqa: E402
+from process_tests import check_clean, check_same_summary, fail, run_named, shm_files, skip  # noqa: E402
 
 EXIT_MISSION_REFUSED = 77  # common/exit_codes.hpp
 
@@ -61,9 +61,7 @@ def awaiting_agents_take_the_published_mission(r):
         fail(f"exit code {rc}\n{log[-3000:]}\n{agent_logs[0][-2000:]}")
     if any(c != 0 for c in codes.values()):
         fail(f"agents' exit codes {codes}\n{agent_logs}")
-    if comparable(s) != comparable(inproc):
-        diff = {k: (s.get(k), inproc.get(k)) for k in comparable(inproc) if s.get(k) != inproc.get(k)}
-        fail(f"the summary differs from the in-process run: {diff}")
+    check_same_summary(s, inproc, "the summary differs from the in-process run")
     for i in range(5):
         if f"robot {i} took the mission" not in log:
             fail(f"the world did not log robot {i}'s answer:\n{log[-3000:]}")
@@ -117,9 +115,7 @@ def run_arm64_beside_x86(r, arm64_bin_dir, shim, domain):
     rc, log, s, _ = r.run(args + ["--hosts", manifest], timeout=120)
     if rc != 0 or s is None:
         fail(f"exit code {rc}\n{log[-4000:]}")
-    if comparable(s) != comparable(inproc):
-        diff = {k: (s.get(k), inproc.get(k)) for k in comparable(inproc) if s.get(k) != inproc.get(k)}
-        fail(f"the arm64 agents' run differs from the in-process run: {diff}")
+    check_same_summary(s, inproc, "the arm64 agents' run differs from the in-process run")
     return s, log
 
 
