@@ -1,11 +1,11 @@
 #include "deploy/bridge/robot_bridge.hpp"
-#include "common/discovery_timing.hpp"
 
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "common/discovery_timing.hpp"
 
 namespace swarm::bridge {
 
@@ -19,13 +19,15 @@ RobotBridge::RobotBridge(const MissionConfig& mission, RobotId robot, double wat
       truths_(waker_),
       ticks_(waker_),
       participant_(mission.lockstep.domain_id, "swarm_bridge_" + std::to_string(robot),
-                   dds::bridge_participant_id(robot, mission.robots.count), mission_participants(mission.robots.count, true)) {
+                   dds::bridge_participant_id(robot, mission.robots.count),
+                   mission_participants(mission.robots.count, true)) {
   if (robot >= mission.robots.count) {
-    throw std::invalid_argument("bridge: robot id " + std::to_string(robot) + " out of range (robots: " +
-                                std::to_string(mission.robots.count) + ")");
+    throw std::invalid_argument("bridge: robot id " + std::to_string(robot) +
+                                " out of range (robots: " + std::to_string(mission.robots.count) + ")");
   }
   using namespace swarm_dds;
-  sensing_writer_ = participant_.writer(participant_.topic<SensingPubSubType>(dds::sensing_topic(robot)), "world_writer");
+  sensing_writer_ =
+      participant_.writer(participant_.topic<SensingPubSubType>(dds::sensing_topic(robot)), "world_writer");
   participant_.reader(participant_.topic<CommandPubSubType>(dds::kCommandTopic), "agent_reader", &commands_);
   participant_.reader(participant_.topic<EStopPubSubType>(dds::kEStopTopic), "estop_reader", &estops_);
   auto* truth_topic = participant_.topic<RobotTruthPubSubType>(dds::kTruthTopic);
@@ -65,8 +67,8 @@ void RobotBridge::drain() {
   for (const auto& received : estops_.drain()) {
     const bool stop = received.sample.stop();
     if (stop != estop_) {
-      spdlog::warn("bridge {}: e-stop {}{}{}", robot_, stop ? "on" : "off", received.sample.reason().empty() ? "" : ": ",
-                   received.sample.reason());
+      spdlog::warn("bridge {}: e-stop {}{}{}", robot_, stop ? "on" : "off",
+                   received.sample.reason().empty() ? "" : ": ", received.sample.reason());
     }
     estop_ = stop;
   }
@@ -78,13 +80,8 @@ void RobotBridge::drain() {
       continue;
     }
     auto& peer = peers_[t.robot_id()];
-    const Vec2 at(t.x(), t.y());
-    const double dt = received.source_time_s - peer.holds_at_s;
-    if (peer.holds_at_s > 0.0 && dt <= 0.0) continue;  // older than the one held
-    peer.velocity = peer.holds_at_s > 0.0 && dt < 1.0 ? Vec2((at - peer.pose.position) / dt) : Vec2(0.0, 0.0);
-    peer.pose = Pose2{at, t.theta()};
+    if (!peer.track.take(Pose2{Vec2(t.x(), t.y()), t.theta()}, received.source_time_s)) continue;  // not newer
     peer.came = Clock::now();
-    peer.holds_at_s = received.source_time_s;
   }
   for (const auto& received : ticks_.drain()) {
     if (received.sample.phase() <= static_cast<std::uint8_t>(dds::Phase::kAborted)) {
@@ -139,15 +136,12 @@ void RobotBridge::publish_truth(Step step, const Pose2& pose, double ahead_s) {
   const auto holds_at = std::chrono::system_clock::now().time_since_epoch() +
                         std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(ahead_s));
   const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(holds_at).count();
-  const eprosima::fastrtps::Time_t stamp(static_cast<std::int32_t>(ns / 1000000000), static_cast<std::uint32_t>(ns % 1000000000));
+  const eprosima::fastrtps::Time_t stamp(static_cast<std::int32_t>(ns / 1000000000),
+                                         static_cast<std::uint32_t>(ns % 1000000000));
   if (truth_writer_->write_w_timestamp(&t, eprosima::fastrtps::rtps::c_InstanceHandle_Unknown, stamp) !=
       eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
     spdlog::error("bridge {}: truth write failed", robot_);
   }
-}
-
-Vec2 RobotBridge::PeerTruth::position_at(double t_s, double horizon_s) const {
-  return pose.position + velocity * std::clamp(t_s - holds_at_s, -horizon_s, horizon_s);
 }
 
 const std::map<RobotId, RobotBridge::PeerTruth>& RobotBridge::peer_truths() {

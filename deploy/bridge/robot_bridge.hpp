@@ -12,6 +12,7 @@
 
 #include "common/messages.hpp"
 #include "common/mission.hpp"
+#include "deploy/bridge/peer_track.hpp"
 #include "idl/dds/convert.hpp"
 #include "idl/dds/dds_node.hpp"
 #include "swarmPubSubTypes.h"
@@ -52,17 +53,11 @@ class RobotBridge {
   /// it holds `ahead_s` after now: the sample's source timestamp says when (the observer
   /// checks contacts at instants of that clock).
   void publish_truth(Step step, const Pose2& pose, double ahead_s = 0.0);
-  /// The latest true pose of every other robot that reports one, with when it came.
-  /// Another robot's latest true pose: when it came (steady clock), when it holds (its
-  /// source timestamp, s on the system clock) and its velocity (m/s) from the one before.
+  /// Another robot's reported track (deploy/bridge/peer_track.hpp) and when its newest
+  /// pose came (steady clock).
   struct PeerTruth {
-    Pose2 pose;
+    PeerTrack track;
     Clock::time_point came;
-    double holds_at_s = 0.0;
-    Vec2 velocity{0.0, 0.0};
-    /// Where it is at `t_s` (system clock): moved on at its velocity for at most
-    /// `horizon_s` past its pose's time (beyond that it stands: it stopped reporting).
-    Vec2 position_at(double t_s, double horizon_s) const;
   };
   const std::map<RobotId, PeerTruth>& peer_truths();
   /// The phase of the observer's latest tick (running if none came yet).

@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
       const double own_time_s = swarm::system_now_s() + period_s;
       for (const auto& [peer, seen] : bridge.peer_truths()) {
         if (std::chrono::duration<double>(now - seen.came).count() <= kPeerFreshS) live.push_back(peer);
-        const swarm::Vec2 d = seen.position_at(own_time_s, 2.0 * period_s) - truth.position;
+        const swarm::Vec2 d = seen.track.position_at(own_time_s, 2.0 * period_s) - truth.position;
         const double range = d.norm();
         if (range > mission.proximity_range()) continue;
         frame.neighbours.push_back(swarm::RangeBearing{

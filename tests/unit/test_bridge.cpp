@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "deploy/bridge/diff_drive.hpp"
+#include "deploy/bridge/peer_track.hpp"
 #include "idl/proto/scenario_loader.hpp"
 #include "world/core/referee.hpp"
 
@@ -76,6 +77,29 @@ MissionConfig field_of(double w, double h, int robots) {
   m.targets.clear();
   m.obstacles.clear();
   return m;
+}
+
+TEST(PeerTrack, MovesOnAtItsVelocityUpToTheHorizonThenStandsAtItsLastPose) {
+  bridge::PeerTrack track;
+  EXPECT_TRUE(track.take(Pose2{Vec2(1.0, 1.0), 0.0}, 100.0));
+  EXPECT_EQ(track.velocity, Vec2(0.0, 0.0));  // one pose: no velocity
+  EXPECT_TRUE(track.take(Pose2{Vec2(1.5, 1.0), 0.0}, 100.05));
+  EXPECT_NEAR(track.velocity.x(), 10.0, 1e-9);
+  EXPECT_FALSE(track.take(Pose2{Vec2(9.0, 9.0), 0.0}, 100.05));  // not newer: ignored
+  EXPECT_NEAR(track.pose.position.x(), 1.5, 1e-12);
+  const double horizon = 0.1;
+  // Its next report is on its way: moved on (or back) at 10 m/s.
+  EXPECT_NEAR(track.position_at(100.10, horizon).x(), 2.0, 1e-9);
+  EXPECT_NEAR(track.position_at(100.14, horizon).x(), 2.4, 1e-9);
+  EXPECT_NEAR(track.position_at(100.00, horizon).x(), 1.0, 1e-9);
+  EXPECT_NEAR(track.position_at(99.00, horizon).x(), 0.5, 1e-9);  // back at most the horizon
+  // Its reports stopped (its bridge was killed): it stands where it last reported, not
+  // a horizon's motion further on.
+  EXPECT_EQ(track.position_at(100.16, horizon), Vec2(1.5, 1.0));
+  EXPECT_EQ(track.position_at(200.0, horizon), Vec2(1.5, 1.0));
+  // After a silence of a second or more, the next pose gives no velocity.
+  EXPECT_TRUE(track.take(Pose2{Vec2(3.0, 1.0), 0.0}, 101.5));
+  EXPECT_EQ(track.velocity, Vec2(0.0, 0.0));
 }
 
 TEST(Referee, SweepsThroughEveryReportedPoseAndCountsContactsOnce) {
