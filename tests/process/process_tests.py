@@ -63,6 +63,10 @@ class Runner:
     def scenario(self, name):
         return os.path.join(self.scenarios, name)
 
+    def log_path(self, name):
+        """A new file's path in this runner's directory, for a process's log."""
+        return os.path.join(self.tmp, f"{name}_{time.monotonic_ns()}.log")
+
     def run(self, args, timeout=90, watch_domain=None, prefix=()):
         """Runs swarm_launch (through `prefix`, such as "ip netns exec NS"); returns (rc,
         stderr, summary or None, PIDs seen on the domain)."""
@@ -71,17 +75,25 @@ class Runner:
         self.processes_path = os.path.join(self.tmp, f"processes_{stamp}.json")
         cmd = list(prefix) + [self.launch, "-q", "--summary-json", summary_path, "--processes-json",
                               self.processes_path, "--timeout", str(timeout)] + args
-        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        seen = {}
-        deadline = time.monotonic() + timeout + 15
-        while proc.poll() is None:
-            if watch_domain is not None:
-                seen.update(processes_on_domain(watch_domain))
-            if time.monotonic() > deadline:
-                proc.kill()
-                fail(f"swarm_launch did not end within {timeout + 15} s: {' '.join(cmd)}")
-            time.sleep(0.02)
-        out, err = proc.communicate()
+        # The logs go to files, not pipes: a pipe that nobody reads while the run goes on
+        # would block the launcher (and through it every process) once 64 KiB were logged.
+        log_path = os.path.join(self.tmp, f"launch_{stamp}.log")
+        with open(log_path, "w+") as log:
+            proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, text=True)
+            seen = {}
+            deadline = time.monotonic() + timeout + 15
+            while proc.poll() is None:
+                if watch_domain is not None:
+                    seen.update(processes_on_domain(watch_domain))
+                if time.monotonic() > deadline:
+                    proc.kill()
+                    proc.wait()
+                    log.seek(0)
+                    fail(f"swarm_launch did not end within {timeout + 15} s: {' '.join(cmd)}\n{log.read()[-3000:]}")
+                time.sleep(0.02)
+            log.seek(0)
+            out, err = log.read(), ""
+        os.unlink(log_path)
         summary = None
         if os.path.exists(summary_path):
             with open(summary_path) as f:
@@ -95,12 +107,22 @@ class Runner:
 PACED = ["--step-period-ms", "2"]
 
 
+def mission_log(proc):
+    """What a mission of start_mission logged so far."""
+    with open(proc.log_path) as f:
+        return f.read()
+
+
 def start_mission(r, domain, robots, extra=()):
     """Starts a long paper_e1 mission in the background (paced: PACED); returns (process,
     agent PIDs) once the world and every agent run."""
     cmd = [r.launch, "-q", "--scenario", r.scenario("paper_e1.pbtxt"), "--robots", str(robots),
            "--domain", str(domain)] + PACED + list(extra)
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # Its log goes to a file: a pipe nobody reads would block the run once full.
+    log_path = r.log_path(f"mission_{domain}")
+    with open(log_path, "w") as log:
+        proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, text=True)
+    proc.log_path = log_path  # read it with mission_log(proc)
     deadline = time.monotonic() + 30
     while True:
         seen = processes_on_domain(domain)
@@ -109,7 +131,8 @@ def start_mission(r, domain, robots, extra=()):
             return proc, agents
         if time.monotonic() > deadline or proc.poll() is not None:
             proc.kill()
-            fail("the mission did not start")
+            proc.wait()
+            fail("the mission did not start:\n" + mission_log(proc)[-3000:])
         time.sleep(0.05)
 
 
@@ -273,10 +296,11 @@ def crashed_agent_fails_the_run(r):
     time.sleep(2.0)
     os.kill(agents[1], signal.SIGSEGV)
     try:
-        out, err = proc.communicate(timeout=30)
+        proc.wait(timeout=30)
     except subprocess.TimeoutExpired:
         proc.kill()
         fail("swarm_launch did not end within 30 s of an agent crash")
+    err = mission_log(proc)
     if proc.returncode != 4 or "ended before the world" not in err:
         fail(f"exit code {proc.returncode} after an agent crash, expected 4 with the reason: {err[-500:]}")
     check_clean(domain, shm)
