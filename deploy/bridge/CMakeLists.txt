@@ -1,7 +1,7 @@
 # swarm_bridge: the robot's side of the agent-robot seam (docs/robot-bridge.md), a small
 # library for robot integrators; swarm_bridge_sim, an example bridge simulating a
 # differential-drive robot; swarm_observe, the referee of a mission without a simulator.
-add_library(swarm_bridge STATIC robot_bridge.cpp diff_drive.cpp peer_track.cpp)
+add_library(swarm_bridge STATIC robot_bridge.cpp diff_drive.cpp peer_track.cpp command_watchdog.cpp)
 target_include_directories(swarm_bridge PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_bridge PUBLIC swarm_idl swarm_common PRIVATE spdlog::spdlog)
 target_compile_options(swarm_bridge PRIVATE ${SWARM_WARNINGS})

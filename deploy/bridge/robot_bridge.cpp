@@ -12,7 +12,8 @@ namespace swarm::bridge {
 RobotBridge::RobotBridge(const MissionConfig& mission, RobotId robot, double watchdog_s)
     : mission_(mission),
       robot_(robot),
-      watchdog_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(watchdog_s))),
+      watchdog_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(watchdog_s)),
+                mission.clock.hold_periods(mission.link)),
       limits_(dds::limits_of(mission, 0)),
       commands_(waker_),
       estops_(waker_),
@@ -59,9 +60,7 @@ void RobotBridge::drain() {
                    stats_.sensing_written);
       continue;
     }
-    if (newest_command_step_ && step < *newest_command_step_) continue;  // late, and overtaken
-    newest_command_step_ = step;
-    newest_command_ = std::make_pair(command.velocity, Clock::now());
+    if (!watchdog_.take(command.velocity, step, Clock::now())) continue;  // late, and overtaken
     ++stats_.commands_taken;
   }
   for (const auto& received : estops_.drain()) {
@@ -106,19 +105,25 @@ Vec2 RobotBridge::command_now() {
     ++stats_.estop_periods;
     return Vec2(0.0, 0.0);
   }
-  if (!newest_command_ || Clock::now() - newest_command_->second > watchdog_) {
+  const CommandWatchdog::Decision d = watchdog_.apply(Clock::now());
+  if (d.hold != CommandWatchdog::Hold::kNone) {
     ++stats_.watchdog_periods;
-    if (!watchdog_holding_ && newest_command_) {
-      spdlog::warn("bridge {}: watchdog: no command for {:.3f} s, the robot holds still", robot_,
-                   std::chrono::duration<double>(Clock::now() - newest_command_->second).count());
+    if (d.hold == CommandWatchdog::Hold::kPeriodsUsed) ++stats_.overheld_periods;
+    if (d.hold != holding_ && d.hold == CommandWatchdog::Hold::kStale) {
+      spdlog::warn("bridge {}: watchdog: no command for {:.3f} s, the robot holds still", robot_, d.age_s);
+    } else if (d.hold != holding_ && d.hold == CommandWatchdog::Hold::kPeriodsUsed) {
+      spdlog::debug(
+          "bridge {}: watchdog: the command of {:.3f} s ago was applied for its {} periods, the robot holds "
+          "still",
+          robot_, d.age_s, watchdog_.max_periods());
     }
-    watchdog_holding_ = true;
+    holding_ = d.hold;
     return Vec2(0.0, 0.0);
   }
-  if (watchdog_holding_) spdlog::info("bridge {}: commands again, the robot moves", robot_);
-  watchdog_holding_ = false;
-  applied_step_ = *newest_command_step_;
-  return newest_command_->first;
+  if (holding_ == CommandWatchdog::Hold::kStale) spdlog::info("bridge {}: commands again, the robot moves", robot_);
+  holding_ = CommandWatchdog::Hold::kNone;
+  applied_step_ = d.step;
+  return d.velocity;
 }
 
 bool RobotBridge::estopped() {

@@ -12,6 +12,7 @@
 
 #include "common/messages.hpp"
 #include "common/mission.hpp"
+#include "deploy/bridge/command_watchdog.hpp"
 #include "deploy/bridge/peer_track.hpp"
 #include "idl/dds/convert.hpp"
 #include "idl/dds/dds_node.hpp"
@@ -25,6 +26,10 @@ struct BridgeStats {
   std::int64_t commands_taken = 0;
   /// Periods in which the watchdog held the robot still (no fresh command).
   std::int64_t watchdog_periods = 0;
+  /// Of those, periods held because the newest command had been applied for the H periods
+  /// the agent kept it clear for, though it was not yet older than the watchdog (a
+  /// control loop that ran late and then caught up).
+  std::int64_t overheld_periods = 0;
   std::int64_t estop_periods = 0;
   std::int64_t rejected_samples = 0;
 };
@@ -34,7 +39,8 @@ class RobotBridge {
   using Clock = std::chrono::steady_clock;
   /// The bridge of robot `robot`: a participant (bridge_participant_id) on the mission's
   /// domain, the robot's sensing writer, the command, e-stop and (optional) truth readers.
-  /// Commands older than `watchdog_s` hold the robot still.
+  /// Commands older than `watchdog_s`, or applied for ClockSpec::hold_periods periods
+  /// already, hold the robot still.
   /// @throws std::invalid_argument for a bad id, std::runtime_error if an entity fails.
   RobotBridge(const MissionConfig& mission, RobotId robot, double watchdog_s);
   RobotBridge(const RobotBridge&) = delete;
@@ -44,8 +50,9 @@ class RobotBridge {
   /// increasing), with the robots it knows alive and the run's phase.
   void publish_sensing(const SensingFrame& frame, const std::vector<RobotId>& live, dds::Phase phase);
   /// The velocity to apply now (m per control period, mission frame): the agent's newest
-  /// valid command, or zero if it is older than the watchdog, if none came, or if the
-  /// swarm is e-stopped.
+  /// valid command, or zero if it is older than the watchdog, if it was returned for
+  /// hold_periods calls already, if none came, or if the swarm is e-stopped. Call once
+  /// per control period.
   Vec2 command_now();
   /// The swarm's e-stop holds (the latest e-stop sample said stop).
   bool estopped();
@@ -69,7 +76,7 @@ class RobotBridge {
 
   MissionConfig mission_;
   RobotId robot_;
-  Clock::duration watchdog_;
+  CommandWatchdog watchdog_;
   dds::SampleLimits limits_;
   dds::Waker waker_;
   dds::Inbox<swarm_dds::Command> commands_;
@@ -81,13 +88,12 @@ class RobotBridge {
   eprosima::fastdds::dds::DataWriter* truth_writer_ = nullptr;
   /// Only robot i's agent speaks for robot i on the command topic.
   dds::WriterBinding command_binding_;
-  std::optional<std::pair<Vec2, Clock::time_point>> newest_command_;
-  std::optional<Step> newest_command_step_;
   /// The step of the command command_now() returned last (0: it returned zero).
   Step applied_step_ = 0;
   bool estop_ = false;
-  /// The watchdog holds the robot still now (logged when that changes).
-  bool watchdog_holding_ = false;
+  /// Why the watchdog holds the robot still now (logged when that changes), kNone if it
+  /// does not.
+  CommandWatchdog::Hold holding_ = CommandWatchdog::Hold::kNone;
   std::map<RobotId, PeerTruth> peers_;
   dds::Phase phase_ = dds::Phase::kRunning;
   BridgeStats stats_;

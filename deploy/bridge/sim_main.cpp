@@ -4,10 +4,10 @@
 // odometry noise), makes its neighbour readings from the true poses the other bridges
 // report (a stand-in for range sensing), and holds the robot still when commands stop or
 // the swarm is e-stopped. docs/robot-bridge.md is the contract it follows.
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -17,14 +17,14 @@
 
 #include "common/angles.hpp"
 #include "common/clock_seconds.hpp"
+#include "common/exit_codes.hpp"
 #include "common/rng.hpp"
 #include "common/stop_on_signal.hpp"
 #include "deploy/bridge/diff_drive.hpp"
 #include "deploy/bridge/robot_bridge.hpp"
+#include "idl/dds/dds_setup.hpp"
 #include "idl/proto/mission_options.hpp"
 #include "world/core/world_sim.hpp"
-#include "common/exit_codes.hpp"
-#include "idl/dds/dds_setup.hpp"
 
 namespace {
 
@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
       const swarm::Pose2 free_motion = swarm::bridge::integrate(truth, segments, limits.wheel_base);
       // The field's edge stops the robot (a wall), and its wheels with it.
       truth = free_motion;
-      truth.position = truth.position.cwiseMax(swarm::Vec2(0.0, 0.0)).cwiseMin(swarm::Vec2(mission.field.width, mission.field.height));
+      truth.position = truth.position.cwiseMax(swarm::Vec2(0.0, 0.0))
+                           .cwiseMin(swarm::Vec2(mission.field.width, mission.field.height));
       // Odometry: the same wheels, each read with noise (odometry_sigma m per period).
       const double wheel_noise = noise.odometry_sigma / period_s;
       auto read = segments;
@@ -134,8 +135,10 @@ int main(int argc, char** argv) {
       if (phase != swarm::dds::Phase::kRunning && ++end_periods >= kEndPeriods) break;
     }
     const auto& s = bridge.stats();
-    spdlog::info("bridge {}: {} periods, {} commands, watchdog held it {} periods, e-stop {} periods, {} rejected", id,
-                 step, s.commands_taken, s.watchdog_periods, s.estop_periods, s.rejected_samples);
+    spdlog::info(
+        "bridge {}: {} periods, {} commands, watchdog held it {} periods ({} after a command's H periods), e-stop {} "
+        "periods, {} rejected",
+        id, step, s.commands_taken, s.watchdog_periods, s.overheld_periods, s.estop_periods, s.rejected_samples);
     if (loop.requested) return swarm::kExitInterrupted;
     swarm::dds::exit_without_teardown(swarm::kExitOk);
   } catch (const swarm::ScenarioError& e) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "deploy/bridge/command_watchdog.hpp"
 #include "deploy/bridge/diff_drive.hpp"
 #include "deploy/bridge/peer_track.hpp"
 #include "idl/proto/scenario_loader.hpp"
@@ -77,6 +78,38 @@ MissionConfig field_of(double w, double h, int robots) {
   m.targets.clear();
   m.obstacles.clear();
   return m;
+}
+
+TEST(CommandWatchdog, AppliesACommandForAtMostItsPeriodsAndNeverWhenStale) {
+  using bridge::CommandWatchdog;
+  using std::chrono::milliseconds;
+  const auto t0 = CommandWatchdog::Clock::time_point{} + std::chrono::hours(1);
+  CommandWatchdog watchdog(milliseconds(150), 3);  // 20 Hz, H = 3
+  EXPECT_EQ(watchdog.apply(t0).hold, CommandWatchdog::Hold::kNoCommand);
+  ASSERT_TRUE(watchdog.take(Vec2(0.1, 0.0), 7, t0));
+  // Boundaries bunched after a late one (10 ms apart): H applications, then it holds
+  // although the command is only 30 ms old.
+  for (int i = 0; i < 3; ++i) {
+    const auto d = watchdog.apply(t0 + milliseconds(10 * i));
+    EXPECT_EQ(d.hold, CommandWatchdog::Hold::kNone);
+    EXPECT_EQ(d.velocity, Vec2(0.1, 0.0));
+    EXPECT_EQ(d.step, 7u);
+  }
+  const auto fourth = watchdog.apply(t0 + milliseconds(30));
+  EXPECT_EQ(fourth.hold, CommandWatchdog::Hold::kPeriodsUsed);
+  EXPECT_EQ(fourth.velocity, Vec2(0.0, 0.0));
+  EXPECT_EQ(fourth.step, 0u);
+  // A late or repeated command gets no more periods; a newer one gets its own H.
+  EXPECT_FALSE(watchdog.take(Vec2(0.2, 0.0), 6, t0 + milliseconds(31)));
+  EXPECT_FALSE(watchdog.take(Vec2(0.2, 0.0), 7, t0 + milliseconds(31)));
+  EXPECT_EQ(watchdog.apply(t0 + milliseconds(40)).hold, CommandWatchdog::Hold::kPeriodsUsed);
+  ASSERT_TRUE(watchdog.take(Vec2(0.0, 0.3), 8, t0 + milliseconds(50)));
+  EXPECT_EQ(watchdog.apply(t0 + milliseconds(50)).velocity, Vec2(0.0, 0.3));
+  // Older than 150 ms: stale, whatever periods it has left.
+  const auto stale = watchdog.apply(t0 + milliseconds(201));
+  EXPECT_EQ(stale.hold, CommandWatchdog::Hold::kStale);
+  EXPECT_NEAR(stale.age_s, 0.151, 1e-9);
+  EXPECT_EQ(stale.velocity, Vec2(0.0, 0.0));
 }
 
 TEST(PeerTrack, MovesOnAtItsVelocityUpToTheHorizonThenStandsAtItsLastPose) {
