@@ -4,3 +4,8 @@ target_link_libraries(swarm_hostile PRIVATE swarm_idl swarm_scenario_io CLI11::C
 target_compile_options(swarm_hostile PRIVATE ${SWARM_WARNINGS})
 
 add_subdirectory(render)
+
+# swarm_discovery_probe: bare participants, for scripts/discovery_probe (docs/hosts.md).
+add_executable(swarm_discovery_probe discovery_probe/main.cpp)
+target_link_libraries(swarm_discovery_probe PRIVATE swarm_idl CLI11::CLI11 spdlog::spdlog)
+target_compile_options(swarm_discovery_probe PRIVATE ${SWARM_WARNINGS})

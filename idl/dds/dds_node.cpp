@@ -133,7 +133,8 @@ void apply_network(fdds::DomainParticipantQos& qos, int domain_id, int participa
 
 }  // namespace
 
-Participant::Participant(int domain_id, const std::string& name, int participant_id, int participants) {
+Participant::Participant(int domain_id, const std::string& name, int participant_id, int participants,
+                         fdds::DomainParticipantListener* listener) {
   if (participant_id >= 0) {
     if (const std::string why = participant_ports_problem(domain_id, participant_id); !why.empty()) {
       throw std::runtime_error(name + ": " + why);
@@ -157,7 +158,7 @@ Participant::Participant(int domain_id, const std::string& name, int participant
     spdlog::debug("{}: participant lease {:.0f} s, announcements every {:.0f} s ({} participants)", name,
                   timing.lease_s, timing.announcement_s, participants);
   }
-  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos);
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, listener);
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id));
   }

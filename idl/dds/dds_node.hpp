@@ -20,6 +20,7 @@
 
 #include <fastcdr/exceptions/Exception.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -337,9 +338,11 @@ class Participant {
   ///        kMaxParticipantsForShortLease it sets the lease and announcement period
   ///        (common/discovery_timing.hpp) over the profile's; on loopback, past 120 it
   ///        adds the ids past 119 as initial peers (common/participant_ids.hpp).
+  /// @param listener hears of the participant's discoveries (it must outlive this), or null.
   /// @throws std::runtime_error if the participant cannot be created, or its id's ports
   ///         pass 65535 on this domain.
-  Participant(int domain_id, const std::string& name, int participant_id = -1, int participants = 0);
+  Participant(int domain_id, const std::string& name, int participant_id = -1, int participants = 0,
+              eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
