@@ -92,6 +92,33 @@ int main(int argc, char** argv) {
       next = std::max(next + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s)),
                       Clock::now());
       const swarm::dds::Phase phase = bridge.run_phase();
+      ++step;
+      // What the robot senses at this instant, the start of period `step`: its pose now
+      // (the motion of the period before is in it, and applied_command_step names that
+      // period's command), and the others where they are now. Between a peer's last two
+      // reports it moved straight, and its periods run out of phase with this one's, so
+      // that is exact. (Sensed at the end of this period instead, moved on at their last
+      // velocity, a peer that stopped or turned meanwhile was sensed up to a step of its
+      // motion from where it was, and robots touched now and then.)
+      swarm::SensingFrame frame;
+      frame.robot = robot;
+      frame.step = step;
+      frame.odometry = odometry;
+      std::vector<swarm::RobotId> live{robot};
+      const auto now = Clock::now();
+      const double now_s = swarm::system_now_s();
+      for (const auto& [peer, seen] : bridge.peer_truths()) {
+        if (std::chrono::duration<double>(now - seen.came).count() <= kPeerFreshS) live.push_back(peer);
+        const swarm::Vec2 d = seen.track.position_at(now_s, 2.0 * period_s) - truth.position;
+        const double range = d.norm();
+        if (range > mission.proximity_range()) continue;
+        frame.neighbours.push_back(swarm::RangeBearing{
+            static_cast<int>(peer), std::max(0.0, range + gauss(noise.range_sigma)),
+            swarm::wrap_angle(std::atan2(d.y(), d.x()) - truth.heading + gauss(noise.bearing_sigma))});
+      }
+      std::sort(live.begin(), live.end());
+      bridge.publish_sensing(frame, live, phase);
+      // Then this period's motion, by the newest command.
       const swarm::Vec2 v = bridge.command_now() / period_s;  // m per period -> m/s
       const auto segments = swarm::bridge::turn_then_drive(v, truth.heading, limits, period_s);
       const swarm::Pose2 free_motion = swarm::bridge::integrate(truth, segments, limits.wheel_base);
@@ -108,30 +135,8 @@ int main(int argc, char** argv) {
       }
       odometry = swarm::bridge::integrate(odometry, read, limits.wheel_base);
       odometry.position += truth.position - free_motion.position;
-      ++step;
       // The pose it reaches at the end of this period's motion, stamped with that time.
       bridge.publish_truth(step, truth, period_s);
-      swarm::SensingFrame frame;
-      frame.robot = robot;
-      frame.step = step;
-      frame.odometry = odometry;
-      std::vector<swarm::RobotId> live{robot};
-      const auto now = Clock::now();
-      // Range sensing measures where the others are now: their reported poses moved on to
-      // the time of this robot's own pose (the end of this period), since the bridges'
-      // periods run out of phase and a pose a period old is a full step off.
-      const double own_time_s = swarm::system_now_s() + period_s;
-      for (const auto& [peer, seen] : bridge.peer_truths()) {
-        if (std::chrono::duration<double>(now - seen.came).count() <= kPeerFreshS) live.push_back(peer);
-        const swarm::Vec2 d = seen.track.position_at(own_time_s, 2.0 * period_s) - truth.position;
-        const double range = d.norm();
-        if (range > mission.proximity_range()) continue;
-        frame.neighbours.push_back(swarm::RangeBearing{
-            static_cast<int>(peer), std::max(0.0, range + gauss(noise.range_sigma)),
-            swarm::wrap_angle(std::atan2(d.y(), d.x()) - truth.heading + gauss(noise.bearing_sigma))});
-      }
-      std::sort(live.begin(), live.end());
-      bridge.publish_sensing(frame, live, phase);
       if (phase != swarm::dds::Phase::kRunning && ++end_periods >= kEndPeriods) break;
     }
     const auto& s = bridge.stats();
