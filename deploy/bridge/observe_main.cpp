@@ -3,11 +3,10 @@
 // computes the ground-truth metrics of docs/spec.md with world/core's Referee once per
 // period, publishes the run's ticks (their phase ends the run for the bridges and so the
 // agents), and writes the summary.
-#include <CLI/CLI.hpp>
-#include "common/discovery_timing.hpp"
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -15,15 +14,16 @@
 #include <iostream>
 #include <thread>
 
+#include "common/clock_seconds.hpp"
+#include "common/discovery_timing.hpp"
+#include "common/exit_codes.hpp"
 #include "common/stop_on_signal.hpp"
 #include "common/summary.hpp"
 #include "idl/dds/dds_node.hpp"
+#include "idl/dds/dds_setup.hpp"
 #include "idl/proto/mission_options.hpp"
 #include "swarmPubSubTypes.h"
 #include "world/core/referee.hpp"
-#include "common/clock_seconds.hpp"
-#include "common/exit_codes.hpp"
-#include "idl/dds/dds_setup.hpp"
 
 namespace {
 
@@ -50,7 +50,8 @@ int main(int argc, char** argv) {
   dds_setup.add_to(app);
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
   app.add_flag("--progress-lines", progress_lines, "print 'progress STEP PCT LIVE' lines on stdout (for the launcher)");
-  app.add_option("--discovery-timeout", discovery_timeout_s, "seconds to wait for every robot's first pose")
+  app.add_option("--discovery-timeout", discovery_timeout_s,
+                 "seconds to wait for every robot's first pose and every agent's start")
       ->check(CLI::PositiveNumber);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
@@ -70,10 +71,11 @@ int main(int argc, char** argv) {
     swarm::dds::Inbox<swarm_dds::RobotTruth> truths(waker);
     // The agents' leases, as their peers see them: when each robot was found gone.
     swarm::dds::LivelinessWatch leases(mission.robots.count, &waker);
-    swarm::dds::Participant participant(mission.lockstep.domain_id, "swarm_observe", swarm::dds::observer_participant_id(),
+    swarm::dds::Participant participant(mission.lockstep.domain_id, "swarm_observe",
+                                        swarm::dds::observer_participant_id(),
                                         swarm::mission_participants(mission.robots.count, true));
-    auto* truth_reader =
-        participant.reader(participant.topic<swarm_dds::RobotTruthPubSubType>(swarm::dds::kTruthTopic), "truth_reader", &truths);
+    auto* truth_reader = participant.reader(participant.topic<swarm_dds::RobotTruthPubSubType>(swarm::dds::kTruthTopic),
+                                            "truth_reader", &truths);
     // The e-stop, to check that it holds: a robot that still moves two periods after it
     // came (one for the bridges to take it, one for this observer's sampling) breaks it.
     swarm::dds::Inbox<swarm_dds::EStop> estops(waker);
@@ -84,7 +86,8 @@ int main(int argc, char** argv) {
     swarm::Step estop_since = 0;
     std::int64_t moves_in_estop = 0;
     std::vector<std::optional<swarm::Vec2>> previous;
-    auto* tick_writer = participant.writer(participant.topic<swarm_dds::TickPubSubType>(swarm::dds::kTickTopic), "world_writer");
+    auto* tick_writer =
+        participant.writer(participant.topic<swarm_dds::TickPubSubType>(swarm::dds::kTickTopic), "world_writer");
     swarm::StopFlag loop;
     const swarm::StopOnSignal<swarm::StopFlag> stop_on_signal(loop);
 
@@ -125,21 +128,35 @@ int main(int argc, char** argv) {
       tick.live_robots(live);
       if (!tick_writer->write(&tick)) spdlog::error("observe: tick write failed");
     };
-    // The run starts once every robot reported where it is.
+    // The run starts once every robot reported where it is and every agent announced its
+    // start, which it does on its first sensing frame: then every agent hears its robot,
+    // and a failure scheduled at a step (swarm_launch --kill-bridge) comes after that.
+    auto not_ready = [&] {
+      std::vector<std::string> missing;
+      for (int i = 0; i < n; ++i) {
+        if (!latest[static_cast<std::size_t>(i)]) missing.push_back("robot " + std::to_string(i) + "'s pose");
+        if (!leases.announced_step(i)) missing.push_back("agent " + std::to_string(i) + "'s start");
+      }
+      return missing;
+    };
     const auto deadline =
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(discovery_timeout_s));
-    while (!loop.requested &&
-           std::count_if(latest.begin(), latest.end(), [](const auto& p) { return p.has_value(); }) < n) {
+    while (!loop.requested && !not_ready().empty()) {
       if (Clock::now() > deadline) {
-        spdlog::error("observe: not every robot reported its pose within {} s ({} truth writers matched)",
-                      discovery_timeout_s, swarm::dds::matched_writers(truth_reader));
+        const auto missing = not_ready();
+        std::string list;
+        for (std::size_t i = 0; i < missing.size() && i < 8; ++i) list += (i ? ", " : "") + missing[i];
+        spdlog::error(
+            "observe: not every robot and agent was there within {} s ({} truth writers matched); missing: {}{}",
+            discovery_timeout_s, swarm::dds::matched_writers(truth_reader), list, missing.size() > 8 ? ", ..." : "");
         return swarm::kExitError;
       }
       const auto seen = waker.generation();
       drain();
       waker.wait_after(seen, deadline);
     }
-    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(mission.clock.period_s()));
+    const auto period =
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(mission.clock.period_s()));
     const auto t_start = Clock::now();
     swarm::Step k = 0;
     auto next = t_start;
@@ -149,7 +166,8 @@ int main(int argc, char** argv) {
       drain();
       for (const auto& received : estops.drain()) {
         if (received.sample.stop() && !estop) estop_since = k;
-        if (received.sample.stop() != estop) spdlog::info("observe: e-stop {} at step {}", received.sample.stop() ? "on" : "off", k);
+        if (received.sample.stop() != estop)
+          spdlog::info("observe: e-stop {} at step {}", received.sample.stop() ? "on" : "off", k);
         estop = received.sample.stop();
       }
       if (estop && k >= estop_since + 2 && !previous.empty()) {
@@ -161,14 +179,20 @@ int main(int argc, char** argv) {
         }
       }
       previous = latest;
-      for (const swarm::Contact& c : referee.observe(k, reported, swarm::system_now_s() - kContactLagPeriods * mission.clock.period_s())) {
-        spdlog::warn("observe: robots {} and {} touch {:.3f} m apart (centres) at ({:.2f}, {:.2f}) and ({:.2f}, {:.2f}), "
-                     "step {}", c.a, c.b, c.distance, c.a_at.x(), c.a_at.y(), c.b_at.x(), c.b_at.y(), k);
+      for (const swarm::Contact& c :
+           referee.observe(k, reported, swarm::system_now_s() - kContactLagPeriods * mission.clock.period_s())) {
+        spdlog::warn(
+            "observe: robots {} and {} touch {:.3f} m apart (centres) at ({:.2f}, {:.2f}) and ({:.2f}, {:.2f}), "
+            "step {}",
+            c.a, c.b, c.distance, c.a_at.x(), c.a_at.y(), c.b_at.x(), c.b_at.y(), k);
       }
       for (auto& r : reported) r.clear();
       publish(k, swarm::dds::Phase::kRunning);
       if (progress_lines) {
-        std::cout << "progress " << k << ' ' << 100.0 * referee.coverage().covered_cells() / std::max(1, referee.coverage().free_cells()) << ' ' << n << '\n' << std::flush;
+        std::cout << "progress " << k << ' '
+                  << 100.0 * referee.coverage().covered_cells() / std::max(1, referee.coverage().free_cells()) << ' '
+                  << n << '\n'
+                  << std::flush;
       }
       ++k;
       if (k % (10 * static_cast<swarm::Step>(mission.clock.rate_hz)) == 0) {
@@ -195,10 +219,11 @@ int main(int argc, char** argv) {
     }
     spdlog::info("observe: robot moves during an e-stop: {}", moves_in_estop);
     const swarm::Contact& closest = referee.contacts().closest();
-    spdlog::info("observe: closest approach of two robots: {:.3f} m (centres; they touch under {:.3f} m): robots {} "
-                 "and {} at ({:.2f}, {:.2f}) and ({:.2f}, {:.2f}), {:.2f} s before the end",
-                 closest.distance, 2.0 * mission.robots.body_radius, closest.a, closest.b, closest.a_at.x(),
-                 closest.a_at.y(), closest.b_at.x(), closest.b_at.y(), swarm::system_now_s() - closest.t_s);
+    spdlog::info(
+        "observe: closest approach of two robots: {:.3f} m (centres; they touch under {:.3f} m): robots {} "
+        "and {} at ({:.2f}, {:.2f}) and ({:.2f}, {:.2f}), {:.2f} s before the end",
+        closest.distance, 2.0 * mission.robots.body_radius, closest.a, closest.b, closest.a_at.x(), closest.a_at.y(),
+        closest.b_at.x(), closest.b_at.y(), swarm::system_now_s() - closest.t_s);
     swarm::RunSummary s = referee.summary();
     s.driver = "bridges";
     s.discovery = swarm::dds::describe(swarm::dds::network());
