@@ -27,8 +27,10 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
       snapshot_inbox_(waker_),
       peer_watch_(mission.robots.count, &waker_, true),
       estop_inbox_(waker_),
+      endpoint_plan_(dds::endpoint_plan_for(mission.robots.count, mission.clock.wall())),
       participant_(mission.lockstep.domain_id, "swarm_agent_" + std::to_string(id), dds::agent_participant_id(id),
-                   mission_participants(mission.robots.count)),
+                   mission_participants(mission.robots.count), nullptr,
+                   endpoint_plan_.empty() ? nullptr : &endpoint_plan_),
       // On the wall clock the robot's sensing may come from its bridge instead of the world.
       sensing_binding_(mission.clock.wall() ? dds::WriterBinding::Speaker::kWorldOrBridge
                                             : dds::WriterBinding::Speaker::kWorld,

@@ -17,6 +17,7 @@
 #include "common/mission.hpp"
 #include "idl/dds/convert.hpp"
 #include "idl/dds/dds_node.hpp"
+#include "idl/dds/static_discovery.hpp"
 #include "swarmPubSubTypes.h"
 
 namespace swarm {
@@ -164,6 +165,9 @@ class AgentNode {
   dds::LivelinessWatch peer_watch_;
   dds::Inbox<swarm_dds::EStop> estop_inbox_;
   bool estop_ = false;
+  /// Static endpoint discovery's plan (empty without --static-discovery): before
+  /// participant_, which is made with it.
+  dds::EndpointPlan endpoint_plan_;
   dds::Participant participant_;
   eprosima::fastdds::dds::DataReader* sensing_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* state_reader_ = nullptr;

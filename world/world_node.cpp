@@ -30,7 +30,10 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
       commands_inbox_(waker_),
       estop_inbox_(waker_),
       liveliness_watch_(mission.robots.count, &waker_),
-      participant_(mission.lockstep.domain_id, "swarm_world", dds::world_participant_id(), mission_participants(mission.robots.count)),
+      endpoint_plan_(dds::endpoint_plan_for(mission.robots.count, mission.clock.wall())),
+      participant_(mission.lockstep.domain_id, "swarm_world", dds::world_participant_id(),
+                   mission_participants(mission.robots.count), nullptr,
+                   endpoint_plan_.empty() ? nullptr : &endpoint_plan_),
       noise_rng_(make_stream(mission.seed, kWorldStream ^ 0x4E4F495345ULL)) {
   for (int i = 0; i < mission_.robots.count; ++i) {
     auto* topic = participant_.topic<swarm_dds::SensingPubSubType>(dds::sensing_topic(i));

@@ -17,6 +17,7 @@
 #include "common/summary.hpp"
 #include "idl/dds/convert.hpp"
 #include "idl/dds/dds_node.hpp"
+#include "idl/dds/static_discovery.hpp"
 #include "idl/proto/command_journal.hpp"
 #include "idl/proto/recording.hpp"
 #include "swarmPubSubTypes.h"
@@ -141,6 +142,9 @@ class WorldNode {
   bool estop_ = false;
   /// The agents' robot_state writers carry their liveliness: when each lease expired.
   dds::LivelinessWatch liveliness_watch_;
+  /// Static endpoint discovery's plan (empty without --static-discovery): before
+  /// participant_, which is made with it.
+  dds::EndpointPlan endpoint_plan_;
   dds::Participant participant_;
   std::vector<eprosima::fastdds::dds::DataWriter*> sensing_writers_;
   eprosima::fastdds::dds::DataWriter* tick_writer_ = nullptr;

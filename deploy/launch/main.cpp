@@ -143,6 +143,26 @@ swarm::HostPlan make_host_plan(const std::string& hosts_file, const std::string&
 }
 
 
+/// Whether the world and agents use static endpoint discovery (idl/dds/static_discovery.hpp):
+/// `choice` "on" or "off", or "auto": on for a lockstep mission of world and agents on this
+/// host with simple discovery whose participant ids pass the unicast range (past 119),
+/// where measured endpoint discovery collapses (docs/hosts.md, "Scale on one host").
+/// @throws std::invalid_argument for "on" where the plan does not cover the mission.
+bool use_static_discovery(const std::string& choice, const swarm::MissionConfig& mission, const swarm::HostPlan& hosts,
+                          bool manifest, bool await_agents) {
+  if (choice == "off") return false;
+  const bool covered = !mission.clock.wall() && !await_agents && hosts.discovery() != swarm::DiscoveryProfile::kDiscoveryServer;
+  if (choice == "on") {
+    if (!covered) {
+      throw std::invalid_argument("--static-discovery on: the plan holds a lockstep mission's world and agents with "
+                                  "simple discovery, not the wall clock, --await-agents or the discovery server");
+    }
+    return true;
+  }
+  return covered && !manifest && hosts.discovery() == swarm::DiscoveryProfile::kLoopback &&
+         swarm::highest_participant_id(mission.robots.count, false) > swarm::kMaxUnicastPeerId;
+}
+
 /// deploy/qos/discovery_server.xml, the profile of the discovery servers (its text is
 /// handed to each server's host with the command).
 std::string discovery_server_profile() {
@@ -197,6 +217,12 @@ int main(int argc, char** argv) {
   app.add_option("--discovery", discovery_name,
                  "loopback, lan or discovery-server (default: the manifest's; without --hosts loopback)")
       ->check(CLI::IsMember({"loopback", "lan", "discovery-server"}));
+  std::string static_discovery = "auto";
+  app.add_option("--static-discovery", static_discovery,
+                 "lockstep world and agents take each other's endpoints from the mission's plan instead of Fast DDS's "
+                 "endpoint discovery: on, off, or auto (on for a mission on this host past participant id 119, "
+                 "where endpoint discovery does not settle on 2 cores)")
+      ->check(CLI::IsMember({"auto", "on", "off"}));
   bool await_agents = false;
   app.add_flag("--await-agents", await_agents,
                "start no agent: they run already (swarm_agent --id I --await-mission, e.g. a systemd unit on each "
@@ -264,9 +290,11 @@ int main(int argc, char** argv) {
     return swarm::kExitBadInput;
   }
   std::optional<swarm::HostPlan> host_plan;
+  bool static_endpoints = false;
   if (!inproc) {
     try {
       host_plan = make_host_plan(hosts_file, discovery_name, bin_dir, mission, bridges);
+      static_endpoints = use_static_discovery(static_discovery, mission, *host_plan, !hosts_file.empty(), await_agents);
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());
       return swarm::kExitBadInput;
@@ -424,6 +452,10 @@ int main(int argc, char** argv) {
       if (step_period_ms > 0) plan.world_args.insert(plan.world_args.end(), {"--step-period-ms", std::to_string(step_period_ms)});
       if (view) plan.take_kill_requests = [&kill_requests] { return kill_requests.take(); };
       if (!qos_file.empty()) plan.child_args.insert(plan.child_args.end(), {"--qos", qos_file});
+      if (static_endpoints) {
+        plan.child_args.push_back("--static-discovery");
+        spdlog::info("DDS: static endpoint discovery (the world and agents know each other's endpoints)");
+      }
       std::optional<swarm::TemporaryRecording> stats_dir;  // a fresh folder, removed at the end
       if (!process_stats.empty()) {
         stats_dir.emplace("swarm_launch_stats_");

@@ -21,6 +21,7 @@
 
 #include "common/discovery_timing.hpp"
 #include "idl/dds/dds_setup.hpp"
+#include "idl/dds/static_discovery.hpp"
 
 namespace swarm::dds {
 
@@ -133,8 +134,33 @@ void apply_network(fdds::DomainParticipantQos& qos, int domain_id, int participa
 
 }  // namespace
 
+namespace {
+
+/// Fast DDS's static endpoint discovery with `plan` for participant `name` (what it must
+/// be given: idl/dds/static_discovery.hpp). The endpoints announce themselves in the
+/// participant data in the short format (v1_Reduced), to keep those announcements small.
+void use_static_discovery(fdds::DomainParticipantQos& qos, const EndpointPlan& plan, const std::string& name) {
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.use_SIMPLE_EndpointDiscoveryProtocol = false;
+  discovery.use_STATIC_EndpointDiscoveryProtocol = true;
+  discovery.static_edp_xml_config(("data://" + plan.static_edp_xml(name)).c_str());
+  qos.properties().properties().emplace_back("dds.discovery.static_edp.exchange_format", "v1_Reduced");
+}
+
+}  // namespace
+
 Participant::Participant(int domain_id, const std::string& name, int participant_id, int participants,
-                         fdds::DomainParticipantListener* listener) {
+                         fdds::DomainParticipantListener* listener, const EndpointPlan* plan)
+    : name_(name) {
+  if (plan != nullptr) {
+    for (const auto& e : plan->endpoints()) {
+      if (e.participant == name) planned_[{e.topic, e.writer}] = {e.user_id, e.profile};
+    }
+    if (planned_.empty()) {
+      throw std::runtime_error(name + ": static endpoint discovery has no endpoints planned for this participant");
+    }
+    static_discovery_ = true;
+  }
   if (participant_id >= 0) {
     if (const std::string why = participant_ports_problem(domain_id, participant_id); !why.empty()) {
       throw std::runtime_error(name + ": " + why);
@@ -150,6 +176,7 @@ Participant::Participant(int domain_id, const std::string& name, int participant
   qos.name(name);
   if (participant_id >= 0) qos.wire_protocol().participant_id = participant_id;
   apply_network(qos, domain_id, participant_id, participants);
+  if (plan != nullptr) use_static_discovery(qos, *plan, name);
   if (participants > kMaxParticipantsForShortLease) {
     const DiscoveryTiming timing = discovery_timing_for(participants);
     auto& discovery = qos.wire_protocol().builtin.discovery_config;
@@ -187,8 +214,28 @@ fdds::Topic* Participant::make_topic(const std::string& name, fdds::TypeSupport 
   return topic;
 }
 
+std::int16_t Participant::planned_user_id(const std::string& topic, bool writer, const std::string& profile) const {
+  if (!static_discovery_) return -1;
+  const char* kind = writer ? "writer" : "reader";
+  const auto it = planned_.find({topic, writer});
+  if (it == planned_.end()) {
+    throw std::runtime_error(name_ + ": a " + std::string(kind) + " on " + topic +
+                             " is not in the static discovery plan (idl/dds/static_discovery.cpp)");
+  }
+  if (it->second.second != profile) {
+    throw std::runtime_error(name_ + ": the " + std::string(kind) + " on " + topic + " has profile '" + profile +
+                             "', the static discovery plan says '" + it->second.second + "'");
+  }
+  return it->second.first;
+}
+
 fdds::DataWriter* Participant::writer(fdds::Topic* topic, const std::string& profile) {
-  fdds::DataWriter* w = publisher_->create_datawriter_with_profile(topic, profile);
+  fdds::DataWriterQos qos;
+  if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("no data_writer profile '" + profile + "' for a writer on " + topic->get_name());
+  }
+  qos.endpoint().user_defined_id = planned_user_id(topic->get_name(), true, profile);
+  fdds::DataWriter* w = publisher_->create_datawriter(topic, qos);
   if (w == nullptr) {
     throw std::runtime_error("cannot create a DDS writer on " + topic->get_name() + " with profile '" + profile + "'");
   }
@@ -197,11 +244,16 @@ fdds::DataWriter* Participant::writer(fdds::Topic* topic, const std::string& pro
 
 fdds::DataReader* Participant::reader(fdds::Topic* topic, const std::string& profile,
                                       fdds::DataReaderListener* listener) {
+  fdds::DataReaderQos qos;
+  if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("no data_reader profile '" + profile + "' for a reader on " + topic->get_name());
+  }
+  qos.endpoint().user_defined_id = planned_user_id(topic->get_name(), false, profile);
   // Only data_available, liveliness and matching: a data_on_readers bit would swallow
   // data_available.
   fdds::StatusMask mask = fdds::StatusMask::data_available() << fdds::StatusMask::liveliness_changed()
                           << fdds::StatusMask::subscription_matched();
-  fdds::DataReader* r = subscriber_->create_datareader_with_profile(topic, profile, listener, mask);
+  fdds::DataReader* r = subscriber_->create_datareader(topic, qos, listener, mask);
   if (r == nullptr) {
     throw std::runtime_error("cannot create a DDS reader on " + topic->get_name() + " with profile '" + profile + "'");
   }

@@ -32,6 +32,9 @@
 
 namespace swarm::dds {
 
+class EndpointPlan;
+struct PlannedEndpoint;
+
 /// The QoS file to use: `explicit_path` if not empty, else $SWARM_QOS_FILE, else the
 /// profiles shipped in deploy/qos/.
 std::string profiles_path(const std::string& explicit_path = "");
@@ -339,10 +342,12 @@ class Participant {
   ///        (common/discovery_timing.hpp) over the profile's; on loopback, past 120 it
   ///        adds the ids past 119 as initial peers (common/participant_ids.hpp).
   /// @param listener hears of the participant's discoveries (it must outlive this), or null.
-  /// @throws std::runtime_error if the participant cannot be created, or its id's ports
-  ///         pass 65535 on this domain.
+  /// @param plan non-null: static endpoint discovery (idl/dds/static_discovery.hpp) with
+  ///        this plan, which must hold `name`; each writer() and reader() then must be in it.
+  /// @throws std::runtime_error if the participant cannot be created, its id's ports pass
+  ///         65535 on this domain, or `plan` does not hold `name`.
   Participant(int domain_id, const std::string& name, int participant_id = -1, int participants = 0,
-              eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr);
+              eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr, const EndpointPlan* plan = nullptr);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -355,15 +360,25 @@ class Participant {
     return make_topic(name, type);
   }
 
-  /// @throws std::runtime_error if the writer cannot be created (e.g. unknown profile).
+  /// @throws std::runtime_error if the writer cannot be created (e.g. unknown profile), or
+  ///         with static discovery, if it is not in the plan with this profile.
   eprosima::fastdds::dds::DataWriter* writer(eprosima::fastdds::dds::Topic* topic, const std::string& profile);
-  /// @throws std::runtime_error if the reader cannot be created.
+  /// @throws std::runtime_error if the reader cannot be created, or with static discovery,
+  ///         if it is not in the plan with this profile.
   eprosima::fastdds::dds::DataReader* reader(eprosima::fastdds::dds::Topic* topic, const std::string& profile,
                                              eprosima::fastdds::dds::DataReaderListener* listener);
 
  private:
   eprosima::fastdds::dds::Topic* make_topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
+  /// The planned user id of this participant's writer / reader on `topic` (static
+  /// discovery), or -1 without a plan.
+  /// @throws std::runtime_error if the endpoint is not planned, or with another profile.
+  std::int16_t planned_user_id(const std::string& topic, bool writer, const std::string& profile) const;
 
+  std::string name_;
+  /// Static discovery: this participant's planned endpoints by (topic, writer).
+  std::map<std::pair<std::string, bool>, std::pair<std::int16_t, std::string>> planned_;
+  bool static_discovery_ = false;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -52,14 +52,14 @@ const char* participant_profile(DiscoveryProfile discovery) {
 
 std::string describe(const NetworkOptions& o) {
   std::string text = to_string(o.discovery);
-  if (o.discovery == DiscoveryProfile::kLoopback) return text;
+  if (o.discovery == DiscoveryProfile::kLoopback) return text + (o.static_endpoints ? ", static endpoint discovery" : "");
   text += " (address " + (o.address.empty() ? std::string("any") : o.address);
   if (o.discovery == DiscoveryProfile::kLan) text += ", " + std::to_string(o.peers.size()) + " peers";
   if (o.discovery == DiscoveryProfile::kDiscoveryServer) {
     text += ", servers";
     for (const auto& s : o.servers) text += " " + s;
   }
-  return text + ")";
+  return text + ")" + (o.static_endpoints ? ", static endpoint discovery" : "");
 }
 
 void set_network(const NetworkOptions& options) {
@@ -74,6 +74,10 @@ void set_network(const NetworkOptions& options) {
   if (options.discovery == DiscoveryProfile::kDiscoveryServer && options.servers.empty()) {
     throw std::invalid_argument(
         "--discovery discovery-server needs --discovery-servers (SWARM_DISCOVERY_SERVERS): ADDR:PORT of each server");
+  }
+  if (options.discovery == DiscoveryProfile::kDiscoveryServer && options.static_endpoints) {
+    throw std::invalid_argument("--static-discovery needs simple participant discovery (loopback or lan), not the "
+                                "discovery server");
   }
   if (options.discovery != DiscoveryProfile::kDiscoveryServer && !options.servers.empty()) {
     throw std::invalid_argument("--discovery-servers is for --discovery discovery-server");
@@ -99,6 +103,10 @@ void DdsSetup::add_to(CLI::App& app) {
   app.add_option("--discovery-servers", servers_, "discovery-server: ADDR:PORT of server 0, then 1 (comma-separated)")
       ->envname("SWARM_DISCOVERY_SERVERS")
       ->delimiter(',');
+  app.add_flag("--static-discovery", static_endpoints_,
+               "lockstep world and agents: take each other's endpoints from the mission's plan instead of endpoint "
+               "discovery (for missions past ~120 processes on one host)")
+      ->envname("SWARM_STATIC_DISCOVERY");
 }
 
 void DdsSetup::apply() const {
@@ -110,6 +118,7 @@ void DdsSetup::apply() const {
   options.address = address_;
   options.peers = peers_;
   options.servers = servers_;
+  options.static_endpoints = static_endpoints_;
   set_network(options);
   spdlog::info("DDS discovery: {}", describe(options));
 }

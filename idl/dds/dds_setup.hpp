@@ -22,6 +22,10 @@ struct NetworkOptions {
   std::vector<std::string> peers;
   /// discovery-server: "ADDR:PORT" of server 0, then server 1.
   std::vector<std::string> servers;
+  /// The world and agents of a lockstep mission know each other's endpoints from a plan
+  /// (idl/dds/static_discovery.hpp) instead of learning them by SEDP: simple participant
+  /// discovery (loopback, lan) only.
+  bool static_endpoints = false;
 };
 
 /// The participant profile of `discovery` in deploy/qos/swarm_profiles.xml.
@@ -49,6 +53,7 @@ class DdsSetup {
   std::string address_;
   std::vector<std::string> peers_;
   std::vector<std::string> servers_;
+  bool static_endpoints_ = false;
 };
 
 }  // namespace swarm::dds
