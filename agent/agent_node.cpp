@@ -326,8 +326,17 @@ void AgentNode::wait_for_peers_matched() {
   };
   while (!matched() && !stop_requested_) {
     if (Clock::now() > deadline) {
-      throw std::runtime_error("discovery timed out: " + std::to_string(dds::matched_writers(coverage_reader_)) + " of " +
-                               std::to_string(n) + " coverage writers matched");
+      const auto of_n = [&](int count, const char* what) {
+        return std::to_string(count) + "/" + std::to_string(n) + " " + what;
+      };
+      throw std::runtime_error(
+          "discovery timed out: " + of_n(dds::matched_writers(coverage_reader_), "coverage writers") + " matched; " +
+          of_n(dds::matched_readers(coverage_writer_), "coverage readers") + ", " +
+          of_n(dds::matched_writers(state_reader_), "robot_state writers") + ", " +
+          of_n(dds::matched_readers(state_writer_), "robot_state readers") + ", " +
+          of_n(dds::matched_writers(targets_reader_), "targets writers") + ", " +
+          of_n(dds::matched_readers(targets_writer_), "targets readers") + ", " +
+          std::to_string(dds::matched_writers(sensing_reader_)) + "/1 sensing writer");
     }
     // Seven statuses, each behind a lock of Fast DDS: with 200 agents polling every 10 ms
     // they took a tenth of the CPU that discovery needed.

@@ -243,4 +243,22 @@ std::string check_hosts(const std::vector<HostCheck>& checks, const std::vector<
   return problems;
 }
 
+bool use_static_discovery(const std::string& choice, const StaticDiscoveryCase& mission) {
+  if (choice != "auto" && choice != "on" && choice != "off") {
+    throw std::invalid_argument("--static-discovery '" + choice + "': give on, off or auto");
+  }
+  if (choice == "off") return false;
+  const bool covered =
+      !mission.wall_clock && !mission.await_agents && mission.discovery != DiscoveryProfile::kDiscoveryServer;
+  if (choice == "on") {
+    if (!covered) {
+      throw std::invalid_argument("--static-discovery on: the plan holds a lockstep mission's world and agents with "
+                                  "simple discovery, not the wall clock, --await-agents or the discovery server");
+    }
+    return true;
+  }
+  return covered && !mission.manifest && mission.discovery == DiscoveryProfile::kLoopback &&
+         highest_participant_id(mission.robots, false) > kMaxUnicastPeerId;
+}
+
 }  // namespace swarm

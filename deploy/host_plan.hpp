@@ -74,6 +74,26 @@ class HostPlan {
   std::vector<std::string> peers_;
 };
 
+/// What a mission is, for the choice of static endpoint discovery.
+struct StaticDiscoveryCase {
+  int robots = 0;
+  bool wall_clock = false;
+  /// The agents are started by others and take the mission by DDS (--await-agents).
+  bool await_agents = false;
+  DiscoveryProfile discovery = DiscoveryProfile::kLoopback;
+  /// The processes are placed by a host manifest (--hosts).
+  bool manifest = false;
+};
+
+/// Whether the world and agents use static endpoint discovery (idl/dds/static_discovery.hpp;
+/// swarm_launch --static-discovery). `choice` "on", "off", or "auto": on for a lockstep
+/// mission of world and agents on this host alone (loopback) whose participant ids pass
+/// the unicast range (past kMaxUnicastPeerId), where endpoint discovery was measured to
+/// collapse on 2 cores (docs/hosts.md, "Scale on one host").
+/// @throws std::invalid_argument for "on" where the plan does not cover the mission (the
+///         wall clock, --await-agents, the discovery server), or an unknown choice.
+bool use_static_discovery(const std::string& choice, const StaticDiscoveryCase& mission);
+
 /// Checks that every host answers through its prefix and holds its binaries and `files`
 /// (paths every host must read, e.g. the scenario), each within `timeout_s`.
 /// @returns "" if all is there, else one line per problem, naming the host.

@@ -143,26 +143,6 @@ swarm::HostPlan make_host_plan(const std::string& hosts_file, const std::string&
 }
 
 
-/// Whether the world and agents use static endpoint discovery (idl/dds/static_discovery.hpp):
-/// `choice` "on" or "off", or "auto": on for a lockstep mission of world and agents on this
-/// host with simple discovery whose participant ids pass the unicast range (past 119),
-/// where measured endpoint discovery collapses (docs/hosts.md, "Scale on one host").
-/// @throws std::invalid_argument for "on" where the plan does not cover the mission.
-bool use_static_discovery(const std::string& choice, const swarm::MissionConfig& mission, const swarm::HostPlan& hosts,
-                          bool manifest, bool await_agents) {
-  if (choice == "off") return false;
-  const bool covered = !mission.clock.wall() && !await_agents && hosts.discovery() != swarm::DiscoveryProfile::kDiscoveryServer;
-  if (choice == "on") {
-    if (!covered) {
-      throw std::invalid_argument("--static-discovery on: the plan holds a lockstep mission's world and agents with "
-                                  "simple discovery, not the wall clock, --await-agents or the discovery server");
-    }
-    return true;
-  }
-  return covered && !manifest && hosts.discovery() == swarm::DiscoveryProfile::kLoopback &&
-         swarm::highest_participant_id(mission.robots.count, false) > swarm::kMaxUnicastPeerId;
-}
-
 /// deploy/qos/discovery_server.xml, the profile of the discovery servers (its text is
 /// handed to each server's host with the command).
 std::string discovery_server_profile() {
@@ -294,7 +274,9 @@ int main(int argc, char** argv) {
   if (!inproc) {
     try {
       host_plan = make_host_plan(hosts_file, discovery_name, bin_dir, mission, bridges);
-      static_endpoints = use_static_discovery(static_discovery, mission, *host_plan, !hosts_file.empty(), await_agents);
+      static_endpoints = swarm::use_static_discovery(
+          static_discovery, {mission.robots.count, mission.clock.wall(), await_agents, host_plan->discovery(),
+                             !hosts_file.empty()});
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());
       return swarm::kExitBadInput;

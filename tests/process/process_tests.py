@@ -675,6 +675,33 @@ def agent_restart_rejoins(r):
           f"in-process one ({multi['steps_to_full_coverage']} steps)")
 
 
+def static_discovery_equals_inproc(r):
+    """--static-discovery on (the world and agents take each other's endpoints from the
+    mission's plan, idl/dds/static_discovery.hpp): with agent 2 killed at step 20 and
+    restarted, so that a new participant joins and the snapshot endpoints are made on the
+    way, the run equals the in-process one and says which discovery it used. A wall-clock
+    mission, whose bridges the plan does not hold, is refused by name before anything starts."""
+    domain = 66
+    shm = shm_files()
+    args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--kill", "2@20", "--restart", "2@60",
+            "--static-discovery", "on", "--log-level", "info"]
+    log, multi, _ = run_multi_and_inproc(r, args, watch_domain=domain, agents=6)
+    require_in_log(log, "DDS: static endpoint discovery", "DDS discovery: loopback, static endpoint discovery",
+                   "agent 2: restored the replica of robot 0 after step 60")
+    if multi.get("discovery") != "loopback, static endpoint discovery":
+        fail(f"the summary's discovery: {multi.get('discovery')!r}")
+    if multi["rejoins"] != {"2": 61} or multi["rejected_samples"] != 0 or not multi["full_coverage"]:
+        fail(f"rejoins {multi['rejoins']}, rejected {multi['rejected_samples']}, coverage {multi['coverage_pct']} %")
+    check_clean(domain, shm)
+    rc, wall_log, _, _ = r.run(["--scenario", r.scenario("wall_8.pbtxt"), "--domain", str(domain), "--static-discovery",
+                                "on"], timeout=30)
+    if rc != 2 or "--static-discovery on: the plan holds a lockstep mission" not in wall_log:
+        fail(f"a wall-clock mission with --static-discovery on: exit {rc} (2 expected)\n{wall_log[-1500:]}")
+    check_clean(domain, shm)
+    print(f"ok: static endpoint discovery with a kill and a restart equals the in-process run "
+          f"({multi['steps_to_full_coverage']} steps); a wall-clock mission is refused with it")
+
+
 SKIPPED = 77  # ctest SKIP_RETURN_CODE
 
 
@@ -979,7 +1006,7 @@ def main():
                hostile_samples_are_rejected, stop_during_search,
                world_kill_and_resume, resume_refuses_bad_checkpoints,
                unscheduled_kill_is_taken_over, unscheduled_stop_is_declared_lost,
-               stopped_until_the_end_is_no_failure, agent_restart_rejoins,
+               stopped_until_the_end_is_no_failure, agent_restart_rejoins, static_discovery_equals_inproc,
                partition_heals, rejoin_by_hand, record_and_render, render_video))
 
 

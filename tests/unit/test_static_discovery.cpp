@@ -14,6 +14,7 @@
 #include <tinyxml2.h>
 
 #include "deploy/domain_hygiene.hpp"
+#include "deploy/host_plan.hpp"
 #include "idl/dds/dds_node.hpp"
 #include "idl/dds/dds_setup.hpp"
 #include "idl/dds/static_discovery.hpp"
@@ -183,6 +184,32 @@ TEST(StaticDiscovery, ParticipantsMatchByThePlanAlone) {
   agents.clear();
   world.reset();
   dds::set_network(dds::NetworkOptions{});
+}
+
+TEST(StaticDiscovery, LauncherTakesItPastTheUnicastRangeOnThisHost) {
+  StaticDiscoveryCase mission;
+  mission.robots = 119;  // participant ids 0..119: all within the initial peers' range
+  EXPECT_FALSE(use_static_discovery("auto", mission));
+  EXPECT_TRUE(use_static_discovery("on", mission));
+  mission.robots = 120;
+  EXPECT_TRUE(use_static_discovery("auto", mission));
+  EXPECT_FALSE(use_static_discovery("off", mission));
+  StaticDiscoveryCase lan = mission;  // placed by a manifest: chosen only on request
+  lan.discovery = DiscoveryProfile::kLan;
+  lan.manifest = true;
+  EXPECT_FALSE(use_static_discovery("auto", lan));
+  EXPECT_TRUE(use_static_discovery("on", lan));
+  // What the plan does not hold: bridges and observers, agents that wait for a mission,
+  // clients of a discovery server.
+  StaticDiscoveryCase wall = mission, awaiting = mission, server = mission;
+  wall.wall_clock = true;
+  awaiting.await_agents = true;
+  server.discovery = DiscoveryProfile::kDiscoveryServer;
+  for (const StaticDiscoveryCase& uncovered : {wall, awaiting, server}) {
+    EXPECT_FALSE(use_static_discovery("auto", uncovered));
+    EXPECT_THROW(use_static_discovery("on", uncovered), std::invalid_argument);
+  }
+  EXPECT_THROW(use_static_discovery("yes", mission), std::invalid_argument);
 }
 
 }  // namespace
