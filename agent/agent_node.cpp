@@ -55,12 +55,16 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
   }
   // Snapshot endpoints come when needed (every endpoint costs discovery traffic with each
   // peer): the writer at the first hand-over, the reader when this agent rejoins.
-  liveliness_thread_ = std::thread([this] { assert_liveliness_loop(); });
+  participant_.enable();  // with static discovery: announced once, with all of the above
 }
 
 AgentNode::~AgentNode() {
   liveliness_running_ = false;
   if (liveliness_thread_.joinable()) liveliness_thread_.join();
+}
+
+void AgentNode::start_liveliness() {
+  if (!liveliness_thread_.joinable()) liveliness_thread_ = std::thread([this] { assert_liveliness_loop(); });
 }
 
 void AgentNode::assert_liveliness_loop() {
@@ -320,23 +324,34 @@ void AgentNode::wait_for_peers_matched() {
   const auto deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
   auto matched = [&] {
-    return dds::matched_writers(sensing_reader_) >= 1 && dds::matched_writers(state_reader_) >= n && dds::matched_writers(coverage_reader_) >= n &&
-           dds::matched_readers(state_writer_) >= n && dds::matched_readers(coverage_writer_) >= n &&
-           dds::matched_writers(targets_reader_) >= n && dds::matched_readers(targets_writer_) >= n;
+    return dds::matched_writers(sensing_reader_) >= 1 && dds::matched_writers(state_reader_) >= n &&
+           dds::matched_writers(coverage_reader_) >= n && dds::matched_readers(state_writer_) >= n &&
+           dds::matched_readers(coverage_writer_) >= n && dds::matched_writers(targets_reader_) >= n &&
+           dds::matched_readers(targets_writer_) >= n;
   };
+  auto report = [&] {
+    const auto of_n = [&](int count, const char* what) {
+      return std::to_string(count) + "/" + std::to_string(n) + " " + what;
+    };
+    return of_n(dds::matched_writers(coverage_reader_), "coverage writers") + " matched; " +
+           of_n(dds::matched_readers(coverage_writer_), "coverage readers") + ", " +
+           of_n(dds::matched_writers(state_reader_), "robot_state writers") + ", " +
+           of_n(dds::matched_readers(state_writer_), "robot_state readers") + ", " +
+           of_n(dds::matched_writers(targets_reader_), "targets writers") + ", " +
+           of_n(dds::matched_readers(targets_writer_), "targets readers") + ", " +
+           std::to_string(dds::matched_writers(sensing_reader_)) + "/1 sensing writer";
+  };
+  // A long discovery (hundreds of processes on a few cores) says what it still lacks.
+  constexpr auto kProgressPeriod = std::chrono::seconds(60);
+  const auto started = Clock::now();
+  auto next_progress = started + kProgressPeriod;
   while (!matched() && !stop_requested_) {
-    if (Clock::now() > deadline) {
-      const auto of_n = [&](int count, const char* what) {
-        return std::to_string(count) + "/" + std::to_string(n) + " " + what;
-      };
-      throw std::runtime_error(
-          "discovery timed out: " + of_n(dds::matched_writers(coverage_reader_), "coverage writers") + " matched; " +
-          of_n(dds::matched_readers(coverage_writer_), "coverage readers") + ", " +
-          of_n(dds::matched_writers(state_reader_), "robot_state writers") + ", " +
-          of_n(dds::matched_readers(state_writer_), "robot_state readers") + ", " +
-          of_n(dds::matched_writers(targets_reader_), "targets writers") + ", " +
-          of_n(dds::matched_readers(targets_writer_), "targets readers") + ", " +
-          std::to_string(dds::matched_writers(sensing_reader_)) + "/1 sensing writer");
+    const auto now = Clock::now();
+    if (now > deadline) throw std::runtime_error("discovery timed out: " + report());
+    if (now > next_progress) {
+      spdlog::warn("agent {}: still discovering after {:.0f} s: {}", self_,
+                   std::chrono::duration<double>(now - started).count(), report());
+      next_progress += kProgressPeriod;
     }
     // Seven statuses, each behind a lock of Fast DDS: with 200 agents polling every 10 ms
     // they took a tenth of the CPU that discovery needed.
@@ -504,6 +519,7 @@ AgentNodeStats AgentNode::run_lockstep() {
     if (!back) back = ask_to_return();  // not scheduled: the world decides
     if (!back) throw std::runtime_error("the world did not take robot " + std::to_string(self_) + " back");
     spdlog::info("agent {}: rejoins at step {}", self_, *back);
+    start_liveliness();
     last = rejoin(*back);
   } else {
     wait_for_peers_matched();
@@ -553,6 +569,10 @@ AgentNodeStats AgentNode::run_lockstep() {
     }
 
     if (!core_.partitioned()) {
+      // The lease from step 0 on, when the world starts to count on it, and not while the
+      // processes discover each other: every assertion goes to every robot_state reader,
+      // the N - 1 peers' too (200 agents: 40 % of all datagrams then, docs/hosts.md).
+      start_liveliness();
       swarm_dds::RobotState own = dds::to_sample(core_.state());
       if (!state_writer_->write(&own)) spdlog::error("agent {}: robot_state write failed", self_);
       spdlog::debug("agent {}: wrote initial state", self_);

@@ -109,6 +109,8 @@ class AgentNode {
   template <class Missing>
   bool wait_peers(Missing missing, double timeout_s);
   void assert_liveliness_loop();
+  /// Starts assert_liveliness_loop on its own thread, once.
+  void start_liveliness();
   /// Exchange step `k`: writes the own delta (full counters when a missed peer is back),
   /// waits for every live peer's, and notes the peers it went on without.
   void exchange(Step k, const std::vector<RobotId>& live);

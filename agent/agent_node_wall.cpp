@@ -100,6 +100,7 @@ std::vector<RobotId> AgentNode::live_by_lease() const {
 }
 
 AgentNodeStats AgentNode::run_wall() {
+  start_liveliness();  // the peers' membership (peer_watch_): from the start
   sensing_link_.emplace(mission_.link, mission_.seed, self_);
   delta_link_.emplace(mission_.link, mission_.seed, self_ + static_cast<std::uint64_t>(mission_.robots.count));
   command_writer_ = participant_.writer(participant_.topic<swarm_dds::CommandPubSubType>(dds::kCommandTopic),

@@ -51,6 +51,7 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
   if (mission_.clock.wall()) {
     participant_.reader(participant_.topic<swarm_dds::EStopPubSubType>(dds::kEStopTopic), "estop_reader", &estop_inbox_);
   }
+  participant_.enable();  // with static discovery: announced once, with all of the above
 }
 
 void WorldNode::wait_for_agents() {

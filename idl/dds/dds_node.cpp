@@ -185,7 +185,19 @@ Participant::Participant(int domain_id, const std::string& name, int participant
     spdlog::debug("{}: participant lease {:.0f} s, announcements every {:.0f} s ({} participants)", name,
                   timing.lease_s, timing.announcement_s, participants);
   }
-  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, listener);
+  if (plan != nullptr) {
+    // Disabled until enable(): the factory's setting holds for the participants it makes
+    // next, so it is set back at once.
+    fdds::DomainParticipantFactoryQos factory_qos;
+    factory->get_qos(factory_qos);
+    factory_qos.entity_factory().autoenable_created_entities = false;
+    factory->set_qos(factory_qos);
+    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, listener);
+    factory_qos.entity_factory().autoenable_created_entities = true;
+    factory->set_qos(factory_qos);
+  } else {
+    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, listener);
+  }
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id));
   }
@@ -200,6 +212,11 @@ Participant::~Participant() {
   if (participant_ == nullptr) return;
   participant_->delete_contained_entities();
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+void Participant::enable() {
+  if (participant_->is_enabled()) return;
+  if (participant_->enable() != ReturnCode_t::RETCODE_OK) throw std::runtime_error(name_ + ": cannot enable its DDS participant");
 }
 
 fdds::Topic* Participant::make_topic(const std::string& name, fdds::TypeSupport type) {

@@ -344,6 +344,9 @@ class Participant {
   /// @param listener hears of the participant's discoveries (it must outlive this), or null.
   /// @param plan non-null: static endpoint discovery (idl/dds/static_discovery.hpp) with
   ///        this plan, which must hold `name`; each writer() and reader() then must be in it.
+  ///        The participant then starts disabled: it neither announces itself nor hears
+  ///        others until enable(), so that its first announcement holds the endpoints
+  ///        made meanwhile (one announcement to every peer instead of one per endpoint).
   /// @throws std::runtime_error if the participant cannot be created, its id's ports pass
   ///         65535 on this domain, or `plan` does not hold `name`.
   Participant(int domain_id, const std::string& name, int participant_id = -1, int participants = 0,
@@ -351,6 +354,12 @@ class Participant {
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
+
+  /// Starts discovery and every endpoint made so far (a participant with a plan starts
+  /// disabled); nothing to do if it is enabled already. Endpoints made after it are
+  /// enabled at once.
+  /// @throws std::runtime_error if Fast DDS cannot enable it.
+  void enable();
 
   /// The topic `name` of type PubSubType (registered on first use).
   /// @throws std::runtime_error on failure.

@@ -134,6 +134,7 @@ TEST(StaticDiscovery, ParticipantsMatchByThePlanAlone) {
   }
   EXPECT_THROW(world->writer(world->topic<TickPubSubType>(dds::kTickTopic), "agent_writer"), std::runtime_error);
   EXPECT_THROW(dds::Participant(kTestDomain, "swarm_agent_9", 10, 3, nullptr, &plan), std::runtime_error);
+  world->enable();  // with a plan a participant starts disabled: nothing would match
 
   struct Agent {
     std::unique_ptr<dds::Participant> participant;
@@ -149,6 +150,7 @@ TEST(StaticDiscovery, ParticipantsMatchByThePlanAlone) {
     Agent a{nullptr, p->reader(coverage, "agent_reader", nullptr), p->writer(coverage, "agent_writer"),
             p->writer(p->topic<RobotStatePubSubType>(dds::kRobotStateTopic), "agent_alive_writer")};
     a.sensing_reader = p->reader(p->topic<SensingPubSubType>(dds::sensing_topic(i)), "world_reader", nullptr);
+    p->enable();
     a.participant = std::move(p);
     agents.push_back(std::move(a));
   }
