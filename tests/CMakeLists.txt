@@ -48,7 +48,7 @@ foreach(name five_agents_full_coverage same_seed_same_summary multiprocess_equal
         trapping_8_agents kill_during_trapping obstacles_6_agents kill_during_search hostile_samples_are_rejected
         stop_during_search world_kill_and_resume resume_refuses_bad_checkpoints
         unscheduled_kill_is_taken_over unscheduled_stop_is_declared_lost
-        stopped_until_the_end_is_no_failure agent_restart_rejoins static_discovery_equals_inproc rejoin_by_hand
+        stopped_until_the_end_is_no_failure agent_restart_rejoins static_discovery_equals_inproc process_stats_of_a_failed_run rejoin_by_hand
         record_and_render)
   add_test(NAME process.${name}
            COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>

@@ -89,29 +89,36 @@ void linger(const swarm::ViewServer& view, double seconds) {
   }
 }
 
+/// What gather_process_stats made of the children's files.
+struct GatheredStats {
+  bool written = false;
+  /// Files that are not valid JSON (a process stopped while it wrote them), left out.
+  std::vector<std::string> unreadable;
+};
+
 /// Gathers the children's --stats-json files of `dir` into one JSON file at `out`:
-/// {"processes": [...]}, sorted by process name. @returns false (and logs) on failure.
-bool gather_process_stats(const std::string& dir, const std::string& out_path) {
+/// {"processes": [...], "unreadable": [file names]}, sorted by process name.
+GatheredStats gather_process_stats(const std::string& dir, const std::string& out_path) {
+  GatheredStats gathered;
   std::vector<nlohmann::json> processes;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     std::ifstream in(entry.path());
     try {
       processes.push_back(nlohmann::json::parse(in));
     } catch (const nlohmann::json::exception& e) {
-      spdlog::error("--process-stats: {} is not valid JSON: {}", entry.path().string(), e.what());
-      return false;
+      spdlog::warn("--process-stats: {} is not valid JSON, left out: {}", entry.path().filename().string(), e.what());
+      gathered.unreadable.push_back(entry.path().filename().string());
     }
   }
   std::sort(processes.begin(), processes.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
     return a.value("process", "") < b.value("process", "");
   });
+  std::sort(gathered.unreadable.begin(), gathered.unreadable.end());
   std::ofstream out(out_path);
-  out << nlohmann::json{{"processes", processes}}.dump(1) << '\n';
-  if (!out) {
-    spdlog::error("cannot write the process statistics to {}", out_path);
-    return false;
-  }
-  return true;
+  out << nlohmann::json{{"processes", processes}, {"unreadable", gathered.unreadable}}.dump(1) << '\n';
+  gathered.written = static_cast<bool>(out);
+  if (!gathered.written) spdlog::error("cannot write the process statistics to {}", out_path);
+  return gathered;
 }
 
 
@@ -444,7 +451,18 @@ int main(int argc, char** argv) {
         plan.stats_dir = stats_dir->dir();
       }
       const auto result = swarm::launch_local(plan, progress, g_interrupted);
-      if (stats_dir && !gather_process_stats(stats_dir->dir(), process_stats)) return swarm::kExitError;
+      // Gathered after a failed run too (what each process had counted), without hiding
+      // the failure; after a run that went well, a missing count is an error.
+      if (stats_dir) {
+        const GatheredStats gathered = gather_process_stats(stats_dir->dir(), process_stats);
+        if (result.failure.empty() && (!gathered.written || !gathered.unreadable.empty())) {
+          if (!gathered.unreadable.empty()) {
+            spdlog::error("--process-stats: {} of the processes' statistics could not be read",
+                          gathered.unreadable.size());
+          }
+          return swarm::kExitError;
+        }
+      }
       bar.finish();
       if (!result.failure.empty()) {
         spdlog::error("run failed: {}", result.failure);

@@ -702,6 +702,38 @@ def static_discovery_equals_inproc(r):
           f"({multi['steps_to_full_coverage']} steps); a wall-clock mission is refused with it")
 
 
+def process_stats_of_a_failed_run(r):
+    """--process-stats gathers every process's counts: from a run that went well, one
+    entry per process (the world and 5 agents); from a run that failed (the world gives
+    up discovery after 50 ms), what could be read, without hiding the failure behind
+    the statistics' own exit code."""
+    domain = 67
+    shm = shm_files()
+    with tempfile.TemporaryDirectory() as tmp:
+        stats = os.path.join(tmp, "stats.json")
+        base = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--process-stats", stats]
+        rc, log, summary, _ = r.run(base, timeout=120, watch_domain=domain)
+        if rc != 0 or summary is None:
+            fail(f"the run with --process-stats failed: exit {rc}\n{log[-1500:]}")
+        with open(stats) as f:
+            gathered = json.load(f)
+        names = sorted(p["process"] for p in gathered["processes"])
+        if names != ["agent 0", "agent 1", "agent 2", "agent 3", "agent 4", "world"] or gathered["unreadable"]:
+            fail(f"statistics of {names}, unreadable {gathered['unreadable']}")
+        check_clean(domain, shm)
+        os.remove(stats)
+        rc, log, _, _ = r.run(base + ["--discovery-timeout", "0.05"], timeout=120, watch_domain=domain)
+        if rc != 4 or "run failed" not in log:
+            fail(f"a run whose world gave up discovery: exit {rc} (4 expected)\n{log[-1500:]}")
+        with open(stats) as f:
+            gathered = json.load(f)
+        if "processes" not in gathered or "unreadable" not in gathered:
+            fail(f"the statistics of the failed run: {gathered}")
+    check_clean(domain, shm)
+    print(f"ok: statistics of 6 processes; a failed run ends with exit 4 and its statistics "
+          f"({len(gathered['processes'])} processes readable)")
+
+
 SKIPPED = 77  # ctest SKIP_RETURN_CODE
 
 
@@ -1007,6 +1039,7 @@ def main():
                world_kill_and_resume, resume_refuses_bad_checkpoints,
                unscheduled_kill_is_taken_over, unscheduled_stop_is_declared_lost,
                stopped_until_the_end_is_no_failure, agent_restart_rejoins, static_discovery_equals_inproc,
+               process_stats_of_a_failed_run,
                partition_heals, rejoin_by_hand, record_and_render, render_video))
 
 
