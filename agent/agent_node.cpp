@@ -29,7 +29,7 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
       estop_inbox_(waker_),
       endpoint_plan_(dds::endpoint_plan_for(mission.robots.count, mission.clock.wall())),
       participant_(mission.lockstep.domain_id, "swarm_agent_" + std::to_string(id), dds::agent_participant_id(id),
-                   mission_participants(mission.robots.count), nullptr,
+                   mission_participants(mission.robots.count), &roster_,
                    endpoint_plan_.empty() ? nullptr : &endpoint_plan_),
       // On the wall clock the robot's sensing may come from its bridge instead of the world.
       sensing_binding_(mission.clock.wall() ? dds::WriterBinding::Speaker::kWorldOrBridge
@@ -349,8 +349,18 @@ void AgentNode::wait_for_peers_matched() {
     const auto now = Clock::now();
     if (now > deadline) throw std::runtime_error("discovery timed out: " + report());
     if (now > next_progress) {
-      spdlog::warn("agent {}: still discovering after {:.0f} s: {}", self_,
-                   std::chrono::duration<double>(now - started).count(), report());
+      std::vector<std::string> peers{"swarm_world"};
+      for (int i = 0; i < n; ++i) {
+        if (i != static_cast<int>(self_)) peers.push_back("swarm_agent_" + std::to_string(i));
+      }
+      const auto unknown = roster_.unknown_of(peers);
+      std::string unknown_text;
+      for (std::size_t i = 0; i < unknown.size() && i < 8; ++i) unknown_text += " " + unknown[i];
+      if (unknown.size() > 8) unknown_text += " ...";
+      spdlog::warn("agent {}: still discovering after {:.0f} s: {}; {} of {} participants known{}{}, {} dropped by "
+                   "lease so far",
+                   self_, std::chrono::duration<double>(now - started).count(), report(), peers.size() - unknown.size(),
+                   peers.size(), unknown.empty() ? "" : ", not:", unknown_text, roster_.dropped_by_lease());
       next_progress += kProgressPeriod;
     }
     // Seven statuses, each behind a lock of Fast DDS: with 200 agents polling every 10 ms

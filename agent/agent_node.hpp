@@ -170,6 +170,8 @@ class AgentNode {
   /// Static endpoint discovery's plan (empty without --static-discovery): before
   /// participant_, which is made with it.
   dds::EndpointPlan endpoint_plan_;
+  /// Before participant_: it hears of that participant's discoveries until it is gone.
+  dds::ParticipantRoster roster_;
   dds::Participant participant_;
   eprosima::fastdds::dds::DataReader* sensing_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* state_reader_ = nullptr;

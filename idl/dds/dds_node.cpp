@@ -214,6 +214,46 @@ Participant::~Participant() {
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
+void ParticipantRoster::on_participant_discovery(fdds::DomainParticipant* participant,
+                                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+  const std::string name = info.info.m_participantName.to_string();
+  std::lock_guard<std::mutex> lock(mutex_);
+  switch (info.status) {
+    case Status::DISCOVERED_PARTICIPANT:
+      known_.insert(name);
+      break;
+    case Status::DROPPED_PARTICIPANT:
+      ++dropped_;
+      spdlog::warn("{}: lost participant {}: its lease expired", participant->get_qos().name().to_string(), name);
+      [[fallthrough]];
+    case Status::REMOVED_PARTICIPANT:
+      if (auto it = known_.find(name); it != known_.end()) known_.erase(it);
+      break;
+    default:
+      break;
+  }
+}
+
+std::size_t ParticipantRoster::known() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return known_.size();
+}
+
+std::vector<std::string> ParticipantRoster::unknown_of(const std::vector<std::string>& names) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::string> unknown;
+  for (const auto& name : names) {
+    if (known_.count(name) == 0) unknown.push_back(name);
+  }
+  return unknown;
+}
+
+std::size_t ParticipantRoster::dropped_by_lease() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return dropped_;
+}
+
 void Participant::enable() {
   if (participant_->is_enabled()) return;
   if (participant_->enable() != ReturnCode_t::RETCODE_OK) throw std::runtime_error(name_ + ": cannot enable its DDS participant");

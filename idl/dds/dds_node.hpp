@@ -164,6 +164,26 @@ struct Announcement {
   eprosima::fastrtps::rtps::InstanceHandle_t writer;
 };
 
+/// A participant's listener that keeps the names of the remote participants it knows now,
+/// and counts those it lost because their lease expired (DROPPED in Fast DDS): so that a
+/// long discovery can say whom it still lacks. Thread-safe.
+class ParticipantRoster : public eprosima::fastdds::dds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+  /// How many remote participants are known now.
+  std::size_t known() const;
+  /// Which of `names` are not known now.
+  std::vector<std::string> unknown_of(const std::vector<std::string>& names) const;
+  /// Remote participants dropped because their lease expired, so far.
+  std::size_t dropped_by_lease() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::multiset<std::string> known_;  // a restarted process is known twice until the old one's lease ends
+  std::size_t dropped_ = 0;
+};
+
 /// A robot_state reader's listener for observers: which writer is which robot (from its
 /// samples) and when each writer's liveliness lease expired (steady clock). It only
 /// copies data out; ids are checked against `robots`.

@@ -4,7 +4,9 @@
 
 #include <chrono>
 #include <memory>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "common/participant_ids.hpp"
 #include "deploy/domain_hygiene.hpp"
@@ -52,6 +54,31 @@ TEST(Discovery, ParticipantsPastId119FindEachOtherOnLoopback) {
   // Each reader matches its own participant's writer and the other's.
   EXPECT_EQ(dds::matched_writers(a->reader), 2);
   EXPECT_EQ(dds::matched_writers(b->reader), 2);
+}
+
+/// The roster knows a remote participant by name while it is there, and forgets it when
+/// it leaves (removed, not dropped by its lease).
+TEST(Discovery, RosterKnowsWhoIsThere) {
+  const DomainLock lock(kTestDomain);
+  dds::load_profiles(std::string(SWARM_SOURCE_DIR) + "/deploy/qos/swarm_profiles.xml");
+  dds::set_network(dds::NetworkOptions{});
+  dds::ParticipantRoster roster;
+  dds::Participant listening(kTestDomain, "roster_a", 1, 3, &roster);
+  auto other = std::make_unique<dds::Participant>(kTestDomain, "roster_b", 2, 3);
+  auto wait_for = [&](std::size_t known) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (std::chrono::steady_clock::now() < deadline && roster.known() != known) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  };
+  wait_for(1);
+  EXPECT_EQ(roster.known(), 1u);
+  EXPECT_EQ(roster.unknown_of({"roster_b", "roster_c"}), std::vector<std::string>{"roster_c"});
+  other.reset();
+  wait_for(0);
+  EXPECT_EQ(roster.known(), 0u);
+  EXPECT_EQ(roster.unknown_of({"roster_b"}), std::vector<std::string>{"roster_b"});
+  EXPECT_EQ(roster.dropped_by_lease(), 0u);
 }
 
 }  // namespace

@@ -8,7 +8,6 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -17,25 +16,6 @@
 #include "common/exit_codes.hpp"
 #include "idl/dds/dds_node.hpp"
 #include "idl/dds/dds_setup.hpp"
-
-namespace {
-
-/// Counts the participants known now.
-class KnownParticipants : public eprosima::fastdds::dds::DomainParticipantListener {
- public:
-  void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
-    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
-    if (info.status == Status::DISCOVERED_PARTICIPANT) ++known_;
-    if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) --known_;
-  }
-  int known() const { return known_.load(); }
-
- private:
-  std::atomic<int> known_{0};
-};
-
-}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"One of N bare participants: prints the seconds until it knew the N - 1 others"};
@@ -60,13 +40,13 @@ int main(int argc, char** argv) {
   }
   try {
     dds_setup.apply();
-    KnownParticipants listener;
+    swarm::dds::ParticipantRoster listener;
     const auto start = std::chrono::steady_clock::now();
     swarm::dds::Participant participant(domain, "probe_" + std::to_string(id), id, participants, &listener);
     bool printed = false;
     for (;;) {
       const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (!printed && listener.known() >= participants - 1) {
+      if (!printed && static_cast<int>(listener.known()) >= participants - 1) {
         std::printf("{\"id\": %d, \"all_known_s\": %.3f}\n", id, t);
         std::fflush(stdout);
         printed = true;
@@ -74,7 +54,7 @@ int main(int argc, char** argv) {
       if (t >= stay_s) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
-    if (!printed) std::printf("{\"id\": %d, \"all_known_s\": null, \"known\": %d}\n", id, listener.known());
+    if (!printed) std::printf("{\"id\": %d, \"all_known_s\": null, \"known\": %zu}\n", id, listener.known());
     std::fflush(stdout);
     swarm::dds::exit_without_teardown(swarm::kExitOk);
   } catch (const std::exception& e) {
