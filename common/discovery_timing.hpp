@@ -29,12 +29,20 @@ inline int mission_participants(int robots, bool bridges = false) { return 1 + r
 /// Participants up to which the profiles' own timing (DiscoveryTiming{}) is kept.
 inline constexpr int kMaxParticipantsForShortLease = 40;
 
+/// Participants past which the lease grows ten times faster: past 120 participants
+/// (static endpoint discovery's range in swarm_launch) the start-up of 200 agents on 2
+/// cores dropped most announcements for minutes, and a 60 s lease still expired about
+/// 19 000 times among them (one run, 2026-12-24, docs/hosts.md); after such drops some
+/// endpoint pairs were never matched again.
+inline constexpr int kMaxParticipantsForModerateLease = 120;
+
 /// The timing for a mission of `participants` processes on one domain: the profiles' 3 s
 /// and 1 s up to kMaxParticipantsForShortLease, then a lease of 0.3 s per participant
-/// (30 s at 100) with announcements a third of it, at most every 5 s.
+/// (30 s at 100) up to kMaxParticipantsForModerateLease, and 3 s per participant past it
+/// (603 s at 201), with announcements a third of the lease, at most every 5 s.
 inline DiscoveryTiming discovery_timing_for(int participants) {
   if (participants <= kMaxParticipantsForShortLease) return {};
-  const double lease = 0.3 * participants;
+  const double lease = (participants <= kMaxParticipantsForModerateLease ? 0.3 : 3.0) * participants;
   return {lease, std::min(5.0, lease / 3.0)};
 }
 

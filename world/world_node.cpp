@@ -32,7 +32,7 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
       liveliness_watch_(mission.robots.count, &waker_),
       endpoint_plan_(dds::endpoint_plan_for(mission.robots.count, mission.clock.wall())),
       participant_(mission.lockstep.domain_id, "swarm_world", dds::world_participant_id(),
-                   mission_participants(mission.robots.count), nullptr,
+                   mission_participants(mission.robots.count), &roster_,
                    endpoint_plan_.empty() ? nullptr : &endpoint_plan_),
       noise_rng_(make_stream(mission.seed, kWorldStream ^ 0x4E4F495345ULL)) {
   for (int i = 0; i < mission_.robots.count; ++i) {
@@ -78,9 +78,23 @@ bool WorldNode::agents_matched_within_timeout() {
     }
     return true;
   };
+  // A long discovery (hundreds of processes on a few cores) says what it still lacks.
+  constexpr auto kProgressPeriod = std::chrono::seconds(60);
+  const auto started = Clock::now();
+  auto next_progress = started + kProgressPeriod;
   while (!all_matched()) {
     if (stop_requested_) throw std::runtime_error("stopped while waiting for agents");
-    if (Clock::now() > deadline) return false;
+    const auto now = Clock::now();
+    if (now > deadline) return false;
+    if (now > next_progress) {
+      int sensing = 0;
+      for (RobotId i : live) sensing += dds::matched_readers(sensing_writers_[i]) > 0 ? 1 : 0;
+      spdlog::warn("world: still waiting for agents after {:.0f} s: {} of {} command writers and {} sensing readers "
+                   "matched; {} participants known, {} dropped by lease so far",
+                   std::chrono::duration<double>(now - started).count(), dds::matched_writers(command_reader_), n,
+                   sensing, roster_.known(), roster_.dropped_by_lease());
+      next_progress += kProgressPeriod;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   spdlog::debug("world: all {} agents matched", n);

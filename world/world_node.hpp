@@ -145,6 +145,8 @@ class WorldNode {
   /// Static endpoint discovery's plan (empty without --static-discovery): before
   /// participant_, which is made with it.
   dds::EndpointPlan endpoint_plan_;
+  /// Before participant_: it hears of that participant's discoveries until it is gone.
+  dds::ParticipantRoster roster_;
   dds::Participant participant_;
   std::vector<eprosima::fastdds::dds::DataWriter*> sensing_writers_;
   eprosima::fastdds::dds::DataWriter* tick_writer_ = nullptr;

@@ -225,7 +225,7 @@ void ParticipantRoster::on_participant_discovery(fdds::DomainParticipant* partic
       break;
     case Status::DROPPED_PARTICIPANT:
       ++dropped_;
-      spdlog::warn("{}: lost participant {}: its lease expired", participant->get_qos().name().to_string(), name);
+      spdlog::info("{}: lost participant {}: its lease expired", participant->get_qos().name().to_string(), name);
       [[fallthrough]];
     case Status::REMOVED_PARTICIPANT:
       if (auto it = known_.find(name); it != known_.end()) known_.erase(it);

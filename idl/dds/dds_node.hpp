@@ -165,8 +165,8 @@ struct Announcement {
 };
 
 /// A participant's listener that keeps the names of the remote participants it knows now,
-/// and counts those it lost because their lease expired (DROPPED in Fast DDS): so that a
-/// long discovery can say whom it still lacks. Thread-safe.
+/// and counts those it lost because their lease expired (DROPPED in Fast DDS; each logged
+/// at info level), so that a long discovery can say whom it still lacks. Thread-safe.
 class ParticipantRoster : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* participant,

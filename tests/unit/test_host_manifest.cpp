@@ -195,6 +195,10 @@ TEST(DiscoveryTiming, LeaseGrowsWithTheMissionPast40Participants) {
   const DiscoveryTiming fifty = discovery_timing_for(50);
   EXPECT_DOUBLE_EQ(fifty.lease_s, 15.0);
   EXPECT_DOUBLE_EQ(fifty.announcement_s, 5.0);
+  EXPECT_DOUBLE_EQ(discovery_timing_for(120).lease_s, 36.0);
+  const DiscoveryTiming past_range = discovery_timing_for(201);  // 200 agents and the world
+  EXPECT_DOUBLE_EQ(past_range.lease_s, 603.0);
+  EXPECT_DOUBLE_EQ(past_range.announcement_s, 5.0);
   // Never shorter than the profiles' own.
   for (int n = 1; n <= 1000; ++n) {
     EXPECT_GE(discovery_timing_for(n).lease_s, 3.0);
