@@ -152,6 +152,10 @@ void use_static_discovery(fdds::DomainParticipantQos& qos, const EndpointPlan& p
 Participant::Participant(int domain_id, const std::string& name, int participant_id, int participants,
                          fdds::DomainParticipantListener* listener, const EndpointPlan* plan)
     : name_(name) {
+  // The listener hears of discoveries only (Fast DDS calls on_participant_discovery
+  // whatever the mask). With any entity status in the mask, statuses of the readers
+  // would reach it too, and its on_data_on_readers would swallow their data_available.
+  const fdds::StatusMask kListenerMask = fdds::StatusMask::none();
   if (plan != nullptr) {
     for (const auto& e : plan->endpoints()) {
       if (e.participant == name) planned_[{e.topic, e.writer}] = {e.user_id, e.profile};
@@ -192,11 +196,11 @@ Participant::Participant(int domain_id, const std::string& name, int participant
     factory->get_qos(factory_qos);
     factory_qos.entity_factory().autoenable_created_entities = false;
     factory->set_qos(factory_qos);
-    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, listener);
+    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, listener, kListenerMask);
     factory_qos.entity_factory().autoenable_created_entities = true;
     factory->set_qos(factory_qos);
   } else {
-    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, listener);
+    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, listener, kListenerMask);
   }
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id));
