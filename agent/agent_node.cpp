@@ -53,6 +53,10 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
   if (mission.clock.wall()) {
     participant_.reader(participant_.topic<swarm_dds::EStopPubSubType>(dds::kEStopTopic), "estop_reader", &estop_inbox_);
   }
+  // Made now, not once the peers are matched: an endpoint made after the participant's
+  // first announcement goes out in a later one, and at 200 agents the world matched
+  // 198 of such late command writers in 15 min (docs/hosts.md). Readiness is a sample.
+  command_writer_ = participant_.writer(participant_.topic<CommandPubSubType>(dds::kCommandTopic), "agent_writer");
   // Snapshot endpoints come when needed (every endpoint costs discovery traffic with each
   // peer): the writer at the first hand-over, the reader when this agent rejoins.
   participant_.enable();  // with static discovery: announced once, with all of the above
@@ -316,10 +320,10 @@ bool AgentNode::wait_peers(Missing missing, double timeout_s) {
 }
 
 void AgentNode::wait_for_peers_matched() {
-  // The world's sensing writer and every robot's state and coverage endpoints (ours
-  // included) must be matched before
-  // the command writer exists: the world starts only when it sees all command writers,
-  // so no agent then waits for a peer it has not discovered.
+  // The world's sensing writer and command reader and every robot's state, coverage and
+  // targets endpoints (ours included) must be matched before this agent says it is ready:
+  // the world starts step 0 only when every agent said so, so no agent then waits for a
+  // peer it has not discovered.
   const int n = mission_.robots.count;
   const auto deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
@@ -327,7 +331,7 @@ void AgentNode::wait_for_peers_matched() {
     return dds::matched_writers(sensing_reader_) >= 1 && dds::matched_writers(state_reader_) >= n &&
            dds::matched_writers(coverage_reader_) >= n && dds::matched_readers(state_writer_) >= n &&
            dds::matched_readers(coverage_writer_) >= n && dds::matched_writers(targets_reader_) >= n &&
-           dds::matched_readers(targets_writer_) >= n;
+           dds::matched_readers(targets_writer_) >= n && dds::matched_readers(command_writer_) >= 1;
   };
   auto report = [&] {
     const auto of_n = [&](int count, const char* what) {
@@ -339,7 +343,8 @@ void AgentNode::wait_for_peers_matched() {
            of_n(dds::matched_readers(state_writer_), "robot_state readers") + ", " +
            of_n(dds::matched_writers(targets_reader_), "targets writers") + ", " +
            of_n(dds::matched_readers(targets_writer_), "targets readers") + ", " +
-           std::to_string(dds::matched_writers(sensing_reader_)) + "/1 sensing writer";
+           std::to_string(dds::matched_writers(sensing_reader_)) + "/1 sensing writer, " +
+           std::to_string(dds::matched_readers(command_writer_)) + "/1 command reader";
   };
   // A long discovery (hundreds of processes on a few cores) says what it still lacks.
   constexpr auto kProgressPeriod = std::chrono::seconds(60);
@@ -367,8 +372,11 @@ void AgentNode::wait_for_peers_matched() {
     // they took a tenth of the CPU that discovery needed.
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  command_writer_ = participant_.writer(participant_.topic<swarm_dds::CommandPubSubType>(dds::kCommandTopic),
-                                        "agent_writer");
+  if (stop_requested_) return;
+  // Reliable and matched: the world gets it.
+  swarm_dds::Command ready = dds::ready_announcement(self_);
+  if (!command_writer_->write(&ready)) throw std::runtime_error("the ready announcement could not be written");
+  spdlog::debug("agent {}: matched all peers, told the world", self_);
 }
 
 void AgentNode::exchange(Step k, const std::vector<RobotId>& live) {
@@ -501,10 +509,6 @@ Step AgentNode::rejoin(Step back) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   stats_.last_step = after;
-  if (command_writer_ == nullptr) {
-    command_writer_ = participant_.writer(participant_.topic<swarm_dds::CommandPubSubType>(dds::kCommandTopic),
-                                          "agent_writer");
-  }
   // The world waits for this before it takes the robot back at step `back`.
   swarm_dds::RobotState ready = dds::to_sample(PeerState{self_, back, Pose2{}, AgentMode::kSearching});
   if (!state_writer_->write(&ready)) spdlog::error("agent {}: robot_state write failed", self_);

@@ -102,7 +102,9 @@ class AgentNode {
   std::uint64_t rejected_so_far() const;
   /// Counts and logs a rejected sample.
   void reject(const char* topic, const std::string& why);
-  /// Blocks until every peer endpoint is matched, then creates the command writer.
+  /// Blocks until every peer endpoint and the world's command reader are matched, then
+  /// tells the world this agent is ready (dds::ready_announcement).
+  /// @throws std::runtime_error on the discovery timeout or a failed write.
   void wait_for_peers_matched();
   /// Waits until `missing()` (the number of live peers whose samples have not come yet)
   /// is 0, draining peer samples, at most `timeout_s`. @returns false on timeout.
@@ -123,7 +125,7 @@ class AgentNode {
   /// @returns the step it is back from, or none if the world did not answer in time.
   std::optional<Step> ask_to_return();
   /// A robot back at step `back` (restarted, or stopped and gone on): waits for its
-  /// snapshot, restores it, creates the command writer if needed and announces that it
+  /// snapshot, restores it, and announces that it
   /// is ready (robot_state of the step it is back from).
   /// @returns the step of the snapshot (the last one before it is back)
   /// @throws std::runtime_error if no valid snapshot came within world_timeout_s.

@@ -103,8 +103,6 @@ AgentNodeStats AgentNode::run_wall() {
   start_liveliness();  // the peers' membership (peer_watch_): from the start
   sensing_link_.emplace(mission_.link, mission_.seed, self_);
   delta_link_.emplace(mission_.link, mission_.seed, self_ + static_cast<std::uint64_t>(mission_.robots.count));
-  command_writer_ = participant_.writer(participant_.topic<swarm_dds::CommandPubSubType>(dds::kCommandTopic),
-                                        "agent_writer");
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(mission_.clock.period_s()));
   const auto stale_after =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(mission_.clock.stale_after_s));

@@ -44,6 +44,7 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
     if (f.kind == FailureSpec::Kind::kStop) dead_notices_.emplace_back(f.robot, f.step + f.stop_steps);
   }
   no_show_.assign(static_cast<std::size_t>(mission_.robots.count), false);
+  ready_.assign(static_cast<std::size_t>(mission_.robots.count), false);
   command_reader_ = participant_.reader(participant_.topic<swarm_dds::CommandPubSubType>(dds::kCommandTopic),
                                         "agent_reader", &commands_inbox_);
   state_reader_ = participant_.reader(participant_.topic<swarm_dds::RobotStatePubSubType>(dds::kRobotStateTopic),
@@ -56,13 +57,45 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
 
 void WorldNode::wait_for_agents() {
   if (!agents_matched_within_timeout()) {
-    const auto live = sim_.live_robots();
-    int sensing = 0;
-    for (RobotId i : live) sensing += dds::matched_readers(sensing_writers_[i]) > 0 ? 1 : 0;
-    throw std::runtime_error(fmt::format("discovery timed out after {:g} s: {} of {} command writers and {} sensing "
-                                         "readers matched",
-                                         options_.discovery_timeout_s, dds::matched_writers(command_reader_),
-                                         live.size(), sensing));
+    throw std::runtime_error(fmt::format("discovery timed out after {:g} s: {}", options_.discovery_timeout_s,
+                                         agents_report(sim_.live_robots(), ready_needed())));
+  }
+}
+
+bool WorldNode::ready_needed() const { return !mission_.clock.wall() && options_.resume_path.empty(); }
+
+std::string WorldNode::agents_report(const std::vector<RobotId>& live, bool ready_needed) const {
+  int sensing = 0;
+  int ready = 0;
+  for (RobotId i : live) {
+    sensing += dds::matched_readers(sensing_writers_[i]) > 0 ? 1 : 0;
+    ready += ready_[i] ? 1 : 0;
+  }
+  std::string text = fmt::format("{} of {} command writers and {} sensing readers matched",
+                                 dds::matched_writers(command_reader_), live.size(), sensing);
+  if (ready_needed) text += fmt::format(", {} agents ready", ready);
+  return text;
+}
+
+void WorldNode::take_ready_announcements() {
+  for (const auto& writer : commands_inbox_.drain_gone()) command_binding_.release(writer);
+  for (const auto& received : commands_inbox_.drain()) {
+    const auto& sample = received.sample;
+    const int id = sample.robot_id();
+    std::string why;
+    if (!sample.ready()) {
+      why = fmt::format("a command of robot {} for step {} before step 0", id, sample.step());
+    } else if (id >= mission_.robots.count) {
+      why = fmt::format("a ready announcement of unknown robot {}", id);
+    } else {
+      why = command_binding_.claim(received.writer, id);
+    }
+    if (!why.empty()) {
+      ++rejected_samples_;
+      spdlog::warn("world: rejected a command sample: {}", why);
+      continue;
+    }
+    ready_[id] = true;
   }
 }
 
@@ -71,10 +104,14 @@ bool WorldNode::agents_matched_within_timeout() {
   // Every live robot's agent (all of them at the start; a resumed world may have dead ones).
   const auto live = sim_.live_robots();
   const int n = static_cast<int>(live.size());
+  // A resumed world's agents said so long ago (the history may have lost it); on the wall
+  // clock agents do not wait for their peers.
+  const bool need_ready = ready_needed();
   auto all_matched = [&] {
+    if (need_ready) take_ready_announcements();
     if (dds::matched_writers(command_reader_) < n) return false;
     for (RobotId i : live) {
-      if (dds::matched_readers(sensing_writers_[i]) < 1) return false;
+      if (dds::matched_readers(sensing_writers_[i]) < 1 || (need_ready && !ready_[i])) return false;
     }
     return true;
   };
@@ -87,12 +124,10 @@ bool WorldNode::agents_matched_within_timeout() {
     const auto now = Clock::now();
     if (now > deadline) return false;
     if (now > next_progress) {
-      int sensing = 0;
-      for (RobotId i : live) sensing += dds::matched_readers(sensing_writers_[i]) > 0 ? 1 : 0;
-      spdlog::warn("world: still waiting for agents after {:.0f} s: {} of {} command writers and {} sensing readers "
-                   "matched; {} participants known, {} dropped by lease so far",
-                   std::chrono::duration<double>(now - started).count(), dds::matched_writers(command_reader_), n,
-                   sensing, roster_.known(), roster_.dropped_by_lease());
+      spdlog::warn("world: still waiting for agents after {:.0f} s: {}; {} participants known, {} dropped by lease "
+                   "so far",
+                   std::chrono::duration<double>(now - started).count(), agents_report(live, need_ready),
+                   roster_.known(), roster_.dropped_by_lease());
       next_progress += kProgressPeriod;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -155,6 +190,7 @@ std::optional<std::pair<Step, VelocityCommand>> WorldNode::checked_command(const
 void WorldNode::file_command(const dds::Received<swarm_dds::Command>& received, Step k,
                              const std::vector<bool>& expected, StepCommands& commands) {
   const auto& sample = received.sample;
+  if (sample.ready()) return;  // from before step 0 (a resumed world gets the history)
   const auto checked = checked_command(received);
   if (!checked) return;
   const auto& [step, command] = *checked;

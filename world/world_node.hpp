@@ -85,9 +85,20 @@ class WorldNode {
   void take_newest_commands(double now_s);
   /// The sensing of robot `i` with the scenario's noise (NoiseSpec).
   SensingFrame noisy_sensing(RobotId i);
-  /// Waits until every agent matched, at most discovery_timeout_s. @returns false on timeout.
+  /// Waits until every live robot's agent is matched (its command writer and sensing
+  /// reader) and, at a lockstep start (not resumed), has said it is ready
+  /// (dds::ready_announcement), at most discovery_timeout_s. @returns false on timeout.
   bool agents_matched_within_timeout();
+  /// agents_matched_within_timeout, or @throws std::runtime_error naming what is missing.
   void wait_for_agents();
+  /// What agents_matched_within_timeout has of what it waits for, for the logs.
+  std::string agents_report(const std::vector<RobotId>& live, bool ready_needed) const;
+  /// Whether the agents' ready announcements are waited for: at a lockstep start, not
+  /// on resuming (the agents said so long ago) nor on the wall clock (no agent waits).
+  bool ready_needed() const;
+  /// Before step 0: files the agents' ready announcements; any other command sample
+  /// then is counted and logged as rejected.
+  void take_ready_announcements();
   /// Replays options_.resume_path into the simulation and opens the journal to go on.
   /// @throws CheckpointError if the checkpoint is unreadable or of another mission.
   void resume();
@@ -173,6 +184,8 @@ class WorldNode {
   std::map<RobotId, Step> lost_since_;
   /// Restarted robots whose agent did not come back in time: not waited for.
   std::vector<bool> no_show_;
+  /// Robots whose agent said it is ready (before step 0 of a lockstep start).
+  std::vector<bool> ready_;
   /// Wall-clock mode: each robot's newest command and its step; the simulated link of the
   /// commands; the noise stream.
   std::vector<std::optional<std::pair<Step, VelocityCommand>>> newest_commands_;

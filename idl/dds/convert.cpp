@@ -174,9 +174,20 @@ swarm_dds::Command to_sample(RobotId robot, Step step, const VelocityCommand& co
   return c;
 }
 
+swarm_dds::Command ready_announcement(RobotId robot) {
+  swarm_dds::Command c;
+  c.robot_id(robot);
+  c.ready(true);
+  return c;
+}
+
 Checked<std::pair<Step, VelocityCommand>> from_sample(const swarm_dds::Command& c, const SampleLimits& limits) {
   Checked<std::pair<Step, VelocityCommand>> out;
   if (out.error = robot_id_error(c.robot_id(), limits); !out.error.empty()) return out;
+  if (c.ready()) {
+    out.error = "a ready announcement of robot " + std::to_string(c.robot_id()) + ", not a command";
+    return out;
+  }
   if (!finite(c.vx()) || !finite(c.vy())) {
     out.error = "non-finite velocity";
     return out;

@@ -48,7 +48,11 @@ Checked<std::pair<SensingFrame, std::vector<RobotId>>> from_sample(const swarm_d
                                                                     const SampleLimits& limits);
 
 swarm_dds::Command to_sample(RobotId robot, Step step, const VelocityCommand& command);
+/// @returns the step and command, or an error (also for a ready announcement: it commands nothing).
 Checked<std::pair<Step, VelocityCommand>> from_sample(const swarm_dds::Command& c, const SampleLimits& limits);
+/// A lockstep agent's word to the world, on the command topic before step 0, that it has
+/// matched every peer endpoint: the world starts step 0 once every agent said so.
+swarm_dds::Command ready_announcement(RobotId robot);
 
 swarm_dds::RobotState to_sample(const PeerState& state);
 Checked<PeerState> from_sample(const swarm_dds::RobotState& s, const SampleLimits& limits);

@@ -85,6 +85,16 @@ TEST(Samples, RejectsNonFiniteCommandsAndPoses) {
   EXPECT_TRUE(dds::from_sample(dds::to_sample(s), kLimits).value);
 }
 
+TEST(Samples, AReadyAnnouncementIsNoCommand) {
+  const swarm_dds::Command ready = dds::ready_announcement(3);
+  EXPECT_TRUE(ready.ready());
+  EXPECT_EQ(ready.robot_id(), 3);
+  const auto checked = dds::from_sample(ready, kLimits);
+  EXPECT_FALSE(checked.value);
+  EXPECT_NE(checked.error.find("ready announcement of robot 3"), std::string::npos) << checked.error;
+  EXPECT_FALSE(dds::to_sample(3, 0, VelocityCommand{}).ready());  // commands are not
+}
+
 TEST(Samples, RejectsOversizedOrBadSensing) {
   SensingFrame f;
   f.robot = 1;
