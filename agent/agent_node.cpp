@@ -28,7 +28,7 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
       peer_watch_(mission.robots.count, &waker_, true),
       estop_inbox_(waker_),
       endpoint_plan_(dds::endpoint_plan_for(mission.robots.count, mission.clock.wall())),
-      participant_(mission.lockstep.domain_id, "swarm_agent_" + std::to_string(id), dds::agent_participant_id(id),
+      participant_(mission.lockstep.domain_id, agent_participant_name(id), dds::agent_participant_id(id),
                    mission_participants(mission.robots.count), &roster_,
                    endpoint_plan_.empty() ? nullptr : &endpoint_plan_),
       // On the wall clock the robot's sensing may come from its bridge instead of the world.
@@ -346,6 +346,10 @@ void AgentNode::wait_for_peers_matched() {
            std::to_string(dds::matched_writers(sensing_reader_)) + "/1 sensing writer, " +
            std::to_string(dds::matched_readers(command_writer_)) + "/1 command reader";
   };
+  std::vector<std::string> peers{kWorldParticipantName};
+  for (int i = 0; i < n; ++i) {
+    if (i != static_cast<int>(self_)) peers.push_back(agent_participant_name(i));
+  }
   // A long discovery (hundreds of processes on a few cores) says what it still lacks.
   constexpr auto kProgressPeriod = std::chrono::seconds(60);
   const auto started = Clock::now();
@@ -353,11 +357,11 @@ void AgentNode::wait_for_peers_matched() {
   while (!matched() && !stop_requested_) {
     const auto now = Clock::now();
     if (now > deadline) throw std::runtime_error("discovery timed out: " + report());
+    if (const auto asked = participant_.mend_discovery(peers); !asked.empty()) {
+      spdlog::info("agent {}: discovery stalled: asked {} participants it lacks (first {}) to announce anew", self_,
+                   asked.size(), asked.front());
+    }
     if (now > next_progress) {
-      std::vector<std::string> peers{"swarm_world"};
-      for (int i = 0; i < n; ++i) {
-        if (i != static_cast<int>(self_)) peers.push_back("swarm_agent_" + std::to_string(i));
-      }
       const auto unknown = roster_.unknown_of(peers);
       std::string unknown_text;
       for (std::size_t i = 0; i < unknown.size() && i < 8; ++i) unknown_text += " " + unknown[i];
@@ -373,6 +377,7 @@ void AgentNode::wait_for_peers_matched() {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   if (stop_requested_) return;
+  participant_.discovery_complete();
   // Reliable and matched: the world gets it.
   swarm_dds::Command ready = dds::ready_announcement(self_);
   if (!command_writer_->write(&ready)) throw std::runtime_error("the ready announcement could not be written");

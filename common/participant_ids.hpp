@@ -20,6 +20,10 @@ inline constexpr int kMaxRobotsForLowBridgeIds = 59;
 /// The world 0, agent i i+1.
 inline int world_participant_id() { return 0; }
 inline int agent_participant_id(int robot_id) { return robot_id + 1; }
+/// Participant names: the peers know each other by them (discovery reports, static
+/// endpoint plans, repair requests).
+inline constexpr const char* kWorldParticipantName = "swarm_world";
+inline std::string agent_participant_name(int robot_id) { return "swarm_agent_" + std::to_string(robot_id); }
 /// Robot bridges (swarm_bridge_sim): 60 + i while the mission has at most 59 robots (the
 /// ids of the tests and examples), else after every agent: robots + 1 + i.
 inline constexpr int kFirstBridgeParticipantId = 60;

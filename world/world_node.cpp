@@ -31,7 +31,7 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
       estop_inbox_(waker_),
       liveliness_watch_(mission.robots.count, &waker_),
       endpoint_plan_(dds::endpoint_plan_for(mission.robots.count, mission.clock.wall())),
-      participant_(mission.lockstep.domain_id, "swarm_world", dds::world_participant_id(),
+      participant_(mission.lockstep.domain_id, kWorldParticipantName, dds::world_participant_id(),
                    mission_participants(mission.robots.count), &roster_,
                    endpoint_plan_.empty() ? nullptr : &endpoint_plan_),
       noise_rng_(make_stream(mission.seed, kWorldStream ^ 0x4E4F495345ULL)) {
@@ -115,6 +115,8 @@ bool WorldNode::agents_matched_within_timeout() {
     }
     return true;
   };
+  std::vector<std::string> agents;
+  for (RobotId i : live) agents.push_back(agent_participant_name(i));
   // A long discovery (hundreds of processes on a few cores) says what it still lacks.
   constexpr auto kProgressPeriod = std::chrono::seconds(60);
   const auto started = Clock::now();
@@ -123,6 +125,10 @@ bool WorldNode::agents_matched_within_timeout() {
     if (stop_requested_) throw std::runtime_error("stopped while waiting for agents");
     const auto now = Clock::now();
     if (now > deadline) return false;
+    if (const auto asked = participant_.mend_discovery(agents); !asked.empty()) {
+      spdlog::info("world: discovery stalled: asked {} agents it lacks (first {}) to announce anew", asked.size(),
+                   asked.front());
+    }
     if (now > next_progress) {
       spdlog::warn("world: still waiting for agents after {:.0f} s: {}; {} participants known, {} dropped by lease "
                    "so far",
@@ -132,6 +138,7 @@ bool WorldNode::agents_matched_within_timeout() {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  participant_.discovery_complete();
   spdlog::debug("world: all {} agents matched", n);
   return true;
 }

@@ -150,8 +150,8 @@ void use_static_discovery(fdds::DomainParticipantQos& qos, const EndpointPlan& p
 }  // namespace
 
 Participant::Participant(int domain_id, const std::string& name, int participant_id, int participants,
-                         fdds::DomainParticipantListener* listener, const EndpointPlan* plan)
-    : name_(name) {
+                         ParticipantRoster* roster, const EndpointPlan* plan)
+    : name_(name), roster_(roster) {
   // The listener hears of discoveries only (Fast DDS calls on_participant_discovery
   // whatever the mask). With any entity status in the mask, statuses of the readers
   // would reach it too, and its on_data_on_readers would swallow their data_available.
@@ -196,11 +196,11 @@ Participant::Participant(int domain_id, const std::string& name, int participant
     factory->get_qos(factory_qos);
     factory_qos.entity_factory().autoenable_created_entities = false;
     factory->set_qos(factory_qos);
-    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, listener, kListenerMask);
+    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, roster, kListenerMask);
     factory_qos.entity_factory().autoenable_created_entities = true;
     factory->set_qos(factory_qos);
   } else {
-    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, listener, kListenerMask);
+    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, roster, kListenerMask);
   }
   if (participant_ == nullptr) {
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id));
@@ -210,9 +210,17 @@ Participant::Participant(int domain_id, const std::string& name, int participant
   if (publisher_ == nullptr || subscriber_ == nullptr) {
     throw std::runtime_error("cannot create a DDS publisher or subscriber");
   }
+  if (roster_ != nullptr) {
+    roster_->listen_as(name_);
+    answering_ = std::thread([this] { answer_asks(); });
+  }
 }
 
 Participant::~Participant() {
+  if (answering_.joinable()) {
+    roster_->stop_waiting();
+    answering_.join();
+  }
   if (participant_ == nullptr) return;
   participant_->delete_contained_entities();
   DomainParticipantFactory::get_instance()->delete_participant(participant_);
@@ -226,6 +234,7 @@ void ParticipantRoster::on_participant_discovery(fdds::DomainParticipant* partic
   switch (info.status) {
     case Status::DISCOVERED_PARTICIPANT:
       known_.insert(name);
+      last_change_ = std::chrono::steady_clock::now();
       break;
     case Status::DROPPED_PARTICIPANT:
       ++dropped_;
@@ -233,10 +242,23 @@ void ParticipantRoster::on_participant_discovery(fdds::DomainParticipant* partic
       [[fallthrough]];
     case Status::REMOVED_PARTICIPANT:
       if (auto it = known_.find(name); it != known_.end()) known_.erase(it);
-      break;
+      last_change_ = std::chrono::steady_clock::now();
+      return;
     default:
       break;
   }
+  // DISCOVERED or CHANGED_QOS: a request that names this participant, once per generation.
+  if (own_name_.empty()) return;
+  const auto& data = info.info.m_userData.data_vec();
+  const auto request = decode_repair_request(std::vector<std::uint8_t>(data.begin(), data.end()));
+  if (!request || !names(*request, own_name_)) return;
+  const auto [it, first] = answered_.try_emplace(name, request->generation);
+  if (!first && it->second == request->generation) return;
+  it->second = request->generation;
+  ++asks_;
+  asked_ = true;
+  spdlog::info("{}: {} asked it to announce itself anew", own_name_, name);
+  asked_cv_.notify_all();
 }
 
 std::size_t ParticipantRoster::known() const {
@@ -256,6 +278,101 @@ std::vector<std::string> ParticipantRoster::unknown_of(const std::vector<std::st
 std::size_t ParticipantRoster::dropped_by_lease() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return dropped_;
+}
+
+void ParticipantRoster::listen_as(const std::string& own_name) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  own_name_ = own_name;
+}
+
+double ParticipantRoster::quiet_for_s() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - last_change_).count();
+}
+
+bool ParticipantRoster::wait_for_ask(std::chrono::milliseconds timeout) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  asked_cv_.wait_for(lock, timeout, [&] { return asked_ || stopping_; });
+  const bool asked = asked_ && !stopping_;
+  asked_ = false;
+  return asked;
+}
+
+void ParticipantRoster::stop_waiting() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  stopping_ = true;
+  asked_cv_.notify_all();
+}
+
+bool ParticipantRoster::stopped() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stopping_;
+}
+
+std::size_t ParticipantRoster::asks() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return asks_;
+}
+
+void Participant::announce_anew() {
+  fdds::DomainParticipantQos qos = participant_->get_qos();
+  ++request_.generation;
+  const auto data = encode_repair_request(request_);
+  qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(data.begin(), data.end()));
+  if (participant_->set_qos(qos) != ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error(name_ + ": Fast DDS refused new user data for a repair request");
+  }
+  ++announced_anew_;
+}
+
+void Participant::answer_asks() {
+  while (!roster_->stopped()) {
+    if (!roster_->wait_for_ask(std::chrono::seconds(60))) continue;
+    try {
+      std::lock_guard<std::mutex> lock(repair_mutex_);
+      // Known by now: not to be asked for again (two that lacked each other would
+      // otherwise answer each other's answers).
+      request_.lacking = roster_->unknown_of(request_.lacking);
+      announce_anew();
+    } catch (const std::exception& e) {
+      spdlog::error("{}: {}", name_, e.what());
+    }
+    // Asks that come meanwhile share the next answer.
+    const auto next = std::chrono::steady_clock::now() + kRepairAnswerGap;
+    while (!roster_->stopped() && std::chrono::steady_clock::now() < next) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+}
+
+std::vector<std::string> Participant::mend_discovery(const std::vector<std::string>& expected,
+                                                     const RepairTiming& timing) {
+  if (roster_ == nullptr) return {};
+  const auto now = std::chrono::steady_clock::now();
+  std::lock_guard<std::mutex> lock(repair_mutex_);
+  if (roster_->quiet_for_s() < std::chrono::duration<double>(timing.quiet).count() ||
+      (announced_anew_ > 0 && now - last_asked_ < timing.period)) {
+    return {};
+  }
+  std::vector<std::string> lacking = roster_->unknown_of(expected);
+  if (lacking.empty()) return {};
+  if (lacking.size() > kMaxRepairNames) lacking.resize(kMaxRepairNames);
+  request_.lacking = lacking;
+  announce_anew();
+  last_asked_ = now;
+  return lacking;
+}
+
+void Participant::discovery_complete() {
+  std::lock_guard<std::mutex> lock(repair_mutex_);
+  if (request_.lacking.empty()) return;
+  request_.lacking.clear();
+  announce_anew();
+}
+
+std::size_t Participant::announced_anew() const {
+  std::lock_guard<std::mutex> lock(repair_mutex_);
+  return announced_anew_;
 }
 
 void Participant::enable() {

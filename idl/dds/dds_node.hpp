@@ -14,9 +14,11 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "common/participant_ids.hpp"
+#include "idl/dds/discovery_repair.hpp"
 
 #include <fastcdr/exceptions/Exception.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -166,7 +168,9 @@ struct Announcement {
 
 /// A participant's listener that keeps the names of the remote participants it knows now,
 /// and counts those it lost because their lease expired (DROPPED in Fast DDS; each logged
-/// at info level), so that a long discovery can say whom it still lacks. Thread-safe.
+/// at info level), so that a long discovery can say whom it still lacks. It also hears the
+/// peers' repair requests (idl/dds/discovery_repair.hpp) that name its participant, for
+/// Participant to answer. Thread-safe.
 class ParticipantRoster : public eprosima::fastdds::dds::DomainParticipantListener {
  public:
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
@@ -177,11 +181,34 @@ class ParticipantRoster : public eprosima::fastdds::dds::DomainParticipantListen
   std::vector<std::string> unknown_of(const std::vector<std::string>& names) const;
   /// Remote participants dropped because their lease expired, so far.
   std::size_t dropped_by_lease() const;
+  /// The participant it listens for is `own_name` (set by Participant): requests naming it
+  /// are asks to announce anew.
+  void listen_as(const std::string& own_name);
+  /// Seconds (steady clock) since a participant was last discovered or lost, or since
+  /// this roster was made.
+  double quiet_for_s() const;
+  /// Waits until a peer's new repair request names this participant, at most `timeout`,
+  /// or until stop_waiting(). @returns true if one did (and clears it).
+  bool wait_for_ask(std::chrono::milliseconds timeout);
+  /// Ends every wait_for_ask, now and later.
+  void stop_waiting();
+  /// Whether stop_waiting() was called.
+  bool stopped() const;
+  /// Peers' requests that named this participant, so far (each generation once).
+  std::size_t asks() const;
 
  private:
   mutable std::mutex mutex_;
+  std::condition_variable asked_cv_;
   std::multiset<std::string> known_;  // a restarted process is known twice until the old one's lease ends
   std::size_t dropped_ = 0;
+  std::string own_name_;
+  /// Peer name -> the generation of its last request that named this participant.
+  std::map<std::string, std::uint32_t> answered_;
+  bool asked_ = false;
+  bool stopping_ = false;
+  std::size_t asks_ = 0;
+  std::chrono::steady_clock::time_point last_change_ = std::chrono::steady_clock::now();
 };
 
 /// A robot_state reader's listener for observers: which writer is which robot (from its
@@ -361,7 +388,9 @@ class Participant {
   ///        kMaxParticipantsForShortLease it sets the lease and announcement period
   ///        (common/discovery_timing.hpp) over the profile's; on loopback, past 120 it
   ///        adds the ids past 119 as initial peers (common/participant_ids.hpp).
-  /// @param listener hears of the participant's discoveries (it must outlive this), or null.
+  /// @param roster hears of the participant's discoveries (it must outlive this), or null;
+  ///        with one, a thread answers the peers' repair requests that name `name` (a
+  ///        new announcement, at most every kRepairAnswerGap).
   /// @param plan non-null: static endpoint discovery (idl/dds/static_discovery.hpp) with
   ///        this plan, which must hold `name`; each writer() and reader() then must be in it.
   ///        The participant then starts disabled: it neither announces itself nor hears
@@ -370,7 +399,7 @@ class Participant {
   /// @throws std::runtime_error if the participant cannot be created, its id's ports pass
   ///         65535 on this domain, or `plan` does not hold `name`.
   Participant(int domain_id, const std::string& name, int participant_id = -1, int participants = 0,
-              eprosima::fastdds::dds::DomainParticipantListener* listener = nullptr, const EndpointPlan* plan = nullptr);
+              ParticipantRoster* roster = nullptr, const EndpointPlan* plan = nullptr);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -380,6 +409,19 @@ class Participant {
   /// enabled at once.
   /// @throws std::runtime_error if Fast DDS cannot enable it.
   void enable();
+
+  /// For a node waiting for its peers: when discovery has been quiet for
+  /// `timing.quiet` and it last asked `timing.period` ago or more, announces this participant
+  /// anew and asks the peers among `expected` that the roster does not know to do so too
+  /// (idl/dds/discovery_repair.hpp). Needs a roster.
+  /// @returns the peers asked for now (empty: none asked now).
+  /// @throws std::runtime_error if Fast DDS refuses the new user data.
+  std::vector<std::string> mend_discovery(const std::vector<std::string>& expected, const RepairTiming& timing = {});
+  /// For a node whose peers are all matched: withdraws its request, if it made one.
+  /// @throws std::runtime_error if Fast DDS refuses the new user data.
+  void discovery_complete();
+  /// Announcements made anew so far: to ask, and to answer.
+  std::size_t announced_anew() const;
 
   /// The topic `name` of type PubSubType (registered on first use).
   /// @throws std::runtime_error on failure.
@@ -404,7 +446,20 @@ class Participant {
   /// @throws std::runtime_error if the endpoint is not planned, or with another profile.
   std::int16_t planned_user_id(const std::string& topic, bool writer, const std::string& profile) const;
 
+  /// A new participant announcement with `request_` (generation raised) as user data.
+  /// @throws std::runtime_error if Fast DDS refuses it.
+  void announce_anew();
+  /// The answering thread: announces anew when a peer asked (ParticipantRoster).
+  void answer_asks();
+
   std::string name_;
+  ParticipantRoster* roster_ = nullptr;
+  /// What this participant asks of its peers now, and when it last asked.
+  mutable std::mutex repair_mutex_;
+  RepairRequest request_;
+  std::chrono::steady_clock::time_point last_asked_{};
+  std::size_t announced_anew_ = 0;
+  std::thread answering_;
   /// Static discovery: this participant's planned endpoints by (topic, writer).
   std::map<std::pair<std::string, bool>, std::pair<std::int16_t, std::string>> planned_;
   bool static_discovery_ = false;

@@ -157,13 +157,13 @@ EndpointPlan lockstep_endpoint_plan(int robots) {
   }
   using namespace swarm_dds;
   EndpointPlan plan;
-  const std::string world = "swarm_world";
+  const std::string world = kWorldParticipantName;
   plan.add(endpoint<TickPubSubType>(world, kTickTopic, true, "world_writer", 1));
   plan.add(endpoint<CommandPubSubType>(world, kCommandTopic, false, "agent_reader", 2));
   plan.add(endpoint<RobotStatePubSubType>(world, kRobotStateTopic, false, "agent_alive_reader", 3));
   for (int i = 0; i < robots; ++i) {
     const int base = kUserIdsPerRobot * (i + 1);
-    const std::string agent = "swarm_agent_" + std::to_string(i);
+    const std::string agent = agent_participant_name(i);
     plan.add(endpoint<SensingPubSubType>(world, sensing_topic(i), true, "world_writer", base));
     plan.add(endpoint<SensingPubSubType>(agent, sensing_topic(i), false, "world_reader", base + 1));
     plan.add(endpoint<RobotStatePubSubType>(agent, kRobotStateTopic, false, "agent_alive_reader", base + 2));

@@ -154,9 +154,12 @@ TEST(StaticDiscovery, ParticipantsMatchByThePlanAlone) {
     a.participant = std::move(p);
     agents.push_back(std::move(a));
   }
+  // Every count checked below: each side of a pair matches on its own time.
   auto settled = [&] {
     return dds::matched_writers(agents[0].coverage_reader) == 2 && dds::matched_writers(agents[1].coverage_reader) == 2 &&
-           dds::matched_writers(states) == 2 && dds::matched_writers(agents[1].sensing_reader) == 1;
+           dds::matched_readers(agents[0].coverage_writer) == 2 && dds::matched_writers(states) == 2 &&
+           dds::matched_readers(agents[0].state_writer) == 1 && dds::matched_writers(agents[1].sensing_reader) == 1 &&
+           dds::matched_readers(sensing_1) == 1;
   };
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   while (std::chrono::steady_clock::now() < deadline && !settled()) {
@@ -178,7 +181,8 @@ TEST(StaticDiscovery, ParticipantsMatchByThePlanAlone) {
   auto* snapshot_writer = agents[0].participant->writer(
       agents[0].participant->topic<SnapshotPubSubType>(dds::kSnapshotTopic), "agent_writer");
   const auto later = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  while (std::chrono::steady_clock::now() < later && dds::matched_writers(snapshot_reader) < 1) {
+  while (std::chrono::steady_clock::now() < later &&
+         (dds::matched_writers(snapshot_reader) < 1 || dds::matched_readers(snapshot_writer) < 1)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   EXPECT_EQ(dds::matched_writers(snapshot_reader), 1);
