@@ -41,14 +41,14 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
   auto* state_topic = participant_.topic<RobotStatePubSubType>(dds::kRobotStateTopic);
   auto* coverage_topic = participant_.topic<CoveragePubSubType>(dds::kCoverageTopic);
   // In wall-clock mode the robot_state leases are the membership (run_wall).
-  state_reader_ = participant_.reader(state_topic, "agent_alive_reader",
+  state_reader_ = participant_.reader(state_topic, dds::alive_reader_profile(mission.robots.count),
                                       mission.clock.wall() ? static_cast<eprosima::fastdds::dds::DataReaderListener*>(&peer_watch_)
                                                            : &state_inbox_);
   coverage_reader_ = participant_.reader(coverage_topic, "agent_reader", &coverage_inbox_);
   auto* targets_topic = participant_.topic<TargetReportPubSubType>(dds::kTargetsTopic);
   targets_reader_ = participant_.reader(targets_topic, "agent_reader", &targets_inbox_);
   targets_writer_ = participant_.writer(targets_topic, "agent_writer");
-  state_writer_ = participant_.writer(state_topic, "agent_alive_writer");
+  state_writer_ = participant_.writer(state_topic, dds::alive_writer_profile(mission.robots.count));
   coverage_writer_ = participant_.writer(coverage_topic, "agent_writer");
   if (mission.clock.wall()) {
     participant_.reader(participant_.topic<swarm_dds::EStopPubSubType>(dds::kEStopTopic), "estop_reader", &estop_inbox_);
@@ -72,17 +72,18 @@ void AgentNode::start_liveliness() {
 }
 
 void AgentNode::assert_liveliness_loop() {
-  // The robot_state writer carries the robot's liveliness (MANUAL_BY_TOPIC, 1 s lease,
-  // profile agent_alive_writer): asserted every 500 ms while the process lives, so a
-  // killed or stopped process stops and its peers see the lease expire within 1 s.
-  // Each assertion reaches every peer (N^2 messages per period, at 30 robots about a
-  // sixth of all wake-ups per step at 400 ms); 500 ms still leaves 500 ms for a late
-  // wake-up of this thread. The data writers carry no lease: in Fast DDS 2.9.1 a lease
-  // costs timer work for every sample.
-  constexpr auto kAssertPeriod = std::chrono::milliseconds(500);
+  // The robot_state writer carries the robot's liveliness (MANUAL_BY_TOPIC, 1 s lease
+  // up to 119 robots, profile dds::alive_writer_profile): asserted every 500 ms while the
+  // process lives, so a killed or stopped process stops and its peers see the lease
+  // expire within 1 s. Each assertion reaches every peer (N^2 messages per period, at 30
+  // robots about a sixth of all wake-ups per step at 400 ms); 500 ms still leaves 500 ms
+  // for a late wake-up of this thread. The data writers carry no lease: in Fast DDS
+  // 2.9.1 a lease costs timer work for every sample.
+  const auto period = std::chrono::duration_cast<std::chrono::milliseconds>(
+      std::chrono::duration<double>(robot_liveliness_for(mission_.robots.count).assert_s));
   while (liveliness_running_) {
     state_writer_->assert_liveliness();
-    std::this_thread::sleep_for(kAssertPeriod);
+    std::this_thread::sleep_for(period);
   }
 }
 

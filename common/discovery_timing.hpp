@@ -11,8 +11,8 @@
 /// never settles (100 agents on 2 cores: not settled in 400 s, and Fast DDS 2.9.1 aborts
 /// on an assertion in PDP::check_remote_participant_liveliness when a lease fires for a
 /// participant it just dropped). With 30 s and 5 s, the same 100 agents matched in about
-/// 20 s (docs/hosts.md, scripts/bench scale). A robot's failure is still detected by its
-/// robot_state writer's 1 s liveliness lease, which this does not change.
+/// 20 s (docs/hosts.md, scripts/bench scale). A robot's failure is detected by its
+/// robot_state writer's liveliness lease instead (robot_liveliness_for).
 namespace swarm {
 
 struct DiscoveryTiming {
@@ -44,6 +44,27 @@ inline DiscoveryTiming discovery_timing_for(int participants) {
   if (participants <= kMaxParticipantsForShortLease) return {};
   const double lease = (participants <= kMaxParticipantsForModerateLease ? 0.3 : 3.0) * participants;
   return {lease, std::min(5.0, lease / 3.0)};
+}
+
+/// Robots up to which a robot's liveliness lease is 1 s (profiles agent_alive_writer and
+/// agent_alive_reader); past them, 10 s (the *_large profiles): see robot_liveliness_for.
+inline constexpr int kMaxRobotsForShortLiveliness = 119;
+
+struct LivelinessTiming {
+  /// Seconds the robot_state writer's liveliness lease lasts (its XML profile's).
+  double lease_s = 1.0;
+  /// Seconds between the agent's assertions of it.
+  double assert_s = 0.5;
+};
+
+/// The liveliness of the robots of a mission of `robots` robots: 1 s, asserted every
+/// 0.5 s, so that a killed agent is found gone within about a second; past
+/// kMaxRobotsForShortLiveliness 10 s, asserted every 2 s: each assertion goes to every
+/// robot_state reader (N^2 a period), and at step 0 of 200 agents on 2 cores 1 s leases
+/// of live agents expired (docs/hosts.md).
+inline LivelinessTiming robot_liveliness_for(int robots) {
+  if (robots <= kMaxRobotsForShortLiveliness) return {};
+  return {10.0, 2.0};
 }
 
 }  // namespace swarm

@@ -48,7 +48,7 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
   command_reader_ = participant_.reader(participant_.topic<swarm_dds::CommandPubSubType>(dds::kCommandTopic),
                                         "agent_reader", &commands_inbox_);
   state_reader_ = participant_.reader(participant_.topic<swarm_dds::RobotStatePubSubType>(dds::kRobotStateTopic),
-                                      "agent_alive_reader", &liveliness_watch_);
+                                      dds::alive_reader_profile(mission.robots.count), &liveliness_watch_);
   if (mission_.clock.wall()) {
     participant_.reader(participant_.topic<swarm_dds::EStopPubSubType>(dds::kEStopTopic), "estop_reader", &estop_inbox_);
   }

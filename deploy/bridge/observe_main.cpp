@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
     swarm::dds::Inbox<swarm_dds::EStop> estops(waker);
     participant.reader(participant.topic<swarm_dds::EStopPubSubType>(swarm::dds::kEStopTopic), "estop_reader", &estops);
     participant.reader(participant.topic<swarm_dds::RobotStatePubSubType>(swarm::dds::kRobotStateTopic),
-                       "agent_alive_reader", &leases);
+                       swarm::dds::alive_reader_profile(mission.robots.count), &leases);
     bool estop = false;
     swarm::Step estop_since = 0;
     std::int64_t moves_in_estop = 0;

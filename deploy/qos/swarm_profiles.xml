@@ -366,6 +366,96 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
+    <!--
+      The same pair for missions past 119 robots (common/discovery_timing.hpp,
+      robot_liveliness_for): a 10 s lease, asserted every 2 s. With 1 s, at step 0 of a
+      200-agent run on 2 cores (every agent then writes its state to every peer and starts
+      asserting, 80 000 assertions a second) leases of live agents expired and the world
+      declared them dead (one run, 2026-12-24, docs/hosts.md).
+    -->
+    <data_writer profile_name="agent_alive_writer_large">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>8</depth>
+        </historyQos>
+        <!-- Keyed by robot id: the default of 10 instances would drop robots 10 and up. -->
+        <resourceLimitsQos>
+          <max_samples>8192</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>8</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration>
+            <sec>10</sec>
+          </lease_duration>
+        </liveliness>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
+      </qos>
+      <!-- A lost sample is repaired within 1 s (the default heartbeat is 3 s). Each
+           periodic heartbeat goes to every matched reader and is answered by an
+           acknowledgement; at 200 ms they cost about 15-40 % of the lockstep speed at
+           30 robots on 2 cores (README, "Lockstep speed"), and on shared memory nothing
+           is lost. -->
+      <times>
+        <heartbeatPeriod>
+          <sec>1</sec>
+          <nanosec>0</nanosec>
+        </heartbeatPeriod>
+        <!-- The default of 0 re-arms a timer of the writer's event thread for every
+             sample sent to a reader, waking that thread once per delivery; 1 s (the
+             heartbeat period) re-arms it at most once a second per reader. A NACK of a
+             sample sent less than 1 s ago is ignored: a loss is still repaired within
+             about 2 s. -->
+        <nackSupressionDuration>
+          <sec>1</sec>
+          <nanosec>0</nanosec>
+        </nackSupressionDuration>
+      </times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+
+    <data_reader profile_name="agent_alive_reader_large">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>8</depth>
+        </historyQos>
+        <!-- Keyed by robot id: the default of 10 instances would drop robots 10 and up. -->
+        <resourceLimitsQos>
+          <max_samples>8192</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>8</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration>
+            <sec>10</sec>
+          </lease_duration>
+        </liveliness>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
     <!-- True poses of robot bridges (motion capture; swarm/truth): the observer sweeps each
          robot's path through every one of them, so reliable, with a few periods of history
          per robot; none for late joiners (volatile). -->

@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/discovery_timing.hpp"
 #include "common/participant_ids.hpp"
 #include "idl/dds/discovery_repair.hpp"
 
@@ -487,6 +488,15 @@ inline constexpr const char* kTruthTopic = "swarm/truth";
 inline constexpr const char* kEStopTopic = "swarm/estop";
 inline constexpr const char* kMissionTopic = "swarm/mission";
 inline constexpr const char* kMissionAnswerTopic = "swarm/mission_answer";
+
+/// The XML profiles of the robot_state writer (an agent's) and readers, whose liveliness
+/// lease is robot_liveliness_for(robots).lease_s (common/discovery_timing.hpp).
+inline std::string alive_writer_profile(int robots) {
+  return robots <= kMaxRobotsForShortLiveliness ? "agent_alive_writer" : "agent_alive_writer_large";
+}
+inline std::string alive_reader_profile(int robots) {
+  return robots <= kMaxRobotsForShortLiveliness ? "agent_alive_reader" : "agent_alive_reader_large";
+}
 
 /// Run phase carried by tick and sensing.
 /// kDeclaredDead: the last frame a robot gets once the world declared it dead (its

@@ -19,7 +19,7 @@ namespace swarm::dds {
 inline constexpr std::size_t kMaxRepairNames = 32;
 /// A node asks once no participant was discovered or lost for this long: while discovery
 /// still makes progress, new announcements would only add to its traffic.
-inline constexpr std::chrono::seconds kRepairQuiet{20};
+inline constexpr std::chrono::seconds kRepairQuiet{30};
 /// And again at most this often, while it still lacks peers.
 inline constexpr std::chrono::seconds kRepairPeriod{30};
 /// A participant answers asks at most this often (asks that come meanwhile share one).

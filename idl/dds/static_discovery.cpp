@@ -160,14 +160,14 @@ EndpointPlan lockstep_endpoint_plan(int robots) {
   const std::string world = kWorldParticipantName;
   plan.add(endpoint<TickPubSubType>(world, kTickTopic, true, "world_writer", 1));
   plan.add(endpoint<CommandPubSubType>(world, kCommandTopic, false, "agent_reader", 2));
-  plan.add(endpoint<RobotStatePubSubType>(world, kRobotStateTopic, false, "agent_alive_reader", 3));
+  plan.add(endpoint<RobotStatePubSubType>(world, kRobotStateTopic, false, alive_reader_profile(robots), 3));
   for (int i = 0; i < robots; ++i) {
     const int base = kUserIdsPerRobot * (i + 1);
     const std::string agent = agent_participant_name(i);
     plan.add(endpoint<SensingPubSubType>(world, sensing_topic(i), true, "world_writer", base));
     plan.add(endpoint<SensingPubSubType>(agent, sensing_topic(i), false, "world_reader", base + 1));
-    plan.add(endpoint<RobotStatePubSubType>(agent, kRobotStateTopic, false, "agent_alive_reader", base + 2));
-    plan.add(endpoint<RobotStatePubSubType>(agent, kRobotStateTopic, true, "agent_alive_writer", base + 3));
+    plan.add(endpoint<RobotStatePubSubType>(agent, kRobotStateTopic, false, alive_reader_profile(robots), base + 2));
+    plan.add(endpoint<RobotStatePubSubType>(agent, kRobotStateTopic, true, alive_writer_profile(robots), base + 3));
     plan.add(endpoint<CoveragePubSubType>(agent, kCoverageTopic, false, "agent_reader", base + 4));
     plan.add(endpoint<CoveragePubSubType>(agent, kCoverageTopic, true, "agent_writer", base + 5));
     plan.add(endpoint<TargetReportPubSubType>(agent, kTargetsTopic, false, "agent_reader", base + 6));

@@ -8,12 +8,16 @@
 #include <stdexcept>
 #include <thread>
 
+#include <fastrtps/attributes/PublisherAttributes.h>
+#include <fastrtps/attributes/SubscriberAttributes.h>
 #include <fastrtps/xmlparser/XMLEndpointParser.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <fastdds/rtps/builtin/data/ReaderProxyData.h>
 #include <fastdds/rtps/builtin/data/WriterProxyData.h>
 #include <tinyxml2.h>
 
 #include "deploy/domain_hygiene.hpp"
+#include "common/discovery_timing.hpp"
 #include "deploy/host_plan.hpp"
 #include "idl/dds/dds_node.hpp"
 #include "idl/dds/dds_setup.hpp"
@@ -190,6 +194,29 @@ TEST(StaticDiscovery, ParticipantsMatchByThePlanAlone) {
   agents.clear();
   world.reset();
   dds::set_network(dds::NetworkOptions{});
+}
+
+/// The robots' liveliness profiles hold the lease robot_liveliness_for names, which the
+/// agents' assertions keep alive with room for lost ones.
+TEST(RobotLiveliness, ProfilesHoldTheLeaseOfTheMissionSize) {
+  load_test_profiles();
+  namespace xml = eprosima::fastrtps::xmlparser;
+  for (int robots : {1, kMaxRobotsForShortLiveliness, kMaxRobotsForShortLiveliness + 1, 200}) {
+    const LivelinessTiming timing = robot_liveliness_for(robots);
+    EXPECT_LE(timing.assert_s * 2, timing.lease_s) << robots;
+    eprosima::fastrtps::PublisherAttributes writer;
+    eprosima::fastrtps::SubscriberAttributes reader;
+    ASSERT_EQ(xml::XMLProfileManager::fillPublisherAttributes(dds::alive_writer_profile(robots), writer, false),
+              xml::XMLP_ret::XML_OK);
+    ASSERT_EQ(xml::XMLProfileManager::fillSubscriberAttributes(dds::alive_reader_profile(robots), reader, false),
+              xml::XMLP_ret::XML_OK);
+    for (const auto* liveliness : {&writer.qos.m_liveliness, &reader.qos.m_liveliness}) {
+      EXPECT_EQ(liveliness->kind, eprosima::fastrtps::MANUAL_BY_TOPIC_LIVELINESS_QOS) << robots;
+      EXPECT_DOUBLE_EQ(static_cast<double>(liveliness->lease_duration.to_ns()) * 1e-9, timing.lease_s) << robots;
+    }
+  }
+  EXPECT_DOUBLE_EQ(robot_liveliness_for(200).lease_s, 10.0);
+  EXPECT_DOUBLE_EQ(robot_liveliness_for(kMaxRobotsForShortLiveliness).lease_s, 1.0);
 }
 
 TEST(StaticDiscovery, LauncherTakesItPastTheUnicastRangeOnThisHost) {
