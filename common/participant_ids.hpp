@@ -54,6 +54,17 @@ inline constexpr int kHighestUdpPort = 65535;
 /// The domains whose port ranges the ids 0..highest_id of `domain` reach (domain itself
 /// and, past id 119, the next ones).
 inline int last_domain_of_ports(int domain, int highest_id) { return domain + (2 * highest_id + 11) / 250; }
+/// UDP ports first..last.
+struct PortRange {
+  int first = 0;
+  int last = -1;
+  bool overlaps(const PortRange& other) const { return first <= other.last && other.first <= last; }
+};
+/// The ports participant ids 0..highest_id of `domain` listen on: the domain's multicast
+/// discovery port (7400 + 250 domain) up to the highest id's user unicast port.
+inline PortRange mission_ports(int domain, int highest_id) {
+  return {7400 + 250 * domain, user_unicast_port(domain, highest_id)};
+}
 /// Why participant ids 0..highest_id cannot run on `domain` (their ports pass 65535), or empty.
 inline std::string participant_ports_problem(int domain, int highest_id) {
   const int port = user_unicast_port(domain, highest_id);

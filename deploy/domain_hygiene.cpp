@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <regex>
 #include <set>
 #include <stdexcept>
@@ -67,6 +68,24 @@ void clean_dead_shared_memory(int domain) {
     }
     if (lock >= 0) close(lock);
   }
+}
+
+std::optional<PortRange> ephemeral_ports() {
+  std::ifstream in("/proc/sys/net/ipv4/ip_local_port_range");
+  PortRange range;
+  if (!(in >> range.first >> range.last) || range.first > range.last) return std::nullopt;
+  return range;
+}
+
+std::string ephemeral_overlap_warning(int domain, const PortRange& ports) {
+  const auto ephemeral = ephemeral_ports();
+  if (!ephemeral || !ports.overlaps(*ephemeral)) return {};
+  return "DDS domain " + std::to_string(domain) + " listens on UDP ports " + std::to_string(ports.first) + ".." +
+         std::to_string(ports.last) + ", within this host's ephemeral range " + std::to_string(ephemeral->first) +
+         ".." + std::to_string(ephemeral->last) +
+         " (net.ipv4.ip_local_port_range): another socket may take one first, and participants that Fast DDS "
+         "then moves to other ports may never find each other; a domain whose ports lie below " +
+         std::to_string(ephemeral->first) + " avoids it";
 }
 
 DomainLock::DomainLock(int domain) {

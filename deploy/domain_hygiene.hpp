@@ -1,6 +1,20 @@
 #pragma once
 /// What keeps one host's DDS domains apart and clean between runs.
+#include <optional>
+#include <string>
+
+#include "common/participant_ids.hpp"
+
 namespace swarm {
+
+/// This host's ephemeral UDP/TCP ports (net.ipv4.ip_local_port_range), if readable.
+std::optional<PortRange> ephemeral_ports();
+
+/// A warning if `ports` (mission_ports) lie in the host's ephemeral range, else empty:
+/// there any process's outgoing socket may take one of them first. Fast DDS then
+/// silently listens on another port, and two participants moved so never find each
+/// other (200 agents on domain 150: three agents never did, docs/hosts.md).
+std::string ephemeral_overlap_warning(int domain, const PortRange& ports);
 
 /// Removes the /dev/shm files of Fast DDS participants that no longer run:
 /// segments through `fastdds shm clean`, and port files of `domain` whose lock

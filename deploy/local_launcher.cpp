@@ -397,8 +397,13 @@ LocalLaunchResult launch_local(const LocalLaunchPlan& plan, const ProgressFn& pr
   // Participant ids past 119 take the next domains' ports (common/participant_ids.hpp).
   std::list<DomainLock> domain_locks;
   try {
-    const int last = last_domain_of_ports(plan.domain, highest_participant_id(plan.robots, plan.bridges));
+    const int highest_id = highest_participant_id(plan.robots, plan.bridges);
+    const int last = last_domain_of_ports(plan.domain, highest_id);
     for (int domain = plan.domain; domain <= last; ++domain) domain_locks.emplace_back(domain);
+    if (const std::string warning = ephemeral_overlap_warning(plan.domain, mission_ports(plan.domain, highest_id));
+        !warning.empty()) {
+      spdlog::warn("{}", warning);
+    }
   } catch (const std::exception& e) {
     result.failure = e.what();
     return result;

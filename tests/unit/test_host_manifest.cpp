@@ -7,6 +7,7 @@
 
 #include "common/discovery_timing.hpp"
 #include "common/participant_ids.hpp"
+#include "deploy/domain_hygiene.hpp"
 #include "deploy/host_plan.hpp"
 #include "idl/proto/host_manifest_loader.hpp"
 
@@ -181,6 +182,31 @@ TEST(ParticipantIds, PortsPastTheDomainsRangeAreNamed) {
   EXPECT_EQ(participant_ports_problem(232, 62), "");
   const std::string why = participant_ports_problem(232, 63);
   EXPECT_NE(why.find("participant id 63 on DDS domain 232 needs UDP port 65537"), std::string::npos) << why;
+}
+
+TEST(ParticipantIds, MissionPortsInTheEphemeralRangeAreWarnedOf) {
+  // Domain 150, 201 participants: 44900 (multicast discovery) .. 44900 + 11 + 400.
+  const PortRange ports = mission_ports(150, 200);
+  EXPECT_EQ(ports.first, 44900);
+  EXPECT_EQ(ports.last, 45311);
+  EXPECT_TRUE(ports.overlaps(PortRange{32768, 60999}));
+  EXPECT_FALSE(mission_ports(11, 200).overlaps(PortRange{32768, 60999}));
+  EXPECT_TRUE(PortRange({10, 20}).overlaps(PortRange{20, 30}));
+  EXPECT_FALSE(PortRange({10, 20}).overlaps(PortRange{21, 30}));
+  // On this host: the warning follows its own range.
+  const auto ephemeral = ephemeral_ports();
+  ASSERT_TRUE(ephemeral) << "/proc/sys/net/ipv4/ip_local_port_range unreadable";
+  for (int domain : {0, 11, 90, 101, 150, 200}) {
+    const PortRange mission = mission_ports(domain, 200);
+    const std::string warning = ephemeral_overlap_warning(domain, mission);
+    EXPECT_EQ(warning.empty(), !mission.overlaps(*ephemeral)) << domain << ": " << warning;
+    if (!warning.empty()) {
+      EXPECT_NE(warning.find("DDS domain " + std::to_string(domain) + " listens on UDP ports " +
+                             std::to_string(mission.first)),
+                std::string::npos)
+          << warning;
+    }
+  }
 }
 
 TEST(DiscoveryTiming, LeaseGrowsWithTheMissionPast40Participants) {
