@@ -704,9 +704,10 @@ def static_discovery_equals_inproc(r):
 
 def process_stats_of_a_failed_run(r):
     """--process-stats gathers every process's counts: from a run that went well, one
-    entry per process (the world and 5 agents); from a run that failed (the world gives
-    up discovery after 50 ms), what could be read, without hiding the failure behind
-    the statistics' own exit code."""
+    entry per process (the world and 5 agents); from a run that failed (the world cannot
+    write its recording), what could be read, without hiding the failure behind the
+    statistics' own exit code. (A discovery timeout of 50 ms no longer fails for sure:
+    agents that are ready before the world waits for them pass it at once.)"""
     domain = 67
     shm = shm_files()
     with tempfile.TemporaryDirectory() as tmp:
@@ -722,9 +723,10 @@ def process_stats_of_a_failed_run(r):
             fail(f"statistics of {names}, unreadable {gathered['unreadable']}")
         check_clean(domain, shm)
         os.remove(stats)
-        rc, log, _, _ = r.run(base + ["--discovery-timeout", "0.05"], timeout=120, watch_domain=domain)
+        unwritable = os.path.join(tmp, "no_such_directory", "run.rec")
+        rc, log, _, _ = r.run(base + ["--record", unwritable], timeout=120, watch_domain=domain)
         if rc != 4 or "run failed" not in log:
-            fail(f"a run whose world gave up discovery: exit {rc} (4 expected)\n{log[-1500:]}")
+            fail(f"a run whose world could not write its recording: exit {rc} (4 expected)\n{log[-1500:]}")
         with open(stats) as f:
             gathered = json.load(f)
         if "processes" not in gathered or "unreadable" not in gathered:
