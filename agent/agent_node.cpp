@@ -1,4 +1,5 @@
 #include "agent/agent_node.hpp"
+#include "common/progress_ticker.hpp"
 #include "common/discovery_timing.hpp"
 
 #include <spdlog/spdlog.h>
@@ -352,9 +353,7 @@ void AgentNode::wait_for_peers_matched() {
     if (i != static_cast<int>(self_)) peers.push_back(agent_participant_name(i));
   }
   // A long discovery (hundreds of processes on a few cores) says what it still lacks.
-  constexpr auto kProgressPeriod = std::chrono::seconds(60);
-  const auto started = Clock::now();
-  auto next_progress = started + kProgressPeriod;
+  ProgressTicker progress(kDiscoveryProgressPeriod);
   while (!matched() && !stop_requested_) {
     const auto now = Clock::now();
     if (now > deadline) throw std::runtime_error("discovery timed out: " + report());
@@ -362,16 +361,15 @@ void AgentNode::wait_for_peers_matched() {
       spdlog::info("agent {}: discovery stalled: asked {} participants it lacks (first {}) to announce anew", self_,
                    asked.size(), asked.front());
     }
-    if (now > next_progress) {
+    if (progress.due(now)) {
       const auto unknown = roster_.unknown_of(peers);
       std::string unknown_text;
       for (std::size_t i = 0; i < unknown.size() && i < 8; ++i) unknown_text += " " + unknown[i];
       if (unknown.size() > 8) unknown_text += " ...";
       spdlog::warn("agent {}: still discovering after {:.0f} s: {}; {} of {} participants known{}{}, {} dropped by "
                    "lease so far",
-                   self_, std::chrono::duration<double>(now - started).count(), report(), peers.size() - unknown.size(),
+                   self_, progress.elapsed_s(now), report(), peers.size() - unknown.size(),
                    peers.size(), unknown.empty() ? "" : ", not:", unknown_text, roster_.dropped_by_lease());
-      next_progress += kProgressPeriod;
     }
     // Seven statuses, each behind a lock of Fast DDS: with 200 agents polling every 10 ms
     // they took a tenth of the CPU that discovery needed.

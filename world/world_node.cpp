@@ -1,4 +1,5 @@
 #include "world/world_node.hpp"
+#include "common/progress_ticker.hpp"
 #include "common/discovery_timing.hpp"
 #include "common/clock_seconds.hpp"
 
@@ -118,9 +119,7 @@ bool WorldNode::agents_matched_within_timeout() {
   std::vector<std::string> agents;
   for (RobotId i : live) agents.push_back(agent_participant_name(i));
   // A long discovery (hundreds of processes on a few cores) says what it still lacks.
-  constexpr auto kProgressPeriod = std::chrono::seconds(60);
-  const auto started = Clock::now();
-  auto next_progress = started + kProgressPeriod;
+  ProgressTicker progress(kDiscoveryProgressPeriod);
   while (!all_matched()) {
     if (stop_requested_) throw std::runtime_error("stopped while waiting for agents");
     const auto now = Clock::now();
@@ -129,12 +128,11 @@ bool WorldNode::agents_matched_within_timeout() {
       spdlog::info("world: discovery stalled: asked {} agents it lacks (first {}) to announce anew", asked.size(),
                    asked.front());
     }
-    if (now > next_progress) {
+    if (progress.due(now)) {
       spdlog::warn("world: still waiting for agents after {:.0f} s: {}; {} participants known, {} dropped by lease "
                    "so far",
-                   std::chrono::duration<double>(now - started).count(), agents_report(live, need_ready),
+                   progress.elapsed_s(now), agents_report(live, need_ready),
                    roster_.known(), roster_.dropped_by_lease());
-      next_progress += kProgressPeriod;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

@@ -7,6 +7,7 @@
 
 #include "common/discovery_timing.hpp"
 #include "common/participant_ids.hpp"
+#include "common/progress_ticker.hpp"
 #include "deploy/domain_hygiene.hpp"
 #include "deploy/host_plan.hpp"
 #include "idl/proto/host_manifest_loader.hpp"
@@ -207,6 +208,18 @@ TEST(ParticipantIds, MissionPortsInTheEphemeralRangeAreWarnedOf) {
           << warning;
     }
   }
+}
+
+TEST(ProgressTicker, IsDueOncePerPeriodAfterTheStart) {
+  using std::chrono::seconds;
+  const auto t0 = ProgressTicker::Clock::time_point{} + seconds(1000);
+  ProgressTicker ticker(seconds(60), t0);
+  EXPECT_FALSE(ticker.due(t0 + seconds(59)));
+  EXPECT_FALSE(ticker.due(t0 + seconds(60)));
+  EXPECT_TRUE(ticker.due(t0 + seconds(61)));
+  EXPECT_FALSE(ticker.due(t0 + seconds(62)));  // the next one is at 120 s
+  EXPECT_TRUE(ticker.due(t0 + seconds(121)));
+  EXPECT_DOUBLE_EQ(ticker.elapsed_s(t0 + seconds(121)), 121.0);
 }
 
 TEST(DiscoveryTiming, LeaseGrowsWithTheMissionPast40Participants) {
