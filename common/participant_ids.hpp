@@ -24,6 +24,23 @@ inline int agent_participant_id(int robot_id) { return robot_id + 1; }
 /// endpoint plans, repair requests).
 inline constexpr const char* kWorldParticipantName = "swarm_world";
 inline std::string agent_participant_name(int robot_id) { return "swarm_agent_" + std::to_string(robot_id); }
+inline std::string bridge_participant_name(int robot_id) { return "swarm_bridge_" + std::to_string(robot_id); }
+inline constexpr const char* kObserverParticipantName = "swarm_observe";
+inline constexpr const char* kEStopParticipantName = "swarm_estop";
+inline constexpr const char* kLauncherParticipantName = "swarm_launch";
+/// A robot computer's agent while it waits for its mission (swarm_agent --await-mission).
+inline constexpr const char* kAwaitingSuffix = "_awaiting";
+inline std::string awaiting_agent_participant_name(int robot_id) { return agent_participant_name(robot_id) + kAwaitingSuffix; }
+/// The DDS-Security enclave of a participant (docs/security.md): its own name, except that
+/// an agent awaiting its mission holds its robot's.
+inline std::string enclave_of_participant(const std::string& participant_name) {
+  const std::string suffix = kAwaitingSuffix;
+  if (participant_name.size() > suffix.size() &&
+      participant_name.compare(participant_name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    return participant_name.substr(0, participant_name.size() - suffix.size());
+  }
+  return participant_name;
+}
 /// Robot bridges (swarm_bridge_sim): 60 + i while the mission has at most 59 robots (the
 /// ids of the tests and examples), else after every agent: robots + 1 + i.
 inline constexpr int kFirstBridgeParticipantId = 60;

@@ -7,9 +7,10 @@ add_library(swarm_deploy STATIC
   supervisor.cpp
   domain_hygiene.cpp
   host_plan.cpp
+  mission_security.cpp
 )
 target_include_directories(swarm_deploy PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarm_deploy PUBLIC swarm_common swarm_agent_core swarm_world_core PRIVATE spdlog::spdlog)
+target_link_libraries(swarm_deploy PUBLIC swarm_common swarm_agent_core swarm_world_core PRIVATE swarm_security spdlog::spdlog)
 target_compile_options(swarm_deploy PRIVATE ${SWARM_WARNINGS})
 
 add_subdirectory(view)

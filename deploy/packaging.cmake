@@ -12,11 +12,11 @@ install(FILES ${PROJECT_SOURCE_DIR}/deploy/qos/swarm_profiles.xml ${PROJECT_SOUR
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/systemd/swarm-agent@.service DESTINATION lib/systemd/system COMPONENT agent)
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/systemd/agent.env.example
         DESTINATION ${CMAKE_INSTALL_DATADIR}/swarm-bc/systemd COMPONENT agent)
-install(FILES ${PROJECT_SOURCE_DIR}/docs/robot-bridge.md ${PROJECT_SOURCE_DIR}/docs/hosts.md
+install(FILES ${PROJECT_SOURCE_DIR}/docs/robot-bridge.md ${PROJECT_SOURCE_DIR}/docs/hosts.md ${PROJECT_SOURCE_DIR}/docs/security.md
         DESTINATION ${CMAKE_INSTALL_DOCDIR}/../swarm-bc-agent COMPONENT agent)
 # The bridge library: the robot's side of the seam (docs/robot-bridge.md), with what its
 # headers include.
-install(TARGETS swarm_bridge swarm_idl swarm_common ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}/swarm-bc COMPONENT agent)
+install(TARGETS swarm_bridge swarm_idl swarm_security swarm_common ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}/swarm-bc COMPONENT agent)
 install(FILES ${PROJECT_SOURCE_DIR}/deploy/bridge/robot_bridge.hpp ${PROJECT_SOURCE_DIR}/deploy/bridge/diff_drive.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/swarm-bc/deploy/bridge COMPONENT agent)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/common/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/swarm-bc/common COMPONENT agent
@@ -31,6 +31,9 @@ if(SWARM_AGENT_ONLY)
   set(CPACK_COMPONENTS_ALL agent)
 else()
 install(TARGETS swarm_world swarm_launch swarm_observe swarm_render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        COMPONENT world)
+# The mission's DDS-Security keystore is made where the launcher runs (docs/security.md).
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/scripts/keystore DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME swarm_keystore
         COMPONENT world)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${CMAKE_INSTALL_DATADIR}/swarm-bc/scenarios
         COMPONENT world FILES_MATCHING PATTERN "*.pbtxt")
@@ -57,7 +60,7 @@ set(CPACK_DEBIAN_WORLD_PACKAGE_NAME swarm-bc-world)
 set(CPACK_DEBIAN_WORLD_PACKAGE_SECTION science)
 set(CPACK_COMPONENT_WORLD_DESCRIPTION "swarm-bc simulator, launcher and tools: swarm_world, swarm_launch, swarm_observe, swarm_render")
 # The launcher starts agents (and discovery servers) on its own host too.
-set(CPACK_DEBIAN_WORLD_PACKAGE_DEPENDS "swarm-bc-agent (= ${PROJECT_VERSION}), fastdds-tools")
+set(CPACK_DEBIAN_WORLD_PACKAGE_DEPENDS "swarm-bc-agent (= ${PROJECT_VERSION}), fastdds-tools, openssl, python3")
 if(CMAKE_CROSSCOMPILING AND CMAKE_SYSTEM_PROCESSOR STREQUAL "aarch64")
   set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE arm64)
 endif()

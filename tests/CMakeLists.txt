@@ -2,6 +2,7 @@
 # start real swarm_world / swarm_agent processes through swarm_launch (bounded in time).
 add_executable(swarm_unit_tests
   unit/test_voronoi.cpp
+  unit/test_security.cpp
   unit/test_coverage.cpp
   unit/test_area_sensing.cpp
   unit/test_lanes.cpp
@@ -43,77 +44,61 @@ gtest_discover_tests(swarm_unit_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(PROCESS_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/process_tests.py)
-foreach(name five_agents_full_coverage same_seed_same_summary multiprocess_equals_inproc malformed_scenario
-        ctrl_c_cleans_up crashed_agent_fails_the_run timeout_fails_the_run busy_domain_is_refused
-        trapping_8_agents kill_during_trapping obstacles_6_agents kill_during_search hostile_samples_are_rejected
-        stop_during_search world_kill_and_resume resume_refuses_bad_checkpoints
-        unscheduled_kill_is_taken_over unscheduled_stop_is_declared_lost
-        stopped_until_the_end_is_no_failure agent_restart_rejoins static_discovery_equals_inproc process_stats_of_a_failed_run rejoin_by_hand
-        record_and_render)
-  add_test(NAME process.${name}
-           COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
-                   --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
-  set_tests_properties(process.${name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
-endforeach()
+# process.NAME runs `SCRIPT NAME` against this build's binaries and scenarios, alone (the
+# tests share the machine's cores and DDS domains), within TIMEOUT s. With SKIPPABLE,
+# exit code 77 says skipped (scripts/test lists those; in CI a skip fails).
+function(swarm_process_tests script timeout)
+  cmake_parse_arguments(PARSE_ARGV 2 ARG "SKIPPABLE" "" "NAMES")
+  foreach(name ${ARG_NAMES})
+    add_test(NAME process.${name}
+             COMMAND ${Python3_EXECUTABLE} ${script} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
+                     --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
+    set_tests_properties(process.${name} PROPERTIES TIMEOUT ${timeout} RUN_SERIAL TRUE)
+    if(ARG_SKIPPABLE)
+      set_tests_properties(process.${name} PROPERTIES SKIP_RETURN_CODE 77)
+    endif()
+  endforeach()
+endfunction()
+swarm_process_tests(${PROCESS_TEST} 120 NAMES
+        five_agents_full_coverage same_seed_same_summary multiprocess_equals_inproc malformed_scenario
+        ctrl_c_cleans_up crashed_agent_fails_the_run timeout_fails_the_run busy_domain_is_refused trapping_8_agents
+        kill_during_trapping obstacles_6_agents kill_during_search hostile_samples_are_rejected stop_during_search
+        world_kill_and_resume resume_refuses_bad_checkpoints unscheduled_kill_is_taken_over
+        unscheduled_stop_is_declared_lost stopped_until_the_end_is_no_failure agent_restart_rejoins
+        static_discovery_equals_inproc process_stats_of_a_failed_run rejoin_by_hand record_and_render)
 # The wall-clock mode (tests/process/wall_tests.py).
 set(WALL_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/wall_tests.py)
-foreach(name wall_8_agents_full_coverage wall_10_percent_loss wall_slow_agent_stalls_nobody)
-  add_test(NAME process.${name}
-           COMMAND ${Python3_EXECUTABLE} ${WALL_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
-                   --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
-  set_tests_properties(process.${name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
-endforeach()
+swarm_process_tests(${WALL_TEST} 120 NAMES
+        wall_8_agents_full_coverage wall_10_percent_loss wall_slow_agent_stalls_nobody)
 # Robot bridges, no world (tests/process/bridge_tests.py).
 set(BRIDGE_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/bridge_tests.py)
-foreach(name bridges_8_agents_full_coverage bridges_10_percent_loss bridge_watchdog_and_estop bridge_kill_takeover)
-  add_test(NAME process.${name}
-           COMMAND ${Python3_EXECUTABLE} ${BRIDGE_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
-                   --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
-  set_tests_properties(process.${name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
-endforeach()
+swarm_process_tests(${BRIDGE_TEST} 120 NAMES
+        bridges_8_agents_full_coverage bridges_10_percent_loss bridge_watchdog_and_estop bridge_kill_takeover)
+# DDS-Security (tests/process/security_tests.py).
+set(SECURITY_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/security_tests.py)
+swarm_process_tests(${SECURITY_TEST} 180 NAMES
+        secure_mission_equals_inproc auto_keystore_is_made_and_removed bad_keystores_are_refused_before_the_start
+        rogues_are_refused)
 # Across hosts: network namespaces reached through the manifest (tests/process/hosts_tests.py).
 set(HOSTS_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/hosts_tests.py)
-foreach(name three_hosts_lockstep_equals_inproc three_hosts_wall_clock_full_coverage
+swarm_process_tests(${HOSTS_TEST} 150 SKIPPABLE NAMES
+        three_hosts_lockstep_equals_inproc three_hosts_wall_clock_full_coverage
         host_link_cut_is_taken_over_and_rejoins discovery_server_kill_is_survived unreachable_host_fails_fast
         ssh_hosts_lockstep_equals_inproc)
-  add_test(NAME process.${name}
-           COMMAND ${Python3_EXECUTABLE} ${HOSTS_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
-                   --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
-  set_tests_properties(process.${name} PROPERTIES TIMEOUT 150 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
-endforeach()
 # Robot computers: agents that await their mission by DDS (tests/process/robot_computer_tests.py).
 set(ROBOT_COMPUTER_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/robot_computer_tests.py)
-foreach(name awaiting_agents_take_the_published_mission awaiting_agent_refuses_another_build
+swarm_process_tests(${ROBOT_COMPUTER_TEST} 180 SKIPPABLE NAMES
+        awaiting_agents_take_the_published_mission awaiting_agent_refuses_another_build
         arm64_agents_under_qemu_equal_x86)
-  add_test(NAME process.${name}
-           COMMAND ${Python3_EXECUTABLE} ${ROBOT_COMPUTER_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
-                   --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
-  set_tests_properties(process.${name} PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
-endforeach()
-# The Debian packages (tests/process/package_tests.py).
-add_test(NAME process.debian_packages_install_and_run
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/process/package_tests.py
-                 debian_packages_install_and_run --bin-dir $<TARGET_FILE_DIR:swarm_launch>
-                 --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
-set_tests_properties(process.debian_packages_install_and_run PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
-# The arm64 agent package (build-arm64, made by scripts/test), run under qemu-aarch64.
-add_test(NAME process.arm64_agent_package_runs_under_qemu
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/process/package_tests.py
-                 arm64_agent_package_runs_under_qemu --bin-dir $<TARGET_FILE_DIR:swarm_launch>
-                 --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
-set_tests_properties(process.arm64_agent_package_runs_under_qemu PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
-                     SKIP_RETURN_CODE 77)
+# The Debian packages, and the arm64 agent package (build-arm64, made by scripts/test) run
+# under qemu-aarch64 (tests/process/package_tests.py).
+swarm_process_tests(${CMAKE_CURRENT_SOURCE_DIR}/process/package_tests.py 300 SKIPPABLE NAMES
+        debian_packages_install_and_run arm64_agent_package_runs_under_qemu)
 # The video of swarm_render; needs ffmpeg, says "skipped" (exit 77) without it.
-add_test(NAME process.render_video
-         COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} render_video --bin-dir $<TARGET_FILE_DIR:swarm_launch>
-                 --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
-set_tests_properties(process.render_video PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+swarm_process_tests(${PROCESS_TEST} 120 SKIPPABLE NAMES render_video)
 # Cuts of 10 s and 60 s; needs root and ip netns, says "skipped" (exit 77) otherwise.
 # A skipped test is listed at the end of scripts/test, and fails the run in CI (CI=true).
-add_test(NAME process.partition_heals
-         COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} partition_heals --bin-dir $<TARGET_FILE_DIR:swarm_launch>
-                 --scenarios ${PROJECT_SOURCE_DIR}/scenarios)
-set_tests_properties(process.partition_heals PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+swarm_process_tests(${PROCESS_TEST} 240 SKIPPABLE NAMES partition_heals)
 
 # The live view in headless Chromium (scripts/setup --test installs it; "skipped", exit 77,
 # without it); screenshots go to build/tests/artifacts.

@@ -3,6 +3,11 @@ add_executable(swarm_hostile hostile/main.cpp)
 target_link_libraries(swarm_hostile PRIVATE swarm_idl swarm_scenario_io CLI11::CLI11 spdlog::spdlog)
 target_compile_options(swarm_hostile PRIVATE ${SWARM_WARNINGS})
 
+# swarm_rogue: tries to join a secure mission as someone it is not (docs/security.md).
+add_executable(swarm_rogue rogue/main.cpp)
+target_link_libraries(swarm_rogue PRIVATE swarm_idl swarm_scenario_io CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+target_compile_options(swarm_rogue PRIVATE ${SWARM_WARNINGS})
+
 add_subdirectory(render)
 
 # swarm_discovery_probe: bare participants, for scripts/discovery_probe (docs/hosts.md).

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
   try {
     swarm::dds::quiet_fastdds_log();
     dds_setup.apply();
-    swarm::dds::Participant participant(domain, "swarm_estop");
+    swarm::dds::Participant participant(domain, swarm::kEStopParticipantName);
     auto* writer = participant.writer(participant.topic<swarm_dds::EStopPubSubType>(swarm::dds::kEStopTopic), "estop_writer");
     swarm_dds::EStop sample;
     sample.seq(1);

@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
     swarm::dds::Inbox<swarm_dds::RobotTruth> truths(waker);
     // The agents' leases, as their peers see them: when each robot was found gone.
     swarm::dds::LivelinessWatch leases(mission.robots.count, &waker);
-    swarm::dds::Participant participant(mission.lockstep.domain_id, "swarm_observe",
+    swarm::dds::Participant participant(mission.lockstep.domain_id, swarm::kObserverParticipantName,
                                         swarm::dds::observer_participant_id(),
                                         swarm::mission_participants(mission.robots.count, true));
     auto* truth_reader = participant.reader(participant.topic<swarm_dds::RobotTruthPubSubType>(swarm::dds::kTruthTopic),

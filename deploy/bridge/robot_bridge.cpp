@@ -19,7 +19,7 @@ RobotBridge::RobotBridge(const MissionConfig& mission, RobotId robot, double wat
       estops_(waker_),
       truths_(waker_),
       ticks_(waker_),
-      participant_(mission.lockstep.domain_id, "swarm_bridge_" + std::to_string(robot),
+      participant_(mission.lockstep.domain_id, bridge_participant_name(robot),
                    dds::bridge_participant_id(robot, mission.robots.count),
                    mission_participants(mission.robots.count, true)) {
   if (robot >= mission.robots.count) {

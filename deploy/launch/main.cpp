@@ -22,6 +22,7 @@
 #include "deploy/host_plan.hpp"
 #include "deploy/inproc_driver.hpp"
 #include "deploy/local_launcher.hpp"
+#include "deploy/mission_security.hpp"
 #include "deploy/progress.hpp"
 #include "deploy/view/view_server.hpp"
 #include "idl/proto/recording.hpp"
@@ -150,6 +151,40 @@ swarm::HostPlan make_host_plan(const std::string& hosts_file, const std::string&
 }
 
 
+/// scripts/keystore: installed as swarm_keystore beside swarm_launch, else the source tree's.
+std::string keystore_tool() {
+  const std::string installed = own_dir() + "/swarm_keystore";
+  return std::filesystem::exists(installed) ? installed : std::string(SWARM_KEYSTORE_TOOL);
+}
+
+/// What --security CHOICE asks of MissionKeystore: a keystore for every process this
+/// launcher starts. @throws std::invalid_argument saying what does not fit with it.
+swarm::MissionSecurityRequest security_request(const std::string& choice, const swarm::MissionConfig& mission, bool inproc,
+                                     bool static_endpoints, const std::string& hosts_file,
+                                     const std::optional<swarm::HostPlan>& host_plan, bool bridges, bool await_agents) {
+  if (inproc) throw std::invalid_argument("--security: an --inproc run has no DDS to secure");
+  if (static_endpoints) {
+    throw std::invalid_argument("--security needs endpoint discovery, in which the peers check each other's "
+                                "permissions: give --static-discovery off (a secure mission on one host stays within "
+                                "participant id 119)");
+  }
+  if (host_plan && host_plan->discovery() == swarm::DiscoveryProfile::kDiscoveryServer) {
+    throw std::invalid_argument("--security works with loopback or lan discovery: Fast DDS 2.9.1 has no secure "
+                                "discovery server");
+  }
+  if (!hosts_file.empty()) {
+    throw std::invalid_argument("--security with --hosts is not built yet: each robot must get only its own enclave "
+                                "(issue #20)");
+  }
+  swarm::MissionSecurityRequest request;
+  request.choice = choice;
+  request.robots = mission.robots.count;
+  request.domain = mission.lockstep.domain_id;
+  request.participants = swarm::launched_enclaves(mission.robots.count, bridges, !await_agents);
+  request.keystore_tool = keystore_tool();
+  return request;
+}
+
 /// deploy/qos/discovery_server.xml, the profile of the discovery servers (its text is
 /// handed to each server's host with the command).
 std::string discovery_server_profile() {
@@ -238,6 +273,10 @@ int main(int argc, char** argv) {
                  "wall clock: each agent writes its coverage replica here as it grows (agent_<i>.jsonl; scripts/bench "
                  "wall measures from them how far the replicas differ)")
       ->check(CLI::ExistingDirectory);
+  std::string security_choice;
+  app.add_option("--security", security_choice,
+                 "DDS-Security (docs/security.md): a keystore made by scripts/keystore, or auto for a fresh one made "
+                 "for this mission and removed after it; every enclave is checked before anything starts");
   app.add_flag("--inproc", inproc, "run agents and world in this process, without DDS (same result)");
   app.add_option("--bin-dir", bin_dir, "folder of swarm_world and swarm_agent (default: beside swarm_launch)")
       ->check(CLI::ExistingDirectory);
@@ -307,6 +346,17 @@ int main(int argc, char** argv) {
   } else if (!hosts_file.empty()) {
     spdlog::error("--hosts: an --inproc run has no processes to place");
     return swarm::kExitBadInput;
+  }
+  std::optional<swarm::MissionKeystore> keystore;
+  if (!security_choice.empty()) {
+    try {
+      keystore.emplace(security_request(security_choice, mission, inproc, static_endpoints, hosts_file, host_plan,
+                                        bridges, await_agents));
+      spdlog::info("DDS-Security: keystore {}{}", keystore->dir(), keystore->made() ? " (made for this mission)" : "");
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+      return swarm::kExitBadInput;
+    }
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -441,6 +491,7 @@ int main(int argc, char** argv) {
       if (step_period_ms > 0) plan.world_args.insert(plan.world_args.end(), {"--step-period-ms", std::to_string(step_period_ms)});
       if (view) plan.take_kill_requests = [&kill_requests] { return kill_requests.take(); };
       if (!qos_file.empty()) plan.child_args.insert(plan.child_args.end(), {"--qos", qos_file});
+      if (keystore) plan.child_args.insert(plan.child_args.end(), {"--security", keystore->dir()});
       if (static_endpoints) {
         plan.child_args.push_back("--static-discovery");
         spdlog::info("DDS: static endpoint discovery (the world and agents know each other's endpoints)");

@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <fstream>
+#include <sstream>
 
 #include "swarm.h"
 
@@ -21,6 +22,7 @@
 
 #include "common/discovery_timing.hpp"
 #include "idl/dds/dds_setup.hpp"
+#include "idl/dds/security.hpp"
 #include "idl/dds/static_discovery.hpp"
 
 namespace swarm::dds {
@@ -181,6 +183,16 @@ Participant::Participant(int domain_id, const std::string& name, int participant
   if (participant_id >= 0) qos.wire_protocol().participant_id = participant_id;
   apply_network(qos, domain_id, participant_id, participants);
   if (plan != nullptr) use_static_discovery(qos, *plan, name);
+  std::optional<Enclave> enclave;
+  if (security_enabled()) {
+    // Fast DDS refuses a bad enclave with no reason given: check it first, naming the file.
+    enclave = find_enclave(security_keystore(), enclave_of_participant(name));
+    if (security_checks_enclaves()) check_enclave(*enclave, domain_id, std::time(nullptr));
+    for (auto& [key, value] : security_properties(*enclave)) qos.properties().properties().emplace_back(key, value);
+    if (roster == nullptr) own_roster_ = std::make_unique<ParticipantRoster>();
+    spdlog::info("{}: DDS-Security on, enclave {}", name, enclave->folder);
+  }
+  ParticipantRoster* listener = roster != nullptr ? roster : own_roster_.get();
   if (participants > kMaxParticipantsForShortLease) {
     const DiscoveryTiming timing = discovery_timing_for(participants);
     auto& discovery = qos.wire_protocol().builtin.discovery_config;
@@ -196,17 +208,28 @@ Participant::Participant(int domain_id, const std::string& name, int participant
     factory->get_qos(factory_qos);
     factory_qos.entity_factory().autoenable_created_entities = false;
     factory->set_qos(factory_qos);
-    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, roster, kListenerMask);
+    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, listener, kListenerMask);
     factory_qos.entity_factory().autoenable_created_entities = true;
     factory->set_qos(factory_qos);
   } else {
-    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, roster, kListenerMask);
+    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos, listener, kListenerMask);
   }
   if (participant_ == nullptr) {
-    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id));
+    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain_id) +
+                             (enclave ? " with the DDS-Security enclave " + enclave->folder + " (Fast DDS's error above says why)"
+                                      : std::string()));
   }
-  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  fdds::PublisherQos publisher_qos = fdds::PUBLISHER_QOS_DEFAULT;
+  fdds::SubscriberQos subscriber_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  if (enclave) {
+    // Writers publish in the partition their permissions allow (its enclave's name);
+    // readers hear every partition.
+    publisher_qos.partition().push_back(enclave->name.c_str());
+    subscriber_qos.partition().push_back("*");
+    note_local_participant(participant_->guid().guidPrefix, enclave->name);
+  }
+  publisher_ = participant_->create_publisher(publisher_qos);
+  subscriber_ = participant_->create_subscriber(subscriber_qos);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
     throw std::runtime_error("cannot create a DDS publisher or subscriber");
   }
@@ -259,6 +282,96 @@ void ParticipantRoster::on_participant_discovery(fdds::DomainParticipant* partic
   asked_ = true;
   spdlog::info("{}: {} asked it to announce itself anew", own_name_, name);
   asked_cv_.notify_all();
+}
+
+void ParticipantRoster::on_publisher_discovery(fdds::DomainParticipant*,
+                                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
+  note_remote_writer(info.info.guid(), info.info.m_qos.m_partition.getNames(), info.status);
+}
+
+void ParticipantRoster::onParticipantAuthentication(fdds::DomainParticipant* participant,
+                                                    eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
+  if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++refused_;
+  }
+  std::ostringstream guid;
+  guid << info.guid;
+  spdlog::warn("{}: refused participant {}: its authentication failed (no certificate of the mission's identity CA, "
+               "or one not valid now)",
+               participant->get_qos().name().to_string(), guid.str());
+}
+
+std::size_t ParticipantRoster::refused_by_authentication() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return refused_;
+}
+
+namespace {
+
+using eprosima::fastrtps::rtps::InstanceHandle_t;
+
+/// What writer_partition answers from (the process's participants and the writers they
+/// discovered).
+struct WriterPartitions {
+  std::mutex mutex;
+  std::map<InstanceHandle_t, std::string> remote;
+  std::vector<std::pair<eprosima::fastrtps::rtps::GuidPrefix_t, std::string>> local;
+};
+
+WriterPartitions& writer_partitions() {
+  static WriterPartitions partitions;
+  return partitions;
+}
+
+/// The one partition of `partitions`, or empty (none or several: nobody's).
+std::string single_partition(const std::vector<std::string>& partitions) {
+  return partitions.size() == 1 ? partitions.front() : std::string();
+}
+
+}  // namespace
+
+std::string writer_partition(const InstanceHandle_t& writer) {
+  auto& p = writer_partitions();
+  std::lock_guard<std::mutex> lock(p.mutex);
+  for (const auto& [prefix, enclave] : p.local) {
+    bool same = true;
+    for (std::size_t i = 0; i < prefix.size && same; ++i) same = prefix.value[i] == writer.value[i];
+    if (same) return enclave;
+  }
+  const auto it = p.remote.find(writer);
+  return it == p.remote.end() ? std::string() : it->second;
+}
+
+void note_remote_writer(const eprosima::fastrtps::rtps::GUID_t& writer, const std::vector<std::string>& partitions,
+                        eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS status) {
+  using Status = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
+  InstanceHandle_t handle;
+  handle = writer;
+  auto& p = writer_partitions();
+  std::lock_guard<std::mutex> lock(p.mutex);
+  switch (status) {
+    case Status::DISCOVERED_WRITER:
+      p.remote[handle] = single_partition(partitions);
+      break;
+    case Status::CHANGED_QOS_WRITER:
+      // The first partition holds: a writer that moves to another one speaks for nobody
+      // (its samples were checked against the first when they matched).
+      if (auto it = p.remote.find(handle); it != p.remote.end() && it->second != single_partition(partitions)) {
+        it->second.clear();
+      }
+      break;
+    default:
+      p.remote.erase(handle);
+      break;
+  }
+}
+
+void note_local_participant(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix, const std::string& enclave) {
+  auto& p = writer_partitions();
+  std::lock_guard<std::mutex> lock(p.mutex);
+  p.local.emplace_back(prefix, enclave);
 }
 
 std::size_t ParticipantRoster::known() const {
@@ -373,6 +486,14 @@ void Participant::discovery_complete() {
 std::size_t Participant::announced_anew() const {
   std::lock_guard<std::mutex> lock(repair_mutex_);
   return announced_anew_;
+}
+
+bool Participant::owns(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) const {
+  const auto& prefix = participant_->guid().guidPrefix;
+  for (std::size_t i = 0; i < prefix.size; ++i) {
+    if (prefix.value[i] != handle.value[i]) return false;
+  }
+  return true;
 }
 
 void Participant::enable() {
@@ -583,7 +704,37 @@ bool written_by_fast_dds(const eprosima::fastrtps::rtps::InstanceHandle_t& write
   return writer.value[0] == 0x01 && writer.value[1] == 0x0F;
 }
 
+namespace {
+
+/// Under DDS-Security: why `writer`'s partition (the authenticated participant it names)
+/// may not speak for `robot` as `speaker`, or empty if it may.
+std::string secure_speaker_problem(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, int robot,
+                                   WriterBinding::Speaker speaker) {
+  using Speaker = WriterBinding::Speaker;
+  const std::string partition = writer_partition(writer);
+  const std::string agent = agent_participant_name(robot), bridge = bridge_participant_name(robot);
+  // The wall-clock referee clocks the mission in the world's stead.
+  const bool world = partition == kWorldParticipantName || partition == kObserverParticipantName;
+  bool allowed = false;
+  std::string who;
+  switch (speaker) {
+    case Speaker::kAgent: allowed = partition == agent; who = agent; break;
+    case Speaker::kWorld: allowed = world; who = kWorldParticipantName; break;
+    case Speaker::kBridge: allowed = partition == bridge; who = bridge; break;
+    case Speaker::kWorldOrBridge: allowed = world || partition == bridge; who = std::string(kWorldParticipantName) + " or " + bridge; break;
+  }
+  if (allowed) return {};
+  return "a writer " + (partition.empty() ? std::string("of no known partition") : "of partition '" + partition + "'") +
+         " speaks for robot " + std::to_string(robot) + ", for whom only " + who + " may";
+}
+
+}  // namespace
+
 std::string WriterBinding::claim(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, int robot) {
+  if (security_enabled()) {
+    if (std::string why = secure_speaker_problem(writer, robot, speaker_); !why.empty()) return why;
+    return bind(writer, robot);
+  }
   const int world = world_participant_id(), agent = agent_participant_id(robot);
   // A bridge of another vendor has no participant id to check: trust on first use.
   const int bridge = written_by_fast_dds(writer) ? bridge_participant_id(robot, robots_) : -1;
@@ -602,6 +753,10 @@ std::string WriterBinding::claim(const eprosima::fastrtps::rtps::InstanceHandle_
   if (!allowed) {
     return "a writer of participant " + std::to_string(id) + " speaks for robot " + std::to_string(robot) + ", whose " + who;
   }
+  return bind(writer, robot);
+}
+
+std::string WriterBinding::bind(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, int robot) {
   const auto by_writer = robot_of_writer_.find(writer);
   if (by_writer != robot_of_writer_.end()) {
     if (by_writer->second == robot) return {};

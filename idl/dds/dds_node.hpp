@@ -129,6 +129,20 @@ int participant_id_of(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
 /// its GUID prefix): only then does participant_id_of mean anything.
 bool written_by_fast_dds(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
 
+/// DDS-Security (idl/dds/security.hpp): the partition a writer publishes in. Each
+/// participant's permissions let it publish only in the partition of its enclave's name,
+/// and its remote peers check that when they match its writers, so the partition names
+/// the authenticated participant behind the writer. This process's own writers have the
+/// partition of their participant's enclave. Thread-safe.
+/// @returns the partition, or empty if the writer is not known, publishes in none or in
+///          several, or changed its partition after it was first seen.
+std::string writer_partition(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
+/// A remote writer as discovered (`partitions` of its publisher), changed or removed.
+void note_remote_writer(const eprosima::fastrtps::rtps::GUID_t& writer, const std::vector<std::string>& partitions,
+                        eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS status);
+/// This process's participant of GUID prefix `prefix` publishes in partition `enclave`.
+void note_local_participant(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix, const std::string& enclave);
+
 /// Which writer speaks for which robot, on one topic. Participant ids being fixed
 /// (world_participant_id, agent_participant_id, bridge_participant_id below), only a
 /// writer of the speaker's own participant may: robot i's agent, the world, or robot i's
@@ -136,6 +150,9 @@ bool written_by_fast_dds(const eprosima::fastrtps::rtps::InstanceHandle_t& write
 /// that id from another writer, or of another id from that writer, is refused. A robot
 /// bridge built on another DDS (whose GUID prefix holds no participant id) is taken on
 /// first use (trust on first use: without DDS Security no sender can be proven).
+/// Under DDS-Security, GUIDs no longer carry participant ids (PKI-DH derives them from the
+/// certificate): the writer's partition (writer_partition) names its participant instead,
+/// and a writer without one speaks for nobody.
 /// Not thread-safe: used from the node's own thread.
 class WriterBinding {
  public:
@@ -152,6 +169,9 @@ class WriterBinding {
   void release(const eprosima::fastrtps::rtps::InstanceHandle_t& writer);
 
  private:
+  /// The first writer of a robot's id owns it. @returns empty, or why `writer` may not.
+  std::string bind(const eprosima::fastrtps::rtps::InstanceHandle_t& writer, int robot);
+
   Speaker speaker_;
   int robots_;
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, int> robot_of_writer_;
@@ -176,6 +196,18 @@ class ParticipantRoster : public eprosima::fastdds::dds::DomainParticipantListen
  public:
   void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+  /// Notes the partition each remote writer publishes in (note_remote_writer): under
+  /// DDS-Security it says whom the writer speaks for. Fast DDS calls this before it
+  /// matches the writer with any reader, so before any of its samples arrive.
+  void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
+                              eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+  /// Under DDS-Security: logs (warning) and counts each remote participant whose
+  /// authentication failed (another CA's certificate, an expired one). Fast DDS says
+  /// nothing of a participant without security: it drops its announcements unseen.
+  void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant* participant,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
+  /// Remote participants refused by authentication so far.
+  std::size_t refused_by_authentication() const;
   /// How many remote participants are known now.
   std::size_t known() const;
   /// Which of `names` are not known now.
@@ -203,6 +235,7 @@ class ParticipantRoster : public eprosima::fastdds::dds::DomainParticipantListen
   std::condition_variable asked_cv_;
   std::multiset<std::string> known_;  // a restarted process is known twice until the old one's lease ends
   std::size_t dropped_ = 0;
+  std::size_t refused_ = 0;
   std::string own_name_;
   /// Peer name -> the generation of its last request that named this participant.
   std::map<std::string, std::uint32_t> answered_;
@@ -410,6 +443,8 @@ class Participant {
   /// enabled at once.
   /// @throws std::runtime_error if Fast DDS cannot enable it.
   void enable();
+  /// Whether `handle` (a writer's or a reader's) belongs to this participant.
+  bool owns(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) const;
 
   /// For a node waiting for its peers: when discovery has been quiet for
   /// `timing.quiet` and it last asked `timing.period` ago or more, announces this participant
@@ -455,6 +490,9 @@ class Participant {
 
   std::string name_;
   ParticipantRoster* roster_ = nullptr;
+  /// Under DDS-Security without a roster given: one of its own, to hear of the writers'
+  /// partitions (writer_partition).
+  std::unique_ptr<ParticipantRoster> own_roster_;
   /// What this participant asks of its peers now, and when it last asked.
   mutable std::mutex repair_mutex_;
   RepairRequest request_;

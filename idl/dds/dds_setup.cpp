@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "idl/dds/dds_node.hpp"
+#include "idl/dds/security.hpp"
 
 namespace swarm::dds {
 namespace {
@@ -107,6 +108,11 @@ void DdsSetup::add_to(CLI::App& app) {
                "lockstep world and agents: take each other's endpoints from the mission's plan instead of endpoint "
                "discovery (for missions past ~120 processes on one host)")
       ->envname("SWARM_STATIC_DISCOVERY");
+  app.add_option("--security", security_,
+                 "DDS-Security: the mission's keystore (scripts/keystore), or this participant's enclave folder; "
+                 "only authenticated participants join, each writing only what its permissions allow "
+                 "(docs/security.md)")
+      ->envname("SWARM_SECURITY");
 }
 
 void DdsSetup::apply() const {
@@ -119,8 +125,20 @@ void DdsSetup::apply() const {
   options.peers = peers_;
   options.servers = servers_;
   options.static_endpoints = static_endpoints_;
+  if (!security_.empty()) {
+    if (options.static_endpoints) {
+      throw std::invalid_argument("--security needs endpoint discovery, in which the peers check each other's "
+                                  "permissions: leave out --static-discovery");
+    }
+    if (options.discovery == DiscoveryProfile::kDiscoveryServer) {
+      throw std::invalid_argument("--security works with loopback or lan discovery: Fast DDS 2.9.1 has no secure "
+                                  "discovery server");
+    }
+  }
   set_network(options);
+  set_security_keystore(security_);
   spdlog::info("DDS discovery: {}", describe(options));
+  if (!security_.empty()) spdlog::info("DDS-Security: keystore {}", security_);
 }
 
 }  // namespace swarm::dds

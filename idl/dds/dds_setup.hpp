@@ -54,6 +54,7 @@ class DdsSetup {
   std::vector<std::string> peers_;
   std::vector<std::string> servers_;
   bool static_endpoints_ = false;
+  std::string security_;
 };
 
 }  // namespace swarm::dds

@@ -18,7 +18,7 @@ std::string build_version() {
 }
 
 MissionPublisher::MissionPublisher(int domain, const std::string& scenario_bytes, const std::string& version)
-    : participant_(domain, "swarm_launch"), inbox_(waker_) {
+    : participant_(domain, kLauncherParticipantName), inbox_(waker_) {
   mission_id_ = (static_cast<std::uint64_t>(std::random_device{}()) << 32) ^ std::random_device{}();
   participant_.reader(participant_.topic<swarm_dds::MissionAnswerPubSubType>(kMissionAnswerTopic), "agent_reader",
                       &inbox_);
@@ -43,7 +43,7 @@ std::map<int, MissionAnswerSeen> MissionPublisher::answers() {
 }
 
 MissionInbox::MissionInbox(int domain, int robot)
-    : robot_(robot), participant_(domain, "swarm_agent_" + std::to_string(robot) + "_awaiting"), inbox_(waker_) {
+    : robot_(robot), participant_(domain, awaiting_agent_participant_name(robot)), inbox_(waker_) {
   answers_ =
       participant_.writer(participant_.topic<swarm_dds::MissionAnswerPubSubType>(kMissionAnswerTopic), "agent_writer");
   participant_.reader(participant_.topic<swarm_dds::MissionAnnouncementPubSubType>(kMissionTopic), "world_reader",

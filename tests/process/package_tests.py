@@ -20,6 +20,7 @@ AGENT_FILES = ["./usr/bin/swarm_agent", "./usr/bin/swarm_bridge_sim", "./usr/bin
                "./usr/lib/swarm-bc/libswarm_bridge.a", "./usr/include/swarm-bc/deploy/bridge/robot_bridge.hpp",
                "./usr/include/swarm-bc/swarmPubSubTypes.h"]
 WORLD_FILES = ["./usr/bin/swarm_world", "./usr/bin/swarm_launch", "./usr/bin/swarm_observe", "./usr/bin/swarm_render",
+               "./usr/bin/swarm_keystore",
                "./usr/share/swarm-bc/scenarios/small_5.pbtxt"]
 
 

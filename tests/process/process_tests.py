@@ -164,6 +164,22 @@ def run_multi_and_inproc(r, args, watch_domain=None, agents=None):
     return log1, multi, seen
 
 
+def run_in_background(r, args, domain, processes, start_s=30, **run_options):
+    """Starts r.run(args) on a thread, watching `domain`; returns (thread, result) once
+    `processes` processes run on the domain. result["run"] holds what r.run returned
+    after the thread is joined."""
+    result = {}
+    worker = threading.Thread(target=lambda: result.update(run=r.run(args, watch_domain=domain, **run_options)))
+    worker.start()
+    deadline = time.monotonic() + start_s
+    while len(processes_on_domain(domain)) < processes:
+        if time.monotonic() > deadline or not worker.is_alive():
+            worker.join()
+            fail(f"the mission did not start: {result}")
+        time.sleep(0.05)
+    return worker, result
+
+
 def require_in_log(log, *phrases):
     """Fails unless every phrase appears in `log`."""
     for phrase in phrases:
@@ -451,15 +467,7 @@ def hostile_samples_are_rejected(r):
     args = ["--scenario", r.scenario("small_5.pbtxt"), "--domain", str(domain), "--set",
             "termination { stop_on_full_coverage: false require_full_coverage: false max_steps: 20000 }",
             "--step-period-ms", "1"]  # at least 20 s on any machine: longer than swarm_hostile
-    result = {}
-    worker = threading.Thread(target=lambda: result.update(run=r.run(args, watch_domain=domain)))
-    worker.start()
-    deadline = time.monotonic() + 30
-    while len(processes_on_domain(domain)) < 6:
-        if time.monotonic() > deadline or not worker.is_alive():
-            worker.join()
-            fail(f"the mission did not start: {result}")
-        time.sleep(0.05)
+    worker, result = run_in_background(r, args, domain, processes=6)
     hostile = subprocess.run([os.path.join(os.path.dirname(r.launch), "swarm_hostile"), "--scenario",
                               r.scenario("small_5.pbtxt"), "--domain", str(domain), "--wait", "20"],
                              capture_output=True, text=True, timeout=60)

@@ -1,0 +1,48 @@
+#pragma once
+/// swarm_launch --security: the keystore a mission runs with (docs/security.md), made
+/// fresh (auto) or given, and checked for every participant the launcher starts before
+/// any of them does.
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace swarm {
+
+/// What --security asks for.
+struct MissionSecurityRequest {
+  /// "auto" (a fresh keystore for this mission), a keystore folder, or empty (off).
+  std::string choice;
+  int robots = 0;
+  int domain = 0;
+  /// The participants the launcher starts here, by enclave name (idl/dds/security.hpp):
+  /// each must have a valid enclave.
+  std::vector<std::string> participants;
+  /// scripts/keystore (auto only).
+  std::string keystore_tool;
+};
+
+/// The keystore of a mission; a made one is removed with it.
+class MissionKeystore {
+ public:
+  /// Makes (auto) or checks the keystore: every participant's enclave found, its
+  /// certificate valid now, its documents signed by the keystore's CAs and for `domain`.
+  /// @throws std::runtime_error naming the file and the fault, or the tool's error.
+  explicit MissionKeystore(const MissionSecurityRequest& request);
+  ~MissionKeystore();
+  MissionKeystore(const MissionKeystore&) = delete;
+  MissionKeystore& operator=(const MissionKeystore&) = delete;
+
+  /// The absolute path every process gets as --security.
+  const std::string& dir() const { return dir_; }
+  /// Whether it was made for this mission (and is removed at the end).
+  bool made() const { return !made_in_.empty(); }
+
+ private:
+  std::string dir_;
+  std::string made_in_;
+};
+
+/// The enclave names of a mission's participants that this launcher starts.
+std::vector<std::string> launched_enclaves(int robots, bool bridges, bool start_agents);
+
+}  // namespace swarm
