@@ -125,12 +125,14 @@ std::optional<swarm_dds::Sensing> AgentNode::wait_sensing(std::optional<Step> af
       if (best == pending_sensing_.end() || it->step() < best->step()) best = it;
     }
     if (best != pending_sensing_.end()) {
+      ready_announced_at_.reset();  // the world started: it had this agent's word
       swarm_dds::Sensing out = *best;
       pending_sensing_.erase(std::remove_if(pending_sensing_.begin(), pending_sensing_.end(),
                                             [&](const swarm_dds::Sensing& s) { return s.step() <= out.step(); }),
                              pending_sensing_.end());
       return out;
     }
+    if (ready_announced_at_ && Clock::now() - *ready_announced_at_ >= dds::kReadyRepeatPeriod) announce_ready();
     if (!waker_.wait_after(seen, deadline) && Clock::now() >= deadline) {
       throw std::runtime_error("no sensing from the world for " + std::to_string(options_.world_timeout_s) + " s");
     }
@@ -377,10 +379,14 @@ void AgentNode::wait_for_peers_matched() {
   }
   if (stop_requested_) return;
   participant_.discovery_complete();
-  // Reliable and matched: the world gets it.
+  announce_ready();
+  spdlog::debug("agent {}: matched all peers, told the world", self_);
+}
+
+void AgentNode::announce_ready() {
   swarm_dds::Command ready = dds::ready_announcement(self_);
   if (!command_writer_->write(&ready)) throw std::runtime_error("the ready announcement could not be written");
-  spdlog::debug("agent {}: matched all peers, told the world", self_);
+  ready_announced_at_ = Clock::now();
 }
 
 void AgentNode::exchange(Step k, const std::vector<RobotId>& live) {

@@ -106,6 +106,9 @@ class AgentNode {
   /// tells the world this agent is ready (dds::ready_announcement).
   /// @throws std::runtime_error on the discovery timeout or a failed write.
   void wait_for_peers_matched();
+  /// Writes this agent's ready announcement (again); ready_announced_at_ says when.
+  /// @throws std::runtime_error if the write fails.
+  void announce_ready();
   /// Waits until `missing()` (the number of live peers whose samples have not come yet)
   /// is 0, draining peer samples, at most `timeout_s`. @returns false on timeout.
   template <class Missing>
@@ -201,6 +204,9 @@ class AgentNode {
   bool resync_due_ = false;
   /// Wall-clock mode: the newest sensing frame and when it came (steady clock); the
   /// simulated link of sensing and of the peers' deltas; the robots live last period.
+  /// When the ready announcement was last written, until the first sensing came
+  /// (dds::kReadyRepeatPeriod).
+  std::optional<Clock::time_point> ready_announced_at_;
   std::optional<swarm_dds::Sensing> newest_sensing_;
   /// Frames that came before the newest since the last period (observed before it).
   std::vector<swarm_dds::Sensing> passed_sensing_;

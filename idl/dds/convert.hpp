@@ -2,6 +2,7 @@
 /// Conversions between IDL samples and the cores' plain structs, with validation of
 /// everything that came from the network: a sample that fails is dropped and counted
 /// by the caller, never trusted.
+#include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,6 +54,12 @@ Checked<std::pair<Step, VelocityCommand>> from_sample(const swarm_dds::Command& 
 /// A lockstep agent's word to the world, on the command topic before step 0, that it has
 /// matched every peer endpoint: the world starts step 0 once every agent said so.
 swarm_dds::Command ready_announcement(RobotId robot);
+/// An agent repeats its ready announcement this often until its first sensing comes, so
+/// that one lost sample cannot stall the start (the world takes a repeat as the same
+/// word). Whether one was ever lost is not known: at 100 agents the discovery server had
+/// half of them ready after 150 s, which a lost announcement and unfinished matching would
+/// both explain.
+inline constexpr std::chrono::milliseconds kReadyRepeatPeriod{500};
 
 swarm_dds::RobotState to_sample(const PeerState& state);
 Checked<PeerState> from_sample(const swarm_dds::RobotState& s, const SampleLimits& limits);
