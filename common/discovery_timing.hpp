@@ -46,6 +46,21 @@ inline DiscoveryTiming discovery_timing_for(int participants) {
   return {lease, std::min(5.0, lease / 3.0)};
 }
 
+/// Under DDS-Security, each participant's lease lasts at least this many seconds per
+/// participant of the mission. Every pair of participants then runs a handshake (ECDH and
+/// ECDSA) and exchanges keys for each pair of endpoints, all at the start. With the
+/// profiles' 3 s, 30 secure agents on 2 cores lost peers by lease during it, and a pair
+/// that was dropped was not always matched again: in 3 of 9 runs one agent never
+/// matched the world (bench security, 2026-12-24; docs/security.md).
+inline constexpr double kSecureLeasePerParticipantS = 0.5;
+
+/// The timing of discovery_timing_for(participants), with a secure mission's longer lease.
+inline DiscoveryTiming discovery_timing_for(int participants, bool secure) {
+  DiscoveryTiming timing = discovery_timing_for(participants);
+  if (secure) timing.lease_s = std::max(timing.lease_s, kSecureLeasePerParticipantS * participants);
+  return timing;
+}
+
 /// Robots up to which a robot's liveliness lease is 1 s (profiles agent_alive_writer and
 /// agent_alive_reader); past them, 10 s (the *_large profiles): see robot_liveliness_for.
 inline constexpr int kMaxRobotsForShortLiveliness = 119;

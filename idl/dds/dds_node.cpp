@@ -193,8 +193,8 @@ Participant::Participant(int domain_id, const std::string& name, int participant
     spdlog::info("{}: DDS-Security on, enclave {}", name, enclave->folder);
   }
   ParticipantRoster* listener = roster != nullptr ? roster : own_roster_.get();
-  if (participants > kMaxParticipantsForShortLease) {
-    const DiscoveryTiming timing = discovery_timing_for(participants);
+  if (participants > kMaxParticipantsForShortLease || (enclave && participants > 0)) {
+    const DiscoveryTiming timing = discovery_timing_for(participants, enclave.has_value());
     auto& discovery = qos.wire_protocol().builtin.discovery_config;
     discovery.leaseDuration = eprosima::fastrtps::Duration_t(timing.lease_s);
     discovery.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(timing.announcement_s);
