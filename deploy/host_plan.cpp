@@ -48,7 +48,7 @@ HostPlan HostPlan::local(const std::string& bin_dir, DiscoveryProfile discovery,
   plan.domain_ = domain;
   HostAccess here;
   here.bin_dir = bin_dir;
-  plan.hosts_.push_back(Placed{here, "127.0.0.1"});
+  plan.hosts_.push_back(Placed{here, "127.0.0.1", {}});
   if (discovery == DiscoveryProfile::kLan)
     throw std::invalid_argument("--discovery lan needs --hosts (a host manifest)");
   if (discovery == DiscoveryProfile::kDiscoveryServer) {
@@ -75,7 +75,7 @@ HostPlan HostPlan::from_manifest(const HostManifest& manifest, const std::string
     access.prefix = h.prefix;
     access.bin_dir = h.bin_dir.empty() ? bin_dir : h.bin_dir;
     access.run_with = h.run_with;
-    plan.hosts_.push_back(Placed{access, h.address});
+    plan.hosts_.push_back(Placed{access, h.address, {}});
     if (plan.discovery_ != DiscoveryProfile::kLoopback && h.address.empty()) {
       throw std::invalid_argument(manifest.source + ":" + std::to_string(h.line) + ": host '" + h.name +
                                   "' has no address, which discovery " + to_string(plan.discovery_) + " needs");
@@ -139,6 +139,7 @@ HostAccess HostPlan::host_for(const Role& role) const {
     return access;
   }
   access.extra_args = {"--discovery", to_string(discovery_)};
+  access.extra_args.insert(access.extra_args.end(), p.more_args.begin(), p.more_args.end());
   if (discovery_ == DiscoveryProfile::kLoopback) return access;
   access.extra_args.insert(access.extra_args.end(), {"--address", p.address});
   if (discovery_ == DiscoveryProfile::kLan) {
@@ -151,6 +152,35 @@ HostAccess HostPlan::host_for(const Role& role) const {
     access.extra_args.insert(access.extra_args.end(), {"--discovery-servers", servers});
   }
   return access;
+}
+
+std::vector<std::pair<HostAccess, std::vector<Role>>> HostPlan::roles_by_host(bool agents) const {
+  std::vector<std::pair<HostAccess, std::vector<Role>>> out;
+  auto add = [&](const Role& role) {
+    const Placed& p = placed(role);
+    for (auto& [access, roles] : out) {
+      if (access.name == p.access.name) {
+        roles.push_back(role);
+        return;
+      }
+    }
+    out.push_back({p.access, {role}});
+  };
+  add(Role{bridges_ ? Role::Kind::kObserver : Role::Kind::kWorld, 0});
+  for (int i = 0; i < robots_; ++i) {
+    if (agents) add(Role{Role::Kind::kAgent, i});
+    if (bridges_) add(Role{Role::Kind::kBridge, i});
+  }
+  return out;
+}
+
+void HostPlan::add_host_args(const std::string& name, const std::vector<std::string>& args) {
+  for (auto& h : hosts_) {
+    if (h.access.name != name) continue;
+    h.more_args.insert(h.more_args.end(), args.begin(), args.end());
+    return;
+  }
+  throw std::invalid_argument("no host '" + name + "' in the plan");
 }
 
 std::vector<std::string> HostPlan::discovery_server_command(int index, const std::string& profile_xml,

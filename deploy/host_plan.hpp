@@ -52,6 +52,13 @@ class HostPlan {
   std::vector<std::string> discovery_server_command(int index, const std::string& profile_xml, bool fresh) const;
   /// The hosts any process runs on, each once, with the binaries it runs there.
   std::vector<HostCheck> host_checks() const;
+  /// The roles each host runs: the world (or with bridges the observer), the agents (with
+  /// `agents`: the launcher starts them) and the bridges. Hosts that run none are left out.
+  std::vector<std::pair<HostAccess, std::vector<Role>>> roles_by_host(bool agents) const;
+  /// Arguments every swarm-bc process on host `name` gets after its DDS ones (e.g.
+  /// --security with that host's own copy of the enclaves).
+  /// @throws std::invalid_argument if no host has that name.
+  void add_host_args(const std::string& name, const std::vector<std::string>& args);
   /// "lan: world on w, agents 0-9 on a, ..." for the log.
   std::string describe() const;
 
@@ -59,6 +66,8 @@ class HostPlan {
   struct Placed {
     HostAccess access;
     std::string address;
+    /// add_host_args's.
+    std::vector<std::string> more_args;
   };
   const Placed& placed(const Role& role) const;
 

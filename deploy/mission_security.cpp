@@ -2,11 +2,15 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "common/participant_ids.hpp"
+#include "deploy/host_plan.hpp"
 #include "deploy/process.hpp"
 #include "idl/dds/security.hpp"
 
@@ -18,7 +22,91 @@ namespace fs = std::filesystem;
 /// Making a keystore of a few hundred enclaves takes openssl a few seconds each hundred.
 constexpr double kKeystoreToolTimeoutS = 600.0;
 
+/// A host's answer to a short shell line, within this.
+constexpr double kHostCopyTimeoutS = 30.0;
+/// The files of an enclave folder (idl/dds/security.hpp's find_enclave reads them).
+constexpr const char* kEnclaveFiles[] = {"cert.pem",       "key.pem",       "identity_ca.cert.pem",
+                                         "permissions_ca.cert.pem", "governance.p7s", "permissions.p7s"};
+
+std::string base64(const std::string& bytes) {
+  static const char* digits = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = (static_cast<unsigned char>(bytes[i]) << 16) | (static_cast<unsigned char>(bytes[i + 1]) << 8) |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    for (int k = 18; k >= 0; k -= 6) out += digits[(v >> k) & 63];
+  }
+  if (i < bytes.size()) {
+    unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    if (i + 1 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+    out += digits[(v >> 18) & 63];
+    out += digits[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? digits[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+std::string file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw std::runtime_error("--security: cannot read " + path);
+  return text.str();
+}
+
 }  // namespace
+
+std::string enclave_of(const Role& role) {
+  switch (role.kind) {
+    case Role::Kind::kWorld:
+      return kWorldParticipantName;
+    case Role::Kind::kObserver:
+      return kObserverParticipantName;
+    case Role::Kind::kAgent:
+      return agent_participant_name(role.index);
+    case Role::Kind::kBridge:
+      return bridge_participant_name(role.index);
+    case Role::Kind::kDiscoveryServer:
+      break;
+  }
+  throw std::invalid_argument("a discovery server has no enclave: Fast DDS 2.9.1 has no secure discovery server");
+}
+
+HostEnclaves::HostEnclaves(const std::string& keystore, HostPlan& plan, bool await_agents) {
+  for (const auto& [host, roles] : plan.roles_by_host(!await_agents)) {
+    std::vector<std::string> names;
+    for (const auto& role : roles) names.push_back(enclave_of(role));
+    const bool world_host = std::any_of(roles.begin(), roles.end(), [](const Role& r) {
+      return r.kind == Role::Kind::kWorld || r.kind == Role::Kind::kObserver;
+    });
+    if (await_agents && world_host) names.push_back(kLauncherParticipantName);  // the world publishes the mission
+    const std::string dir = "/tmp/swarm_enclaves_" + std::to_string(::getpid()) + "_" + (host.name.empty() ? "local" : host.name);
+    copies_.emplace_back(host, dir);
+    for (const auto& name : names) {
+      const dds::Enclave e = dds::find_enclave(keystore, name);
+      const std::string folder = dir + "/enclaves/" + name;
+      std::string line = "umask 077 && mkdir -p " + shell_quote(folder);
+      for (const char* file : kEnclaveFiles) {
+        line += " && printf %s " + shell_quote(base64(file_text(e.folder + "/" + file))) + " | base64 -d > " +
+                shell_quote(folder + "/" + file);
+      }
+      const HostCommandResult r = run_on_host(host, line, kHostCopyTimeoutS);
+      if (!r.ok()) {
+        throw std::runtime_error("--security: host " + host.name + " could not take the enclave " + name + " (" +
+                                 (r.finished ? describe_status(r.status) : std::string("no answer in time")) +
+                                 "): " + r.output);
+      }
+    }
+    plan.add_host_args(host.name, {"--security", dir});
+    given_.emplace_back(host.name, names);
+  }
+}
+
+HostEnclaves::~HostEnclaves() {
+  for (const auto& [host, dir] : copies_) run_on_host(host, "rm -rf " + shell_quote(dir), kHostCopyTimeoutS);
+}
 
 std::vector<std::string> launched_enclaves(int robots, bool bridges, bool start_agents) {
   std::vector<std::string> names{bridges ? kObserverParticipantName : kWorldParticipantName};

@@ -4,7 +4,10 @@
 /// any of them does.
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "deploy/process.hpp"
 
 namespace swarm {
 
@@ -44,5 +47,34 @@ class MissionKeystore {
 
 /// The enclave names of a mission's participants that this launcher starts.
 std::vector<std::string> launched_enclaves(int robots, bool bridges, bool start_agents);
+
+class HostPlan;
+struct Role;
+
+/// The enclave of a mission's role (idl/dds/security.hpp): the world, an agent, a bridge.
+std::string enclave_of(const Role& role);
+
+/// With a host manifest: every host gets a copy of its own processes' enclaves only (a
+/// robot computer never holds another robot's key), in a folder of its own, which its
+/// processes then get as --security. The copies are removed with this object.
+class HostEnclaves {
+ public:
+  /// Copies the enclaves of `keystore` through each host's prefix (ssh or a namespace).
+  /// `await_agents`: the agents are not started here, and the world's host also gets the
+  /// launcher's enclave (its mission publisher).
+  /// @throws std::runtime_error naming the host that could not take its copy.
+  HostEnclaves(const std::string& keystore, HostPlan& plan, bool await_agents);
+  ~HostEnclaves();
+  HostEnclaves(const HostEnclaves&) = delete;
+  HostEnclaves& operator=(const HostEnclaves&) = delete;
+
+  /// Host name -> the enclaves it got, for the log.
+  const std::vector<std::pair<std::string, std::vector<std::string>>>& given() const { return given_; }
+
+ private:
+  std::vector<std::pair<std::string, std::vector<std::string>>> given_;
+  /// Where each host's copy is, to remove it.
+  std::vector<std::pair<HostAccess, std::string>> copies_;
+};
 
 }  // namespace swarm

@@ -82,7 +82,7 @@ swarm_process_tests(${SECURITY_TEST} 180 NAMES
 # Across hosts: network namespaces reached through the manifest (tests/process/hosts_tests.py).
 set(HOSTS_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/hosts_tests.py)
 swarm_process_tests(${HOSTS_TEST} 150 SKIPPABLE NAMES
-        three_hosts_lockstep_equals_inproc three_hosts_wall_clock_full_coverage
+        three_hosts_lockstep_equals_inproc three_hosts_secure_lockstep_equals_inproc three_hosts_wall_clock_full_coverage
         host_link_cut_is_taken_over_and_rejoins discovery_server_kill_is_survived unreachable_host_fails_fast
         ssh_hosts_lockstep_equals_inproc)
 # Robot computers: agents that await their mission by DDS (tests/process/robot_computer_tests.py).

@@ -160,8 +160,8 @@ std::string keystore_tool() {
 /// What --security CHOICE asks of MissionKeystore: a keystore for every process this
 /// launcher starts. @throws std::invalid_argument saying what does not fit with it.
 swarm::MissionSecurityRequest security_request(const std::string& choice, const swarm::MissionConfig& mission, bool inproc,
-                                     bool static_endpoints, const std::string& hosts_file,
-                                     const std::optional<swarm::HostPlan>& host_plan, bool bridges, bool await_agents) {
+                                     bool static_endpoints, const std::optional<swarm::HostPlan>& host_plan,
+                                     bool bridges, bool await_agents) {
   if (inproc) throw std::invalid_argument("--security: an --inproc run has no DDS to secure");
   if (static_endpoints) {
     throw std::invalid_argument("--security needs endpoint discovery, in which the peers check each other's "
@@ -171,10 +171,6 @@ swarm::MissionSecurityRequest security_request(const std::string& choice, const 
   if (host_plan && host_plan->discovery() == swarm::DiscoveryProfile::kDiscoveryServer) {
     throw std::invalid_argument("--security works with loopback or lan discovery: Fast DDS 2.9.1 has no secure "
                                 "discovery server");
-  }
-  if (!hosts_file.empty()) {
-    throw std::invalid_argument("--security with --hosts is not built yet: each robot must get only its own enclave "
-                                "(issue #20)");
   }
   swarm::MissionSecurityRequest request;
   request.choice = choice;
@@ -348,11 +344,21 @@ int main(int argc, char** argv) {
     return swarm::kExitBadInput;
   }
   std::optional<swarm::MissionKeystore> keystore;
+  // With a manifest, each host's own copy of its processes' enclaves (removed at the end,
+  // before the keystore).
+  std::optional<swarm::HostEnclaves> host_enclaves;
   if (!security_choice.empty()) {
     try {
-      keystore.emplace(security_request(security_choice, mission, inproc, static_endpoints, hosts_file, host_plan,
-                                        bridges, await_agents));
+      keystore.emplace(
+          security_request(security_choice, mission, inproc, static_endpoints, host_plan, bridges, await_agents));
       spdlog::info("DDS-Security: keystore {}{}", keystore->dir(), keystore->made() ? " (made for this mission)" : "");
+      if (!hosts_file.empty()) {
+        host_enclaves.emplace(keystore->dir(), *host_plan, await_agents);
+        for (const auto& [host, names] : host_enclaves->given()) {
+          spdlog::info("DDS-Security: host {} got its own {} enclaves ({} ... {})", host, names.size(), names.front(),
+                       names.back());
+        }
+      }
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());
       return swarm::kExitBadInput;
@@ -491,7 +497,7 @@ int main(int argc, char** argv) {
       if (step_period_ms > 0) plan.world_args.insert(plan.world_args.end(), {"--step-period-ms", std::to_string(step_period_ms)});
       if (view) plan.take_kill_requests = [&kill_requests] { return kill_requests.take(); };
       if (!qos_file.empty()) plan.child_args.insert(plan.child_args.end(), {"--qos", qos_file});
-      if (keystore) plan.child_args.insert(plan.child_args.end(), {"--security", keystore->dir()});
+      if (keystore && !host_enclaves) plan.child_args.insert(plan.child_args.end(), {"--security", keystore->dir()});
       if (static_endpoints) {
         plan.child_args.push_back("--static-discovery");
         spdlog::info("DDS: static endpoint discovery (the world and agents know each other's endpoints)");

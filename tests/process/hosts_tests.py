@@ -4,6 +4,7 @@ each a host with its own address on one bridge), reached by swarm_launch through
 manifest's command prefixes ("ip netns exec NS sh -c"), as it would reach robot computers
 through ssh. Needs root and ip netns. Usage: hosts_tests.py NAME --bin-dir DIR --scenarios DIR
 """
+import glob
 import os
 import subprocess
 import sys
@@ -11,7 +12,8 @@ import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from process_tests import check_clean, check_same_summary, fail, run_named, shm_files, skip  # noqa: E402
+from process_tests import (check_clean, check_same_summary, fail, require_in_log, run_named, shm_files,  # noqa: E402
+                           skip)
 
 NETNS_HOSTS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "netns-hosts")
 
@@ -95,6 +97,44 @@ def three_hosts_lockstep_equals_inproc(r):
                          f"\n{log[-3000:]}")
             print(f"ok: {profile}: {s['steps_to_full_coverage']} steps as in process, {s['steps_per_s']:.0f} steps/s")
     check_clean(domain, shm)
+
+
+def three_hosts_secure_lockstep_equals_inproc(r):
+    """9 robots on 3 namespace hosts with --security auto and the lan profile: each host
+    gets a copy of its own processes' enclaves only (robot 4's host holds no key of
+    robot 0), every process runs with its host's copy, the summary equals the in-process
+    run, and no copy is left on any host afterwards."""
+    domain = 116
+    shm = shm_files()
+    before = set(glob.glob("/tmp/swarm_enclaves_*"))
+    args = ["--scenario", r.scenario("small_5.pbtxt"), "--robots", "9", "--domain", str(domain)]
+    rc, log, inproc, _ = r.run(args + ["--inproc"])
+    if rc != 0 or inproc is None:
+        fail(f"in-process run: exit code {rc}\n{log}")
+    with Hosts(4, 84) as hosts:
+        manifest = hosts.manifest(os.path.join(r.tmp, "hosts.pbtxt"), [(1, "0-2"), (2, "3-5"), (3, "6-8")])
+        rc, log, s, _ = r.run(args + ["--hosts", manifest, "--discovery", "lan", "--security", "auto",
+                                      "--log-level", "info"], timeout=120)
+    if rc != 0 or s is None:
+        fail(f"exit code {rc}\n{log[-4000:]}")
+    check_same_summary(s, inproc, "the secure mission on 3 hosts differs from the in-process run")
+    require_in_log(log, "host h0 got its own 1 enclaves (swarm_world ... swarm_world)",
+                   "host h1 got its own 3 enclaves (swarm_agent_0 ... swarm_agent_2)",
+                   "host h2 got its own 3 enclaves (swarm_agent_3 ... swarm_agent_5)",
+                   "host h3 got its own 3 enclaves (swarm_agent_6 ... swarm_agent_8)")
+    for host in (1, 2, 3):
+        robot = 3 * (host - 1)
+        want = f"[h{host}] swarm_agent {robot}: "
+        line = next((l for l in log.splitlines() if l.startswith(want) and "DDS-Security on, enclave" in l), None)
+        if line is None or f"_h{host}/enclaves/swarm_agent_{robot}" not in line:
+            fail(f"no log line '{want}... DDS-Security on, enclave ..._h{host}/enclaves/swarm_agent_{robot}'"
+                 f"\n{log[-3000:]}")
+    left = set(glob.glob("/tmp/swarm_enclaves_*")) - before
+    if left:
+        fail(f"the hosts' enclave copies were left behind: {sorted(left)}")
+    check_clean(domain, shm)
+    print(f"ok: secure on 3 hosts, each with its own enclaves: {s['steps_to_full_coverage']} steps as in process, "
+          f"{s['steps_per_s']:.0f} steps/s")
 
 
 def three_hosts_wall_clock_full_coverage(r):
@@ -313,7 +353,8 @@ def unreachable_host_fails_fast(r):
 
 
 def main():
-    run_named((three_hosts_lockstep_equals_inproc, three_hosts_wall_clock_full_coverage,
+    run_named((three_hosts_lockstep_equals_inproc, three_hosts_secure_lockstep_equals_inproc,
+               three_hosts_wall_clock_full_coverage,
                host_link_cut_is_taken_over_and_rejoins, discovery_server_kill_is_survived,
                unreachable_host_fails_fast, ssh_hosts_lockstep_equals_inproc))
 

@@ -12,7 +12,7 @@ import sys
 import threading
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from process_tests import (check_clean, check_same_summary, fail, processes_on_domain,  # noqa: E402
+from process_tests import (check_clean, check_same_summary, comparable, fail, processes_on_domain,  # noqa: E402
                            require_in_log, run_in_background, run_named, shm_files)
 
 KEYSTORE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts", "keystore")
@@ -180,9 +180,16 @@ def rogues_are_refused(r):
         fail("robot 3's samples as robot 5 were delivered but none was counted as rejected")
     require_in_log(log, "of partition 'swarm_agent_3' speaks for robot 5", "its authentication failed")
     rc2, log2, inproc, _ = r.run(args + ["--inproc"])
+    if rc2 != 0 or inproc is None:
+        fail(f"the in-process run failed: exit code {rc2}\n{log2[-3000:]}")
     a = {k: v for k, v in secure.items() if k not in ("rejected_samples",)}
-    check_same_summary(a, {k: v for k, v in inproc.items() if k != "rejected_samples"},
-                       "the secure mission under rogues and the in-process run differ")
+    b = {k: v for k, v in inproc.items() if k != "rejected_samples"}
+    equal = comparable(a) == comparable(b)
+    if r.json_out:
+        with open(r.json_out, "w") as f:
+            json.dump({"rogues": {name: outcomes[name] for name in tries}, "rejected_samples": secure["rejected_samples"],
+                       "equals_inproc": equal}, f, indent=1)
+    check_same_summary(a, b, "the secure mission under rogues and the in-process run differ")
     check_clean(domain, shm)
     for name, o in outcomes.items():
         writers = o.get("writers", {})
@@ -191,9 +198,6 @@ def rogues_are_refused(r):
               f"topics, matched {writers_matched(o)} readers, sent {sum(w.get('sent', 0) for w in writers.values())}, "
               f"read {read_any(o)} samples; accepted 0")
     print(f"ok: the mission rejected {secure['rejected_samples']} deliveries and equals the in-process run")
-    if r.json_out:
-        with open(r.json_out, "w") as f:
-            json.dump({"rogues": outcomes, "rejected_samples": secure["rejected_samples"]}, f, indent=1)
 
 
 def main():
