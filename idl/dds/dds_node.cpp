@@ -254,6 +254,13 @@ void ParticipantRoster::on_participant_discovery(fdds::DomainParticipant* partic
   using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
   const std::string name = info.info.m_participantName.to_string();
   std::lock_guard<std::mutex> lock(mutex_);
+  if (info.status == Status::DISCOVERED_PARTICIPANT && security_enabled() && info.info.identity_token_.is_nil()) {
+    // Fast DDS reports it, then ignores it (its security attributes do not match ours).
+    ++refused_;
+    spdlog::warn("{}: refused participant '{}': it has no DDS-Security identity", participant->get_qos().name().to_string(),
+                 name);
+    return;
+  }
   switch (info.status) {
     case Status::DISCOVERED_PARTICIPANT:
       known_.insert(name);

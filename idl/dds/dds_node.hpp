@@ -202,8 +202,9 @@ class ParticipantRoster : public eprosima::fastdds::dds::DomainParticipantListen
   void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant* participant,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
   /// Under DDS-Security: logs (warning) and counts each remote participant whose
-  /// authentication failed (another CA's certificate, an expired one). Fast DDS says
-  /// nothing of a participant without security: it drops its announcements unseen.
+  /// authentication failed (another CA's certificate, an expired one). One without
+  /// security at all is logged and counted by on_participant_discovery, which Fast DDS
+  /// calls before it ignores such a participant.
   void onParticipantAuthentication(eprosima::fastdds::dds::DomainParticipant* participant,
                                    eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
   /// Remote participants refused by authentication so far.

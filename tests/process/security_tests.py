@@ -178,7 +178,8 @@ def rogues_are_refused(r):
         fail(f"the observer made a writer on an agent's topic: {observer}")
     if secure["rejected_samples"] == 0:
         fail("robot 3's samples as robot 5 were delivered but none was counted as rejected")
-    require_in_log(log, "of partition 'swarm_agent_3' speaks for robot 5", "its authentication failed")
+    require_in_log(log, "of partition 'swarm_agent_3' speaks for robot 5", "its authentication failed",
+                   "refused participant 'swarm_rogue': it has no DDS-Security identity")
     rc2, log2, inproc, _ = r.run(args + ["--inproc"])
     if rc2 != 0 or inproc is None:
         fail(f"the in-process run failed: exit code {rc2}\n{log2[-3000:]}")
