@@ -21,9 +21,10 @@ install(FILES ${PROJECT_SOURCE_DIR}/deploy/bridge/robot_bridge.hpp ${PROJECT_SOU
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/swarm-bc/deploy/bridge COMPONENT agent)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/common/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/swarm-bc/common COMPONENT agent
         FILES_MATCHING PATTERN "*.hpp")
-install(FILES ${PROJECT_SOURCE_DIR}/idl/dds/dds_node.hpp ${PROJECT_SOURCE_DIR}/idl/dds/convert.hpp
-              ${PROJECT_SOURCE_DIR}/idl/dds/swarm.idl
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/swarm-bc/idl/dds COMPONENT agent)
+# Every header of the wire layer: dds_node.hpp includes discovery_repair.hpp and
+# writer_binding.hpp, and those their own.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/idl/dds/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/swarm-bc/idl/dds COMPONENT agent
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "swarm.idl")
 install(DIRECTORY ${PROJECT_BINARY_DIR}/idl/dds/gen/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/swarm-bc COMPONENT agent
         FILES_MATCHING PATTERN "*.h")
 

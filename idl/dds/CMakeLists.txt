@@ -19,10 +19,10 @@ add_custom_command(
   COMMENT "fastddsgen swarm.idl"
   VERBATIM)
 
-add_library(swarm_idl STATIC ${GEN_DIR}/swarm.cxx ${GEN_DIR}/swarmPubSubTypes.cxx dds_node.cpp dds_setup.cpp mission_channel.cpp convert.cpp static_discovery.cpp discovery_repair.cpp)
+add_library(swarm_idl STATIC ${GEN_DIR}/swarm.cxx ${GEN_DIR}/swarmPubSubTypes.cxx dds_node.cpp dds_setup.cpp mission_channel.cpp convert.cpp static_discovery.cpp discovery_repair.cpp writer_binding.cpp)
 target_include_directories(swarm_idl PUBLIC ${PROJECT_SOURCE_DIR} ${GEN_DIR})
 target_link_libraries(swarm_idl PUBLIC swarm_common swarm_security fastrtps fastcdr CLI11::CLI11 PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json)
 target_compile_definitions(swarm_idl PRIVATE SWARM_DEFAULT_QOS_FILE="${PROJECT_SOURCE_DIR}/deploy/qos/swarm_profiles.xml"
                                             SWARM_VERSION="${PROJECT_VERSION}")
 set_source_files_properties(${GEN_DIR}/swarm.cxx ${GEN_DIR}/swarmPubSubTypes.cxx PROPERTIES COMPILE_OPTIONS "-w")
-set_source_files_properties(dds_node.cpp dds_setup.cpp mission_channel.cpp convert.cpp static_discovery.cpp discovery_repair.cpp PROPERTIES COMPILE_OPTIONS "${SWARM_WARNINGS}")
+set_source_files_properties(dds_node.cpp dds_setup.cpp mission_channel.cpp convert.cpp static_discovery.cpp discovery_repair.cpp writer_binding.cpp PROPERTIES COMPILE_OPTIONS "${SWARM_WARNINGS}")

@@ -18,7 +18,8 @@ AGENT_FILES = ["./usr/bin/swarm_agent", "./usr/bin/swarm_bridge_sim", "./usr/bin
                "./usr/share/swarm-bc/qos/swarm_profiles.xml", "./usr/share/swarm-bc/qos/discovery_server.xml",
                "./usr/lib/systemd/system/swarm-agent@.service", "./usr/share/swarm-bc/systemd/agent.env.example",
                "./usr/lib/swarm-bc/libswarm_bridge.a", "./usr/include/swarm-bc/deploy/bridge/robot_bridge.hpp",
-               "./usr/include/swarm-bc/swarmPubSubTypes.h"]
+               "./usr/include/swarm-bc/swarmPubSubTypes.h", "./usr/include/swarm-bc/idl/dds/writer_binding.hpp",
+               "./usr/include/swarm-bc/idl/dds/discovery_repair.hpp", "./usr/lib/swarm-bc/libswarm_security.a"]
 WORLD_FILES = ["./usr/bin/swarm_world", "./usr/bin/swarm_launch", "./usr/bin/swarm_observe", "./usr/bin/swarm_render",
                "./usr/bin/swarm_keystore",
                "./usr/share/swarm-bc/scenarios/small_5.pbtxt"]
