@@ -111,9 +111,14 @@ AgentNodeStats AgentNode::run_wall() {
   std::optional<Clock::time_point> startup_deadline;
   std::optional<Step> last_observed;
   auto next = Clock::now();
+  auto previous_period = next;
   while (!stop_requested_) {
     std::this_thread::sleep_until(next);
     const auto now = Clock::now();
+    // This process itself did not run for a while (stopped, starved): the sensing that
+    // came meanwhile may still wait in the transport, so a robot is not found lost on it.
+    const bool this_process_stalled = now - previous_period > stale_after;
+    previous_period = now;
     next += period;
     if (next <= now) {
       ++stats_.late_periods;  // the previous period overran: start afresh, do not catch up
@@ -143,7 +148,8 @@ AgentNodeStats AgentNode::run_wall() {
       ++stats_.stale_periods;
       core_.hold();
       write_command(k, VelocityCommand{});
-      if (now - newest_sensing_at_ > std::chrono::duration<double>(mission_.clock.robot_lost_after_s)) {
+      if (!this_process_stalled &&
+          now - newest_sensing_at_ > std::chrono::duration<double>(mission_.clock.robot_lost_after_s)) {
         // Its bridge or computer died: the robot is lost, and its cells are the others' now.
         spdlog::warn("agent {}: no sensing for {:.1f} s after step {}: the robot is lost, this agent leaves the swarm",
                      self_, std::chrono::duration<double>(now - newest_sensing_at_).count(), k);
