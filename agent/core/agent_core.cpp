@@ -315,6 +315,9 @@ ControllerOutput AgentCore::decide() {
     std::vector<ClearancePlane> planes;
     add_half_gap_planes(planes, offsets_now, robot_clearance_);
     for (auto& plane : planes) plane.allowed -= ahead.dot(plane.toward);
+    // Held H periods, a command would run into the field's edge and slide along it,
+    // toward a neighbour maybe (two robots touched at a top corner in CI so).
+    add_field_edge_planes(planes, in.pose.position, mission_.field);
     out.command.velocity = keep_clearance(Vec2(periods * out.command.velocity), planes) / periods;
   }
   last_command_ = out.command.velocity;

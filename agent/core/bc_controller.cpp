@@ -127,6 +127,13 @@ void add_moving_body_planes(std::vector<ClearancePlane>& planes, const std::vect
   }
 }
 
+void add_field_edge_planes(std::vector<ClearancePlane>& planes, const Vec2& position, const FieldSpec& field) {
+  planes.push_back({Vec2(1.0, 0.0), field.width - position.x()});
+  planes.push_back({Vec2(-1.0, 0.0), position.x()});
+  planes.push_back({Vec2(0.0, 1.0), field.height - position.y()});
+  planes.push_back({Vec2(0.0, -1.0), position.y()});
+}
+
 Vec2 keep_clearance(Vec2 velocity, const std::vector<Vec2>& offsets, double clearance) {
   std::vector<ClearancePlane> planes;
   add_half_gap_planes(planes, offsets, clearance);

@@ -31,6 +31,12 @@ void add_half_gap_planes(std::vector<ClearancePlane>& planes, const std::vector<
 void add_moving_body_planes(std::vector<ClearancePlane>& planes, const std::vector<MovingBody>& bodies,
                             double clearance, double speed_limit);
 
+/// Planes that keep a displacement from `position` (m, mission frame) inside the field.
+/// The field's edge is a wall that stops a robot: a displacement cut there loses its
+/// component across the edge and keeps the one along it, and that one may point at a
+/// neighbour whose half-gap plane counted on the part the wall took away.
+void add_field_edge_planes(std::vector<ClearancePlane>& planes, const Vec2& position, const FieldSpec& field);
+
 /// The velocity closest to `velocity` that keeps every plane, by cyclic projection; if
 /// that has not settled after a few rounds (many neighbours in a crowd), the velocity
 /// scaled down until every plane that holds at rest holds. A plane already broken at rest

@@ -82,6 +82,34 @@ TEST(KeepClearance, MotionAwayOrPastIsLeftAsItIs) {
   EXPECT_NEAR(keep_clearance(Vec2(1.0, 0.0), ahead, 0.15).x(), 0.175, 1e-12);
 }
 
+TEST(KeepClearance, TheFieldsEdgeCutsNoStepTowardANeighbour) {
+  // A robot 0.02 m below the top edge of a 20 x 20 field, a neighbour 0.3 m left and
+  // 0.25 m below it; the robot wants up and to the left. The half-gap plane allows that
+  // (going up earns room), but the wall takes the upward part away: the robot would slide
+  // left, 0.33 m toward the neighbour against an allowed 0.12 m.
+  const FieldSpec field{20.0, 20.0};
+  const Vec2 position(10.0, 19.98);
+  const Vec2 neighbour(-0.3, -0.25);
+  const double clearance = 0.15;
+  const Vec2 wanted(-0.45, 0.6);
+  const Vec2 toward = neighbour.normalized();
+  const double allowed = 0.5 * (neighbour.norm() - clearance);
+  auto wall = [&](const Vec2& v) {
+    return Vec2((position + v).cwiseMax(Vec2(0.0, 0.0)).cwiseMin(Vec2(field.width, field.height)) - position);
+  };
+  std::vector<ClearancePlane> planes;
+  add_half_gap_planes(planes, {neighbour}, clearance);
+  const Vec2 robots_only = keep_clearance(wanted, planes);
+  ASSERT_LE(robots_only.dot(toward), allowed + 1e-12);
+  EXPECT_GT(wall(robots_only).dot(toward), allowed + 0.2);  // what the wall made of it
+  add_field_edge_planes(planes, position, field);
+  const Vec2 v = keep_clearance(wanted, planes);
+  EXPECT_TRUE(field.contains(Vec2(position + v)));
+  EXPECT_LE(v.dot(toward), allowed + 1e-9);
+  EXPECT_LE(wall(v).dot(toward), allowed + 1e-9);
+  EXPECT_LT(v.x(), -0.05);  // it still moves left, as far as the neighbour allows
+}
+
 TEST(KeepClearance, BacksOffABodyComingAtTheRobot) {
   // A target 0.3 m ahead coming at 0.2 m per step: the robot, which wanted to hold still,
   // backs off so the centres stay 0.2 m apart after the step (0.3 - 0.2 - 0.2 = -0.1).
