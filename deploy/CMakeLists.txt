@@ -10,7 +10,9 @@ add_library(swarm_deploy STATIC
   mission_security.cpp
 )
 target_include_directories(swarm_deploy PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarm_deploy PUBLIC swarm_common swarm_agent_core swarm_world_core PRIVATE swarm_security spdlog::spdlog)
+find_package(OpenSSL REQUIRED)
+target_link_libraries(swarm_deploy PUBLIC swarm_common swarm_agent_core swarm_world_core PRIVATE swarm_security spdlog::spdlog
+                      OpenSSL::Crypto)
 target_compile_options(swarm_deploy PRIVATE ${SWARM_WARNINGS})
 
 add_subdirectory(view)

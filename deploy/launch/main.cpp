@@ -25,6 +25,7 @@
 #include "deploy/mission_security.hpp"
 #include "deploy/progress.hpp"
 #include "deploy/view/view_server.hpp"
+#include "idl/dds/security.hpp"
 #include "idl/proto/recording.hpp"
 #include "idl/proto/host_manifest_loader.hpp"
 #include "idl/proto/mission_options.hpp"
@@ -163,15 +164,8 @@ swarm::MissionSecurityRequest security_request(const std::string& choice, const 
                                      bool static_endpoints, const std::optional<swarm::HostPlan>& host_plan,
                                      bool bridges, bool await_agents) {
   if (inproc) throw std::invalid_argument("--security: an --inproc run has no DDS to secure");
-  if (static_endpoints) {
-    throw std::invalid_argument("--security needs endpoint discovery, in which the peers check each other's "
-                                "permissions: give --static-discovery off (a secure mission on one host stays within "
-                                "participant id 119)");
-  }
-  if (host_plan && host_plan->discovery() == swarm::DiscoveryProfile::kDiscoveryServer) {
-    throw std::invalid_argument("--security works with loopback or lan discovery: Fast DDS 2.9.1 has no secure "
-                                "discovery server");
-  }
+  swarm::dds::check_security_fits(static_endpoints,
+                                  host_plan ? host_plan->discovery() : swarm::DiscoveryProfile::kLoopback);
   swarm::MissionSecurityRequest request;
   request.choice = choice;
   request.robots = mission.robots.count;

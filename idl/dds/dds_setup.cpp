@@ -125,16 +125,7 @@ void DdsSetup::apply() const {
   options.peers = peers_;
   options.servers = servers_;
   options.static_endpoints = static_endpoints_;
-  if (!security_.empty()) {
-    if (options.static_endpoints) {
-      throw std::invalid_argument("--security needs endpoint discovery, in which the peers check each other's "
-                                  "permissions: leave out --static-discovery");
-    }
-    if (options.discovery == DiscoveryProfile::kDiscoveryServer) {
-      throw std::invalid_argument("--security works with loopback or lan discovery: Fast DDS 2.9.1 has no secure "
-                                  "discovery server");
-    }
-  }
+  if (!security_.empty()) check_security_fits(options.static_endpoints, options.discovery);
   set_network(options);
   set_security_keystore(security_);
   spdlog::info("DDS discovery: {}", describe(options));

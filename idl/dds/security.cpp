@@ -274,6 +274,18 @@ SecuritySetting& security_setting() {
 
 }  // namespace
 
+void check_security_fits(bool static_endpoints, DiscoveryProfile discovery) {
+  if (static_endpoints) {
+    throw std::invalid_argument("--security needs endpoint discovery, in which the peers check each other's "
+                                "permissions, not static endpoints (--static-discovery; a secure mission on one host "
+                                "stays within participant id 119)");
+  }
+  if (discovery == DiscoveryProfile::kDiscoveryServer) {
+    throw std::invalid_argument("--security works with loopback or lan discovery: Fast DDS 2.9.1 has no secure "
+                                "discovery server");
+  }
+}
+
 Enclave find_enclave(const std::string& keystore, const std::string& enclave_name) {
   if (!fs::is_directory(keystore)) throw std::runtime_error("--security " + keystore + ": no such folder");
   const fs::path root = fs::absolute(keystore);

@@ -9,7 +9,15 @@
 #include <utility>
 #include <vector>
 
+#include "common/host_manifest.hpp"
+
 namespace swarm::dds {
+
+/// Whether security fits the discovery a participant or a mission uses: the peers check
+/// each other's permissions in endpoint discovery, which static endpoints leave out, and
+/// Fast DDS 2.9.1 has no secure discovery server.
+/// @throws std::invalid_argument saying which of the two is in the way
+void check_security_fits(bool static_endpoints, DiscoveryProfile discovery);
 
 /// The files of one participant's enclave (scripts/keystore makes them), absolute paths.
 struct Enclave {
