@@ -1,12 +1,17 @@
 // The only translation unit that includes CGAL (it costs ~8 s and 700 MB to compile).
 #include "agent/core/voronoi.hpp"
 
+#include <CGAL/Convex_hull_traits_adapter_2.h>
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/convex_hull_2.h>
+#include <CGAL/property_map.h>
 
 #include <cmath>
+#include <iterator>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -97,6 +102,19 @@ bool polygon_contains(const std::vector<Vec2>& polygon, const Vec2& p, double ep
     if (cross < -eps * e.norm()) return false;
   }
   return true;
+}
+
+std::vector<std::size_t> convex_hull_vertices(const std::vector<Vec2>& points) {
+  std::vector<std::size_t> indices(points.size());
+  std::iota(indices.begin(), indices.end(), std::size_t{0});
+  if (points.size() < 3) return indices;
+  std::vector<Kernel::Point_2> p;
+  p.reserve(points.size());
+  for (const auto& v : points) p.emplace_back(v.x(), v.y());
+  using Traits = CGAL::Convex_hull_traits_adapter_2<Kernel, CGAL::Pointer_property_map<Kernel::Point_2>::type>;
+  std::vector<std::size_t> out;
+  CGAL::convex_hull_2(indices.begin(), indices.end(), std::back_inserter(out), Traits(CGAL::make_property_map(p)));
+  return out;
 }
 
 }  // namespace swarm

@@ -22,6 +22,11 @@ struct VoronoiCell {
 std::vector<VoronoiCell> bounded_voronoi_cells(const std::vector<Vec2>& sites, const FieldSpec& field);
 
 
+/// The indices of the points that are vertices of their convex hull, counter-clockwise
+/// (CGAL's convex_hull_2; collinear points on an edge are left out). Fewer than three
+/// points: all of them.
+std::vector<std::size_t> convex_hull_vertices(const std::vector<Vec2>& points);
+
 /// True if p lies inside or on a convex counter-clockwise polygon (tolerance `eps`, m).
 bool polygon_contains(const std::vector<Vec2>& polygon, const Vec2& p, double eps = 1e-9);
 
