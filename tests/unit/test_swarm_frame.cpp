@@ -42,6 +42,17 @@ std::vector<FrameSurvey> survey(const std::vector<Pose2>& truth, const std::vect
   return out;
 }
 
+/// agree_frame throws a FrameError whose text holds `part`.
+void expect_frame_error(const std::vector<FrameSurvey>& surveys, const std::vector<Vec2>& markers,
+                        const std::string& part) {
+  try {
+    agree_frame(surveys, markers, FrameNoise{});
+    ADD_FAILURE() << "no error, expected one with: " << part;
+  } catch (const FrameError& e) {
+    EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+  }
+}
+
 std::vector<Pose2> random_starts(int n, double size, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> at(1.0, size - 1.0);
   std::uniform_real_distribution<double> heading(-std::numbers::pi, std::numbers::pi);
@@ -127,38 +138,21 @@ TEST(SwarmFrame, AnUnconnectedRangeGraphIsAnErrorNamingTheRobotsCutOff) {
   const std::vector<Pose2> truth{Pose2{Vec2(1.0, 1.0), 0.0}, Pose2{Vec2(2.0, 1.0), 0.0}, Pose2{Vec2(18.0, 18.0), 0.0},
                                  Pose2{Vec2(19.0, 18.0), 1.0}};
   std::mt19937_64 rng(1);
-  const auto surveys = survey(truth, kCorners, 3.0, 0.0, 0.0, rng);
-  try {
-    agree_frame(surveys, kCorners, FrameNoise{});
-    FAIL() << "no error";
-  } catch (const FrameError& e) {
-    EXPECT_NE(std::string(e.what()).find("not connected: robots 2, 3"), std::string::npos) << e.what();
-  }
+  expect_frame_error(survey(truth, kCorners, 3.0, 0.0, 0.0, rng), kCorners, "not connected: robots 2, 3");
 }
 
 TEST(SwarmFrame, FewerThanTwoMarkersSeenIsAnError) {
   const std::vector<Pose2> truth{Pose2{Vec2(1.0, 1.0), 0.0}, Pose2{Vec2(2.0, 1.0), 0.0}};
   std::mt19937_64 rng(1);
-  const auto surveys = survey(truth, kCorners, 3.0, 0.0, 0.0, rng);
-  try {
-    agree_frame(surveys, kCorners, FrameNoise{});
-    FAIL() << "no error";
-  } catch (const FrameError& e) {
-    EXPECT_NE(std::string(e.what()).find("1 distinct marker(s) (0): at least two"), std::string::npos) << e.what();
-  }
+  expect_frame_error(survey(truth, kCorners, 3.0, 0.0, 0.0, rng), kCorners, "1 distinct marker(s) (0): at least two");
 }
 
 TEST(SwarmFrame, BadSurveysAreErrorsNamingTheRobot) {
   std::mt19937_64 rng(1);
   const auto truth = random_starts(3, 20.0, rng);
   auto surveys = survey(truth, kCorners, 30.0, 0.0, 0.0, rng);
-  auto expect_error = [&](std::vector<FrameSurvey> s, const std::string& part) {
-    try {
-      agree_frame(s, kCorners, FrameNoise{});
-      FAIL() << "no error for " << part;
-    } catch (const FrameError& e) {
-      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
-    }
+  auto expect_error = [&](const std::vector<FrameSurvey>& s, const std::string& part) {
+    expect_frame_error(s, kCorners, part);
   };
   auto s = surveys;
   s[1].robots[0].range = std::nan("");
