@@ -31,7 +31,8 @@ struct ObstacleReading {
 struct SensingFrame {
   RobotId robot = 0;
   Step step = 0;
-  /// Odometry pose. Until the local coordinate system lands, this is in the mission frame.
+  /// Odometry pose: in the mission frame with localization { mode: MISSION }, in the
+  /// robot's own start frame (drifting) with RELATIVE.
   Pose2 odometry;
   /// Every other live robot within the proximity range (MissionConfig::proximity_range(),
   /// at least R): the robot's collision-avoidance sensor. Those within R are the
@@ -45,6 +46,11 @@ struct SensingFrame {
   std::vector<RangeBearing> target_bodies;
   /// The rays of the robot's proximity ring that hit an obstacle within their reach.
   std::vector<ObstacleReading> obstacles;
+  /// localization { mode: RELATIVE }: every other live robot within the ranging range
+  /// (MissionConfig::ranging_range), and the markers within it (id: the marker's index in
+  /// MissionConfig::markers()). Empty in MISSION mode.
+  std::vector<RangeBearing> ranged_robots;
+  std::vector<RangeBearing> markers;
   /// Wall clock: the step of this robot's command it moved by in the period before this
   /// frame (0: none; held still). The commands the agent sent after it are still on
   /// their way, and the agent plans from where they will take the robot.
@@ -58,6 +64,10 @@ struct PeerState {
   /// Pose in the swarm's shared frame (m, rad).
   Pose2 pose;
   AgentMode mode = AgentMode::kSearching;
+  /// localization { mode: RELATIVE }, at step 0: what the robot ranged (SensingFrame's
+  /// ranged_robots and markers, in its own frame), from which the swarm agrees on its frame.
+  std::vector<RangeBearing> survey_robots = {};
+  std::vector<RangeBearing> survey_markers = {};
 };
 
 /// A target seen by an agent (shared on the targets topic; every agent keeps the same list).

@@ -279,6 +279,27 @@ struct RestartSpec {
 };
 
 
+/// Where an agent learns its pose (docs/localization.md).
+struct LocalizationSpec {
+  enum class Mode {
+    /// The world gives each robot its pose in the mission frame (the paper's tables).
+    kMission,
+    /// The paper's step 1: odometry from (0, 0, 0) in the robot's own frame, range and
+    /// bearing to robots and markers; the swarm agrees on one frame at the start.
+    kRelative,
+  };
+  Mode mode = Mode::kMission;
+  /// Reach (m) of the ranging to robots and markers (0: the field's diagonal, every
+  /// robot and marker in reach).
+  double range = 0.0;
+  /// The markers' surveyed places (m, mission frame); none given: the field's corners.
+  std::vector<Vec2> markers;
+  /// Share of the gap (0..1) between the odometry pose and the pose the markers in view
+  /// give that an agent closes each step.
+  double marker_gain = 0.2;
+  bool relative() const { return mode == Mode::kRelative; }
+};
+
 /// K robots that die at steps drawn from the scenario seed (expand_random_failures).
 struct RandomFailuresSpec {
   int count = 0;
@@ -307,7 +328,17 @@ struct MissionConfig {
   ClockSpec clock;
   NoiseSpec noise;
   LinkSpec link;
+  LocalizationSpec localization;
 
+  /// The markers after resolving the default: the field's corners.
+  std::vector<Vec2> markers() const {
+    if (!localization.markers.empty()) return localization.markers;
+    return {Vec2(0.0, 0.0), Vec2(field.width, 0.0), Vec2(field.width, field.height), Vec2(0.0, field.height)};
+  }
+  /// Reach (m) of the ranging after resolving auto (0): the field's diagonal.
+  double ranging_range() const {
+    return localization.range > 0.0 ? localization.range : std::hypot(field.width, field.height);
+  }
   /// Grid length L = R * sqrt(2) (m), docs/spec.md.
   double grid_length() const { return sensing_range * std::sqrt(2.0); }
   /// Steps between coverage exchanges after resolving "auto" (0): max(10, ceil(N / 2))

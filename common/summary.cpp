@@ -71,6 +71,13 @@ std::string to_json(const RunSummary& s, int indent) {
   j["rejoins"] = rejoins;
   j["replica_checks"] = s.replica_checks;
   j["replica_splits"] = s.replica_splits;
+  if (s.pose_error) {
+    const PoseErrorSummary& e = *s.pose_error;
+    j["pose_error"] = {{"start_p50_m", e.start_p50_m},       {"start_max_m", e.start_max_m},
+                       {"start_heading_max_deg", e.start_heading_max_deg}, {"run_p50_m", e.run_p50_m},
+                       {"run_p95_m", e.run_p95_m},           {"run_max_m", e.run_max_m},
+                       {"run_heading_p95_deg", e.run_heading_p95_deg},     {"samples", e.samples}};
+  }
   j["steps"] = s.steps;
   j["silent_robot_steps"] = s.silent_robot_steps;
   j["live_robots"] = s.live_robots;
@@ -135,6 +142,19 @@ RunSummary summary_from_json(const std::string& text) {
     }
     if (j.contains("replica_checks")) j.at("replica_checks").get_to(s.replica_checks);
     if (j.contains("replica_splits")) j.at("replica_splits").get_to(s.replica_splits);
+    if (j.contains("pose_error")) {
+      const auto& e = j.at("pose_error");
+      PoseErrorSummary p;
+      e.at("start_p50_m").get_to(p.start_p50_m);
+      e.at("start_max_m").get_to(p.start_max_m);
+      e.at("start_heading_max_deg").get_to(p.start_heading_max_deg);
+      e.at("run_p50_m").get_to(p.run_p50_m);
+      e.at("run_p95_m").get_to(p.run_p95_m);
+      e.at("run_max_m").get_to(p.run_max_m);
+      e.at("run_heading_p95_deg").get_to(p.run_heading_p95_deg);
+      e.at("samples").get_to(p.samples);
+      s.pose_error = p;
+    }
     if (j.contains("rejoins")) {
       for (const auto& [robot, step] : j.at("rejoins").items()) s.rejoins[std::stoi(robot)] = step.get<std::int64_t>();
     }
@@ -207,6 +227,13 @@ std::string to_table(const RunSummary& s) {
   row("replica_splits", std::to_string(s.replica_splits) + " of " + std::to_string(s.replica_checks) +
                             " exchanges (agents' coverage digests differed)");
   row("live_robots", std::to_string(s.live_robots));
+  if (s.pose_error) {
+    const PoseErrorSummary& e = *s.pose_error;
+    row("start_frame_error_m", "p50 " + num(e.start_p50_m, 3) + ", max " + num(e.start_max_m, 3) + " (heading max " +
+                                   num(e.start_heading_max_deg, 2) + " deg)");
+    row("pose_error_m", "p50 " + num(e.run_p50_m, 3) + ", p95 " + num(e.run_p95_m, 3) + ", max " + num(e.run_max_m, 3) +
+                            " (heading p95 " + num(e.run_heading_p95_deg, 2) + " deg)");
+  }
   for (const auto& [robot, t] : s.detection_latency_s) {
     const std::string name = "detection of robot " + std::to_string(robot);
     row(name.c_str(), num(t, 3) + " s after its SIGKILL (liveliness lease)");

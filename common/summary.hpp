@@ -45,6 +45,21 @@ struct RobotFailure {
   std::optional<std::int64_t> takeover_steps;
 };
 
+/// localization { mode: RELATIVE }: the agents' pose estimates against the truth
+/// (position error: m, centre to centre; heading: deg).
+struct PoseErrorSummary {
+  /// Step 0: the frame the swarm agreed on.
+  double start_p50_m = 0.0;
+  double start_max_m = 0.0;
+  double start_heading_max_deg = 0.0;
+  /// Every robot-step after step 0 (live robots).
+  double run_p50_m = 0.0;
+  double run_p95_m = 0.0;
+  double run_max_m = 0.0;
+  double run_heading_p95_deg = 0.0;
+  std::int64_t samples = 0;
+};
+
 struct RunSummary {
   std::string scenario;
   std::string controller;
@@ -85,6 +100,8 @@ struct RunSummary {
   /// those where they differed (lost deltas, a partition): 0 in a healthy run.
   std::int64_t replica_checks = 0;
   std::int64_t replica_splits = 0;
+  /// The agents' pose errors; empty with localization { mode: MISSION } (none there).
+  std::optional<PoseErrorSummary> pose_error;
   /// Steps the world ran.
   std::int64_t steps = 0;
   /// Robot-steps in which a live robot sent no command in time and held still.

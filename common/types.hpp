@@ -28,6 +28,11 @@ struct VelocityCommand {
   Vec2 velocity{0.0, 0.0};
   /// What the agent was doing when it decided: the world only records it (pictures).
   AgentMode mode = AgentMode::kSearching;
+  /// localization { mode: RELATIVE }: the agent's pose estimate (mission frame) when it
+  /// decided, which the world logs against the truth; `velocity` is then in the robot's
+  /// odometry frame. None in MISSION mode.
+  bool has_estimate = false;
+  Pose2 estimate = {};
 };
 
 }  // namespace swarm

@@ -16,6 +16,7 @@ add_library(swarm_agent_core STATIC
   health_monitor.cpp
   work_area.cpp
   swarm_frame.cpp
+  localization.cpp
 )
 target_include_directories(swarm_agent_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_agent_core PUBLIC swarm_common Eigen3::Eigen PRIVATE CGAL::CGAL)

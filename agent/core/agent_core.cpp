@@ -21,30 +21,6 @@ constexpr std::size_t kMaxInFlight = 8;
 
 }  // namespace
 
-namespace {
-
-/// Robot-frame range and bearing to an offset in the mission frame's axes.
-template <typename Reading>
-std::vector<Vec2> mission_frame_offsets(const std::vector<Reading>& readings, const Pose2& own) {
-  std::vector<Vec2> out;
-  out.reserve(readings.size());
-  for (const auto& n : readings) {
-    const double angle = own.heading + n.bearing;
-    out.emplace_back(n.range * std::cos(angle), n.range * std::sin(angle));
-  }
-  return out;
-}
-
-}  // namespace
-
-std::vector<Vec2> MissionFrameLocalization::offsets(const std::vector<RangeBearing>& readings, const Pose2& own) const {
-  return mission_frame_offsets(readings, own);
-}
-
-std::vector<Vec2> MissionFrameLocalization::offsets(const std::vector<ObstacleReading>& readings, const Pose2& own) const {
-  return mission_frame_offsets(readings, own);
-}
-
 AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
     : mission_(mission), self_(self), grid_(mission.field, mission.grid_length()),
       exchange_period_(std::max(1, mission.exchange_period())),
@@ -74,6 +50,13 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
   }
   peer_hit_steps_.assign(static_cast<std::size_t>(mission.robots.count), 0);
   wall_ = mission.clock.wall();
+  if (mission.localization.relative()) {
+    auto relative = std::make_unique<RelativeLocalization>(
+        mission.markers(), FrameNoise{mission.noise.range_sigma, mission.noise.bearing_sigma},
+        mission.localization.marker_gain);
+    relative_ = relative.get();
+    localization_ = std::move(relative);
+  }
   sites_.assign(static_cast<std::size_t>(mission.robots.count), Vec2(0.0, 0.0));
   site_known_.assign(static_cast<std::size_t>(mission.robots.count), false);
 }
@@ -98,6 +81,12 @@ void AgentCore::observe(const SensingFrame& sensing) {
     throw std::invalid_argument("agent: sensing step " + std::to_string(sensing.step) + " after " +
                                 std::to_string(last_->step));
   }
+  if (relative_ && !relative_->placed()) {
+    // The first frame: where it lies waits for the swarm's frame (partition()).
+    last_ = sensing;
+    ++frames_;
+    return;
+  }
   const Pose2 pose = localization_->own_pose(sensing);
   if (last_) {
     health_.observe_motion(last_command_, pose_.position, pose.position);
@@ -114,6 +103,10 @@ void AgentCore::observe(const SensingFrame& sensing) {
   pose_ = pose;
   last_ = sensing;
   ++frames_;
+  sense_surroundings(sensing);
+}
+
+void AgentCore::sense_surroundings(const SensingFrame& sensing) {
   // Free rays only matter while the robot holds hits (they drop those of obstacles that
   // moved away); an open field costs nothing.
   if (!sensing.obstacles.empty() || own_hits_) {
@@ -132,11 +125,34 @@ void AgentCore::observe(const SensingFrame& sensing) {
 }
 
 PeerState AgentCore::state() const {
-  return PeerState{self_, last_ ? last_->step : 0, pose_, mode()};
+  PeerState s{self_, last_ ? last_->step : 0, pose_, mode()};
+  if (relative_ && !relative_->placed() && last_) {
+    s.survey_robots = last_->ranged_robots;
+    s.survey_markers = last_->markers;
+  }
+  return s;
 }
 
-void AgentCore::partition(const std::vector<PeerState>& initial_states) {
+std::vector<PeerState> AgentCore::place_in_agreed_frame(const std::vector<PeerState>& initial_states) {
+  std::vector<FrameSurvey> surveys;
+  for (const auto& st : initial_states) surveys.push_back(FrameSurvey{st.robot, st.survey_robots, st.survey_markers});
+  const AgreedFrame frame =
+      agree_frame(surveys, mission_.markers(), FrameNoise{mission_.noise.range_sigma, mission_.noise.bearing_sigma});
+  std::vector<PeerState> placed = initial_states;
+  for (auto& st : placed) st.pose = frame.field_poses.at(st.robot);
+  relative_->set_start(frame.field_poses.at(self_), last_->odometry);
+  pose_ = frame.field_poses.at(self_);
+  record_visits(sweep_.place(pose_.position));
+  sense_surroundings(*last_);
+  return placed;
+}
+
+void AgentCore::partition(const std::vector<PeerState>& given_states) {
   const auto n = static_cast<std::size_t>(mission_.robots.count);
+  if (relative_ && !last_) throw std::logic_error("agent: partition() before the first observe()");
+  // RELATIVE: the starts are where the swarm's frame puts them, not what the robots read.
+  const std::vector<PeerState> initial_states =
+      relative_ && !relative_->placed() ? place_in_agreed_frame(given_states) : given_states;
   std::vector<Vec2> sites(n);
   std::vector<bool> seen(n, false);
   for (const auto& s : initial_states) {
@@ -278,7 +294,8 @@ ControllerOutput AgentCore::decide() {
   const bool exchange_step = exchange_now();
   // A blind sensor shows against a peer's position of this very step; on the wall clock
   // the robots' steps are their own counts, so no peer's is this one's.
-  if (exchange_step && !wall_) check_sensor();
+  // RELATIVE: peers' positions carry their pose errors, which the check would take for blindness.
+  if (exchange_step && !wall_ && !relative_) check_sensor();
   // After the exchange every agent holds the same hits: the same blocked cells.
   if (exchange_step && obstacle_map_.update()) work_.set_blocked(obstacle_map_.blocked_cells(), coverage_);
   if (exchange_step) rebalance();
@@ -304,6 +321,7 @@ ControllerOutput AgentCore::decide() {
     last_command_ = Vec2(0.0, 0.0);
     ControllerOutput still;  // its motors failed: it holds still
     still.command.mode = mode();
+    to_robot(still.command);
     return still;
   }
   ControllerOutput out = controller_->step(in, rng_);
@@ -327,7 +345,16 @@ ControllerOutput AgentCore::decide() {
     if (in_flight_.size() > kMaxInFlight) in_flight_.erase(in_flight_.begin());
   }
   out.command.mode = mode();
+  to_robot(out.command);
   return out;
+}
+
+void AgentCore::to_robot(VelocityCommand& command) const {
+  command.velocity = localization_->to_robot_axes(command.velocity);
+  if (relative_) {
+    command.has_estimate = true;
+    command.estimate = pose_;
+  }
 }
 
 void AgentCore::hold() {

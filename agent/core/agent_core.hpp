@@ -47,8 +47,11 @@ class AgentCore {
   PeerState state() const;
   /// Builds the Voronoi partition from every robot's initial state (own included). In
   /// wall-clock mode robots not heard of yet may be missing (they own no cells until
-  /// take_in), but this robot's own state must be there.
-  /// @throws std::invalid_argument if a robot's state is missing or outside the field.
+  /// take_in), but this robot's own state must be there. With localization { mode:
+  /// RELATIVE } the states carry the robots' start surveys, and the starts are where the
+  /// frame the swarm agrees on (agree_frame) puts them.
+  /// @throws std::invalid_argument if a robot's state is missing or outside the field;
+  ///         FrameError (one) if the surveys place no frame (an unconnected range graph).
   void partition(const std::vector<PeerState>& initial_states);
   /// True if step k is an exchange step (coverage deltas go out and come in).
   bool exchange_due(Step k) const { return k % static_cast<Step>(exchange_period_) == 0; }
@@ -119,6 +122,13 @@ class AgentCore {
 
  private:
   void record_visits(const std::vector<CellIndex>& cells);
+  /// Obstacle readings and target sightings of a frame, from pose_.
+  void sense_surroundings(const SensingFrame& sensing);
+  /// RELATIVE, at partition(): the frame from the surveys; this robot placed in it and
+  /// its first frame taken in. @return the states with the agreed starts
+  std::vector<PeerState> place_in_agreed_frame(const std::vector<PeerState>& initial_states);
+  /// The command as the robot takes it: in its own axes, with the pose estimate (RELATIVE).
+  void to_robot(VelocityCommand& command) const;
   /// Recomputes the work-sharing assignment (at exchange steps, when replicas agree).
   void rebalance();
   /// Enters trapping when the scenario's condition holds; reassigns at exchange steps.
@@ -147,6 +157,8 @@ class AgentCore {
   int exchange_period_;
   std::unique_ptr<Controller> controller_;
   std::unique_ptr<Localization> localization_;
+  /// localization_ when it is RELATIVE (owned by it), else null.
+  RelativeLocalization* relative_ = nullptr;
   RandomStream rng_;
   /// Known and shared targets, own sightings and target bodies.
   TargetTracker targets_;

@@ -36,14 +36,6 @@ Eigen::Matrix2d rotation(double heading) {
   return r;
 }
 
-Pose2 compose(const Pose2& a, const Pose2& b) {  // a then b (b expressed in a's frame)
-  return Pose2{a.position + rotation(a.heading) * b.position, wrap_angle(a.heading + b.heading)};
-}
-
-Pose2 inverse(const Pose2& a) {
-  return Pose2{-(rotation(a.heading).transpose() * a.position), wrap_angle(-a.heading)};
-}
-
 std::string id_list(const std::vector<int>& ids) {
   std::string s;
   for (std::size_t k = 0; k < ids.size(); ++k) s += (k ? ", " : "") + std::to_string(ids[k]);
@@ -256,6 +248,39 @@ Pose2 fit_rigid(const std::vector<Vec2>& from, const std::vector<Vec2>& to) {
 }
 
 }  // namespace
+
+Pose2 compose(const Pose2& a, const Pose2& b) {
+  return Pose2{a.position + rotation(a.heading) * b.position, wrap_angle(a.heading + b.heading)};
+}
+
+Pose2 inverse(const Pose2& a) {
+  return Pose2{-(rotation(a.heading).transpose() * a.position), wrap_angle(-a.heading)};
+}
+
+std::optional<Pose2> locate_by_markers(const std::vector<RangeBearing>& readings, const std::vector<Vec2>& markers,
+                                       const Pose2& guess, const FrameNoise& noise) {
+  std::vector<Measurement> ms;
+  bool distinct = false;
+  for (const auto& r : readings) {
+    if (r.id < 0 || static_cast<std::size_t>(r.id) >= markers.size() || !(r.range > 0.0)) continue;
+    if (!ms.empty()) {
+      distinct = distinct || (markers[static_cast<std::size_t>(r.id)] - markers[static_cast<std::size_t>(ms.front().to)])
+                                     .norm() > kDistinctMarkersM;
+    }
+    ms.push_back({0, true, r.id, r.range, r.bearing});
+  }
+  if (ms.empty()) return std::nullopt;
+  if (!distinct) {
+    const Measurement& m = ms.front();
+    return Pose2{markers[static_cast<std::size_t>(m.to)] - rotation(guess.heading) * m.z(), guess.heading};
+  }
+  std::vector<Pose2> robot{guess};
+  std::vector<Vec2> fixed = markers;
+  const std::vector<bool> none(markers.size(), false);
+  double rms = 0.0;
+  gauss_newton(ms, Solve{robot, fixed, none, -1}, noise, rms);
+  return robot.front();
+}
 
 AgreedFrame agree_frame(const std::vector<FrameSurvey>& surveys, const std::vector<Vec2>& markers,
                         const FrameNoise& noise) {

@@ -5,6 +5,7 @@
 /// the robots and markers within its localization range), the start pose of every robot
 /// in one frame. A pure function of the surveys: every agent that holds the same surveys
 /// computes the same frame, bit for bit. docs/localization.md says why this method.
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -57,6 +58,18 @@ class FrameError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;
 };
+
+/// Pose `b`, given in the frame of pose `a`, in a's own frame's parent (m, rad).
+Pose2 compose(const Pose2& a, const Pose2& b);
+/// The parent frame's pose in the frame of `a`: compose(a, inverse(a)) is the identity.
+Pose2 inverse(const Pose2& a);
+
+/// Where the markers a robot measured put it (m, rad, the markers' frame), by least
+/// squares from `guess`: two or more distinct markers fix the whole pose; one fixes the
+/// position at the guess's heading.
+/// @return none without a marker reading
+std::optional<Pose2> locate_by_markers(const std::vector<RangeBearing>& readings, const std::vector<Vec2>& markers,
+                                       const Pose2& guess, const FrameNoise& noise);
 
 /// The swarm's frame from every robot's survey (any order, one per robot 0..n-1).
 ///

@@ -19,6 +19,7 @@
 
 #include "common/exit_codes.hpp"
 #include "common/participant_ids.hpp"
+#include "agent/core/swarm_frame.hpp"
 #include "deploy/host_plan.hpp"
 #include "deploy/inproc_driver.hpp"
 #include "deploy/local_launcher.hpp"
@@ -561,6 +562,9 @@ int main(int argc, char** argv) {
       return swarm::kExitIncomplete;
     }
     return swarm::kExitOk;
+  } catch (const swarm::FrameError& e) {
+    spdlog::error("{}", e.what());  // the scenario places robots the swarm cannot localize
+    return swarm::kExitBadInput;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return swarm::kExitError;

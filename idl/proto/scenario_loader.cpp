@@ -390,9 +390,39 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
   m.link = LinkSpec{s.link().latency_ms(), s.link().loss_pct()};
   v.range({{"link"}, {"latency_ms"}}, s.link().latency_ms(), 0.0, 10000.0);
   v.range({{"link"}, {"loss_pct"}}, s.link().loss_pct(), 0.0, 100.0);
+  const auto& loc = s.localization();
+  m.localization.mode =
+      loc.mode() == scenario::Localization::RELATIVE ? LocalizationSpec::Mode::kRelative : LocalizationSpec::Mode::kMission;
+  m.localization.range = loc.range();
+  v.range({{"localization"}, {"range"}}, loc.range(), 0.0, 1e6);
+  m.localization.marker_gain = loc.marker_gain();
+  v.range({{"localization"}, {"marker_gain"}}, loc.marker_gain(), 0.0, 1.0);
+  for (int k = 0; k < loc.marker_size(); ++k) {
+    v.range({{"localization"}, {"marker", k}, {"x"}}, loc.marker(k).x(), 0.0, m.field.width);
+    v.range({{"localization"}, {"marker", k}, {"y"}}, loc.marker(k).y(), 0.0, m.field.height);
+    m.localization.markers.emplace_back(loc.marker(k).x(), loc.marker(k).y());
+  }
+  if (loc.marker_size() == 1) v.fail({{"localization"}, {"marker"}}, "one marker fixes no heading: give two or more");
+  if (m.localization.relative()) {
+    // A robot back from a restart or a stop takes a peer's snapshot, which holds no place
+    // in the swarm's frame for it yet; a blind robot is found out by its peers' positions,
+    // whose errors the check would take for blindness.
+    for (int i = 0; i < s.failure_size(); ++i) {
+      if (s.failure(i).kind() == scenario::Failure::STOP || s.failure(i).kind() == scenario::Failure::BLIND) {
+        v.fail({{"failure", i}, {"kind"}}, "STOP and BLIND do not go with localization { mode: RELATIVE } yet");
+      }
+    }
+    if (s.restart_size() > 0) v.fail({{"restart", 0}}, "restarts do not go with localization { mode: RELATIVE } yet");
+  }
+  if (m.localization.relative() && m.clock.wall()) {
+    v.fail({{"localization"}, {"mode"}}, "RELATIVE runs in lockstep only for now (the start survey needs every robot)");
+  }
   if (!m.clock.wall()) {
-    // Lockstep runs are a pure function of scenario and seed: no simulated radio there.
-    if (s.has_noise()) v.fail({{"noise"}}, "applies to clock { mode: WALL } only");
+    // Lockstep runs are a pure function of scenario and seed: no simulated radio there,
+    // and sensing noise (seeded) only where the agents must live with it.
+    if (s.has_noise() && !m.localization.relative()) {
+      v.fail({{"noise"}}, "applies to clock { mode: WALL } or localization { mode: RELATIVE } only");
+    }
     if (s.has_link()) v.fail({{"link"}}, "applies to clock { mode: WALL } only");
   } else {
     // In wall-clock mode a robot is taken over when its lease expires and rejoins when

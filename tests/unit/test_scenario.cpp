@@ -308,7 +308,7 @@ TEST(Scenario, WallClockModeAndItsRadioAreCheckedWhereTheyAreSet) {
   // Lockstep stays a pure function of scenario and seed: no simulated radio there.
   const auto noisy = error_of("name: 'x'\nnoise { range_sigma: 0.1 }\n");
   EXPECT_NE(noisy.find("bad.pbtxt:2"), std::string::npos) << noisy;
-  EXPECT_NE(noisy.find("WALL } only"), std::string::npos) << noisy;
+  EXPECT_NE(noisy.find("WALL } or localization { mode: RELATIVE } only"), std::string::npos) << noisy;
   const auto rate = error_of("clock {\n  mode: WALL\n  rate_hz: 0\n}\n");
   EXPECT_NE(rate.find("bad.pbtxt:3"), std::string::npos) << rate;
   EXPECT_NE(rate.find("clock.rate_hz"), std::string::npos) << rate;

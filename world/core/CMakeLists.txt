@@ -5,6 +5,7 @@ add_library(swarm_world_core STATIC
   area_sensing.cpp
   referee.cpp
   contact_watch.cpp
+  relative_sensing.cpp
 )
 target_include_directories(swarm_world_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_world_core PUBLIC swarm_common)

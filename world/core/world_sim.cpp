@@ -182,11 +182,14 @@ WorldSim::WorldSim(const MissionConfig& mission)
   }
   const auto starts = initial_positions(mission_);
   starts_ = starts;
+  if (mission_.localization.relative()) relative_.emplace(mission_, static_cast<int>(starts.size()));
   owner_ = nearest_site_of_cells(grid_, starts_);
   robots_.reserve(starts.size());
   sweeps_.reserve(starts.size());
   for (std::size_t i = 0; i < starts.size(); ++i) {
-    robots_.push_back(RobotTruth{static_cast<RobotId>(i), Pose2{starts[i], 0.0}, true});
+    // Without a global frame a robot starts facing its own way (relative_'s draw).
+    const double heading = relative_ ? relative_->start_heading(static_cast<RobotId>(i)) : 0.0;
+    robots_.push_back(RobotTruth{static_cast<RobotId>(i), Pose2{starts[i], heading}, true});
     sweeps_.emplace_back(grid_, mission_.sensing_range);
     metrics_.add_visits(sweeps_.back().place(starts[i]));
     area_.sweep(starts[i], starts[i]);
@@ -212,7 +215,7 @@ SensingFrame WorldSim::sense(RobotId id) const {
   SensingFrame s;
   s.robot = id;
   s.step = step_;
-  s.odometry = me.pose;
+  s.odometry = relative_ ? relative_->odometry(id) : me.pose;
   if (!me.sensor) return s;  // blind: odometry only
   const double proximity = mission_.proximity_range();
   const double p2 = proximity * proximity;
@@ -238,6 +241,13 @@ SensingFrame WorldSim::sense(RobotId id) const {
       s.target_bodies.push_back(measure(me.pose, targets_[k].position(), targets_[k].id));
     }
   }
+  if (relative_) {
+    std::vector<std::pair<RobotId, Vec2>> ranged;
+    for (const auto& other : robots_) {
+      if (other.alive) ranged.emplace_back(other.id, other.pose.position);
+    }
+    relative_->sense(s, me.pose, ranged);
+  }
   return s;
 }
 
@@ -261,16 +271,23 @@ void WorldSim::advance(const std::vector<std::optional<VelocityCommand>>& comman
       ++rejected_commands_;
       v = Vec2::Zero();
     }
+    if (relative_) {
+      // The agent commands in its odometry frame and says where it believes it is.
+      if (commands[i]->has_estimate) relative_->record_estimate(step_, commands[i]->estimate, r.pose);
+      v = relative_->to_mission(r.id, v, r.pose);
+    }
     if (!r.motors) v = Vec2::Zero();
     const double speed = v.norm();
     if (speed > vmax) v *= vmax / speed;
     const Vec2 from = r.pose.position;
+    const Pose2 pose_before = r.pose;
     Vec2 to = from + v;
     to.x() = std::clamp(to.x(), 0.0, mission_.field.width);
     to.y() = std::clamp(to.y(), 0.0, mission_.field.height);
     to = stop_at_obstacles(from, to);
     if ((to - from).squaredNorm() > 1e-18) r.pose.heading = std::atan2(to.y() - from.y(), to.x() - from.x());
     r.pose.position = to;
+    if (relative_) relative_->moved(r.id, step_, pose_before, r.pose);
     metrics_.add_visits(sweeps_[i].move(from, to));
     area_.sweep(from, to);
   }
@@ -555,6 +572,7 @@ RunSummary WorldSim::summary() const {
   s.obstacle_collisions = obstacle_collisions_;
   s.collisions = robot_collisions_ + target_collisions_ + obstacle_collisions_;
   s.min_obstacle_clearance = min_obstacle_clearance_;
+  if (relative_) s.pose_error = relative_->summary();
   s.steps = step_;
   s.silent_robot_steps = silent_robot_steps_;
   s.rejected_samples = rejected_commands_;

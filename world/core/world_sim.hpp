@@ -13,6 +13,7 @@
 #include "common/obstacle_geometry.hpp"
 #include "common/rng.hpp"
 #include "common/summary.hpp"
+#include "world/core/relative_sensing.hpp"
 #include "world/core/area_sensing.hpp"
 #include "world/core/coverage_metrics.hpp"
 
@@ -197,6 +198,9 @@ class WorldSim {
   std::vector<std::pair<RobotId, Step>> returns_;
   std::int64_t replica_checks_ = 0;
   std::int64_t replica_splits_ = 0;
+  /// localization { mode: RELATIVE }: the robots' own-frame odometry, noisy ranging and
+  /// the agents' pose errors.
+  std::optional<RelativeSensing> relative_;
 };
 
 }  // namespace swarm
