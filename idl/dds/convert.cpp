@@ -72,6 +72,27 @@ std::string reading_ids_error(const SensingFrame& frame, int self, const SampleL
   return {};
 }
 
+/// Ranging readings (localization RELATIVE): robots of the mission other than `self`
+/// (-1: none is self) or markers, within the ranging range.
+std::string ranging_error(const std::vector<RangeBearing>& readings, bool markers, int self, const SampleLimits& limits,
+                          const char* what) {
+  for (const auto& r : readings) {
+    if (markers) {
+      if (r.id < 0 || r.id >= limits.marker_count) {
+        return std::string(what) + ": marker " + std::to_string(r.id) + " of " + std::to_string(limits.marker_count);
+      }
+    } else {
+      if (auto e = robot_id_error(r.id, limits); !e.empty()) return std::string(what) + ": " + e;
+      if (r.id == self) return std::string(what) + ": the sensing robot itself";
+    }
+    if (r.range > limits.ranging_range * (1.0 + 1e-9)) {
+      return std::string(what) + ": id " + std::to_string(r.id) + " at " + std::to_string(r.range) +
+             " m, beyond the ranging range";
+    }
+  }
+  return {};
+}
+
 std::vector<swarm_dds::ObstacleReading> to_obstacle_readings(const std::vector<ObstacleReading>& in) {
   std::vector<swarm_dds::ObstacleReading> out;
   out.reserve(in.size());
@@ -115,6 +136,8 @@ swarm_dds::Sensing to_sample(const SensingFrame& frame, const std::vector<RobotI
   s.obstacles(to_obstacle_readings(frame.obstacles));
   s.live_robots(std::vector<uint16_t>(live_robots.begin(), live_robots.end()));
   s.applied_command_step(static_cast<std::uint32_t>(frame.applied_command_step));
+  s.ranged_robots(to_readings(frame.ranged_robots));
+  s.markers(to_readings(frame.markers));
   return s;
 }
 
@@ -144,6 +167,14 @@ Checked<std::pair<SensingFrame, std::vector<RobotId>>> from_sample(const swarm_d
   }
   if (out.error = reading_ids_error(frame, s.robot_id(), limits); !out.error.empty()) return out;
   if (out.error = from_obstacle_readings(s.obstacles(), limits, frame.obstacles); !out.error.empty()) return out;
+  if (out.error = from_readings(s.ranged_robots(), limits, "ranged_robots", frame.ranged_robots); !out.error.empty()) {
+    return out;
+  }
+  if (out.error = from_readings(s.markers(), limits, "markers", frame.markers); !out.error.empty()) return out;
+  if (out.error = ranging_error(frame.ranged_robots, false, s.robot_id(), limits, "ranged_robots"); !out.error.empty()) {
+    return out;
+  }
+  if (out.error = ranging_error(frame.markers, true, -1, limits, "markers"); !out.error.empty()) return out;
   if (s.live_robots().size() > static_cast<std::size_t>(limits.robot_count)) {
     out.error = "live_robots lists " + std::to_string(s.live_robots().size()) + " ids";
     return out;
@@ -171,6 +202,10 @@ swarm_dds::Command to_sample(RobotId robot, Step step, const VelocityCommand& co
   c.vx(command.velocity.x());
   c.vy(command.velocity.y());
   c.mode(static_cast<uint8_t>(command.mode));
+  c.has_estimate(command.has_estimate);
+  c.est_x(command.estimate.position.x());
+  c.est_y(command.estimate.position.y());
+  c.est_theta(command.estimate.heading);
   return c;
 }
 
@@ -196,9 +231,15 @@ Checked<std::pair<Step, VelocityCommand>> from_sample(const swarm_dds::Command& 
     out.error = "unknown mode " + std::to_string(c.mode());
     return out;
   }
+  if (c.has_estimate() && (!finite(c.est_x()) || !finite(c.est_y()) || !finite(c.est_theta()))) {
+    out.error = "non-finite pose estimate";
+    return out;
+  }
   VelocityCommand v;
   v.velocity = Vec2(c.vx(), c.vy());
   v.mode = static_cast<AgentMode>(c.mode());
+  v.has_estimate = c.has_estimate();
+  v.estimate = Pose2{Vec2(c.est_x(), c.est_y()), c.est_theta()};
   out.value.emplace(c.step(), v);
   return out;
 }
@@ -211,6 +252,8 @@ swarm_dds::RobotState to_sample(const PeerState& state) {
   s.y(state.pose.position.y());
   s.theta(state.pose.heading);
   s.mode(static_cast<uint8_t>(state.mode));
+  s.survey_robots(to_readings(state.survey_robots));
+  s.survey_markers(to_readings(state.survey_markers));
   return s;
 }
 
@@ -231,6 +274,16 @@ Checked<PeerState> from_sample(const swarm_dds::RobotState& s, const SampleLimit
   p.pose.position = Vec2(s.x(), s.y());
   p.pose.heading = s.theta();
   p.mode = static_cast<AgentMode>(s.mode());
+  if (out.error = from_readings(s.survey_robots(), limits, "survey_robots", p.survey_robots); !out.error.empty()) {
+    return out;
+  }
+  if (out.error = from_readings(s.survey_markers(), limits, "survey_markers", p.survey_markers); !out.error.empty()) {
+    return out;
+  }
+  if (out.error = ranging_error(p.survey_robots, false, s.robot_id(), limits, "survey_robots"); !out.error.empty()) {
+    return out;
+  }
+  if (out.error = ranging_error(p.survey_markers, true, -1, limits, "survey_markers"); !out.error.empty()) return out;
   out.value = p;
   return out;
 }
@@ -357,7 +410,12 @@ SampleLimits limits_of(const MissionConfig& mission, std::uint32_t cell_count) {
   for (const auto& t : mission.targets) l.target_ids.push_back(t.id);
   l.obstacle_rays = mission.obstacles.empty() ? 0 : static_cast<std::size_t>(mission.obstacle_sensing.rays);
   l.sensing_range = mission.obstacle_range();
-  l.proximity_range = mission.proximity_range();
+  const double noise_margin = 6.0 * mission.noise.range_sigma;
+  l.proximity_range = mission.proximity_range() + noise_margin;
+  if (mission.localization.relative()) {
+    l.marker_count = static_cast<int>(mission.markers().size());
+    l.ranging_range = mission.ranging_range() + noise_margin;
+  }
   l.hit_raster = HitRaster(mission.grid_length() / 8.0, mission.field.width, mission.field.height);
   l.max_hits = 16U * cell_count;
   std::sort(l.target_ids.begin(), l.target_ids.end());

@@ -26,8 +26,13 @@ struct SampleLimits {
   /// their reach (m, the longest reading).
   std::size_t obstacle_rays = 0;
   double sensing_range = 0.0;
-  /// Reach (m) of the collision-avoidance sensing: the farthest neighbour or target body.
+  /// Reach (m) of the collision-avoidance sensing: the farthest neighbour or target body
+  /// (noisy ranges may pass it by 6 sigma).
   double proximity_range = 0.0;
+  /// localization RELATIVE: the markers (their ids are 0..marker_count-1) and the reach
+  /// (m) of the ranging to robots and markers (noise margin included, as above).
+  int marker_count = 0;
+  double ranging_range = 0.0;
   /// The raster of shared obstacle hits (ObstacleMap), and the most hits a delta may carry.
   HitRaster hit_raster{1.0, 0.0, 0.0};
   std::size_t max_hits = 0;

@@ -9,7 +9,7 @@ namespace swarm::dds {
 namespace {
 
 /// Bumped whenever idl/dds/swarm.idl or the meaning of a topic changes.
-constexpr int kWireProtocol = 1;
+constexpr int kWireProtocol = 2;
 
 }  // namespace
 
