@@ -297,6 +297,10 @@ struct LocalizationSpec {
   /// Share of the gap (0..1) between the odometry pose and the pose the markers in view
   /// give that an agent closes each step.
   double marker_gain = 0.2;
+  /// An agent counts a cell as sensed by itself only where its centre came within R less
+  /// this (m) of the path it estimates: its pose errors would otherwise leave cells it
+  /// believes sensed unsensed, and nobody would go back for them.
+  double coverage_margin = 0.05;
   bool relative() const { return mode == Mode::kRelative; }
 };
 
@@ -334,6 +338,11 @@ struct MissionConfig {
   std::vector<Vec2> markers() const {
     if (!localization.markers.empty()) return localization.markers;
     return {Vec2(0.0, 0.0), Vec2(field.width, 0.0), Vec2(field.width, field.height), Vec2(0.0, field.height)};
+  }
+  /// The reach (m) within which an agent counts its own visits: R, less the coverage
+  /// margin with localization { mode: RELATIVE }.
+  double own_visit_range() const {
+    return localization.relative() ? sensing_range - localization.coverage_margin : sensing_range;
   }
   /// Reach (m) of the ranging after resolving auto (0): the field's diagonal.
   double ranging_range() const {

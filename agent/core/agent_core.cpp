@@ -28,8 +28,8 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
       localization_(std::make_unique<MissionFrameLocalization>()), rng_(make_stream(mission.seed, self)),
       targets_(self, mission.field), members_(static_cast<std::size_t>(mission.robots.count)),
       work_(grid_, self, static_cast<std::size_t>(mission.robots.count)),
-      lanes_(grid_, mission.controller.bc.sweep_lanes, mission.sensing_range),
-      sweep_(grid_, lanes_, mission.sensing_range), coverage_(mission.robots.count, grid_.cell_count()),
+      lanes_(grid_, mission.controller.bc.sweep_lanes, mission.own_visit_range()),
+      sweep_(grid_, lanes_, mission.own_visit_range()), coverage_(mission.robots.count, grid_.cell_count()),
       // The margin exceeds the range noise, so noisy hits block no free centre.
       obstacle_map_(grid_, std::max(1, mission.obstacle_sensing.rays), mission.obstacle_range(),
                     std::max(0.2, 3.0 * mission.obstacle_sensing.range_noise)) {

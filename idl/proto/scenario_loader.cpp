@@ -397,6 +397,8 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
   v.range({{"localization"}, {"range"}}, loc.range(), 0.0, 1e6);
   m.localization.marker_gain = loc.marker_gain();
   v.range({{"localization"}, {"marker_gain"}}, loc.marker_gain(), 0.0, 1.0);
+  m.localization.coverage_margin = loc.coverage_margin();
+  v.range({{"localization"}, {"coverage_margin"}}, loc.coverage_margin(), 0.0, 0.5 * m.sensing_range);
   for (int k = 0; k < loc.marker_size(); ++k) {
     v.range({{"localization"}, {"marker", k}, {"x"}}, loc.marker(k).x(), 0.0, m.field.width);
     v.range({{"localization"}, {"marker", k}, {"y"}}, loc.marker(k).y(), 0.0, m.field.height);
