@@ -3,6 +3,7 @@
 add_executable(swarm_unit_tests
   unit/test_voronoi.cpp
   unit/test_swarm_frame.cpp
+  unit/test_localization.cpp
   unit/test_security.cpp
   unit/test_coverage.cpp
   unit/test_area_sensing.cpp

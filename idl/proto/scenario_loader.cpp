@@ -404,7 +404,7 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
     v.range({{"localization"}, {"marker", k}, {"y"}}, loc.marker(k).y(), 0.0, m.field.height);
     m.localization.markers.emplace_back(loc.marker(k).x(), loc.marker(k).y());
   }
-  if (loc.marker_size() == 1) v.fail({{"localization"}, {"marker"}}, "one marker fixes no heading: give two or more");
+  if (loc.marker_size() == 1) v.fail({{"localization"}, {"marker", 0}}, "one marker fixes no heading: give two or more");
   if (m.localization.relative()) {
     // A robot back from a restart or a stop takes a peer's snapshot, which holds no place
     // in the swarm's frame for it yet; a blind robot is found out by its peers' positions,
