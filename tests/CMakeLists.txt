@@ -81,6 +81,9 @@ set(SECURITY_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/security_tests.py)
 swarm_process_tests(${SECURITY_TEST} 180 NAMES
         secure_mission_equals_inproc auto_keystore_is_made_and_removed bad_keystores_are_refused_before_the_start
         rogues_are_refused)
+# localization { mode: RELATIVE } over DDS (tests/process/localization_tests.py).
+swarm_process_tests(${CMAKE_CURRENT_SOURCE_DIR}/process/localization_tests.py 120 NAMES
+        relative_mission_equals_inproc unconnected_range_graph_fails_at_the_start)
 # Across hosts: network namespaces reached through the manifest (tests/process/hosts_tests.py).
 set(HOSTS_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/hosts_tests.py)
 swarm_process_tests(${HOSTS_TEST} 150 SKIPPABLE NAMES
