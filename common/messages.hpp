@@ -97,6 +97,9 @@ struct CoverageDelta {
   /// The sender found its motors failed (it was commanded to move and did not, for
   /// several steps): it holds still from now on, and its cells go to the others.
   bool disabled = false;
+  /// localization { mode: RELATIVE }: the standard deviation (m) the sender gives its
+  /// position; peers that range it correct their own by it. 0 in MISSION mode.
+  double position_sigma = 0.0;
 };
 
 /// What one agent's replica holds about one robot, in a ReplicaSnapshot.

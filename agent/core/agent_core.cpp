@@ -28,7 +28,7 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
       localization_(std::make_unique<MissionFrameLocalization>()), rng_(make_stream(mission.seed, self)),
       targets_(self, mission.field), members_(static_cast<std::size_t>(mission.robots.count)),
       work_(grid_, self, static_cast<std::size_t>(mission.robots.count)),
-      lanes_(grid_, mission.controller.bc.sweep_lanes, mission.own_visit_range()),
+      lanes_(grid_, mission.controller.bc.sweep_lanes, mission.sensing_range),
       sweep_(grid_, lanes_, mission.own_visit_range()), coverage_(mission.robots.count, grid_.cell_count()),
       // The margin exceeds the range noise, so noisy hits block no free centre.
       obstacle_map_(grid_, std::max(1, mission.obstacle_sensing.rays), mission.obstacle_range(),
@@ -51,9 +51,8 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
   peer_hit_steps_.assign(static_cast<std::size_t>(mission.robots.count), 0);
   wall_ = mission.clock.wall();
   if (mission.localization.relative()) {
-    auto relative = std::make_unique<RelativeLocalization>(
-        mission.markers(), FrameNoise{mission.noise.range_sigma, mission.noise.bearing_sigma},
-        mission.localization.marker_gain);
+    auto relative =
+        std::make_unique<RelativeLocalization>(mission.markers(), mission.noise, mission.localization.marker_gain);
     relative_ = relative.get();
     localization_ = std::move(relative);
   }
@@ -240,6 +239,7 @@ int AgentCore::merge(const CoverageDelta& delta) {
     peer_hit_steps_[delta.robot] = delta.step;
     obstacle_map_.set_peer_hits(static_cast<int>(delta.robot), delta.hits);
   }
+  if (relative_ && last_ && delta.robot != self_ && delta.step == last_->step) note_position_fix(delta);
   if (delta.robot < positions_.size() && delta.step >= position_steps_[delta.robot]) {
     positions_[delta.robot] = delta.position;
     position_steps_[delta.robot] = delta.step;
@@ -252,6 +252,7 @@ CoverageDelta AgentCore::take_delta(bool full_state) {
   CoverageDelta d = coverage_.take_delta(self_, last_ ? last_->step : 0);
   if (full_state) d.counts = coverage_.snapshot(self_, d.step).counts;
   d.position = pose_.position;
+  if (relative_) d.position_sigma = relative_->position_sigma();
   d.disabled = health_.disabled();
   // The others learn it from this delta at this exchange step: retire now, as they do.
   if (health_.disabled() && !members_.retired(self_)) retire(self_);
@@ -269,6 +270,13 @@ AgentMode AgentCore::mode() const {
 
 ControllerOutput AgentCore::decide() {
   if (!last_ || !work_.partitioned()) throw std::logic_error("agent: decide() before observe() and partition()");
+  if (!position_fixes_.empty()) {
+    // In robot id order, whatever order the deltas came in: the same pose on every driver.
+    std::vector<PositionFix> fixes;
+    for (const auto& [robot, fix] : position_fixes_) fixes.push_back(fix);
+    position_fixes_.clear();
+    pose_ = relative_->correct(fixes);
+  }
   ControllerInput in;
   in.step = last_->step;
   in.pose = pose_;
@@ -347,6 +355,15 @@ ControllerOutput AgentCore::decide() {
   out.command.mode = mode();
   to_robot(out.command);
   return out;
+}
+
+void AgentCore::note_position_fix(const CoverageDelta& delta) {
+  for (const auto& r : last_->ranged_robots) {
+    if (r.id != delta.robot) continue;
+    const Vec2 offset = localization_->offsets(std::vector<RangeBearing>{r}, pose_).front();
+    position_fixes_[delta.robot] = PositionFix{delta.position - offset, relative_->fix_variance(r.range, delta.position_sigma)};
+    return;
+  }
 }
 
 void AgentCore::to_robot(VelocityCommand& command) const {

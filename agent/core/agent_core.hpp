@@ -127,6 +127,9 @@ class AgentCore {
   /// RELATIVE, at partition(): the frame from the surveys; this robot placed in it and
   /// its first frame taken in. @return the states with the agreed starts
   std::vector<PeerState> place_in_agreed_frame(const std::vector<PeerState>& initial_states);
+  /// RELATIVE: a peer's delta of this very step, with its position and how sure it is of
+  /// it, and this robot's ranging of it: where that puts this robot (applied at decide()).
+  void note_position_fix(const CoverageDelta& delta);
   /// The command as the robot takes it: in its own axes, with the pose estimate (RELATIVE).
   void to_robot(VelocityCommand& command) const;
   /// Recomputes the work-sharing assignment (at exchange steps, when replicas agree).
@@ -159,6 +162,8 @@ class AgentCore {
   std::unique_ptr<Localization> localization_;
   /// localization_ when it is RELATIVE (owned by it), else null.
   RelativeLocalization* relative_ = nullptr;
+  /// RELATIVE: the fixes from this exchange's deltas, by peer.
+  std::map<RobotId, PositionFix> position_fixes_;
   RandomStream rng_;
   /// Known and shared targets, own sightings and target bodies.
   TargetTracker targets_;

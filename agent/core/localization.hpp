@@ -7,6 +7,7 @@
 
 #include "agent/core/swarm_frame.hpp"
 #include "common/messages.hpp"
+#include "common/mission.hpp"
 #include "common/types.hpp"
 
 namespace swarm {
@@ -31,27 +32,49 @@ class MissionFrameLocalization final : public Localization {
   Pose2 own_pose(const SensingFrame& sensing) override { return sensing.odometry; }
 };
 
+/// Where a peer's estimate and the range and bearing to it put this robot.
+struct PositionFix {
+  Vec2 position{0.0, 0.0};  ///< m, swarm frame
+  double variance = 0.0;    ///< m^2: the peer's and the reading's
+};
+
 /// Odometry from (0, 0, 0) in the robot's own frame. Its pose in the swarm frame is the
-/// odometry carried by `odometry_in_swarm`, the odometry frame's place in the swarm
-/// frame: first the start the swarm agreed on, then moved each step by `marker_gain` of
-/// the way to where the markers in view put the robot. Commands go out in odometry axes.
+/// odometry carried by the odometry frame's place in the swarm frame: first the start
+/// the swarm agreed on, then moved each step by `marker_gain` of the way to where the
+/// markers in view put the robot, and by the peers it ranges (correct()) as their
+/// variances and its own weigh (a scalar Kalman update of the position). Commands go out
+/// in odometry axes.
 class RelativeLocalization final : public Localization {
  public:
   /// @param markers the markers' surveyed places (m, mission frame)
-  RelativeLocalization(std::vector<Vec2> markers, FrameNoise noise, double marker_gain);
+  /// @param noise the sensing's sigmas (ranging, and the odometry's per step moved)
+  RelativeLocalization(std::vector<Vec2> markers, const NoiseSpec& noise, double marker_gain);
   /// The robot's start in the agreed frame, when its odometry read `odometry`.
   void set_start(const Pose2& start, const Pose2& odometry);
   /// set_start was called: the swarm agreed on its frame.
   bool placed() const { return placed_; }
   Pose2 own_pose(const SensingFrame& sensing) override;
+  /// The pose after the fixes (in their order), from the last own_pose.
+  Pose2 correct(const std::vector<PositionFix>& fixes);
   Vec2 to_robot_axes(const Vec2& velocity) const override;
+  /// Standard deviations the robot gives its position (m) and heading (rad).
+  double position_sigma() const;
+  double heading_sigma() const;
+  /// The variance (m^2) of a fix from a peer at `range` (m) whose position has `peer_sigma` (m).
+  double fix_variance(double range, double peer_sigma) const;
 
  private:
   std::vector<Vec2> markers_;
-  FrameNoise noise_;
+  FrameNoise ranging_;
+  double odometry_sigma_;
+  double heading_sigma_;
   double marker_gain_;
   bool placed_ = false;
   Pose2 odometry_in_swarm_;
+  Pose2 last_odometry_;
+  Pose2 estimate_;
+  double variance_ = 0.0;          ///< m^2, position
+  double heading_variance_ = 0.0;  ///< rad^2
 };
 
 }  // namespace swarm

@@ -294,6 +294,7 @@ swarm_dds::Coverage to_sample(const CoverageDelta& delta) {
   c.step(delta.step);
   c.x(delta.position.x());
   c.y(delta.position.y());
+  c.position_sigma(delta.position_sigma);
   c.counts().reserve(delta.counts.size());
   for (const auto& [cell, count] : delta.counts) {
     swarm_dds::CellCount cc;
@@ -326,8 +327,13 @@ Checked<CoverageDelta> from_sample(const swarm_dds::Coverage& c, const SampleLim
     out.error = "non-finite position";
     return out;
   }
+  if (!finite(c.position_sigma()) || c.position_sigma() < 0.0) {
+    out.error = "position_sigma " + std::to_string(c.position_sigma()) + " is not a standard deviation";
+    return out;
+  }
   CoverageDelta d;
   d.robot = c.robot_id();
+  d.position_sigma = c.position_sigma();
   d.step = c.step();
   d.position = Vec2(c.x(), c.y());
   d.counts.reserve(c.counts().size());

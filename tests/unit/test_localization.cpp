@@ -77,7 +77,7 @@ TEST(RelativeSensing, OdometryDriftsOnlyWhileTheRobotMovesAndCommandsAreInItsFra
 
 TEST(RelativeLocalization, MarkersInViewPullADriftedEstimateBack) {
   const std::vector<Vec2> markers{Vec2(0.0, 0.0), Vec2(10.0, 0.0), Vec2(10.0, 10.0)};
-  RelativeLocalization loc(markers, FrameNoise{0.01, 0.01}, 0.2);
+  RelativeLocalization loc(markers, NoiseSpec{0.0, 0.0, 0.01, 0.01}, 0.2);
   const Pose2 truth{Vec2(4.0, 3.0), 0.4};
   // The odometry frame is believed 0.5 m and 3 degrees off where it is.
   loc.set_start(Pose2{Vec2(4.5, 3.2), 0.4 + 0.05}, Pose2{});
