@@ -239,7 +239,10 @@ int AgentCore::merge(const CoverageDelta& delta) {
     peer_hit_steps_[delta.robot] = delta.step;
     obstacle_map_.set_peer_hits(static_cast<int>(delta.robot), delta.hits);
   }
-  if (relative_ && last_ && delta.robot != self_ && delta.step == last_->step) note_position_fix(delta);
+  if (relative_ && delta.robot != self_) {
+    auto& e = peer_estimates_[delta.robot];
+    if (delta.step >= e.step) e = PeerEstimate{delta.step, delta.position, delta.position_sigma};
+  }
   if (delta.robot < positions_.size() && delta.step >= position_steps_[delta.robot]) {
     positions_[delta.robot] = delta.position;
     position_steps_[delta.robot] = delta.step;
@@ -270,13 +273,7 @@ AgentMode AgentCore::mode() const {
 
 ControllerOutput AgentCore::decide() {
   if (!last_ || !work_.partitioned()) throw std::logic_error("agent: decide() before observe() and partition()");
-  if (!position_fixes_.empty()) {
-    // In robot id order, whatever order the deltas came in: the same pose on every driver.
-    std::vector<PositionFix> fixes;
-    for (const auto& [robot, fix] : position_fixes_) fixes.push_back(fix);
-    position_fixes_.clear();
-    pose_ = relative_->correct(fixes);
-  }
+  if (relative_ && exchange_now()) correct_by_peers();
   ControllerInput in;
   in.step = last_->step;
   in.pose = pose_;
@@ -357,13 +354,19 @@ ControllerOutput AgentCore::decide() {
   return out;
 }
 
-void AgentCore::note_position_fix(const CoverageDelta& delta) {
-  for (const auto& r : last_->ranged_robots) {
-    if (r.id != delta.robot) continue;
-    const Vec2 offset = localization_->offsets(std::vector<RangeBearing>{r}, pose_).front();
-    position_fixes_[delta.robot] = PositionFix{delta.position - offset, relative_->fix_variance(r.range, delta.position_sigma)};
-    return;
+void AgentCore::correct_by_peers() {
+  // In robot id order (the map's), whatever order the deltas came in, and only from the
+  // deltas of this very step: the same pose on every driver.
+  std::vector<PositionFix> fixes;
+  for (const auto& [robot, e] : peer_estimates_) {
+    if (e.step != last_->step) continue;
+    for (const auto& r : last_->ranged_robots) {
+      if (r.id != robot) continue;
+      const Vec2 offset = localization_->offsets(std::vector<RangeBearing>{r}, pose_).front();
+      fixes.push_back(PositionFix{e.position - offset, relative_->fix_variance(r.range, e.sigma)});
+    }
   }
+  if (!fixes.empty()) pose_ = relative_->correct(fixes);
 }
 
 void AgentCore::to_robot(VelocityCommand& command) const {

@@ -127,9 +127,9 @@ class AgentCore {
   /// RELATIVE, at partition(): the frame from the surveys; this robot placed in it and
   /// its first frame taken in. @return the states with the agreed starts
   std::vector<PeerState> place_in_agreed_frame(const std::vector<PeerState>& initial_states);
-  /// RELATIVE: a peer's delta of this very step, with its position and how sure it is of
-  /// it, and this robot's ranging of it: where that puts this robot (applied at decide()).
-  void note_position_fix(const CoverageDelta& delta);
+  /// RELATIVE, at an exchange: the peers' positions of this step (their deltas) and this
+  /// robot's ranging of them correct its position.
+  void correct_by_peers();
   /// The command as the robot takes it: in its own axes, with the pose estimate (RELATIVE).
   void to_robot(VelocityCommand& command) const;
   /// Recomputes the work-sharing assignment (at exchange steps, when replicas agree).
@@ -162,8 +162,13 @@ class AgentCore {
   std::unique_ptr<Localization> localization_;
   /// localization_ when it is RELATIVE (owned by it), else null.
   RelativeLocalization* relative_ = nullptr;
-  /// RELATIVE: the fixes from this exchange's deltas, by peer.
-  std::map<RobotId, PositionFix> position_fixes_;
+  /// RELATIVE: each peer's newest position from its deltas (m, swarm frame), its sigma (m) and step.
+  struct PeerEstimate {
+    Step step = 0;
+    Vec2 position{0.0, 0.0};
+    double sigma = 0.0;
+  };
+  std::map<RobotId, PeerEstimate> peer_estimates_;
   RandomStream rng_;
   /// Known and shared targets, own sightings and target bodies.
   TargetTracker targets_;
