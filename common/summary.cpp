@@ -74,7 +74,8 @@ std::string to_json(const RunSummary& s, int indent) {
   if (s.pose_error) {
     const PoseErrorSummary& e = *s.pose_error;
     j["pose_error"] = {{"start_p50_m", e.start_p50_m},       {"start_max_m", e.start_max_m},
-                       {"start_heading_max_deg", e.start_heading_max_deg}, {"run_p50_m", e.run_p50_m},
+                       {"start_heading_max_deg", e.start_heading_max_deg},
+                       {"start_ranged_mean", e.start_ranged_mean},           {"run_p50_m", e.run_p50_m},
                        {"run_p95_m", e.run_p95_m},           {"run_max_m", e.run_max_m},
                        {"run_heading_p95_deg", e.run_heading_p95_deg},     {"samples", e.samples}};
   }
@@ -148,6 +149,7 @@ RunSummary summary_from_json(const std::string& text) {
       e.at("start_p50_m").get_to(p.start_p50_m);
       e.at("start_max_m").get_to(p.start_max_m);
       e.at("start_heading_max_deg").get_to(p.start_heading_max_deg);
+      e.at("start_ranged_mean").get_to(p.start_ranged_mean);
       e.at("run_p50_m").get_to(p.run_p50_m);
       e.at("run_p95_m").get_to(p.run_p95_m);
       e.at("run_max_m").get_to(p.run_max_m);
@@ -230,7 +232,8 @@ std::string to_table(const RunSummary& s) {
   if (s.pose_error) {
     const PoseErrorSummary& e = *s.pose_error;
     row("start_frame_error_m", "p50 " + num(e.start_p50_m, 3) + ", max " + num(e.start_max_m, 3) + " (heading max " +
-                                   num(e.start_heading_max_deg, 2) + " deg)");
+                                   num(e.start_heading_max_deg, 2) + " deg; " + num(e.start_ranged_mean, 1) +
+                                   " robots ranged per robot)");
     row("pose_error_m", "p50 " + num(e.run_p50_m, 3) + ", p95 " + num(e.run_p95_m, 3) + ", max " + num(e.run_max_m, 3) +
                             " (heading p95 " + num(e.run_heading_p95_deg, 2) + " deg)");
   }

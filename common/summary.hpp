@@ -52,6 +52,8 @@ struct PoseErrorSummary {
   double start_p50_m = 0.0;
   double start_max_m = 0.0;
   double start_heading_max_deg = 0.0;
+  /// Robots within the ranging range of a robot at the start, mean over the robots.
+  double start_ranged_mean = 0.0;
   /// Every robot-step after step 0 (live robots).
   double run_p50_m = 0.0;
   double run_p95_m = 0.0;

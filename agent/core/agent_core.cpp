@@ -16,6 +16,8 @@ namespace {
 /// steps are dropped (ObstacleMap::set_hit_lifetime): long enough that a robot going
 /// round a static obstacle keeps the hits of its far side.
 constexpr Step kMovingObstacleHitLifetime = 150;
+/// RELATIVE: range sigmas added to the clearances kept from robots and targets.
+constexpr double kClearanceNoiseSigmas = 3.0;
 /// Wall clock: commands counted on their way at most (the latency of a few periods).
 constexpr std::size_t kMaxInFlight = 8;
 
@@ -44,6 +46,12 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
   if (obstacle_speed_limit_ > 0.0) obstacle_map_.set_hit_lifetime(kMovingObstacleHitLifetime);
   target_clearance_ = 2.0 * body + target_body;
   obstacle_clearance_ = 2.0 * body;  // a body and a body's margin
+  if (mission.localization.relative()) {
+    // Noisy ranges: the gap read may be 3 sigma longer than it is.
+    const double margin = kClearanceNoiseSigmas * mission.noise.range_sigma;
+    robot_clearance_ += margin;
+    target_clearance_ += margin;
+  }
   if (self >= mission.robots.count) {
     throw std::invalid_argument("agent: robot id " + std::to_string(self) + " out of range (robots: " +
                                 std::to_string(mission.robots.count) + ")");
@@ -273,7 +281,6 @@ AgentMode AgentCore::mode() const {
 
 ControllerOutput AgentCore::decide() {
   if (!last_ || !work_.partitioned()) throw std::logic_error("agent: decide() before observe() and partition()");
-  if (relative_ && exchange_now()) correct_by_peers();
   ControllerInput in;
   in.step = last_->step;
   in.pose = pose_;
@@ -305,6 +312,11 @@ ControllerOutput AgentCore::decide() {
   if (exchange_step && obstacle_map_.update()) work_.set_blocked(obstacle_map_.blocked_cells(), coverage_);
   if (exchange_step) rebalance();
   update_trapping(exchange_step);
+  if (relative_ && exchange_step) {
+    // After the shared state took this robot's position from its delta, as its peers did.
+    correct_by_peers();
+    in.pose = pose_;
+  }
   in.trap = trap_goal();
   auto robot_offsets = localization_->offsets(last_->neighbours, pose_);
   // Wall clock: the others as seen from where this robot will be (its commands on the way).

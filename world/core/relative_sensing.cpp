@@ -96,6 +96,16 @@ void RelativeSensing::moved(RobotId id, Step step, const Pose2& before, const Po
                          n * noise_.heading_sigma * normal(id, step, kOdometry, 2));
 }
 
+void RelativeSensing::note_starts(const std::vector<Vec2>& starts) {
+  std::size_t pairs = 0;
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    for (std::size_t j = 0; j < starts.size(); ++j) {
+      if (i != j && (starts[i] - starts[j]).norm() <= range_) ++pairs;
+    }
+  }
+  start_ranged_mean_ = starts.empty() ? 0.0 : static_cast<double>(pairs) / static_cast<double>(starts.size());
+}
+
 void RelativeSensing::record_estimate(Step step, const Pose2& estimate, const Pose2& truth) {
   const double error = (estimate.position - truth.position).norm();
   const double heading = std::abs(wrap_angle(estimate.heading - truth.heading)) * kDegPerRad;
@@ -113,6 +123,7 @@ PoseErrorSummary RelativeSensing::summary() const {
   s.start_p50_m = percentile(start_errors_, 0.5);
   s.start_max_m = start_errors_.empty() ? 0.0 : *std::max_element(start_errors_.begin(), start_errors_.end());
   s.start_heading_max_deg = start_heading_error_max_;
+  s.start_ranged_mean = start_ranged_mean_;
   s.run_p50_m = percentile(run_errors_, 0.5);
   s.run_p95_m = percentile(run_errors_, 0.95);
   s.run_max_m = run_errors_.empty() ? 0.0 : *std::max_element(run_errors_.begin(), run_errors_.end());

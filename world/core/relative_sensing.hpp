@@ -39,6 +39,9 @@ class RelativeSensing {
   /// odometry integrates the motion in its body frame, with noise if it moved.
   void moved(RobotId id, Step step, const Pose2& before, const Pose2& after);
 
+  /// The robots' start positions (m): how many each ranges, for the summary.
+  void note_starts(const std::vector<Vec2>& starts);
+
   /// An agent held `estimate` (mission frame) at step `step` when its robot stood at `truth`.
   void record_estimate(Step step, const Pose2& estimate, const Pose2& truth);
 
@@ -58,6 +61,7 @@ class RelativeSensing {
   /// Position errors (m) and heading errors (deg) at step 0 (the agreed frame) and at every step after it.
   std::vector<double> start_errors_;
   double start_heading_error_max_ = 0.0;
+  double start_ranged_mean_ = 0.0;
   std::vector<double> run_errors_;
   std::vector<double> run_heading_errors_;
 };

@@ -182,7 +182,10 @@ WorldSim::WorldSim(const MissionConfig& mission)
   }
   const auto starts = initial_positions(mission_);
   starts_ = starts;
-  if (mission_.localization.relative()) relative_.emplace(mission_, static_cast<int>(starts.size()));
+  if (mission_.localization.relative()) {
+    relative_.emplace(mission_, static_cast<int>(starts.size()));
+    relative_->note_starts(starts);
+  }
   owner_ = nearest_site_of_cells(grid_, starts_);
   robots_.reserve(starts.size());
   sweeps_.reserve(starts.size());
