@@ -32,8 +32,11 @@ std::vector<Vec2> Localization::offsets(const std::vector<ObstacleReading>& read
 }
 
 RelativeLocalization::RelativeLocalization(std::vector<Vec2> markers, const NoiseSpec& noise, double marker_gain)
-    : markers_(std::move(markers)), ranging_{noise.range_sigma, noise.bearing_sigma},
-      odometry_sigma_(noise.odometry_sigma), heading_sigma_(noise.heading_sigma), marker_gain_(marker_gain) {}
+    : markers_(std::move(markers)),
+      ranging_{noise.range_sigma, noise.bearing_sigma},
+      odometry_sigma_(noise.odometry_sigma),
+      heading_sigma_(noise.heading_sigma),
+      marker_gain_(marker_gain) {}
 
 void RelativeLocalization::set_start(const Pose2& start, const Pose2& odometry) {
   odometry_in_swarm_ = compose(start, inverse(odometry));

@@ -130,11 +130,13 @@ Chain chain_from_robot0(const std::vector<Measurement>& ms, std::size_t robots, 
           first = &m;
         } else if ((*c.markers[static_cast<std::size_t>(m.to)] - *c.markers[static_cast<std::size_t>(first->to)])
                        .norm() > kDistinctMarkersM) {
-          const Vec2 in_frame = *c.markers[static_cast<std::size_t>(m.to)] - *c.markers[static_cast<std::size_t>(first->to)];
+          const Vec2 in_frame =
+              *c.markers[static_cast<std::size_t>(m.to)] - *c.markers[static_cast<std::size_t>(first->to)];
           const Vec2 in_robot = m.z() - first->z();
           const double heading =
               wrap_angle(std::atan2(in_frame.y(), in_frame.x()) - std::atan2(in_robot.y(), in_robot.x()));
-          c.robots[k] = Pose2{*c.markers[static_cast<std::size_t>(first->to)] - rotation(heading) * first->z(), heading};
+          c.robots[k] =
+              Pose2{*c.markers[static_cast<std::size_t>(first->to)] - rotation(heading) * first->z(), heading};
           progress = true;
           break;
         }
@@ -171,7 +173,8 @@ int gauss_newton(const std::vector<Measurement>& ms, Solve s, const FrameNoise& 
     double sum = 0.0;
     for (const auto& m : ms) {
       const Pose2& from = s.robots[static_cast<std::size_t>(m.from)];
-      const Vec2 point = m.marker ? s.markers[static_cast<std::size_t>(m.to)] : s.robots[static_cast<std::size_t>(m.to)].position;
+      const Vec2 point =
+          m.marker ? s.markers[static_cast<std::size_t>(m.to)] : s.robots[static_cast<std::size_t>(m.to)].position;
       const Eigen::Matrix2d rt = rotation(from.heading).transpose();
       const Vec2 d = point - from.position;
       const Eigen::Vector2d e = rt * d - m.z();
@@ -181,7 +184,8 @@ int gauss_newton(const std::vector<Measurement>& ms, Solve s, const FrameNoise& 
       const Vec2 u(std::cos(m.bearing), std::sin(m.bearing));
       const Vec2 across(-u.y(), u.x());
       const double across_sigma = std::max(m.range * sb, kMinRangeSigmaM);
-      const Eigen::Matrix2d w = u * u.transpose() / (sr * sr) + across * across.transpose() / (across_sigma * across_sigma);
+      const Eigen::Matrix2d w =
+          u * u.transpose() / (sr * sr) + across * across.transpose() / (across_sigma * across_sigma);
       const double c = std::cos(from.heading), sn = std::sin(from.heading);
       Eigen::Matrix2d drt;  // d(R^T)/d(heading)
       drt << -sn, c, -c, -sn;
@@ -253,9 +257,7 @@ Pose2 compose(const Pose2& a, const Pose2& b) {
   return Pose2{a.position + rotation(a.heading) * b.position, wrap_angle(a.heading + b.heading)};
 }
 
-Pose2 inverse(const Pose2& a) {
-  return Pose2{-(rotation(a.heading).transpose() * a.position), wrap_angle(-a.heading)};
-}
+Pose2 inverse(const Pose2& a) { return Pose2{-(rotation(a.heading).transpose() * a.position), wrap_angle(-a.heading)}; }
 
 std::optional<Pose2> locate_by_markers(const std::vector<RangeBearing>& readings, const std::vector<Vec2>& markers,
                                        const Pose2& guess, const FrameNoise& noise) {
@@ -264,8 +266,9 @@ std::optional<Pose2> locate_by_markers(const std::vector<RangeBearing>& readings
   for (const auto& r : readings) {
     if (r.id < 0 || static_cast<std::size_t>(r.id) >= markers.size() || !(r.range > 0.0)) continue;
     if (!ms.empty()) {
-      distinct = distinct || (markers[static_cast<std::size_t>(r.id)] - markers[static_cast<std::size_t>(ms.front().to)])
-                                     .norm() > kDistinctMarkersM;
+      distinct = distinct ||
+                 (markers[static_cast<std::size_t>(r.id)] - markers[static_cast<std::size_t>(ms.front().to)]).norm() >
+                     kDistinctMarkersM;
     }
     ms.push_back({0, true, r.id, r.range, r.bearing});
   }
@@ -301,10 +304,13 @@ AgreedFrame agree_frame(const std::vector<FrameSurvey>& surveys, const std::vect
     if (chain.markers[k]) seen_markers.push_back(static_cast<int>(k));
   }
   bool distinct = false;
-  for (int k : seen_markers) distinct = distinct || (markers[static_cast<std::size_t>(k)] - markers[static_cast<std::size_t>(seen_markers[0])]).norm() > kDistinctMarkersM;
+  for (int k : seen_markers)
+    distinct =
+        distinct || (markers[static_cast<std::size_t>(k)] - markers[static_cast<std::size_t>(seen_markers[0])]).norm() >
+                        kDistinctMarkersM;
   if (!distinct) {
-    throw FrameError("frame: the swarm sees " + std::to_string(seen_markers.size()) +
-                     " distinct marker(s)" + (seen_markers.empty() ? "" : " (" + id_list(seen_markers) + ")") +
+    throw FrameError("frame: the swarm sees " + std::to_string(seen_markers.size()) + " distinct marker(s)" +
+                     (seen_markers.empty() ? "" : " (" + id_list(seen_markers) + ")") +
                      ": at least two are needed to place the field's edges");
   }
   AgreedFrame out;
@@ -319,7 +325,8 @@ AgreedFrame agree_frame(const std::vector<FrameSurvey>& surveys, const std::vect
   std::vector<Vec2> marker_places(markers.size(), Vec2(0.0, 0.0));
   std::vector<bool> unknown(markers.size(), false);
   for (int k : seen_markers) {
-    marker_places[static_cast<std::size_t>(k)] = compose(to_reference, Pose2{*chain.markers[static_cast<std::size_t>(k)], 0.0}).position;
+    marker_places[static_cast<std::size_t>(k)] =
+        compose(to_reference, Pose2{*chain.markers[static_cast<std::size_t>(k)], 0.0}).position;
     unknown[static_cast<std::size_t>(k)] = true;
   }
   double rms = 0.0;

@@ -84,7 +84,8 @@ TEST(RelativeLocalization, MarkersInViewPullADriftedEstimateBack) {
   SensingFrame f;
   for (std::size_t m = 0; m < markers.size(); ++m) {
     const Vec2 d = markers[m] - truth.position;
-    f.markers.push_back(RangeBearing{static_cast<int>(m), d.norm(), wrap_angle(std::atan2(d.y(), d.x()) - truth.heading)});
+    f.markers.push_back(
+        RangeBearing{static_cast<int>(m), d.norm(), wrap_angle(std::atan2(d.y(), d.x()) - truth.heading)});
   }
   double error = 1.0;
   for (int step = 0; step < 40; ++step) error = (loc.own_pose(f).position - truth.position).norm();

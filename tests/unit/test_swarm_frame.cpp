@@ -72,7 +72,8 @@ TEST(SwarmFrame, WithoutNoiseEveryRobotLandsOnTheTruthUpToOneRigidTransform) {
     EXPECT_LT(f.rms_residual_m, 1e-9);
     EXPECT_EQ(f.swarm_poses[f.reference].position, Vec2(0.0, 0.0));
     for (std::size_t i = 0; i < truth.size(); ++i) {
-      EXPECT_NEAR((f.field_poses[i].position - truth[i].position).norm(), 0.0, 1e-7) << "trial " << trial << " robot " << i;
+      EXPECT_NEAR((f.field_poses[i].position - truth[i].position).norm(), 0.0, 1e-7)
+          << "trial " << trial << " robot " << i;
       EXPECT_NEAR(wrap_angle(f.field_poses[i].heading - truth[i].heading), 0.0, 1e-7);
       // The swarm frame is the reference's start: one rigid transform carries it onto the field.
       const double c = std::cos(f.swarm_in_field.heading), s = std::sin(f.swarm_in_field.heading);
@@ -98,7 +99,8 @@ TEST(SwarmFrame, WithNoiseTheErrorStaysWithinItsBoundOver30Seeds) {
     const AgreedFrame f = agree_frame(surveys, kCorners, FrameNoise{0.05, 0.02});
     for (std::size_t i = 0; i < truth.size(); ++i) {
       worst_m = std::max(worst_m, (f.field_poses[i].position - truth[i].position).norm());
-      worst_deg = std::max(worst_deg, std::abs(wrap_angle(f.field_poses[i].heading - truth[i].heading)) * 180.0 / std::numbers::pi);
+      worst_deg = std::max(
+          worst_deg, std::abs(wrap_angle(f.field_poses[i].heading - truth[i].heading)) * 180.0 / std::numbers::pi);
     }
   }
   EXPECT_LT(worst_m, 0.15);

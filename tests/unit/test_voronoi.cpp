@@ -1,6 +1,8 @@
 // Voronoi partition (agent/core/voronoi.cpp) against brute force and geometry.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <random>
 
 #include "agent/core/voronoi.hpp"
@@ -90,6 +92,25 @@ TEST(Voronoi, GridCellsGoToTheNearestSiteWithLowestIdOnTies) {
 TEST(Voronoi, RejectsSitesOutsideTheField) {
   EXPECT_THROW(bounded_voronoi_cells({Vec2(-1.0, 1.0)}, FieldSpec{5.0, 5.0}), std::invalid_argument);
   EXPECT_THROW(bounded_voronoi_cells({Vec2(std::nan(""), 1.0)}, FieldSpec{5.0, 5.0}), std::invalid_argument);
+}
+
+TEST(ConvexHull, TheVerticesOfTheHullAndNoPointInsideOrOnAnEdge) {
+  // A square, its centre and the middle of one edge: the four corners, counter-clockwise.
+  const std::vector<Vec2> points{Vec2(2.0, 2.0), Vec2(0.0, 0.0), Vec2(4.0, 0.0), Vec2(2.0, 0.0), Vec2(4.0, 4.0),
+                                 Vec2(0.0, 4.0)};
+  std::vector<std::size_t> hull = convex_hull_vertices(points);
+  ASSERT_EQ(hull.size(), 4u);
+  std::vector<std::size_t> sorted = hull;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(sorted, (std::vector<std::size_t>{1, 2, 4, 5}));
+  double area = 0.0;  // shoelace: positive for counter-clockwise
+  for (std::size_t k = 0; k < hull.size(); ++k) {
+    const Vec2& a = points[hull[k]];
+    const Vec2& b = points[hull[(k + 1) % hull.size()]];
+    area += a.x() * b.y() - b.x() * a.y();
+  }
+  EXPECT_NEAR(0.5 * area, 16.0, 1e-12);
+  EXPECT_EQ(convex_hull_vertices({Vec2(1.0, 1.0), Vec2(2.0, 2.0)}), (std::vector<std::size_t>{0, 1}));
 }
 
 }  // namespace

@@ -25,8 +25,8 @@ Vec2 rotated(const Vec2& v, double angle) {
 
 double percentile(std::vector<double> values, double q) {
   if (values.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(values.size() - 1),
-                                                           std::floor(q * static_cast<double>(values.size()))));
+  const auto k = static_cast<std::size_t>(
+      std::min<double>(static_cast<double>(values.size() - 1), std::floor(q * static_cast<double>(values.size()))));
   std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(k), values.end());
   return values[k];
 }
@@ -36,7 +36,10 @@ constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 }  // namespace
 
 RelativeSensing::RelativeSensing(const MissionConfig& mission, int robots)
-    : seed_(mission.seed), noise_(mission.noise), markers_(mission.markers()), range_(mission.ranging_range()),
+    : seed_(mission.seed),
+      noise_(mission.noise),
+      markers_(mission.markers()),
+      range_(mission.ranging_range()),
       odometry_(static_cast<std::size_t>(robots)) {
   for (int i = 0; i < robots; ++i) {
     // A uniform draw in (-pi, pi] from the counter (53 bits of it).
@@ -90,7 +93,8 @@ void RelativeSensing::moved(RobotId id, Step step, const Pose2& before, const Po
   const Vec2 body = rotated(after.position - before.position, -before.heading);
   const bool moving = body.squaredNorm() > 1e-24;
   const double n = moving ? 1.0 : 0.0;  // a robot that stands has wheels that do not slip
-  const Vec2 slip(noise_.odometry_sigma * normal(id, step, kOdometry, 0), noise_.odometry_sigma * normal(id, step, kOdometry, 1));
+  const Vec2 slip(noise_.odometry_sigma * normal(id, step, kOdometry, 0),
+                  noise_.odometry_sigma * normal(id, step, kOdometry, 1));
   o.position += rotated(body + n * slip, o.heading);
   o.heading = wrap_angle(o.heading + wrap_angle(after.heading - before.heading) +
                          n * noise_.heading_sigma * normal(id, step, kOdometry, 2));
