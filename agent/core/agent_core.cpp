@@ -46,12 +46,6 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
   if (obstacle_speed_limit_ > 0.0) obstacle_map_.set_hit_lifetime(kMovingObstacleHitLifetime);
   target_clearance_ = 2.0 * body + target_body;
   obstacle_clearance_ = 2.0 * body;  // a body and a body's margin
-  if (mission.localization.relative()) {
-    // Noisy ranges: the gap read may be 3 sigma longer than it is.
-    const double margin = kClearanceNoiseSigmas * mission.noise.range_sigma;
-    robot_clearance_ += margin;
-    target_clearance_ += margin;
-  }
   if (self >= mission.robots.count) {
     throw std::invalid_argument("agent: robot id " + std::to_string(self) + " out of range (robots: " +
                                 std::to_string(mission.robots.count) + ")");
@@ -59,6 +53,10 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
   peer_hit_steps_.assign(static_cast<std::size_t>(mission.robots.count), 0);
   wall_ = mission.clock.wall();
   if (mission.localization.relative()) {
+    // Noisy ranges: the gap read may be 3 sigma longer than it is.
+    const double margin = kClearanceNoiseSigmas * mission.noise.range_sigma;
+    robot_clearance_ += margin;
+    target_clearance_ += margin;
     auto relative =
         std::make_unique<RelativeLocalization>(mission.markers(), mission.noise, mission.localization.marker_gain);
     relative_ = relative.get();

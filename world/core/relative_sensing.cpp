@@ -13,11 +13,6 @@ namespace {
 /// Kinds of draw (the counter's key).
 enum Kind : std::uint64_t { kStartHeading = 1, kReading = 2, kOdometry = 3 };
 
-RangeBearing reading(const Pose2& from, const Vec2& at, int id) {
-  const Vec2 d = at - from.position;
-  return RangeBearing{id, d.norm(), wrap_angle(std::atan2(d.y(), d.x()) - from.heading)};
-}
-
 Vec2 rotated(const Vec2& v, double angle) {
   const double c = std::cos(angle), s = std::sin(angle);
   return Vec2(c * v.x() - s * v.y(), s * v.x() + c * v.y());
@@ -34,6 +29,11 @@ double percentile(std::vector<double> values, double q) {
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 }  // namespace
+
+RangeBearing measure(const Pose2& from, const Vec2& to, int id) {
+  const Vec2 d = to - from.position;
+  return RangeBearing{id, d.norm(), wrap_angle(std::atan2(d.y(), d.x()) - from.heading)};
+}
 
 RelativeSensing::RelativeSensing(const MissionConfig& mission, int robots)
     : seed_(mission.seed),
@@ -76,11 +76,11 @@ void RelativeSensing::sense(SensingFrame& frame, const Pose2& truth,
   const double r2 = range_ * range_;
   for (const auto& [other, at] : robots) {
     if (other == id || (at - truth.position).squaredNorm() > r2) continue;
-    frame.ranged_robots.push_back(noisy(reading(truth, at, other)));
+    frame.ranged_robots.push_back(noisy(measure(truth, at, other)));
   }
   for (std::size_t m = 0; m < markers_.size(); ++m) {
     if ((markers_[m] - truth.position).squaredNorm() > r2) continue;
-    frame.markers.push_back(noisy(reading(truth, markers_[m], static_cast<int>(m))));
+    frame.markers.push_back(noisy(measure(truth, markers_[m], static_cast<int>(m))));
   }
 }
 

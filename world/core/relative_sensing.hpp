@@ -15,6 +15,9 @@
 
 namespace swarm {
 
+/// The exact range (m) and bearing (rad, the robot's frame) from pose `from` to point `to`.
+RangeBearing measure(const Pose2& from, const Vec2& to, int id);
+
 class RelativeSensing {
  public:
   /// Draws each robot's start heading (rad, mission frame) from the seed.

@@ -11,14 +11,6 @@
 #include "common/trap_quota.hpp"
 
 namespace swarm {
-namespace {
-
-RangeBearing measure(const Pose2& from, const Vec2& to, int id) {
-  const Vec2 d = to - from.position;
-  return RangeBearing{id, d.norm(), wrap_angle(std::atan2(d.y(), d.x()) - from.heading)};
-}
-
-}  // namespace
 
 Shape shape_of(const ObstacleSpec& spec) {
   return spec.vertices.empty() ? Shape::circle(spec.centre, spec.radius) : Shape::polygon(spec.vertices);
