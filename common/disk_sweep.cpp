@@ -39,7 +39,7 @@ void DiskSweep::sample(const Vec2& p) {
 const std::vector<CellIndex>& DiskSweep::move(const Vec2& from, const Vec2& to) {
   visits_.clear();
   const double length = (to - from).norm();
-  const int samples = std::max(1, static_cast<int>(std::ceil(length / (0.5 * radius_))));
+  const int samples = std::max(1, static_cast<int>(std::ceil(length / (kSweepSampleShare * radius_))));
   for (int k = 1; k <= samples; ++k) {
     sample(from + (to - from) * (static_cast<double>(k) / samples));
   }

@@ -1,11 +1,11 @@
 #pragma once
 /// The mission as the cores see it: a validated, plain-struct form of a scenario file.
 #include <algorithm>
-#include <utility>
-#include <optional>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/exit_codes.hpp"
@@ -251,11 +251,16 @@ struct FailureSpec {
 /// "kill", "stop", "motors", "blind" or "lost".
 inline const char* failure_kind_name(FailureSpec::Kind kind) {
   switch (kind) {
-    case FailureSpec::Kind::kKill: return "kill";
-    case FailureSpec::Kind::kStop: return "stop";
-    case FailureSpec::Kind::kMotors: return "motors";
-    case FailureSpec::Kind::kBlind: return "blind";
-    case FailureSpec::Kind::kLost: return "lost";
+    case FailureSpec::Kind::kKill:
+      return "kill";
+    case FailureSpec::Kind::kStop:
+      return "stop";
+    case FailureSpec::Kind::kMotors:
+      return "motors";
+    case FailureSpec::Kind::kBlind:
+      return "blind";
+    case FailureSpec::Kind::kLost:
+      return "lost";
   }
   return "kill";
 }
@@ -278,7 +283,6 @@ struct RestartSpec {
   int step = 1;
 };
 
-
 /// Where an agent learns its pose (docs/localization.md).
 struct LocalizationSpec {
   enum class Mode {
@@ -294,13 +298,12 @@ struct LocalizationSpec {
   double range = 0.0;
   /// The markers' surveyed places (m, mission frame); none given: the field's corners.
   std::vector<Vec2> markers;
-  /// Share of the gap (0..1) between the odometry pose and the pose the markers in view
-  /// give that an agent closes each step.
-  double marker_gain = 0.2;
   /// An agent counts a cell as sensed by itself only where its centre came within R less
-  /// this (m) of the path it estimates: its pose errors would otherwise leave cells it
-  /// believes sensed unsensed, and nobody would go back for them.
-  double coverage_margin = 0.05;
+  /// `coverage_sigmas` of its position sigma, and at least `coverage_margin` (m), of the
+  /// path it estimates: its pose errors would otherwise leave cells it believes sensed
+  /// unsensed, and nobody would go back for them.
+  double coverage_sigmas = 4.0;
+  double coverage_margin = 0.0;
   bool relative() const { return mode == Mode::kRelative; }
 };
 
@@ -310,6 +313,14 @@ struct RandomFailuresSpec {
   int first_step = 1;
   int last_step = 1000;
 };
+
+/// Coverage samples a robot's path at most this share of R apart (common/disk_sweep.hpp).
+inline constexpr double kSweepSampleShare = 0.5;
+
+/// The least share of R within which an agent counts its own visits, however unsure of its
+/// pose: a lane line passes within 0.71 R of its rows' centres (agent/core/lanes.hpp), so a
+/// smaller disk would count none of them and the agent would sweep its lanes forever.
+inline constexpr double kMinOwnVisitShare = 0.75;
 
 struct MissionConfig {
   std::string name = "default";
@@ -339,10 +350,19 @@ struct MissionConfig {
     if (!localization.markers.empty()) return localization.markers;
     return {Vec2(0.0, 0.0), Vec2(field.width, 0.0), Vec2(field.width, field.height), Vec2(0.0, field.height)};
   }
-  /// The reach (m) within which an agent counts its own visits: R, less the coverage
-  /// margin with localization { mode: RELATIVE }.
-  double own_visit_range() const {
-    return localization.relative() ? sensing_range - localization.coverage_margin : sensing_range;
+  /// The reach (m) within which an agent whose position has sigma `position_sigma` (m)
+  /// counts its own visits: R with localization { mode: MISSION }. With RELATIVE, a point
+  /// of its estimated path lies within the margin of the true path's point at the same
+  /// share of the step, and the world samples the true path at its own points, up to a
+  /// quarter of R from that one (the two paths' lengths differ, so their samples do): a
+  /// centre within sqrt(R^2 - (R/4)^2) - margin of the estimate is within R of one of
+  /// the world's samples. Never less than kMinOwnVisitShare of R.
+  double own_visit_range(double position_sigma) const {
+    if (!localization.relative()) return sensing_range;
+    const double margin = std::max(localization.coverage_margin, localization.coverage_sigmas * position_sigma);
+    const double half_spacing = 0.5 * kSweepSampleShare * sensing_range;
+    const double aligned = std::sqrt(sensing_range * sensing_range - half_spacing * half_spacing);
+    return std::max(kMinOwnVisitShare * sensing_range, aligned - margin);
   }
   /// Reach (m) of the ranging after resolving auto (0): the field's diagonal.
   double ranging_range() const {

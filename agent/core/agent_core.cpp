@@ -1,13 +1,13 @@
 #include "agent/core/agent_core.hpp"
 
-#include "agent/core/bc_controller.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "agent/core/bc_controller.hpp"
 
 namespace swarm {
 namespace {
@@ -18,20 +18,30 @@ namespace {
 constexpr Step kMovingObstacleHitLifetime = 150;
 /// RELATIVE: range sigmas added to the clearances kept from robots and targets.
 constexpr double kClearanceNoiseSigmas = 3.0;
+/// Noisy readings: the gains of the alpha-beta filter over the targets a robot senses
+/// (chosen on E5's seeds 1-12 in RELATIVE mode, low noise: lower gains lag the slow
+/// target's turns and leave its ring robots off the ring).
+constexpr double kTargetSmoothingAlpha = 0.5;
+constexpr double kTargetSmoothingBeta = 0.2;
 /// Wall clock: commands counted on their way at most (the latency of a few periods).
 constexpr std::size_t kMaxInFlight = 8;
 
 }  // namespace
 
 AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
-    : mission_(mission), self_(self), grid_(mission.field, mission.grid_length()),
+    : mission_(mission),
+      self_(self),
+      grid_(mission.field, mission.grid_length()),
       exchange_period_(std::max(1, mission.exchange_period())),
       controller_(make_controller(mission.controller, grid_)),
-      localization_(std::make_unique<MissionFrameLocalization>()), rng_(make_stream(mission.seed, self)),
-      targets_(self, mission.field), members_(static_cast<std::size_t>(mission.robots.count)),
+      localization_(std::make_unique<MissionFrameLocalization>()),
+      rng_(make_stream(mission.seed, self)),
+      targets_(self, mission.field),
+      members_(static_cast<std::size_t>(mission.robots.count)),
       work_(grid_, self, static_cast<std::size_t>(mission.robots.count)),
       lanes_(grid_, mission.controller.bc.sweep_lanes, mission.sensing_range),
-      sweep_(grid_, lanes_, mission.own_visit_range()), coverage_(mission.robots.count, grid_.cell_count()),
+      sweep_(grid_, lanes_, mission.own_visit_range(0.0), mission.sensing_range),
+      coverage_(mission.robots.count, grid_.cell_count()),
       // The margin exceeds the range noise, so noisy hits block no free centre.
       obstacle_map_(grid_, std::max(1, mission.obstacle_sensing.rays), mission.obstacle_range(),
                     std::max(0.2, 3.0 * mission.obstacle_sensing.range_noise)) {
@@ -47,8 +57,8 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
   target_clearance_ = 2.0 * body + target_body;
   obstacle_clearance_ = 2.0 * body;  // a body and a body's margin
   if (self >= mission.robots.count) {
-    throw std::invalid_argument("agent: robot id " + std::to_string(self) + " out of range (robots: " +
-                                std::to_string(mission.robots.count) + ")");
+    throw std::invalid_argument("agent: robot id " + std::to_string(self) +
+                                " out of range (robots: " + std::to_string(mission.robots.count) + ")");
   }
   peer_hit_steps_.assign(static_cast<std::size_t>(mission.robots.count), 0);
   wall_ = mission.clock.wall();
@@ -57,10 +67,12 @@ AgentCore::AgentCore(const MissionConfig& mission, RobotId self)
     const double margin = kClearanceNoiseSigmas * mission.noise.range_sigma;
     robot_clearance_ += margin;
     target_clearance_ += margin;
-    auto relative =
-        std::make_unique<RelativeLocalization>(mission.markers(), mission.noise, mission.localization.marker_gain);
+    auto relative = std::make_unique<RelativeLocalization>(mission.markers(), mission.noise);
     relative_ = relative.get();
     localization_ = std::move(relative);
+  }
+  if (mission.noise.range_sigma > 0.0 || mission.noise.bearing_sigma > 0.0) {
+    targets_.smooth(kTargetSmoothingAlpha, kTargetSmoothingBeta);
   }
   sites_.assign(static_cast<std::size_t>(mission.robots.count), Vec2(0.0, 0.0));
   site_known_.assign(static_cast<std::size_t>(mission.robots.count), false);
@@ -92,7 +104,10 @@ void AgentCore::observe(const SensingFrame& sensing) {
     ++frames_;
     return;
   }
+  const double sigma_before = relative_ ? relative_->position_sigma() : 0.0;
   const Pose2 pose = localization_->own_pose(sensing);
+  // The path between the two estimates is as unsure as the less sure of them.
+  if (relative_) sweep_.set_radius(mission_.own_visit_range(std::max(sigma_before, relative_->position_sigma())));
   if (last_) {
     health_.observe_motion(last_command_, pose_.position, pose.position);
   }
@@ -146,6 +161,7 @@ std::vector<PeerState> AgentCore::place_in_agreed_frame(const std::vector<PeerSt
   std::vector<PeerState> placed = initial_states;
   for (auto& st : placed) st.pose = frame.field_poses.at(st.robot);
   relative_->set_start(frame.field_poses.at(self_), last_->odometry);
+  sweep_.set_radius(mission_.own_visit_range(relative_->position_sigma()));
   pose_ = frame.field_poses.at(self_);
   record_visits(sweep_.place(pose_.position));
   sense_surroundings(*last_);
@@ -291,7 +307,8 @@ ControllerOutput AgentCore::decide() {
       return last_->applied_command_step == 0 || c.first <= last_->applied_command_step;
     });
     for (const auto& [step, velocity] : in_flight_) in.pose.position += velocity;
-    in.pose.position = in.pose.position.cwiseMax(Vec2(0.0, 0.0)).cwiseMin(Vec2(mission_.field.width, mission_.field.height));
+    in.pose.position =
+        in.pose.position.cwiseMax(Vec2(0.0, 0.0)).cwiseMin(Vec2(mission_.field.width, mission_.field.height));
   }
   in.target_bodies = targets_.bodies();
   in.target_speed_limit = target_speed_limit_;
@@ -367,16 +384,15 @@ ControllerOutput AgentCore::decide() {
 void AgentCore::correct_by_peers() {
   // In robot id order (the map's), whatever order the deltas came in, and only from the
   // deltas of this very step: the same pose on every driver.
-  std::vector<PositionFix> fixes;
+  std::vector<PeerSighting> sightings;
   for (const auto& [robot, e] : peer_estimates_) {
     if (e.step != last_->step) continue;
     for (const auto& r : last_->ranged_robots) {
-      if (r.id != robot) continue;
-      const Vec2 offset = localization_->offsets(std::vector<RangeBearing>{r}, pose_).front();
-      fixes.push_back(PositionFix{e.position - offset, relative_->fix_variance(r.range, e.sigma)});
+      if (r.id == robot) sightings.push_back(PeerSighting{e.position, e.sigma, r});
     }
   }
-  if (!fixes.empty()) pose_ = relative_->correct(fixes);
+  if (!sightings.empty()) pose_ = relative_->correct(sightings);
+  sweep_.set_radius(mission_.own_visit_range(relative_->position_sigma()));
 }
 
 void AgentCore::to_robot(VelocityCommand& command) const {
@@ -453,12 +469,13 @@ void AgentCore::restore(const ReplicaSnapshot& s) {
   if (last_ || work_.partitioned()) throw std::logic_error("agent: restore() on an agent that has run");
   const auto n = static_cast<std::size_t>(mission_.robots.count);
   const auto cells = static_cast<std::size_t>(grid_.cell_count());
-  require(s.joiner == self_, "it is for robot " + std::to_string(s.joiner) + ", this is robot " + std::to_string(self_));
+  require(s.joiner == self_,
+          "it is for robot " + std::to_string(s.joiner) + ", this is robot " + std::to_string(self_));
   require(s.robots.size() == n && s.sites.size() == n, "it holds " + std::to_string(s.robots.size()) + " robots and " +
                                                            std::to_string(s.sites.size()) + " sites, the mission has " +
                                                            std::to_string(n));
-  require(s.owner.size() == cells, "it has " + std::to_string(s.owner.size()) + " cell owners, the grid " +
-                                       std::to_string(cells) + " cells");
+  require(s.owner.size() == cells,
+          "it has " + std::to_string(s.owner.size()) + " cell owners, the grid " + std::to_string(cells) + " cells");
   for (RobotId o : s.owner) require(o < n, "cell owner " + std::to_string(o) + " out of range");
   for (CellIndex c : s.blocked) require(c < cells, "blocked cell " + std::to_string(c) + " out of range");
   require(std::is_sorted(s.blocked.begin(), s.blocked.end()), "blocked cells not increasing");
@@ -474,16 +491,19 @@ void AgentCore::restore(const ReplicaSnapshot& s) {
   for (std::size_t r = 0; r < n; ++r) {
     const RobotReplica& in = s.robots[r];
     const std::string who = "robot " + std::to_string(r) + ": ";
-    for (const auto& [cell, count] : in.counts) require(cell < cells, who + "cell " + std::to_string(cell) + " out of range");
+    for (const auto& [cell, count] : in.counts)
+      require(cell < cells, who + "cell " + std::to_string(cell) + " out of range");
     coverage_.merge(CoverageDelta{static_cast<RobotId>(r), s.step, Vec2(0.0, 0.0), in.counts, {}, {}, false});
     require(!in.position || in.position->allFinite(), who + "position not finite");
     positions_[r] = in.position;
     position_steps_[r] = in.position_step;
-    for (std::int64_t key : in.hits) require(obstacle_map_.valid_key(key), who + "obstacle hit key " + std::to_string(key) + " invalid");
+    for (std::int64_t key : in.hits)
+      require(obstacle_map_.valid_key(key), who + "obstacle hit key " + std::to_string(key) + " invalid");
     if (r != self_) obstacle_map_.set_peer_hits(static_cast<int>(r), in.hits);
     peer_hit_steps_[r] = r == self_ ? 0 : in.hits_step;
     members_.restore(static_cast<RobotId>(r), in.retired, in.dead_since, in.past_deaths);
-    require(in.works_in >= -1 && in.works_in < static_cast<int>(n), who + "works in robot " + std::to_string(in.works_in));
+    require(in.works_in >= -1 && in.works_in < static_cast<int>(n),
+            who + "works in robot " + std::to_string(in.works_in));
     works_in[r] = in.works_in;
     if (s.trapping) trap_assignment_.target_of[r] = in.target_of;
   }
@@ -499,7 +519,8 @@ void AgentCore::restore(const ReplicaSnapshot& s) {
   for (const auto& sighting : s.sightings) targets_.merge_sighting(sighting);
   trapping_ = s.trapping;
   // A new incarnation draws new random numbers.
-  rng_ = make_stream(mission_.seed, self_ | (static_cast<std::uint64_t>(members_.past_deaths(self_).size() + 1) << 32U));
+  rng_ =
+      make_stream(mission_.seed, self_ | (static_cast<std::uint64_t>(members_.past_deaths(self_).size() + 1) << 32U));
   const bool share = mission_.controller.bc.share_work;
   work_.work_in(share ? works_in[self_] : static_cast<int>(self_), positions_, coverage_, share);
 }
@@ -526,7 +547,8 @@ void AgentCore::reassign_targets() {
   // deltas and the shared target positions. Robots are kept back for targets still to
   // find (they search, and roam once the field is covered).
   std::vector<KnownTarget> targets;
-  for (const auto& [id, sightings] : targets_.shared()) targets.push_back(KnownTarget{id, targets_.predicted(id, last_->step)});
+  for (const auto& [id, sightings] : targets_.shared())
+    targets.push_back(KnownTarget{id, targets_.predicted(id, last_->step)});
   trap_assignment_ = assign_targets(positions_, targets, mission_.trapping.expected_targets);
 }
 
@@ -540,8 +562,7 @@ void AgentCore::update_trapping(bool exchange_step) {
 }
 
 bool AgentCore::targets_missing() const {
-  return mission_.trapping.enabled &&
-         static_cast<int>(targets_.shared().size()) < mission_.trapping.expected_targets;
+  return mission_.trapping.enabled && static_cast<int>(targets_.shared().size()) < mission_.trapping.expected_targets;
 }
 
 int AgentCore::trap_target() const {
@@ -558,6 +579,7 @@ std::optional<TrapGoal> AgentCore::trap_goal() {
   const auto seen = targets_.seen_now(target);
   goal.target = seen ? *seen : targets_.predicted(target, last_->step);
   goal.target_velocity = targets_.velocity(target);
+  goal.frame_velocity = targets_.smoothed() ? targets_.shared_velocity(target) : goal.target_velocity;
   if (!seen) {
     const double arrived = goal.ring_radius + mission_.sensing_range;
     if (const auto search = targets_.search_if_lost(target, last_->step, pose_.position, goal.target, arrived)) {

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "agent/core/trapping.hpp"
+#include "common/angles.hpp"
 
 namespace swarm {
 namespace {
@@ -39,12 +40,6 @@ bool any_wanted(const Grid& grid, const CoverageReplica& coverage, const SearchA
 double angle_between(const Vec2& u, const Vec2& v) {
   const double cross = u.x() * v.y() - u.y() * v.x();
   return std::abs(std::atan2(cross, u.dot(v)));
-}
-
-Vec2 rotated(const Vec2& v, double angle) {
-  const double c = std::cos(angle);
-  const double s = std::sin(angle);
-  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
 }
 
 }  // namespace
@@ -246,8 +241,8 @@ Vec2 BcController::aim_for(CellIndex goal, const Vec2& p, const ControllerInput&
   };
   const int onward = heading_.x() >= 0.0 ? 1 : -1;
   if (!lanes_.near_line(p, goal, 0.25 * l)) {
-    // Arriving from off the lane (not only pushed off its line by a neighbour): the sweep starts at the goal column's back edge, so
-    // the strip behind it is not left to the disk at one point.
+    // Arriving from off the lane (not only pushed off its line by a neighbour): the sweep starts at the goal column's
+    // back edge, so the strip behind it is not left to the disk at one point.
     const bool right = open(col + 1);
     const bool left = open(col - 1);
     const int ahead = right && !left ? 1 : left && !right ? -1 : onward;
@@ -393,7 +388,7 @@ Vec2 apply_limits(Vec2 velocity, const ControllerInput& in, const Grid& grid) {
   // Every other robot, obstacles and target bodies (which carry their own motion) are
   // kept clear of in the field's frame. A plane for velocity v in a frame moving at f,
   // (v - f) . u <= a, is the field-frame plane v . u <= a + f . u.
-  const Vec2 frame = in.trap ? in.trap->target_velocity : Vec2(0.0, 0.0);
+  const Vec2 frame = in.trap ? in.trap->frame_velocity : Vec2(0.0, 0.0);
   std::vector<ClearancePlane> planes;
   for (const auto& r : in.robots) {
     ClearancePlane* plane = add_half_gap_plane(planes, r.offset, in.robot_clearance);
@@ -489,8 +484,8 @@ void BcController::maybe_start_follow(CellIndex goal, const Vec2& aim, bool stuc
   // The way round that starts closer to the goal's direction.
   const Vec2 left = boundary_direction(in.obstacle_offsets, 1, 0.5 * range);
   const Vec2 right = boundary_direction(in.obstacle_offsets, -1, 0.5 * range);
-  follow_ = BoundaryFollow{goal, left.dot(direction) >= right.dot(direction) ? 1 : -1, distance,
-                           in.step + kFollowSteps};
+  follow_ =
+      BoundaryFollow{goal, left.dot(direction) >= right.dot(direction) ? 1 : -1, distance, in.step + kFollowSteps};
 }
 
 std::optional<ControllerOutput> BcController::follow_step(const Vec2& aim, bool stuck, const ControllerInput& in) {

@@ -53,6 +53,11 @@ struct TrapGoal {
   /// instead of ringing an empty point. A target on a loop comes back there.
   std::optional<double> search_radius;
   Vec2 search_centre{0.0, 0.0};
+  /// The moving frame (m per step) in which the half-gap rule between ring-mates holds:
+  /// any frame does, as long as all of them use the same one. Without noise it is the
+  /// target's velocity, which all of them read alike; with noise each reads its own,
+  /// so it is the velocity of the shared sightings, the same in every agent's replica.
+  Vec2 frame_velocity{0.0, 0.0};
 };
 
 /// A body the robot senses that does not give way (a target): where it is and, once it

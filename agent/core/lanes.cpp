@@ -117,8 +117,10 @@ const std::vector<CellIndex>& LaneSweep::move(const Vec2& from, const Vec2& to) 
   visits_.clear();
   const double length = (to - from).norm();
   // The world's samples (common/disk_sweep.hpp): a centre counted here is one the world
-  // counts too, never one between its samples.
-  const int samples = std::max(1, static_cast<int>(std::ceil(length / (0.5 * radius_))));
+  // counts too, never one between its samples. With a smaller radius than the world's the
+  // samples must still be the world's, or a centre counted at a sample of ours could lie
+  // between two of the world's and out of its reach.
+  const int samples = std::max(1, static_cast<int>(std::ceil(length / sample_spacing_)));
   for (int k = 1; k <= samples; ++k) sample(from + (to - from) * (static_cast<double>(k) / samples));
   return visits_;
 }

@@ -88,7 +88,15 @@ class Lanes {
 /// the cell's centre. Without lanes it counts the visits of DiskSweep.
 class LaneSweep {
  public:
-  LaneSweep(const Grid& grid, const Lanes& lanes, double radius) : grid_(&grid), lanes_(&lanes), radius_(radius) {}
+  /// @param radius the disk's radius (m): R, or less where the pose is uncertain
+  /// @param sensing_range R (m): the world samples a path R/2 apart, and so does the
+  ///        sweep, whatever its radius, so that its samples are the world's where the
+  ///        two paths are as long
+  LaneSweep(const Grid& grid, const Lanes& lanes, double radius, double sensing_range)
+      : grid_(&grid), lanes_(&lanes), radius_(radius), sample_spacing_(kSweepSampleShare * sensing_range) {}
+  /// A new radius (m) from now on: a cell already counted stays counted while inside.
+  void set_radius(double radius) { radius_ = radius; }
+  double radius() const { return radius_; }
 
   /// Places the disk at `p` (start of a run). @returns the counted cells.
   const std::vector<CellIndex>& place(const Vec2& p);
@@ -105,6 +113,7 @@ class LaneSweep {
   const Grid* grid_;
   const Lanes* lanes_;
   double radius_;
+  double sample_spacing_;  ///< m
   /// Cells inside the disk that were counted since they last entered it (sorted).
   std::vector<CellIndex> counted_inside_;
   std::vector<CellIndex> scratch_;

@@ -1,5 +1,6 @@
 #include "agent/core/localization.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -31,70 +32,87 @@ std::vector<Vec2> Localization::offsets(const std::vector<ObstacleReading>& read
   return swarm_axes_offsets(readings, own);
 }
 
-RelativeLocalization::RelativeLocalization(std::vector<Vec2> markers, const NoiseSpec& noise, double marker_gain)
+RelativeLocalization::RelativeLocalization(std::vector<Vec2> markers, const NoiseSpec& noise)
     : markers_(std::move(markers)),
-      ranging_{noise.range_sigma, noise.bearing_sigma},
+      range_sigma_(std::max(noise.range_sigma, kMinRangeSigmaM)),
+      bearing_sigma_(std::max(noise.bearing_sigma, kMinBearingSigmaRad)),
       odometry_sigma_(noise.odometry_sigma),
-      heading_sigma_(noise.heading_sigma),
-      marker_gain_(marker_gain) {}
+      heading_step_sigma_(noise.heading_sigma) {}
 
 void RelativeLocalization::set_start(const Pose2& start, const Pose2& odometry) {
-  odometry_in_swarm_ = compose(start, inverse(odometry));
   last_odometry_ = odometry;
   estimate_ = start;
-  const double r = std::max(ranging_.range_sigma, kMinRangeSigmaM);
-  const double b = std::max(ranging_.bearing_sigma, kMinBearingSigmaRad);
-  variance_ = r * r;
-  heading_variance_ = b * b;
+  covariance_ =
+      Eigen::Vector3d(range_sigma_ * range_sigma_, range_sigma_ * range_sigma_, bearing_sigma_ * bearing_sigma_)
+          .asDiagonal();
   placed_ = true;
 }
 
 Pose2 RelativeLocalization::own_pose(const SensingFrame& sensing) {
-  const double moved = (sensing.odometry.position - last_odometry_.position).norm();
-  if (moved > 0.0) {
-    // Slip on both axes, and the heading's uncertainty swung over the step.
-    variance_ += 2.0 * odometry_sigma_ * odometry_sigma_ + heading_variance_ * moved * moved;
-    heading_variance_ += heading_sigma_ * heading_sigma_;
-  }
+  // Predict: the odometry's motion since the last frame, in the robot's frame then.
+  const Pose2 motion = compose(inverse(last_odometry_), sensing.odometry);
   last_odometry_ = sensing.odometry;
-  estimate_ = compose(odometry_in_swarm_, sensing.odometry);
-  if (marker_gain_ <= 0.0) return estimate_;
-  const auto fix = locate_by_markers(sensing.markers, markers_, estimate_, ranging_);
-  if (!fix) return estimate_;
-  // A complementary filter: odometry is smooth and drifts, a fix is noisy and does not.
-  const double k = marker_gain_;
-  estimate_ = Pose2{estimate_.position + k * (fix->position - estimate_.position),
-                    wrap_angle(estimate_.heading + k * wrap_angle(fix->heading - estimate_.heading))};
-  const double r = std::max(ranging_.range_sigma, kMinRangeSigmaM);
-  const double b = std::max(ranging_.bearing_sigma, kMinBearingSigmaRad);
-  variance_ = (1.0 - k) * (1.0 - k) * variance_ + k * k * r * r;
-  heading_variance_ = (1.0 - k) * (1.0 - k) * heading_variance_ + k * k * b * b;
-  odometry_in_swarm_ = compose(estimate_, inverse(sensing.odometry));
-  return estimate_;
-}
-
-Pose2 RelativeLocalization::correct(const std::vector<PositionFix>& fixes) {
-  for (const auto& f : fixes) {
-    const double gain = variance_ / (variance_ + std::max(f.variance, 1e-12));
-    estimate_.position += gain * (f.position - estimate_.position);
-    variance_ *= 1.0 - gain;
+  const Vec2 turned = rotated(motion.position, estimate_.heading);
+  estimate_ = compose(estimate_, motion);
+  if (motion.position.squaredNorm() > 0.0) {
+    Eigen::Matrix3d f = Eigen::Matrix3d::Identity();
+    f(0, 2) = -turned.y();
+    f(1, 2) = turned.x();
+    // Slip on both axes and a heading error per step moved (a robot that stands does not slip).
+    const Eigen::Matrix3d q = Eigen::Vector3d(odometry_sigma_ * odometry_sigma_, odometry_sigma_ * odometry_sigma_,
+                                              heading_step_sigma_ * heading_step_sigma_)
+                                  .asDiagonal();
+    covariance_ = f * covariance_ * f.transpose() + q;
   }
-  odometry_in_swarm_ = compose(estimate_, inverse(last_odometry_));
+  // Update: each marker in view, in the order the readings come (the world's, by id).
+  for (const auto& r : sensing.markers) {
+    if (r.id < 0 || static_cast<std::size_t>(r.id) >= markers_.size() || !(r.range > 0.0)) continue;
+    update(markers_[static_cast<std::size_t>(r.id)], 0.0, r);
+  }
   return estimate_;
 }
 
-double RelativeLocalization::position_sigma() const { return std::sqrt(variance_); }
-
-double RelativeLocalization::heading_sigma() const { return std::sqrt(heading_variance_); }
-
-double RelativeLocalization::fix_variance(double range, double peer_sigma) const {
-  const double r = std::max(ranging_.range_sigma, kMinRangeSigmaM);
-  const double b = std::max(ranging_.bearing_sigma, kMinBearingSigmaRad);
-  return peer_sigma * peer_sigma + r * r + range * range * (heading_variance_ + b * b);
+Pose2 RelativeLocalization::correct(const std::vector<PeerSighting>& sightings) {
+  for (const auto& s : sightings) {
+    if (s.reading.range > 0.0) update(s.position, s.sigma * s.sigma, s.reading);
+  }
+  return estimate_;
 }
+
+void RelativeLocalization::update(const Vec2& point, double point_variance, const RangeBearing& reading) {
+  const Vec2 d = point - estimate_.position;
+  const double q = d.squaredNorm();
+  if (!(q > 0.0)) return;
+  const double range = std::sqrt(q);
+  // h(x) = (|d|, atan2(d) - heading) and its Jacobian in (x, y, heading).
+  Eigen::Matrix<double, 2, 3> h;
+  h << -d.x() / range, -d.y() / range, 0.0, d.y() / q, -d.x() / q, -1.0;
+  // The point's own uncertainty enters along the ray as range and across it as bearing.
+  Eigen::Matrix2d noise;
+  noise << range_sigma_ * range_sigma_ + point_variance, 0.0, 0.0, bearing_sigma_ * bearing_sigma_ + point_variance / q;
+  const Eigen::Vector2d innovation(reading.range - range,
+                                   wrap_angle(reading.bearing - (std::atan2(d.y(), d.x()) - estimate_.heading)));
+  const Eigen::Matrix2d s = h * covariance_ * h.transpose() + noise;
+  const Eigen::Matrix<double, 3, 2> gain = covariance_ * h.transpose() * s.inverse();
+  const Eigen::Vector3d step = gain * innovation;
+  estimate_.position += step.head<2>();
+  estimate_.heading = wrap_angle(estimate_.heading + step.z());
+  // Joseph form: stays symmetric and positive definite in floating point.
+  const Eigen::Matrix3d ikh = Eigen::Matrix3d::Identity() - gain * h;
+  covariance_ = ikh * covariance_ * ikh.transpose() + gain * noise * gain.transpose();
+}
+
+double RelativeLocalization::position_sigma() const {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(covariance_.topLeftCorner<2, 2>());
+  return std::sqrt(std::max(0.0, eig.eigenvalues().maxCoeff()));
+}
+
+double RelativeLocalization::heading_sigma() const { return std::sqrt(std::max(0.0, covariance_(2, 2))); }
 
 Vec2 RelativeLocalization::to_robot_axes(const Vec2& velocity) const {
-  const double c = std::cos(odometry_in_swarm_.heading), s = std::sin(odometry_in_swarm_.heading);
+  // The odometry frame's heading in the swarm frame.
+  const double offset = wrap_angle(estimate_.heading - last_odometry_.heading);
+  const double c = std::cos(offset), s = std::sin(offset);
   return Vec2(c * velocity.x() + s * velocity.y(), -s * velocity.x() + c * velocity.y());
 }
 

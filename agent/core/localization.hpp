@@ -32,49 +32,54 @@ class MissionFrameLocalization final : public Localization {
   Pose2 own_pose(const SensingFrame& sensing) override { return sensing.odometry; }
 };
 
-/// Where a peer's estimate and the range and bearing to it put this robot.
-struct PositionFix {
-  Vec2 position{0.0, 0.0};  ///< m, swarm frame
-  double variance = 0.0;    ///< m^2: the peer's and the reading's
+/// A peer this robot ranged, and where that peer believes it is.
+struct PeerSighting {
+  Vec2 position{0.0, 0.0};  ///< m, swarm frame: the peer's estimate
+  double sigma = 0.0;       ///< m: the peer's position sigma
+  RangeBearing reading;     ///< this robot's range and bearing to the peer
 };
 
-/// Odometry from (0, 0, 0) in the robot's own frame. Its pose in the swarm frame is the
-/// odometry carried by the odometry frame's place in the swarm frame: first the start
-/// the swarm agreed on, then moved each step by `marker_gain` of the way to where the
-/// markers in view put the robot, and by the peers it ranges (correct()) as their
-/// variances and its own weigh (a scalar Kalman update of the position). Commands go out
-/// in odometry axes.
+/// Odometry from (0, 0, 0) in the robot's own frame, carried into the swarm frame from the
+/// start the swarm agreed on, by an extended Kalman filter over the pose (x, y, heading):
+/// each step predicts from the odometry's motion (its slip sigmas per step moved), then
+/// takes the range and bearing of every marker in view, and at exchange steps those of
+/// the peers it ranges (correct()), a peer's own sigma added to the reading's. Range and
+/// bearing readings fix the heading as well as the position, so a robot that sees one
+/// marker or one peer is still corrected. Commands go out in odometry axes.
 class RelativeLocalization final : public Localization {
  public:
   /// @param markers the markers' surveyed places (m, mission frame)
   /// @param noise the sensing's sigmas (ranging, and the odometry's per step moved)
-  RelativeLocalization(std::vector<Vec2> markers, const NoiseSpec& noise, double marker_gain);
-  /// The robot's start in the agreed frame, when its odometry read `odometry`.
+  RelativeLocalization(std::vector<Vec2> markers, const NoiseSpec& noise);
+  /// The robot's start in the agreed frame, when its odometry read `odometry`; its
+  /// sigmas are the ranging's (the frame's error is of that order).
   void set_start(const Pose2& start, const Pose2& odometry);
   /// set_start was called: the swarm agreed on its frame.
   bool placed() const { return placed_; }
   Pose2 own_pose(const SensingFrame& sensing) override;
-  /// The pose after the fixes (in their order), from the last own_pose.
-  Pose2 correct(const std::vector<PositionFix>& fixes);
+  /// The pose after the peers' readings (in their order), from the last own_pose.
+  Pose2 correct(const std::vector<PeerSighting>& sightings);
   Vec2 to_robot_axes(const Vec2& velocity) const override;
-  /// Standard deviations the robot gives its position (m) and heading (rad).
+  /// Standard deviation (m) of the position along its most uncertain axis.
   double position_sigma() const;
+  /// Standard deviation (rad) of the heading.
   double heading_sigma() const;
-  /// The variance (m^2) of a fix from a peer at `range` (m) whose position has `peer_sigma` (m).
-  double fix_variance(double range, double peer_sigma) const;
 
  private:
+  /// One EKF update by a range and bearing reading of a point at `point` (m, swarm frame)
+  /// whose own position has variance `point_variance` (m^2, per axis).
+  void update(const Vec2& point, double point_variance, const RangeBearing& reading);
+
   std::vector<Vec2> markers_;
-  FrameNoise ranging_;
+  double range_sigma_;    ///< m
+  double bearing_sigma_;  ///< rad
   double odometry_sigma_;
-  double heading_sigma_;
-  double marker_gain_;
+  double heading_step_sigma_;
   bool placed_ = false;
-  Pose2 odometry_in_swarm_;
   Pose2 last_odometry_;
   Pose2 estimate_;
-  double variance_ = 0.0;          ///< m^2, position
-  double heading_variance_ = 0.0;  ///< rad^2
+  /// Covariance of (x m, y m, heading rad).
+  Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();
 };
 
 }  // namespace swarm

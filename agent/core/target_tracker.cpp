@@ -1,6 +1,7 @@
 #include "agent/core/target_tracker.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace swarm {
 
@@ -20,13 +21,21 @@ void TargetTracker::observe(Step step, const Vec2& own, const std::vector<Target
   }
   seen_before_.swap(seen_now_);
   seen_now_.clear();
+  velocity_before_.swap(own_velocity_);
   own_velocity_.clear();
   for (const TargetOffset& d : detected) {
-    const TargetReport seen{d.id, self_, step, Vec2(own + d.offset)};
-    seen_now_[seen.target] = seen.position;
-    if (const auto before = seen_before_.find(seen.target); before != seen_before_.end()) {
+    TargetReport seen{d.id, self_, step, Vec2(own + d.offset)};
+    const auto before = seen_before_.find(seen.target);
+    const auto velocity_before = velocity_before_.find(seen.target);
+    if (before != seen_before_.end() && alpha_ > 0.0 && velocity_before != velocity_before_.end()) {
+      const Vec2 predicted = before->second + velocity_before->second;
+      const Vec2 residual = seen.position - predicted;
+      seen.position = predicted + alpha_ * residual;
+      own_velocity_[seen.target] = velocity_before->second + beta_ * residual;
+    } else if (before != seen_before_.end()) {
       own_velocity_[seen.target] = seen.position - before->second;
     }
+    seen_now_[seen.target] = seen.position;
     auto [unsent, first] = unsent_.try_emplace(seen.target, seen, seen);
     if (!first) unsent->second.second = seen;
     if (merge_report(seen)) {
@@ -34,6 +43,14 @@ void TargetTracker::observe(Step step, const Vec2& own, const std::vector<Target
       leading_ = true;
     }
   }
+}
+
+void TargetTracker::smooth(double alpha, double beta) {
+  if (!(alpha > 0.0 && alpha <= 1.0 && beta >= 0.0 && beta <= 2.0)) {
+    throw std::invalid_argument("target tracker: alpha-beta gains out of (0, 1] x [0, 2]");
+  }
+  alpha_ = alpha;
+  beta_ = beta;
 }
 
 bool TargetTracker::merge_report(const TargetReport& report) {
@@ -108,7 +125,8 @@ std::optional<LostTargetSearch> TargetTracker::search_if_lost(int target, Step n
   const Step unseen_for = now > last_seen.step ? now - last_seen.step : 0;
   const auto searching = searching_since_.find(target);
   const bool still_lost = searching != searching_since_.end() && searching->second == last_seen.step;
-  if (!still_lost && !(unseen_for > kLostAfterSteps && (own - predicted_position).norm() < arrived)) return std::nullopt;
+  if (!still_lost && !(unseen_for > kLostAfterSteps && (own - predicted_position).norm() < arrived))
+    return std::nullopt;
   searching_since_[target] = last_seen.step;
   // Wherever it went since, it is within its speed times those steps of where it was
   // seen (growing for as long as the prediction ran).

@@ -43,6 +43,14 @@ class TargetTracker {
   /// @param field the predictions are clamped into it.
   TargetTracker(RobotId self, const FieldSpec& field) : self_(self), field_(field) {}
 
+  /// Gains of an alpha-beta filter over each target this robot senses on consecutive
+  /// steps (m, swarm frame, one step the time unit): with noisy readings, position and
+  /// velocity are smoothed instead of read from the last two sightings, whose difference
+  /// carries sqrt(2) times the reading's noise into every step of a ring robot.
+  /// @throws std::invalid_argument unless 0 < alpha <= 1 and 0 <= beta <= 2 (stable)
+  void smooth(double alpha, double beta);
+  bool smoothed() const { return alpha_ > 0.0; }
+
   /// The readings of step `step` at the robot's position `own` (m, swarm frame): targets
   /// detected (within R) and target bodies (proximity range, collision avoidance only).
   /// A target new to this robot is queued for take_reports() and makes it a leader.
@@ -107,6 +115,10 @@ class TargetTracker {
   std::map<int, Vec2> seen_now_;
   std::map<int, Vec2> seen_before_;
   std::map<int, Vec2> own_velocity_;
+  std::map<int, Vec2> velocity_before_;
+  /// The alpha-beta filter's gains; alpha 0: off.
+  double alpha_ = 0.0;
+  double beta_ = 0.0;
   /// Target bodies by id at this and at the previous step (m, swarm frame).
   std::map<int, Vec2> bodies_now_;
   std::map<int, Vec2> bodies_before_;

@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "agent/core/controller.hpp"
-#include "common/rng.hpp"
 #include "common/obstacle_geometry.hpp"
+#include "common/rng.hpp"
 #include "idl/proto/text_format_errors.hpp"
 #include "scenario.pb.h"
 
@@ -23,7 +23,6 @@ namespace swarm {
 namespace {
 
 namespace pb = google::protobuf;
-
 
 /// Where scenario text came from: the file, or a command-line option merged over it.
 struct TextSource {
@@ -179,7 +178,8 @@ ObstacleSpec obstacle_of(const scenario::Obstacle& o, int i, const MissionConfig
   };
   if (o.has_circle()) {
     inside({item, {"circle"}, {"centre"}}, o.circle().centre());
-    v.range({item, {"circle"}, {"radius"}}, o.circle().radius(), 0.0, 0.5 * std::min(m.field.width, m.field.height), true);
+    v.range({item, {"circle"}, {"radius"}}, o.circle().radius(), 0.0, 0.5 * std::min(m.field.width, m.field.height),
+            true);
     spec.centre = Vec2(o.circle().centre().x(), o.circle().centre().y());
     spec.radius = o.circle().radius();
   } else {
@@ -215,7 +215,7 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
   v.range({{"robots"}, {"count"}}, m.robots.count, 1, 1000);
   if (r.position_size() > 0 && r.position_size() != m.robots.count) {
     v.fail({{"robots"}, {"count"}}, "is " + std::to_string(m.robots.count) + " but " +
-                                         std::to_string(r.position_size()) + " positions are listed");
+                                        std::to_string(r.position_size()) + " positions are listed");
   }
   for (int i = 0; i < r.position_size(); ++i) {
     v.range({{"robots"}, {"position", i}, {"x"}}, r.position(i).x(), 0.0, m.field.width);
@@ -232,8 +232,8 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
   m.robots.proximity_range = r.proximity_range();
   v.range({{"robots"}, {"proximity_range"}}, m.robots.proximity_range, 0.0, std::min(m.field.width, m.field.height));
   if (m.robots.proximity_range > 0.0 && m.robots.proximity_range < m.sensing_range) {
-    v.fail({{"robots"}, {"proximity_range"}}, "is below sensing_range (" + std::to_string(m.sensing_range) +
-                                                  "); use 0 for auto");
+    v.fail({{"robots"}, {"proximity_range"}},
+           "is below sensing_range (" + std::to_string(m.sensing_range) + "); use 0 for auto");
   }
 
   const auto& c = s.controller();
@@ -330,10 +330,12 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
       return f.robot == restart.robot() && f.kind == FailureSpec::Kind::kKill;
     });
     if (kill == m.failures.end()) {
-      v.fail({{"restart", i}, {"robot"}}, "robot " + std::to_string(restart.robot()) + " has no KILL failure to come back from");
+      v.fail({{"restart", i}, {"robot"}},
+             "robot " + std::to_string(restart.robot()) + " has no KILL failure to come back from");
     } else if (restart.step() <= kill->step) {
       v.fail({{"restart", i}, {"step"}}, "step " + std::to_string(restart.step()) + " is not after robot " +
-                                             std::to_string(restart.robot()) + "'s kill at step " + std::to_string(kill->step));
+                                             std::to_string(restart.robot()) + "'s kill at step " +
+                                             std::to_string(kill->step));
     }
     m.restarts.push_back(RestartSpec{restart.robot(), restart.step()});
   }
@@ -391,20 +393,22 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
   v.range({{"link"}, {"latency_ms"}}, s.link().latency_ms(), 0.0, 10000.0);
   v.range({{"link"}, {"loss_pct"}}, s.link().loss_pct(), 0.0, 100.0);
   const auto& loc = s.localization();
-  m.localization.mode =
-      loc.mode() == scenario::Localization::RELATIVE ? LocalizationSpec::Mode::kRelative : LocalizationSpec::Mode::kMission;
+  m.localization.mode = loc.mode() == scenario::Localization::RELATIVE ? LocalizationSpec::Mode::kRelative
+                                                                       : LocalizationSpec::Mode::kMission;
   m.localization.range = loc.range();
   v.range({{"localization"}, {"range"}}, loc.range(), 0.0, 1e6);
-  m.localization.marker_gain = loc.marker_gain();
-  v.range({{"localization"}, {"marker_gain"}}, loc.marker_gain(), 0.0, 1.0);
+  m.localization.coverage_sigmas = loc.coverage_sigmas();
+  v.range({{"localization"}, {"coverage_sigmas"}}, loc.coverage_sigmas(), 0.0, 10.0);
   m.localization.coverage_margin = loc.coverage_margin();
-  v.range({{"localization"}, {"coverage_margin"}}, loc.coverage_margin(), 0.0, 0.5 * m.sensing_range);
+  v.range({{"localization"}, {"coverage_margin"}}, loc.coverage_margin(), 0.0,
+          (1.0 - kMinOwnVisitShare) * m.sensing_range);
   for (int k = 0; k < loc.marker_size(); ++k) {
     v.range({{"localization"}, {"marker", k}, {"x"}}, loc.marker(k).x(), 0.0, m.field.width);
     v.range({{"localization"}, {"marker", k}, {"y"}}, loc.marker(k).y(), 0.0, m.field.height);
     m.localization.markers.emplace_back(loc.marker(k).x(), loc.marker(k).y());
   }
-  if (loc.marker_size() == 1) v.fail({{"localization"}, {"marker", 0}}, "one marker fixes no heading: give two or more");
+  if (loc.marker_size() == 1)
+    v.fail({{"localization"}, {"marker", 0}}, "one marker fixes no heading: give two or more");
   if (m.localization.relative()) {
     // A robot back from a restart or a stop takes a peer's snapshot, which holds no place
     // in the swarm's frame for it yet; a blind robot is found out by its peers' positions,
@@ -431,13 +435,15 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
     // it comes back, with no world to declare it dead or to admit it.
     for (int i = 0; i < s.failure_size(); ++i) {
       if (s.failure(i).kind() == scenario::Failure::STOP) {
-        v.fail({{"failure", i}, {"kind"}}, "STOP is a lockstep failure; in wall-clock mode stop the process (SIGSTOP) "
-                                           "and it rejoins when its lease runs again");
+        v.fail({{"failure", i}, {"kind"}},
+               "STOP is a lockstep failure; in wall-clock mode stop the process (SIGSTOP) "
+               "and it rejoins when its lease runs again");
       }
     }
     if (s.restart_size() > 0) {
-      v.fail({{"restart", 0}}, "restarts are scheduled in lockstep only; in wall-clock mode a new process of the robot "
-                               "rejoins by itself");
+      v.fail({{"restart", 0}},
+             "restarts are scheduled in lockstep only; in wall-clock mode a new process of the robot "
+             "rejoins by itself");
     }
   }
   return m;
@@ -457,7 +463,8 @@ MissionConfig parse_scenario_with(const std::string& text, const std::string& so
     parser.RecordErrorsTo(&errors);
     parser.WriteLocationsTo(&src->tree);
     if (!parser.ParseFromString(what, &src->msg)) {
-      throw ScenarioError(errors.first().empty() ? name + ": cannot parse" + (is_file ? " scenario" : "") : errors.first());
+      throw ScenarioError(errors.first().empty() ? name + ": cannot parse" + (is_file ? " scenario" : "")
+                                                 : errors.first());
     }
     sources.push_back(std::move(src));
   };
@@ -498,15 +505,15 @@ MissionConfig load_scenario_file(const std::string& path, const std::vector<Scen
 
 namespace {
 const char* const kDefaultScenario = R"pb(
-    name: "default"
-    seed: 1
-    field { width: 40 height: 40 }
-    sensing_range: 0.8
-    robots { count: 8 }
-    controller { name: "bc" }
-    termination { max_steps: 20000 }
-    lockstep { domain_id: 0 exchange_period: 10 }
-  )pb";
+  name: "default"
+  seed: 1
+  field { width: 40 height: 40 }
+  sensing_range: 0.8
+  robots { count: 8 }
+  controller { name: "bc" }
+  termination { max_steps: 20000 }
+  lockstep { domain_id: 0 exchange_period: 10 }
+)pb";
 }  // namespace
 
 std::string merged_scenario_bytes(const std::string& path, const std::vector<ScenarioOverride>& overrides) {
@@ -567,7 +574,8 @@ void expand_random_failures(MissionConfig& mission) {
   RandomStream rng = make_stream(mission.seed, kFailureStream);
   std::shuffle(candidates.begin(), candidates.end(), rng);
   std::uniform_int_distribution<int> step(spec.first_step, spec.last_step);
-  for (int k = 0; k < spec.count; ++k) mission.failures.push_back(
+  for (int k = 0; k < spec.count; ++k)
+    mission.failures.push_back(
         FailureSpec{candidates[static_cast<std::size_t>(k)], step(rng), FailureSpec::Kind::kKill, 0});
   spec.count = 0;
 }

@@ -49,6 +49,30 @@ TEST(TargetTracker, SharedSightingsAreTheTwoLatestStepsAndPredictAtTheirVelocity
   EXPECT_EQ(t.predicted(5, 100).y(), kField.height);
 }
 
+TEST(TargetTracker, SmoothedSightingsMoveByTheFiltersGainsOfTheResidual) {
+  TargetTracker t(0, kField);
+  t.smooth(0.5, 0.2);
+  const Vec2 own(5.0, 5.0);
+  // Steps 1 and 2 start the track: its velocity is their difference, 0.1 m per step.
+  t.observe(1, own, {TargetOffset{1, Vec2(0.5, 0.0)}}, {});
+  t.observe(2, own, {TargetOffset{1, Vec2(0.6, 0.0)}}, {});
+  EXPECT_NEAR(t.velocity(1).x(), 0.1, 1e-12);
+  // On its line a reading leaves the track as it is.
+  t.observe(3, own, {TargetOffset{1, Vec2(0.7, 0.0)}}, {});
+  EXPECT_NEAR(t.seen_now(1)->x(), 5.7, 1e-12);
+  EXPECT_NEAR(t.velocity(1).x(), 0.1, 1e-12);
+  // 4 cm beyond the prediction (5.8): the position takes half, the velocity a fifth.
+  t.observe(4, own, {TargetOffset{1, Vec2(0.84, 0.0)}}, {});
+  EXPECT_NEAR(t.seen_now(1)->x(), 5.82, 1e-12);
+  EXPECT_NEAR(t.velocity(1).x(), 0.108, 1e-12);
+  // A target missed for a step starts a new track.
+  t.observe(5, own, {}, {});
+  t.observe(6, own, {TargetOffset{1, Vec2(1.0, 0.0)}}, {});
+  EXPECT_NEAR(t.seen_now(1)->x(), 6.0, 1e-12);
+  EXPECT_THROW(t.smooth(0.0, 0.1), std::invalid_argument);
+  EXPECT_THROW(t.smooth(0.5, 2.5), std::invalid_argument);
+}
+
 TEST(TargetTracker, OwnSightingsGoIntoTheDeltaFirstAndLatestAndLead) {
   TargetTracker t(2, kField);
   t.observe(7, Vec2(5.0, 5.0), {TargetOffset{1, Vec2(0.5, 0.0)}}, {});
@@ -151,10 +175,12 @@ TEST(Membership, RestoreTakesAPeersView) {
 
 TEST(HealthMonitor, MotorsFailAfterTenCommandedStepsWithoutMotion) {
   HealthMonitor h;
-  for (int k = 0; k < HealthMonitor::kMotorFailureSteps - 1; ++k) h.observe_motion(Vec2(0.5, 0.0), Vec2(1, 1), Vec2(1, 1));
+  for (int k = 0; k < HealthMonitor::kMotorFailureSteps - 1; ++k)
+    h.observe_motion(Vec2(0.5, 0.0), Vec2(1, 1), Vec2(1, 1));
   EXPECT_FALSE(h.disabled());
   h.observe_motion(Vec2(0.5, 0.0), Vec2(1, 1), Vec2(1.2, 1));  // it moved: the count starts again
-  for (int k = 0; k < HealthMonitor::kMotorFailureSteps - 1; ++k) h.observe_motion(Vec2(0.5, 0.0), Vec2(1, 1), Vec2(1, 1));
+  for (int k = 0; k < HealthMonitor::kMotorFailureSteps - 1; ++k)
+    h.observe_motion(Vec2(0.5, 0.0), Vec2(1, 1), Vec2(1, 1));
   EXPECT_FALSE(h.disabled());
   // Holding still on purpose is no failure.
   HealthMonitor resting;

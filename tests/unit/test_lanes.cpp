@@ -78,7 +78,7 @@ TEST(LaneSweep, DrivingALaneVisitsItsRowsAndNoOthers) {
   const Lanes lanes(grid, true, kR);
   for (int lane = 0; lane < lanes.count(); ++lane) {
     const double y = lanes.line(lane);
-    LaneSweep sweep(grid, lanes, kR);
+    LaneSweep sweep(grid, lanes, kR, kR);
     DiskSweep world(grid, kR);  // what the world counts on the same path
     std::vector<CellIndex> counted = sweep.place({0.0, y});
     std::vector<CellIndex> visited = world.place({0.0, y});
@@ -105,14 +105,15 @@ TEST(LaneSweep, DrivingALaneVisitsItsRowsAndNoOthers) {
 TEST(LaneSweep, WithoutLanesCountsWhatTheDiskSweepCounts) {
   const Grid grid(FieldSpec{15.0, 15.0}, kL);
   const Lanes none(grid, false, kR);
-  LaneSweep lanes_sweep(grid, none, kR);
+  LaneSweep lanes_sweep(grid, none, kR, kR);
   DiskSweep disk(grid, kR);
   std::mt19937_64 rng(4);
   std::uniform_real_distribution<double> u(0.0, 15.0);
   Vec2 p(u(rng), u(rng));
   EXPECT_EQ(lanes_sweep.place(p), disk.place(p));
   for (int i = 0; i < 200; ++i) {
-    const Vec2 q(std::clamp(p.x() + u(rng) / 10.0 - 0.75, 0.0, 15.0), std::clamp(p.y() + u(rng) / 10.0 - 0.75, 0.0, 15.0));
+    const Vec2 q(std::clamp(p.x() + u(rng) / 10.0 - 0.75, 0.0, 15.0),
+                 std::clamp(p.y() + u(rng) / 10.0 - 0.75, 0.0, 15.0));
     EXPECT_EQ(lanes_sweep.move(p, q), disk.move(p, q));
     p = q;
   }
@@ -135,8 +136,8 @@ TEST(LanesClosedLoop, OneRobotSensesMoreThanOneCellPerStepAndTheWholeArea) {
   ASSERT_TRUE(lanes.full_coverage);
   // Centre to centre: one cell per step at best (plus the few cells of the start disk).
   EXPECT_LE(*cells.efficiency, 1.02);
-  EXPECT_GT(*lanes.efficiency, 1.05);  // 4/3 rows per lane: more than one cell per step
-  EXPECT_GE(lanes.area_sensed_pct, 99.9);     // and no area left out to get there
+  EXPECT_GT(*lanes.efficiency, 1.05);      // 4/3 rows per lane: more than one cell per step
+  EXPECT_GE(lanes.area_sensed_pct, 99.9);  // and no area left out to get there
 }
 
 TEST(LanesClosedLoop, FourRobotsOnLanesCoverEveryCentre) {

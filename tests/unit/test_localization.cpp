@@ -75,26 +75,74 @@ TEST(RelativeSensing, OdometryDriftsOnlyWhileTheRobotMovesAndCommandsAreInItsFra
   EXPECT_EQ(sensing.odometry(0).heading, driven.heading);
 }
 
-TEST(RelativeLocalization, MarkersInViewPullADriftedEstimateBack) {
-  const std::vector<Vec2> markers{Vec2(0.0, 0.0), Vec2(10.0, 0.0), Vec2(10.0, 10.0)};
-  RelativeLocalization loc(markers, NoiseSpec{0.0, 0.0, 0.01, 0.01}, 0.2);
-  const Pose2 truth{Vec2(4.0, 3.0), 0.4};
-  // The odometry frame is believed 0.5 m and 3 degrees off where it is.
-  loc.set_start(Pose2{Vec2(4.5, 3.2), 0.4 + 0.05}, Pose2{});
+SensingFrame marker_readings(const std::vector<Vec2>& markers, const Pose2& truth, const Pose2& odometry) {
   SensingFrame f;
+  f.odometry = odometry;
   for (std::size_t m = 0; m < markers.size(); ++m) {
     const Vec2 d = markers[m] - truth.position;
     f.markers.push_back(
         RangeBearing{static_cast<int>(m), d.norm(), wrap_angle(std::atan2(d.y(), d.x()) - truth.heading)});
   }
-  double error = 1.0;
-  for (int step = 0; step < 40; ++step) error = (loc.own_pose(f).position - truth.position).norm();
-  EXPECT_LT(error, 1e-3);  // 0.8^40 of 0.54 m
-  // Without markers it dead-reckons from where the markers put it.
-  EXPECT_NEAR((loc.own_pose(SensingFrame{}).position - truth.position).norm(), error, 1e-9);
+  return f;
+}
+
+TEST(RelativeLocalization, OneRangeReadingMovesThePositionByTheKalmanGain) {
+  // Prior sigma 0.01 m per axis (the ranging's), the reading's 0.01 m: the gain is 1/2.
+  RelativeLocalization loc({Vec2(10.0, 0.0)}, NoiseSpec{0.0, 0.0, 0.01, 0.01});
+  loc.set_start(Pose2{Vec2(0.0, 0.0), 0.0}, Pose2{});
+  SensingFrame f;
+  f.markers.push_back(RangeBearing{0, 10.05, 0.0});  // 5 cm farther than the estimate says
+  const Pose2 p = loc.own_pose(f);
+  EXPECT_NEAR(p.position.x(), -0.025, 1e-12);
+  EXPECT_NEAR(p.position.y(), 0.0, 1e-12);  // the bearing agrees: y and heading stay
+  EXPECT_NEAR(p.heading, 0.0, 1e-12);
+  // x's variance halves; y's shrinks by the bearing's row (0, -1/10, -1) of the Jacobian:
+  // 1e-4 - (1e-4 / 10)^2 / (1e-4 / 100 + 1e-4 + 1e-4), the larger.
+  EXPECT_NEAR(loc.position_sigma(), std::sqrt(1e-4 - 1e-10 / (1e-6 + 2e-4)), 1e-12);
+}
+
+TEST(RelativeLocalization, MarkersInViewPullADriftedEstimateBack) {
+  const std::vector<Vec2> markers{Vec2(0.0, 0.0), Vec2(30.0, 0.0), Vec2(30.0, 30.0)};
+  RelativeLocalization loc(markers, NoiseSpec{0.02, 0.002, 0.01, 0.01});
+  // The odometry frame is believed 0.5 m and 3 degrees off where it is; the odometry itself is exact.
+  const Pose2 truth_start{Vec2(4.0, 3.0), 0.4};
+  loc.set_start(Pose2{Vec2(4.5, 3.2), 0.4 + 0.05}, Pose2{});
+  // 200 steps of 0.1 m without a marker in view: the error stays, the sigma grows to cover it.
+  Pose2 odometry;
+  for (int step = 0; step < 200; ++step) {
+    odometry.position.x() += 0.1;
+    SensingFrame f;
+    f.odometry = odometry;
+    loc.own_pose(f);
+  }
+  const Pose2 truth = compose(truth_start, odometry);
+  SensingFrame still;
+  still.odometry = odometry;
+  Pose2 estimate = loc.own_pose(still);
+  const double drifted = (estimate.position - truth.position).norm();
+  EXPECT_GT(drifted, 0.5);
+  EXPECT_LT(drifted, 3.0 * loc.position_sigma());
+  // Three markers in view for 10 steps, the robot standing.
+  for (int step = 0; step < 10; ++step) estimate = loc.own_pose(marker_readings(markers, truth, odometry));
+  EXPECT_LT((estimate.position - truth.position).norm(), 0.01);
+  EXPECT_LT(std::abs(wrap_angle(estimate.heading - truth.heading)), 1e-3);
+  EXPECT_LT(loc.position_sigma(), 0.02);
   // Its commands go out in odometry axes: the swarm frame's x axis rotated by -heading.
   const Vec2 v = loc.to_robot_axes(Vec2(1.0, 0.0));
   EXPECT_NEAR(std::atan2(v.y(), v.x()), -truth.heading, 1e-3);
+}
+
+TEST(RelativeLocalization, APeerInViewCorrectsWithItsOwnSigma) {
+  // The same reading of a peer moves the estimate less the less sure the peer is.
+  auto corrected_x = [](double peer_sigma) {
+    RelativeLocalization loc({}, NoiseSpec{0.0, 0.0, 0.01, 0.01});
+    loc.set_start(Pose2{Vec2(0.0, 0.0), 0.0}, Pose2{});
+    loc.own_pose(SensingFrame{});
+    return loc.correct({PeerSighting{Vec2(10.0, 0.0), peer_sigma, RangeBearing{1, 10.05, 0.0}}}).position.x();
+  };
+  EXPECT_NEAR(corrected_x(0.0), -0.025, 1e-12);
+  // Gain 1e-4 / (1e-4 + 1e-4 + 0.02^2) = 1/6.
+  EXPECT_NEAR(corrected_x(0.02), -0.05 / 6.0, 1e-12);
 }
 
 TEST(InprocRelative, WithoutNoiseTheAgentsKnowTheirPosesExactly) {

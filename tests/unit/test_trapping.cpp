@@ -6,8 +6,8 @@
 #include <map>
 #include <memory>
 #include <numbers>
-#include <string>
 #include <random>
+#include <string>
 
 #include "agent/core/bc_controller.hpp"
 #include "agent/core/grn_controller.hpp"
@@ -90,7 +90,7 @@ TEST(RingGradient, PointsTowardTheRingFromInsideAndOutside) {
   EXPECT_NEAR(outside.x(), 0.0, 1e-12);  // back toward it
   EXPECT_NEAR(outside.y(), -1.0, 1e-12);
   EXPECT_EQ(ring_gradient(Vec2(7.0, 5.0), target, 2.0), Vec2(0.0, 0.0));  // on the ring
-  EXPECT_EQ(ring_gradient(target, target, 2.0), Vec2(0.0, 0.0));         // at the target
+  EXPECT_EQ(ring_gradient(target, target, 2.0), Vec2(0.0, 0.0));          // at the target
 }
 
 }  // namespace
@@ -102,8 +102,8 @@ namespace {
 struct RingResult {
   double uniformity = 0.0;
   double ratio = 0.0;
-  double min_separation = 1e9;        ///< over the second half of the run
-  double min_separation_ever = 1e9;   ///< over every step, the approach included
+  double min_separation = 1e9;       ///< over the second half of the run
+  double min_separation_ever = 1e9;  ///< over every step, the approach included
 };
 
 /// k robots trapping one target at the origin, closed loop without a world: each robot
@@ -133,7 +133,7 @@ RingResult trap_closed_loop(int k, double ring_radius, int steps, std::uint64_t 
       in.pose.position = pos[i];
       in.coverage = &coverage;
       in.max_speed = grid.cell_length();
-      in.trap = TrapGoal{0, target, target_velocity, ring_radius, {}, std::nullopt, Vec2(0.0, 0.0)};
+      in.trap = TrapGoal{0, target, target_velocity, ring_radius, {}, std::nullopt, Vec2(0.0, 0.0), target_velocity};
       in.robot_clearance = robot_clearance;
       for (int j = 0; j < k; ++j) {
         if (j == i) continue;

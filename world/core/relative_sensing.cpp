@@ -13,11 +13,6 @@ namespace {
 /// Kinds of draw (the counter's key).
 enum Kind : std::uint64_t { kStartHeading = 1, kReading = 2, kOdometry = 3 };
 
-Vec2 rotated(const Vec2& v, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  return Vec2(c * v.x() - s * v.y(), s * v.x() + c * v.y());
-}
-
 double percentile(std::vector<double> values, double q) {
   if (values.empty()) return 0.0;
   const auto k = static_cast<std::size_t>(
