@@ -126,6 +126,13 @@ struct ControllerOutput {
 
 class Controller {
  public:
+  Controller() = default;
+  /// Controllers hold pointers to the agent's grid and into their own parts (BC's lanes
+  /// into the grid it was made for): they live where make_controller put them.
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
+  Controller(Controller&&) = delete;
+  Controller& operator=(Controller&&) = delete;
   virtual ~Controller() = default;
   virtual std::string_view name() const = 0;
   /// One chemotaxis step. @param rng the robot's own random stream.

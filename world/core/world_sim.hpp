@@ -77,6 +77,11 @@ class WorldSim {
  public:
   /// Places the robots (step 0) and counts their initial coverage.
   explicit WorldSim(const MissionConfig& mission);
+  /// Its parts hold pointers into it (the robots' sweeps into the grid).
+  WorldSim(const WorldSim&) = delete;
+  WorldSim& operator=(const WorldSim&) = delete;
+  WorldSim(WorldSim&&) = delete;
+  WorldSim& operator=(WorldSim&&) = delete;
 
   Step step() const { return step_; }
   const Grid& grid() const { return grid_; }
