@@ -2,6 +2,7 @@
 # start real swarm_world / swarm_agent processes through swarm_launch (bounded in time).
 add_executable(swarm_unit_tests
   unit/test_voronoi.cpp
+  unit/test_controller_registry.cpp
   unit/test_swarm_frame.cpp
   unit/test_localization.cpp
   unit/test_security.cpp

@@ -3,6 +3,7 @@ add_library(swarm_agent_core STATIC
   voronoi.cpp
   coverage_replica.cpp
   bc_controller.cpp
+  controller_kit.cpp
   controller.cpp
   agent_core.cpp
   work_sharing.cpp

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "agent/core/bc_controller.hpp"
+#include "agent/core/controller_kit.hpp"
 
 namespace swarm {
 namespace {

@@ -1,6 +1,7 @@
 #pragma once
 /// The controller interface: every motion strategy (the paper's BC, baselines) sits behind
 /// it and is chosen by name from the scenario.
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -139,9 +140,33 @@ class Controller {
   virtual ControllerOutput step(const ControllerInput& in, RandomStream& rng) = 0;
 };
 
-/// Names accepted by make_controller.
+/// Makes a controller for the mission's controller spec on the agent's grid (which
+/// outlives it). @throws std::invalid_argument for parameters it cannot take.
+using ControllerFactory = std::function<std::unique_ptr<Controller>(const ControllerSpec& spec, const Grid& grid)>;
+
+/// Adds a controller to the registry under `name` (what `controller { name }` and
+/// `--controller` select). The built-in ones (bc, apf, grn) are always there; another
+/// registers itself from its own file with SWARM_REGISTER_CONTROLLER.
+/// @throws std::invalid_argument if `name` is empty or taken
+void register_controller(const std::string& name, ControllerFactory factory);
+/// The registered names, sorted.
 std::vector<std::string> controller_names();
-/// @throws std::invalid_argument for an unknown name.
+/// The registered names as one line, for errors: "apf, bc, grn".
+std::string controller_name_list();
+/// @throws std::invalid_argument for an unknown name (naming the registered ones), or
+///         what the factory throws.
 std::unique_ptr<Controller> make_controller(const ControllerSpec& spec, const Grid& grid);
 
 }  // namespace swarm
+
+/// Registers controller class or factory `factory` under `name` at static initialization,
+/// from the file that defines it: `SWARM_REGISTER_CONTROLLER("random_walk", make_walk);`.
+/// The file must be linked as an object (a library's member that nothing references is
+/// dropped by the linker, and its registration with it).
+#define SWARM_REGISTER_CONTROLLER(name, factory) SWARM_REGISTER_CONTROLLER_AT(name, factory, __COUNTER__)
+#define SWARM_REGISTER_CONTROLLER_AT(name, factory, n) SWARM_REGISTER_CONTROLLER_AT_(name, factory, n)
+#define SWARM_REGISTER_CONTROLLER_AT_(name, factory, n)                \
+  [[maybe_unused]] static const bool swarm_controller_registered_##n = \
+      (::swarm::register_controller(name, factory), true)
+
+namespace swarm {}  // namespace swarm

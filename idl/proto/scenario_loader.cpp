@@ -240,9 +240,8 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
   m.controller.name = c.name();
   const auto names = controller_names();
   if (std::find(names.begin(), names.end(), m.controller.name) == names.end()) {
-    std::string known;
-    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-    v.fail({{"controller"}, {"name"}}, "unknown controller '" + m.controller.name + "' (known: " + known + ")");
+    v.fail({{"controller"}, {"name"}},
+           "unknown controller '" + m.controller.name + "' (known: " + controller_name_list() + ")");
   }
   const auto& bc = c.bc();
   const P bcp{{"controller"}, {"bc"}};
@@ -583,9 +582,8 @@ void expand_random_failures(MissionConfig& mission) {
 void validate_mission(const MissionConfig& mission) {
   const auto names = controller_names();
   if (std::find(names.begin(), names.end(), mission.controller.name) == names.end()) {
-    std::string known;
-    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-    throw ScenarioError("--controller: unknown controller '" + mission.controller.name + "' (known: " + known + ")");
+    throw ScenarioError("--controller: unknown controller '" + mission.controller.name +
+                        "' (known: " + controller_name_list() + ")");
   }
 }
 

@@ -1,0 +1,88 @@
+// A controller added in one file and one registration (agent/core/controller.hpp): a
+// random walk, run through the registry like the built-in ones.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "agent/core/controller.hpp"
+#include "agent/core/controller_kit.hpp"
+#include "deploy/inproc_driver.hpp"
+#include "idl/proto/scenario_loader.hpp"
+
+namespace swarm {
+namespace {
+
+/// Straight on at full speed; a new random heading every 20 steps and where the field's
+/// edge would stop it. No partition, no cells: it knows nothing of BC.
+class RandomWalk final : public Controller {
+ public:
+  explicit RandomWalk(const Grid& grid) : grid_(&grid) {}
+  std::string_view name() const override { return "random_walk"; }
+  ControllerOutput step(const ControllerInput& in, RandomStream& rng) override {
+    const FieldSpec& f = grid_->field();
+    auto outside = [&](const Vec2& h) {
+      const Vec2 next = in.pose.position + h * in.max_speed;
+      return next.x() < 0.0 || next.y() < 0.0 || next.x() > f.width || next.y() > f.height;
+    };
+    std::uniform_real_distribution<double> angle(-std::numbers::pi, std::numbers::pi);
+    // Re-drawn until the step stays inside: the field's edge would stop it and slide it along.
+    for (int tries = 0; tries < 32 && (outside(heading_) || in.step % 20 == 0 || heading_.squaredNorm() == 0.0);
+         ++tries) {
+      const double a = angle(rng);
+      heading_ = Vec2(std::cos(a), std::sin(a));
+      if (!outside(heading_)) break;
+    }
+    ControllerOutput out;
+    out.command.velocity = apply_limits(heading_ * in.max_speed, in, *grid_);
+    return out;
+  }
+
+ private:
+  const Grid* grid_;
+  Vec2 heading_{0.0, 0.0};
+};
+
+SWARM_REGISTER_CONTROLLER("random_walk", [](const ControllerSpec&, const Grid& grid) {
+  return std::make_unique<RandomWalk>(grid);
+});
+
+MissionConfig walk(std::uint64_t seed) {
+  MissionConfig m = default_scenario();
+  m.field = FieldSpec{12.0, 10.0};
+  m.robots.count = 4;
+  m.seed = seed;
+  m.controller.name = "random_walk";
+  m.termination.max_steps = 400;
+  m.termination.require_full_coverage = false;
+  return m;
+}
+
+TEST(ControllerRegistry, AControllerFromItsOwnFileRunsThroughTheRegistry) {
+  const auto names = controller_names();
+  EXPECT_NE(std::find(names.begin(), names.end(), "random_walk"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "bc"), names.end());
+  const RunSummary a = run_inproc(walk(3));
+  EXPECT_EQ(a.controller, "random_walk");
+  EXPECT_GT(a.covered_cells, 20);  // it moved and the world counted what it sensed
+  EXPECT_EQ(a.collisions, 0);      // apply_limits keeps its clearances as BC's
+  // A pure function of scenario and seed, like every lockstep run.
+  EXPECT_EQ(run_inproc(walk(3)).covered_cells, a.covered_cells);
+}
+
+TEST(ControllerRegistry, AnUnknownNameListsTheRegisteredOnesAndANameIsTakenOnce) {
+  try {
+    default_scenario({"controller { name: \"no_such\" }"});
+    FAIL() << "an unknown controller was accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("controller.name"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("apf, bc, grn, random_walk"), std::string::npos) << e.what();
+  }
+  auto any = [](const ControllerSpec&, const Grid& grid) { return std::make_unique<RandomWalk>(grid); };
+  EXPECT_THROW(register_controller("bc", any), std::invalid_argument);
+  EXPECT_THROW(register_controller("", any), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace swarm
