@@ -30,8 +30,6 @@ struct BcParams {
   double a = 0.025;
   /// Coefficient b of the chemotaxis term (m per step); 0 means the robot's max speed.
   double b = 0.0;
-  /// Initial concentration A0 (Eq. 1); only compared, never used in arithmetic here.
-  double a0 = 1.0e6;
   /// Standard deviation (rad) of the Gaussian turn distribution of Eq. 5 (mean 0).
   double turn_sigma_rad = 0.7;
   /// Largest angle (rad) between the current heading and a candidate that still counts

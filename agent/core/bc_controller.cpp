@@ -307,68 +307,90 @@ std::optional<ControllerOutput> BcController::follow_step(const Vec2& aim, bool 
   return out;
 }
 
+std::optional<ControllerOutput> BcController::aim_at_highest_concentration(const ControllerInput& in, bool stuck,
+                                                                           RandomStream& rng, ControllerOutput& out,
+                                                                           Vec2& aim) {
+  const Vec2& p = in.pose.position;
+  const double l = grid_->cell_length();
+  if (lane_end_ && !stuck && (*lane_end_ - p).norm() > 0.05 * l) {
+    aim = *lane_end_;  // finish the lane's strip, although its cells are counted
+    return std::nullopt;
+  }
+  lane_end_.reset();
+  std::optional<CellIndex> goal;
+  if (follow_ && !cell_wanted(follow_->goal, *in.coverage, in.area)) follow_.reset();
+  if (follow_) {
+    if (auto out_follow = follow_step(lanes_.aim(follow_->goal), stuck, in)) return out_follow;
+  }
+  if (travel_goal_ && !stuck && cell_wanted(*travel_goal_, *in.coverage, in.area) &&
+      (lanes_.aim(*travel_goal_) - p).norm() > 3.0 * l) {
+    goal = travel_goal_;
+  } else {
+    travel_goal_.reset();
+    const auto candidates = nearest_uncovered(*grid_, lanes_, *in.coverage, in.area, p, 1e-6 * l, &set_aside_);
+    if (!candidates.empty()) {
+      goal = choose(candidates, in, rng, out);
+      if ((lanes_.aim(*goal) - p).norm() > 3.0 * l) travel_goal_ = goal;
+    }
+  }
+  if (!goal) {  // nothing left to cover: hold still (out of an obstacle's way), or roam
+    // Only goals set aside are left: roam meanwhile, so that the robot tries them
+    // again from elsewhere.
+    if (in.area.roam_when_done || !set_aside_.empty()) return roam_step(in, rng);
+    last_step_length_ = 0.0;
+    out.command.velocity = limited(Vec2(0.0, 0.0), in);
+    return out;
+  }
+  out.goal = goal;
+  note_stuck(goal, stuck, in.step);
+  aim = aim_for(*goal, p, in);
+  maybe_start_follow(*goal, aim, stuck, in);
+  if (follow_) {
+    if (auto out_follow = follow_step(aim, stuck, in)) return out_follow;
+  }
+  if ((aim - lanes_.aim(*goal)).squaredNorm() > 0.0) lane_end_ = aim;
+  return std::nullopt;
+}
+
 ControllerOutput BcController::step(const ControllerInput& in, RandomStream& rng) {
+  // A robot with a target to trap follows Algorithm 2 instead.
   if (in.trap) return trap_step(in, rng);
+  // Line 1 is the agent's: the swarm's frame (agree_frame), C = A0 on every cell (Eq. 1,
+  // CoverageReplica) and the Voronoi cells (the search area's own cell). Line 2's
+  // chemotaxis loop is the agent's step, one iteration (j = j + 1) per call. Line 3, C
+  // halved on every cell the sensors cover (Eq. 7), is the agent's too: its replica
+  // counts the visits along the path before this call.
   expire_set_aside(in.step);
   ControllerOutput out;
   const Vec2& p = in.pose.position;
-  const double l = grid_->cell_length();
+  // Line 6's "trapped in a local optimum": the last step moved less than a share of
+  // what was asked of it.
   const bool stuck = last_position_ && last_step_length_ > 1e-9 &&
                      (p - *last_position_).norm() < params_.stuck_fraction * last_step_length_;
   last_position_ = p;
-
+  // Line 4: the nearest cells of the highest concentration, C = A0, and the direction
+  // to them. Lines 9-10: while the own Voronoi cell has some (max(C_i) = A0) they are
+  // its; then M_i is every cell at C = A0 (SearchArea, cell_wanted). A robot that follows
+  // an obstacle's boundary, holds still or roams returns here.
   Vec2 aim;
-  if (lane_end_ && !stuck && (*lane_end_ - p).norm() > 0.05 * l) {
-    aim = *lane_end_;  // finish the lane's strip, although its cells are counted
-  } else {
-    lane_end_.reset();
-    std::optional<CellIndex> goal;
-    if (follow_ && !cell_wanted(follow_->goal, *in.coverage, in.area)) follow_.reset();
-    if (follow_) {
-      if (auto out_follow = follow_step(lanes_.aim(follow_->goal), stuck, in)) return *out_follow;
-    }
-    if (travel_goal_ && !stuck && cell_wanted(*travel_goal_, *in.coverage, in.area) &&
-        (lanes_.aim(*travel_goal_) - p).norm() > 3.0 * l) {
-      goal = travel_goal_;
-    } else {
-      travel_goal_.reset();
-      const auto candidates = nearest_uncovered(*grid_, lanes_, *in.coverage, in.area, p, 1e-6 * l, &set_aside_);
-      if (!candidates.empty()) {
-        goal = choose(candidates, in, rng, out);
-        if ((lanes_.aim(*goal) - p).norm() > 3.0 * l) travel_goal_ = goal;
-      }
-    }
-    if (!goal) {  // nothing left to cover: hold still (out of an obstacle's way), or roam
-      // Only goals set aside are left: roam meanwhile, so that the robot tries them
-      // again from elsewhere.
-      if (in.area.roam_when_done || !set_aside_.empty()) return roam_step(in, rng);
-      last_step_length_ = 0.0;
-      out.command.velocity = limited(Vec2(0.0, 0.0), in);
-      return out;
-    }
-    out.goal = goal;
-    note_stuck(goal, stuck, in.step);
-    aim = aim_for(*goal, p, in);
-    maybe_start_follow(*goal, aim, stuck, in);
-    if (follow_) {
-      if (auto out_follow = follow_step(aim, stuck, in)) return *out_follow;
-    }
-    if ((aim - lanes_.aim(*goal)).squaredNorm() > 0.0) lane_end_ = aim;
-  }
+  if (auto done = aim_at_highest_concentration(in, stuck, rng, out, aim)) return *done;
   const Vec2 to_goal = aim - p;
   const double distance = to_goal.norm();
+  // Line 5: straight on toward the goal (the cell choice kept the heading where it could:
+  // choose()). Line 6: trapped in a local optimum, a random turn (Eq. 5).
   Vec2 direction = distance > 1e-12 ? Vec2(to_goal / distance) : heading_;
-  if (stuck) {  // Algorithm 1, line 6: trapped in a local optimum, turn at random
+  if (stuck) {
     std::normal_distribution<double> turn(0.0, params_.turn_sigma_rad);
     direction = rotated(direction, turn(rng));
     out.escaped = true;
   }
+  // Line 8, Eq. 2: dN/dt = b delta + a D_i.
   const double b = params_.b > 0.0 ? params_.b : in.max_speed;
   Vec2 push = params_.a * repulsion_with_tumble(in.neighbour_offsets, rng);
   // On a lane line the neighbours push along it only: a robot pushed off its line would
   // not count the cells it passes (LaneSweep), and would sweep the lane again.
   if (lanes_.enabled() && !stuck && std::abs(aim.y() - p.y()) < 1e-9) push.y() = 0.0;
-  Vec2 velocity = direction * std::min(b, distance) + push;  // Eq. 2
+  Vec2 velocity = direction * std::min(b, distance) + push;
   // "Stuck" (line 6) compares the motion with the step the robot wanted, so a robot held
   // back by the clearance from a neighbour in its way (head-on on a lane) turns too.
   last_step_length_ = velocity.norm();

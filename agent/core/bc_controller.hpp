@@ -81,6 +81,11 @@ class BcController final : public Controller {
   /// Starts following if the robot is stuck with an obstacle ahead on the way to `aim`.
   void maybe_start_follow(CellIndex goal, const Vec2& aim, bool stuck, const ControllerInput& in);
   /// One step along the boundary, or none once the robot leaves it (or gives up).
+  /// Algorithm 1's line 4 (with lines 9-10 in the search area): where the robot steers,
+  /// in `aim` (m, swarm frame), toward the nearest cells still at C = A0; or the whole
+  /// output when it follows a boundary, holds still or roams instead.
+  std::optional<ControllerOutput> aim_at_highest_concentration(const ControllerInput& in, bool stuck, RandomStream& rng,
+                                                               ControllerOutput& out, Vec2& aim);
   std::optional<ControllerOutput> follow_step(const Vec2& aim, bool stuck, const ControllerInput& in);
   /// Sets `goal` aside for kSetAsideSteps.
   void set_aside(CellIndex goal, Step step);

@@ -19,7 +19,7 @@ bool any_wanted(const Grid& grid, const CoverageReplica& coverage, const SearchA
 }  // namespace
 
 bool cell_wanted(CellIndex cell, const CoverageReplica& coverage, const SearchArea& area) {
-  if (coverage.covered(cell) || (area.blocked && (*area.blocked)[cell])) return false;
+  if (!coverage.at_initial_concentration(cell) || (area.blocked && (*area.blocked)[cell])) return false;
   if (area.own_uncovered == 0) return area.elsewhere_when_done;
   return (*area.own_cell)[cell] != 0;
 }

@@ -9,8 +9,9 @@
 
 namespace swarm {
 
-/// A cell the robot may still search: uncovered, not blocked, and in its own area (or
-/// anywhere once that is done, if the area says so).
+/// A cell the robot may still search (Algorithm 1's M_i): still at C = A0, not blocked,
+/// and in its own Voronoi cell, or in any other once the own cell has no C = A0 left
+/// (lines 9-10) if the area says so.
 bool cell_wanted(CellIndex cell, const CoverageReplica& coverage, const SearchArea& area);
 
 /// Repulsion D_i of Eqs. 3-4: the sum of unit vectors pointing away from each neighbour.

@@ -2,6 +2,8 @@
 /// An agent's replica of the swarm's coverage map: a grow-only counter per (robot, cell),
 /// merged by max, so merging is idempotent, commutative and associative: duplicates,
 /// late samples and any delivery order converge to the same map.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -26,9 +28,18 @@ class CoverageReplica {
   /// Full state of one robot's counters (for snapshots).
   CoverageDelta snapshot(RobotId robot, Step step) const;
 
-  /// Visits of `cell` summed over robots; concentration is A0 / 2^visits (Eq. 7).
+  /// Visits of `cell` summed over robots.
   std::uint32_t visits(CellIndex cell) const { return total_[cell]; }
-  bool covered(CellIndex cell) const { return total_[cell] > 0; }
+  /// The nutrient concentration C of `cell` in units of its initial value A0: Eq. 1 sets
+  /// C = A0 everywhere, and Algorithm 1's line 3 (Eq. 7) halves it on every visit, so
+  /// C / A0 = 2^-visits. Algorithm 1 only ever asks whether C is still A0
+  /// (at_initial_concentration), so A0's own value is no parameter.
+  double concentration(CellIndex cell) const {
+    return std::ldexp(1.0, -static_cast<int>(std::min(total_[cell], 2000U)));
+  }
+  /// C = A0: nobody has covered the cell yet (Algorithm 1, lines 5, 9 and 10).
+  bool at_initial_concentration(CellIndex cell) const { return total_[cell] == 0; }
+  bool covered(CellIndex cell) const { return !at_initial_concentration(cell); }
   int covered_cells() const { return covered_cells_; }
   int cell_count() const { return static_cast<int>(total_.size()); }
   int robots() const { return static_cast<int>(per_robot_.size()); }

@@ -254,8 +254,6 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
   v.range(at("a"), bc.a(), 0.0, 10.0);
   m.controller.bc.b = bc.b();
   v.range(at("b"), bc.b(), 0.0, 100.0 * m.grid_length());
-  m.controller.bc.a0 = bc.a0();
-  v.range(at("a0"), bc.a0(), 0.0, 1e300, true);
   m.controller.bc.turn_sigma_rad = bc.turn_sigma_rad();
   v.range(at("turn_sigma_rad"), bc.turn_sigma_rad(), 0.0, M_PI, true);
   m.controller.bc.straight_tolerance_rad = bc.straight_tolerance_rad();

@@ -26,6 +26,19 @@ std::vector<CoverageDelta> random_deltas(int robots, int cells, unsigned seed) {
   return deltas;
 }
 
+TEST(CoverageReplica, TheConcentrationStartsAtA0AndHalvesAtEveryVisit) {
+  CoverageReplica r(2, 3);
+  EXPECT_EQ(r.concentration(1), 1.0);  // C / A0 = 1: Eq. 1
+  EXPECT_TRUE(r.at_initial_concentration(1));
+  r.add_visit(0, 1);
+  r.add_visit(1, 1);
+  r.add_visit(1, 1);
+  EXPECT_EQ(r.concentration(1), 0.125);  // three visits, three halvings (Eq. 7)
+  EXPECT_FALSE(r.at_initial_concentration(1));
+  EXPECT_TRUE(r.covered(1));
+  EXPECT_EQ(r.concentration(0), 1.0);
+}
+
 TEST(CoverageReplica, TheDigestFollowsTheStateWhateverPathLedThere) {
   // Visit by visit, and one full snapshot per robot merged into a fresh replica: the
   // same counters, the same (incrementally kept) digest; one more visit changes it.
