@@ -1,29 +1,43 @@
 # Tests: gtest unit tests of the cores and the sample validators, and process tests that
 # start real swarm_world / swarm_agent processes through swarm_launch (bounded in time).
-add_executable(swarm_unit_tests
-  unit/test_voronoi.cpp
-  unit/test_controller_registry.cpp
+
+# Each core alone: its own tests, built and run against that library and swarm_common only.
+add_executable(swarm_agent_core_tests
+  unit/test_agent_parts.cpp
+  unit/test_bc_controller.cpp
+  unit/test_coverage.cpp
+  unit/test_obstacle_map.cpp
   unit/test_swarm_frame.cpp
+  unit/test_trapping.cpp
+  unit/test_voronoi.cpp
+  unit/test_work_sharing.cpp
+)
+target_link_libraries(swarm_agent_core_tests PRIVATE swarm_agent_core GTest::gtest_main)
+add_executable(swarm_world_core_tests
+  unit/test_area_sensing.cpp
+  unit/test_coverage_metrics.cpp
+)
+target_link_libraries(swarm_world_core_tests PRIVATE swarm_world_core GTest::gtest_main)
+foreach(core_tests swarm_agent_core_tests swarm_world_core_tests)
+  target_compile_options(${core_tests} PRIVATE ${SWARM_WARNINGS})
+endforeach()
+
+# Everything together: the wire, the scenario, the drivers, the tools.
+add_executable(swarm_unit_tests
+  unit/test_controller_registry.cpp
   unit/test_localization.cpp
   unit/test_security.cpp
-  unit/test_coverage.cpp
-  unit/test_area_sensing.cpp
   unit/test_lanes.cpp
-  unit/test_obstacle_map.cpp
   unit/test_obstacles.cpp
-  unit/test_bc_controller.cpp
   unit/test_scenario.cpp
   unit/test_samples.cpp
   unit/test_inproc.cpp
-  unit/test_work_sharing.cpp
-  unit/test_trapping.cpp
   unit/test_waker.cpp
   unit/test_checkpoint.cpp
   unit/test_rejoin.cpp
   unit/test_recording.cpp
   unit/test_render.cpp
   unit/test_view_server.cpp
-  unit/test_agent_parts.cpp
   unit/test_coordination.cpp
   unit/test_bridge.cpp
   unit/test_replica_trace.cpp
@@ -43,7 +57,9 @@ target_include_directories(swarm_unit_tests PRIVATE ${PROJECT_BINARY_DIR}/idl/pr
 target_compile_options(swarm_unit_tests PRIVATE ${SWARM_WARNINGS})
 target_compile_definitions(swarm_unit_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 include(GoogleTest)
-gtest_discover_tests(swarm_unit_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
+foreach(unit_tests swarm_agent_core_tests swarm_world_core_tests swarm_unit_tests)
+  gtest_discover_tests(${unit_tests} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
+endforeach()
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(PROCESS_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/process_tests.py)
