@@ -7,6 +7,7 @@ add_library(swarm_common STATIC
   obstacle_geometry.cpp
   summary.cpp
   host_manifest.cpp
+  controller_names.cpp
 )
 target_include_directories(swarm_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_common PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json)

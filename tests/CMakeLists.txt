@@ -47,7 +47,7 @@ add_executable(swarm_unit_tests
   unit/test_static_discovery.cpp
   ${PROJECT_SOURCE_DIR}/agent/replica_trace.cpp
 )
-target_link_libraries(swarm_unit_tests PRIVATE swarm_bridge swarm_agent_core swarm_world_core swarm_scenario_io swarm_idl swarm_deploy swarm_render_core swarm_view
+target_link_libraries(swarm_unit_tests PRIVATE swarm_run_recorder swarm_bridge swarm_agent_core swarm_world_core swarm_scenario_io swarm_idl swarm_deploy swarm_render_core swarm_view
                       GTest::gtest_main)
 target_link_libraries(swarm_unit_tests PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json protobuf::libprotobuf)
 # tinyxml2 (a dependency of Fast DDS) parses the static discovery XML in test_static_discovery.

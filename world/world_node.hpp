@@ -19,7 +19,7 @@
 #include "idl/dds/dds_node.hpp"
 #include "idl/dds/static_discovery.hpp"
 #include "idl/proto/command_journal.hpp"
-#include "idl/proto/recording.hpp"
+#include "world/run_recorder.hpp"
 #include "swarmPubSubTypes.h"
 #include "world/core/world_sim.hpp"
 

@@ -6,6 +6,7 @@
 #include "agent/core/apf_controller.hpp"
 #include "agent/core/bc_controller.hpp"
 #include "agent/core/grn_controller.hpp"
+#include "common/controller_names.hpp"
 
 namespace swarm {
 
@@ -30,6 +31,7 @@ void register_controller(const std::string& name, ControllerFactory factory) {
   if (!registry().emplace(name, std::move(factory)).second) {
     throw std::invalid_argument("register_controller: '" + name + "' is registered already");
   }
+  note_controller_name(name);  // the scenario loader checks names there
 }
 
 std::vector<std::string> controller_names() {

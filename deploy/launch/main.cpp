@@ -27,7 +27,7 @@
 #include "deploy/progress.hpp"
 #include "deploy/view/view_server.hpp"
 #include "idl/dds/security.hpp"
-#include "idl/proto/recording.hpp"
+#include "world/run_recorder.hpp"
 #include "idl/proto/host_manifest_loader.hpp"
 #include "idl/proto/mission_options.hpp"
 

@@ -13,7 +13,7 @@
 #include <sstream>
 #include <vector>
 
-#include "agent/core/controller.hpp"
+#include "common/controller_names.hpp"
 #include "common/obstacle_geometry.hpp"
 #include "common/rng.hpp"
 #include "idl/proto/text_format_errors.hpp"
@@ -238,10 +238,10 @@ MissionConfig convert(const scenario::Scenario& s, const Validator& v) {
 
   const auto& c = s.controller();
   m.controller.name = c.name();
-  const auto names = controller_names();
+  const auto names = known_controller_names();
   if (std::find(names.begin(), names.end(), m.controller.name) == names.end()) {
     v.fail({{"controller"}, {"name"}},
-           "unknown controller '" + m.controller.name + "' (known: " + controller_name_list() + ")");
+           "unknown controller '" + m.controller.name + "' (known: " + known_controller_list() + ")");
   }
   const auto& bc = c.bc();
   const P bcp{{"controller"}, {"bc"}};
@@ -578,10 +578,10 @@ void expand_random_failures(MissionConfig& mission) {
 }
 
 void validate_mission(const MissionConfig& mission) {
-  const auto names = controller_names();
+  const auto names = known_controller_names();
   if (std::find(names.begin(), names.end(), mission.controller.name) == names.end()) {
     throw ScenarioError("--controller: unknown controller '" + mission.controller.name +
-                        "' (known: " + controller_name_list() + ")");
+                        "' (known: " + known_controller_list() + ")");
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include "agent/core/controller.hpp"
 #include "agent/core/controller_kit.hpp"
+#include "common/controller_names.hpp"
 #include "deploy/inproc_driver.hpp"
 #include "idl/proto/scenario_loader.hpp"
 
@@ -44,9 +45,8 @@ class RandomWalk final : public Controller {
   Vec2 heading_{0.0, 0.0};
 };
 
-SWARM_REGISTER_CONTROLLER("random_walk", [](const ControllerSpec&, const Grid& grid) {
-  return std::make_unique<RandomWalk>(grid);
-});
+SWARM_REGISTER_CONTROLLER("random_walk",
+                          [](const ControllerSpec&, const Grid& grid) { return std::make_unique<RandomWalk>(grid); });
 
 MissionConfig walk(std::uint64_t seed) {
   MissionConfig m = default_scenario();
@@ -78,6 +78,14 @@ TEST(ControllerRegistry, AnUnknownNameListsTheRegisteredOnesAndANameIsTakenOnce)
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("controller.name"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("apf, bc, grn, random_walk"), std::string::npos) << e.what();
+  }
+  // Every built-in name the loader knows without a core (common/controller_names.hpp)
+  // has its controller.
+  const Grid small_grid(FieldSpec{10.0, 10.0}, 1.0);
+  for (const auto name : kBuiltinControllers) {
+    ControllerSpec spec;
+    spec.name = std::string(name);
+    EXPECT_EQ(make_controller(spec, small_grid)->name(), name);
   }
   auto any = [](const ControllerSpec&, const Grid& grid) { return std::make_unique<RandomWalk>(grid); };
   EXPECT_THROW(register_controller("bc", any), std::invalid_argument);

@@ -93,6 +93,5 @@ TEST(CoverageReplica, StaleDeltaRaisesNothingAndNewlyCoveredIsReported) {
   EXPECT_EQ(sink.covered_cells(), 2);
 }
 
-
 }  // namespace
 }  // namespace swarm

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "deploy/inproc_driver.hpp"
-#include "idl/proto/recording.hpp"
+#include "world/run_recorder.hpp"
 
 namespace swarm::test {
 
