@@ -14,39 +14,32 @@ namespace {
 /// envelope of one line per robot: O(robots) per row and O(1) per cell instead
 /// of O(robots) per cell. The finishing times come out of the same pass.
 class RowPowerDiagram {
-public:
-  RowPowerDiagram(const std::vector<Vec2> &cells,
-                  const std::vector<std::optional<Vec2>> &starts)
+ public:
+  RowPowerDiagram(const std::vector<Vec2>& cells, const std::vector<std::optional<Vec2>>& starts)
       : cells_(&cells), starts_(&starts) {
     order_.resize(cells.size());
-    for (std::size_t c = 0; c < cells.size(); ++c)
-      order_[c] = c;
+    for (std::size_t c = 0; c < cells.size(); ++c) order_[c] = c;
     std::sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) {
-      return cells[a].y() != cells[b].y() ? cells[a].y() < cells[b].y()
-                                          : cells[a].x() < cells[b].x();
+      return cells[a].y() != cells[b].y() ? cells[a].y() < cells[b].y() : cells[a].x() < cells[b].x();
     });
     for (std::size_t k = 0; k < order_.size(); ++k) {
-      if (k == 0 || cells[order_[k]].y() != cells[order_[k - 1]].y())
-        row_begin_.push_back(k);
+      if (k == 0 || cells[order_[k]].y() != cells[order_[k - 1]].y()) row_begin_.push_back(k);
     }
     row_begin_.push_back(order_.size());
     for (std::size_t i = 0; i < starts.size(); ++i) {
-      if (starts[i])
-        by_x_.push_back(i);
+      if (starts[i]) by_x_.push_back(i);
     }
     // Slopes -2 s_x from the highest down; equal slopes by index, the lower
     // kept on ties.
     std::stable_sort(by_x_.begin(), by_x_.end(),
-                     [&](std::size_t a, std::size_t b) {
-                       return starts[a]->x() < starts[b]->x();
-                     });
+                     [&](std::size_t a, std::size_t b) { return starts[a]->x() < starts[b]->x(); });
   }
 
   /// Owners (ties: the lower robot index, up to rounding) and finishing times.
-  void evaluate(const std::vector<double> &weight, const BalanceCosts &costs,
-                std::vector<int> &owner, std::vector<double> &finish) {
-    const std::vector<Vec2> &cells = *cells_;
-    const std::vector<std::optional<Vec2>> &starts = *starts_;
+  void evaluate(const std::vector<double>& weight, const BalanceCosts& costs, std::vector<int>& owner,
+                std::vector<double>& finish) {
+    const std::vector<Vec2>& cells = *cells_;
+    const std::vector<std::optional<Vec2>>& starts = *starts_;
     owner.assign(cells.size(), -1);
     count_.assign(starts.size(), 0);
     nearest_.assign(starts.size(), std::numeric_limits<double>::infinity());
@@ -59,8 +52,7 @@ public:
         const double x = cells[c].x();
         while (at + 1 < hull_.size()) {
           const double here = hull_[at].value(x), next = hull_[at + 1].value(x);
-          if (next < here ||
-              (next == here && hull_[at + 1].robot < hull_[at].robot)) {
+          if (next < here || (next == here && hull_[at + 1].robot < hull_[at].robot)) {
             ++at;
           } else {
             break;
@@ -69,20 +61,18 @@ public:
         const std::size_t i = hull_[at].robot;
         owner[c] = static_cast<int>(i);
         ++count_[i];
-        nearest_[i] =
-            std::min(nearest_[i], (cells[c] - *starts[i]).squaredNorm());
+        nearest_[i] = std::min(nearest_[i], (cells[c] - *starts[i]).squaredNorm());
       }
     }
     finish.assign(starts.size(), 0.0);
     for (std::size_t i = 0; i < starts.size(); ++i) {
       if (starts[i] && count_[i] > 0) {
-        finish[i] = std::sqrt(nearest_[i]) / costs.speed +
-                    static_cast<double>(count_[i]) / costs.cells_per_step;
+        finish[i] = std::sqrt(nearest_[i]) / costs.speed + static_cast<double>(count_[i]) / costs.cells_per_step;
       }
     }
   }
 
-private:
+ private:
   struct Line {
     double slope;
     double intercept;
@@ -91,23 +81,21 @@ private:
   };
 
   /// The lower envelope of the robots' lines on row y, left to right.
-  void build_envelope(double y, const std::vector<double> &weight) {
+  void build_envelope(double y, const std::vector<double>& weight) {
     hull_.clear();
     for (std::size_t i : by_x_) {
-      const Vec2 &s = *(*starts_)[i];
-      const Line line{-2.0 * s.x(),
-                      s.x() * s.x() + (y - s.y()) * (y - s.y()) - weight[i], i};
+      const Vec2& s = *(*starts_)[i];
+      const Line line{-2.0 * s.x(), s.x() * s.x() + (y - s.y()) * (y - s.y()) - weight[i], i};
       if (!hull_.empty() && hull_.back().slope == line.slope) {
-        if (line.intercept >= hull_.back().intercept)
-          continue; // equal: the lower index stays
+        if (line.intercept >= hull_.back().intercept) continue;  // equal: the lower index stays
         hull_.pop_back();
       }
       // The last line is nowhere lowest once the new one meets the one before
       // it no later than the last does (slopes strictly falling, so the
       // denominators are positive).
       while (hull_.size() >= 2) {
-        const Line &a = hull_[hull_.size() - 2];
-        const Line &b = hull_.back();
+        const Line& a = hull_[hull_.size() - 2];
+        const Line& b = hull_.back();
         if ((line.intercept - a.intercept) * (a.slope - b.slope) >
             (b.intercept - a.intercept) * (a.slope - line.slope)) {
           break;
@@ -118,8 +106,8 @@ private:
     }
   }
 
-  const std::vector<Vec2> *cells_;
-  const std::vector<std::optional<Vec2>> *starts_;
+  const std::vector<Vec2>* cells_;
+  const std::vector<std::optional<Vec2>>* starts_;
   /// Cell indices by (y, x), and where each row of equal y begins in it (plus
   /// the end).
   std::vector<std::size_t> order_;
@@ -134,13 +122,11 @@ private:
 
 /// (longest - shortest) / longest finishing time among the robots that take
 /// part: 0 is perfect balance, 1 a robot with nothing to do.
-double spread(const std::vector<double> &finish,
-              const std::vector<std::optional<Vec2>> &starts) {
+double spread(const std::vector<double>& finish, const std::vector<std::optional<Vec2>>& starts) {
   double lo = std::numeric_limits<double>::infinity();
   double hi = 0.0;
   for (std::size_t i = 0; i < starts.size(); ++i) {
-    if (!starts[i])
-      continue;
+    if (!starts[i]) continue;
     lo = std::min(lo, finish[i]);
     hi = std::max(hi, finish[i]);
   }
@@ -150,61 +136,48 @@ double spread(const std::vector<double> &finish,
 /// Mean squared relative deviation of the finishing times from their mean:
 /// smooth where spread() is not (it sees the two extremes only), so it judges
 /// the steps.
-double imbalance(const std::vector<double> &finish,
-                 const std::vector<std::optional<Vec2>> &starts) {
+double imbalance(const std::vector<double>& finish, const std::vector<std::optional<Vec2>>& starts) {
   double mean = 0.0, n = 0.0;
   for (std::size_t i = 0; i < starts.size(); ++i) {
-    if (starts[i])
-      mean += finish[i], n += 1.0;
+    if (starts[i]) mean += finish[i], n += 1.0;
   }
-  if (n == 0.0 || mean == 0.0)
-    return 0.0;
+  if (n == 0.0 || mean == 0.0) return 0.0;
   mean /= n;
   double sum = 0.0;
   for (std::size_t i = 0; i < starts.size(); ++i) {
-    if (starts[i])
-      sum += (finish[i] - mean) * (finish[i] - mean);
+    if (starts[i]) sum += (finish[i] - mean) * (finish[i] - mean);
   }
   return sum / n / (mean * mean);
 }
 
-} // namespace
+}  // namespace
 
-double finish_steps(const std::vector<Vec2> &cells, const Vec2 &start,
-                    const BalanceCosts &costs) {
-  if (cells.empty())
-    return 0.0;
+double finish_steps(const std::vector<Vec2>& cells, const Vec2& start, const BalanceCosts& costs) {
+  if (cells.empty()) return 0.0;
   double nearest = std::numeric_limits<double>::infinity();
-  for (const Vec2 &c : cells)
-    nearest = std::min(nearest, (c - start).norm());
-  return nearest / costs.speed +
-         static_cast<double>(cells.size()) / costs.cells_per_step;
+  for (const Vec2& c : cells) nearest = std::min(nearest, (c - start).norm());
+  return nearest / costs.speed + static_cast<double>(cells.size()) / costs.cells_per_step;
 }
 
-BalancedPartition
-balance_partition(const std::vector<Vec2> &cells,
-                  const std::vector<std::optional<Vec2>> &starts,
-                  const BalanceCosts &costs) {
+BalancedPartition balance_partition(const std::vector<Vec2>& cells, const std::vector<std::optional<Vec2>>& starts,
+                                    const BalanceCosts& costs) {
   if (!(costs.speed > 0.0) || !(costs.cells_per_step > 0.0)) {
-    throw std::invalid_argument(
-        "balance_partition: speed and cells_per_step must be positive");
+    throw std::invalid_argument("balance_partition: speed and cells_per_step must be positive");
   }
-  const auto active = static_cast<double>(
-      std::count_if(starts.begin(), starts.end(),
-                    [](const auto &s) { return s.has_value(); }));
+  const auto active =
+      static_cast<double>(std::count_if(starts.begin(), starts.end(), [](const auto& s) { return s.has_value(); }));
   RowPowerDiagram diagram(cells, starts);
   BalancedPartition best;
   best.weight.assign(starts.size(), 0.0);
   diagram.evaluate(best.weight, costs, best.owner, best.finish_steps);
-  if (active < 2.0 || cells.empty())
-    return best;
+  if (active < 2.0 || cells.empty()) return best;
   // The weights' scale: growing w_i by dw moves each bisector of robot i by dw
   // / (2 d) toward the neighbour d away, so its region gains about 2 dw of area
   // (m^2) for regions of side d. A step of A / (2 n) times the relative time
   // gap then aims at the share of the field's area A (the cells' bounding box)
   // that closes the gap.
   Vec2 lo = cells.front(), hi = cells.front();
-  for (const Vec2 &c : cells) {
+  for (const Vec2& c : cells) {
     lo = lo.cwiseMin(c);
     hi = hi.cwiseMax(c);
   }
@@ -217,28 +190,25 @@ balance_partition(const std::vector<Vec2> &cells,
   BalancedPartition accepted = best;
   double accepted_imbalance = imbalance(finish, starts);
   std::vector<int> owner;
-  for (int it = 1; it <= costs.max_iterations && best_spread > costs.tolerance;
-       ++it) {
+  for (int it = 1; it <= costs.max_iterations && best_spread > costs.tolerance; ++it) {
     double mean = 0.0;
     for (std::size_t i = 0; i < starts.size(); ++i) {
-      if (starts[i])
-        mean += finish[i] / active;
+      if (starts[i]) mean += finish[i] / active;
     }
     for (std::size_t i = 0; i < starts.size(); ++i) {
-      if (starts[i])
-        weight[i] += gain * (mean - finish[i]) / mean;
+      if (starts[i]) weight[i] += gain * (mean - finish[i]) / mean;
     }
     diagram.evaluate(weight, costs, owner, finish);
     if (owner == accepted.owner) {
       finish = accepted.finish_steps;
-      gain *= 1.5; // no cell changed hands: a step too short to matter
+      gain *= 1.5;  // no cell changed hands: a step too short to matter
       continue;
     }
     const double now = imbalance(finish, starts);
     if (now < accepted_imbalance) {
       accepted = BalancedPartition{owner, weight, finish, it};
       accepted_imbalance = now;
-      gain *= 1.2; // closer: a little longer steps
+      gain *= 1.2;  // closer: a little longer steps
       if (spread(finish, starts) < best_spread) {
         best = accepted;
         best_spread = spread(finish, starts);
@@ -254,4 +224,4 @@ balance_partition(const std::vector<Vec2> &cells,
   return best;
 }
 
-} // namespace swarm
+}  // namespace swarm

@@ -16,23 +16,21 @@ namespace {
 std::vector<Vec2> grid_centres(int cols, int rows) {
   std::vector<Vec2> out;
   for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c)
-      out.emplace_back(c + 0.5, r + 0.5);
+    for (int c = 0; c < cols; ++c) out.emplace_back(c + 0.5, r + 0.5);
   }
   return out;
 }
 
-int cells_of(const BalancedPartition &p, int robot) {
+int cells_of(const BalancedPartition& p, int robot) {
   return static_cast<int>(std::count(p.owner.begin(), p.owner.end(), robot));
 }
 
 TEST(BalancedPartition, TwoRobotsPlacedAlikeSplitTheFieldInHalves) {
-  const BalancedPartition p = balance_partition(
-      grid_centres(10, 10), {Vec2(2.5, 5.0), Vec2(7.5, 5.0)}, {});
+  const BalancedPartition p = balance_partition(grid_centres(10, 10), {Vec2(2.5, 5.0), Vec2(7.5, 5.0)}, {});
   EXPECT_EQ(cells_of(p, 0), 50);
   EXPECT_EQ(cells_of(p, 1), 50);
   EXPECT_DOUBLE_EQ(p.finish_steps[0],
-                   p.finish_steps[1]); // 0.5 m trip + 50 cells
+                   p.finish_steps[1]);  // 0.5 m trip + 50 cells
   EXPECT_DOUBLE_EQ(p.finish_steps[0], 50.5);
 }
 
@@ -45,8 +43,7 @@ TEST(BalancedPartition, TheTripToTheRegionCounts) {
   BalanceCosts costs;
   costs.cells_per_step = 2.0;
   costs.tolerance = 0.005;
-  const BalancedPartition p = balance_partition(
-      grid_centres(100, 2), {Vec2(0.0, 1.0), Vec2(10.0, 1.0)}, costs);
+  const BalancedPartition p = balance_partition(grid_centres(100, 2), {Vec2(0.0, 1.0), Vec2(10.0, 1.0)}, costs);
   EXPECT_NEAR(cells_of(p, 0), 180, 2);
   EXPECT_NEAR(cells_of(p, 1), 20, 2);
   EXPECT_NEAR(p.finish_steps[0], 90.5, 1.0);
@@ -59,16 +56,14 @@ TEST(BalancedPartition, RandomStartsFinishTogetherWhereVoronoiCellsDoNot) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> at(0.0, 40.0);
   std::vector<std::optional<Vec2>> starts;
-  for (int i = 0; i < 10; ++i)
-    starts.emplace_back(Vec2(at(rng), at(rng)));
+  for (int i = 0; i < 10; ++i) starts.emplace_back(Vec2(at(rng), at(rng)));
   BalanceCosts costs;
   costs.cells_per_step = 4.0 / 3.0;
   costs.tolerance = 0.01;
   BalanceCosts voronoi = costs;
-  voronoi.max_iterations = 0; // the weights stay 0: the plain Voronoi cells
-  const auto spread = [](const BalancedPartition &p) {
-    const auto [lo, hi] =
-        std::minmax_element(p.finish_steps.begin(), p.finish_steps.end());
+  voronoi.max_iterations = 0;  // the weights stay 0: the plain Voronoi cells
+  const auto spread = [](const BalancedPartition& p) {
+    const auto [lo, hi] = std::minmax_element(p.finish_steps.begin(), p.finish_steps.end());
     return (*hi - *lo) / *hi;
   };
   const BalancedPartition plain = balance_partition(cells, starts, voronoi);
@@ -77,26 +72,23 @@ TEST(BalancedPartition, RandomStartsFinishTogetherWhereVoronoiCellsDoNot) {
   // apart; the weights' steps stall a few cells short of 2 %); #23 asks the
   // steps to be within 5 %.
   EXPECT_GT(spread(plain), 0.3);
-  EXPECT_LE(spread(balanced), 0.05)
-      << "after " << balanced.iterations << " iterations";
+  EXPECT_LE(spread(balanced), 0.05) << "after " << balanced.iterations << " iterations";
   // The same inputs give the same partition (every agent computes it alike).
   EXPECT_EQ(balance_partition(cells, starts, costs).owner, balanced.owner);
   int total = 0;
-  for (int i = 0; i < 10; ++i)
-    total += cells_of(balanced, i);
-  EXPECT_EQ(total, 1600); // every cell has an owner
+  for (int i = 0; i < 10; ++i) total += cells_of(balanced, i);
+  EXPECT_EQ(total, 1600);  // every cell has an owner
 }
 
 TEST(BalancedPartition, ARobotThatTakesNoPartGetsNothingAndBadCostsAreRefused) {
-  const BalancedPartition p = balance_partition(
-      grid_centres(10, 10), {Vec2(2.5, 5.0), std::nullopt, Vec2(7.5, 5.0)}, {});
+  const BalancedPartition p =
+      balance_partition(grid_centres(10, 10), {Vec2(2.5, 5.0), std::nullopt, Vec2(7.5, 5.0)}, {});
   EXPECT_EQ(cells_of(p, 1), 0);
   EXPECT_EQ(p.finish_steps[1], 0.0);
   EXPECT_EQ(cells_of(p, 0) + cells_of(p, 2), 100);
   BalanceCosts bad;
   bad.speed = 0.0;
-  EXPECT_THROW(balance_partition(grid_centres(2, 2), {Vec2(0, 0)}, bad),
-               std::invalid_argument);
+  EXPECT_THROW(balance_partition(grid_centres(2, 2), {Vec2(0, 0)}, bad), std::invalid_argument);
   EXPECT_EQ(finish_steps({}, Vec2(0, 0), {}), 0.0);
 }
 
@@ -106,34 +98,28 @@ TEST(BalancedPartition, EveryCellGoesToTheRobotOfLeastPower) {
   // under the weights the balance returns, with cells left out (covered ones)
   // and starts in one column.
   std::vector<Vec2> cells;
-  for (const Vec2 &c : grid_centres(60, 45)) {
-    if (static_cast<int>(c.x() * 7 + c.y() * 3) % 5 != 0)
-      cells.push_back(c);
+  for (const Vec2& c : grid_centres(60, 45)) {
+    if (static_cast<int>(c.x() * 7 + c.y() * 3) % 5 != 0) cells.push_back(c);
   }
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> at(0.0, 45.0);
   std::vector<std::optional<Vec2>> starts;
-  for (int i = 0; i < 14; ++i)
-    starts.emplace_back(Vec2(at(rng) * 60.0 / 45.0, at(rng)));
-  starts.emplace_back(
-      Vec2(starts[3]->x(), 40.0)); // the same slope as robot 3 on every row
+  for (int i = 0; i < 14; ++i) starts.emplace_back(Vec2(at(rng) * 60.0 / 45.0, at(rng)));
+  starts.emplace_back(Vec2(starts[3]->x(), 40.0));  // the same slope as robot 3 on every row
   starts[5].reset();
   const BalancedPartition p = balance_partition(cells, starts, {});
   ASSERT_GT(p.iterations, 0);
   for (std::size_t c = 0; c < cells.size(); ++c) {
     double least = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < starts.size(); ++i) {
-      if (starts[i])
-        least = std::min(least,
-                         (cells[c] - *starts[i]).squaredNorm() - p.weight[i]);
+      if (starts[i]) least = std::min(least, (cells[c] - *starts[i]).squaredNorm() - p.weight[i]);
     }
     ASSERT_GE(p.owner[c], 0);
     ASSERT_NE(p.owner[c], 5);
-    const double mine =
-        (cells[c] - *starts[p.owner[c]]).squaredNorm() - p.weight[p.owner[c]];
+    const double mine = (cells[c] - *starts[p.owner[c]]).squaredNorm() - p.weight[p.owner[c]];
     EXPECT_LE(mine, least + 1e-9 * (1.0 + std::abs(least))) << "cell " << c;
   }
 }
 
-} // namespace
-} // namespace swarm
+}  // namespace
+}  // namespace swarm
