@@ -195,6 +195,7 @@ void AgentCore::partition(const std::vector<PeerState>& given_states) {
       BalanceCosts costs;
       costs.speed = mission_.max_speed();
       costs.cells_per_step = sweep_cells_per_step();
+      work_.sweep_by_lanes(lanes_);
       work_.partition(sites, coverage_, &costs);
     } else {
       work_.partition(sites, coverage_);

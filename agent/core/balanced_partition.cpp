@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace swarm {
 namespace {
@@ -15,8 +16,11 @@ namespace {
 /// of O(robots) per cell. The finishing times come out of the same pass.
 class RowPowerDiagram {
  public:
-  RowPowerDiagram(const std::vector<Vec2>& cells, const std::vector<std::optional<Vec2>>& starts)
-      : cells_(&cells), starts_(&starts) {
+  /// @param bands per cell, or none; non-decreasing with y one per row
+  /// @param base_steps per robot, or none
+  RowPowerDiagram(const std::vector<Vec2>& cells, const std::vector<std::optional<Vec2>>& starts,
+                  const std::vector<int>* bands, const std::vector<double>* base_steps)
+      : cells_(&cells), starts_(&starts), bands_(bands), base_steps_(base_steps) {
     order_.resize(cells.size());
     for (std::size_t c = 0; c < cells.size(); ++c) order_[c] = c;
     std::sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) {
@@ -26,6 +30,16 @@ class RowPowerDiagram {
       if (k == 0 || cells[order_[k]].y() != cells[order_[k - 1]].y()) row_begin_.push_back(k);
     }
     row_begin_.push_back(order_.size());
+    if (bands_) {
+      for (std::size_t k = 1; k < order_.size(); ++k) {
+        const std::size_t a = order_[k - 1], b = order_[k];
+        const bool same_row = cells[a].y() == cells[b].y();
+        if ((same_row && (*bands_)[a] != (*bands_)[b]) || (*bands_)[b] < (*bands_)[a]) {
+          throw std::invalid_argument("balance_partition: the bands of cells " + std::to_string(a) + " and " +
+                                      std::to_string(b) + " do not grow with y, one per row");
+        }
+      }
+    }
     for (std::size_t i = 0; i < starts.size(); ++i) {
       if (starts[i]) by_x_.push_back(i);
     }
@@ -41,10 +55,10 @@ class RowPowerDiagram {
     const std::vector<Vec2>& cells = *cells_;
     const std::vector<std::optional<Vec2>>& starts = *starts_;
     owner.assign(cells.size(), -1);
-    count_.assign(starts.size(), 0);
-    nearest_.assign(starts.size(), std::numeric_limits<double>::infinity());
+    regions_.assign(starts.size(), Region{});
     for (std::size_t r = 0; r + 1 < row_begin_.size(); ++r) {
       const double y = cells[order_[row_begin_[r]]].y();
+      const int band = bands_ ? (*bands_)[order_[row_begin_[r]]] : 0;
       build_envelope(y, weight);
       std::size_t at = 0;
       for (std::size_t k = row_begin_[r]; k < row_begin_[r + 1]; ++k) {
@@ -60,19 +74,41 @@ class RowPowerDiagram {
         }
         const std::size_t i = hull_[at].robot;
         owner[c] = static_cast<int>(i);
-        ++count_[i];
-        nearest_[i] = std::min(nearest_[i], (cells[c] - *starts[i]).squaredNorm());
+        regions_[i].add(band, (cells[c] - *starts[i]).squaredNorm());
       }
     }
     finish.assign(starts.size(), 0.0);
     for (std::size_t i = 0; i < starts.size(); ++i) {
-      if (starts[i] && count_[i] > 0) {
-        finish[i] = std::sqrt(nearest_[i]) / costs.speed + static_cast<double>(count_[i]) / costs.cells_per_step;
-      }
+      const Region& g = regions_[i];
+      if (!starts[i] || g.cells == 0) continue;
+      // Without bands first and last are the one band 0: the trip to the nearest cell.
+      const double trip = std::sqrt(std::min(g.nearest_first, g.nearest_last)) / costs.speed;
+      finish[i] = trip + static_cast<double>(g.cells) / costs.cells_per_step;
+      if (base_steps_) finish[i] += (*base_steps_)[i];
     }
   }
 
  private:
+  /// What the finishing time needs of a region, gathered cell by cell in rows of
+  /// increasing y (so of non-decreasing band).
+  struct Region {
+    int cells = 0;
+    int first = 0;
+    int last = 0;
+    /// Squared distances (m^2) from the start to the nearest cell of the first and of
+    /// the last band.
+    double nearest_first = std::numeric_limits<double>::infinity();
+    double nearest_last = std::numeric_limits<double>::infinity();
+    void add(int band, double d2) {
+      if (cells++ == 0) first = last = band;
+      if (band == first) nearest_first = std::min(nearest_first, d2);
+      if (band != last) {
+        last = band;
+        nearest_last = std::numeric_limits<double>::infinity();
+      }
+      nearest_last = std::min(nearest_last, d2);
+    }
+  };
   struct Line {
     double slope;
     double intercept;
@@ -108,6 +144,8 @@ class RowPowerDiagram {
 
   const std::vector<Vec2>* cells_;
   const std::vector<std::optional<Vec2>>* starts_;
+  const std::vector<int>* bands_;
+  const std::vector<double>* base_steps_;
   /// Cell indices by (y, x), and where each row of equal y begins in it (plus
   /// the end).
   std::vector<std::size_t> order_;
@@ -115,9 +153,7 @@ class RowPowerDiagram {
   /// The robots that take part, by start x.
   std::vector<std::size_t> by_x_;
   std::vector<Line> hull_;
-  std::vector<int> count_;
-  /// Per robot: the squared distance (m^2) from its start to its nearest cell.
-  std::vector<double> nearest_;
+  std::vector<Region> regions_;
 };
 
 /// (longest - shortest) / longest finishing time among the robots that take
@@ -161,12 +197,31 @@ double finish_steps(const std::vector<Vec2>& cells, const Vec2& start, const Bal
 
 BalancedPartition balance_partition(const std::vector<Vec2>& cells, const std::vector<std::optional<Vec2>>& starts,
                                     const BalanceCosts& costs) {
+  BalanceProblem problem;
+  problem.cells = cells;
+  problem.starts = starts;
+  return balance_partition(problem, costs);
+}
+
+BalancedPartition balance_partition(const BalanceProblem& problem, const BalanceCosts& costs) {
   if (!(costs.speed > 0.0) || !(costs.cells_per_step > 0.0)) {
     throw std::invalid_argument("balance_partition: speed and cells_per_step must be positive");
   }
+  const std::vector<Vec2>& cells = problem.cells;
+  const std::vector<std::optional<Vec2>>& starts = problem.starts;
+  const bool banded = !problem.bands.empty();
+  if (banded && problem.bands.size() != cells.size()) {
+    throw std::invalid_argument("balance_partition: " + std::to_string(problem.bands.size()) + " bands for " +
+                                std::to_string(cells.size()) + " cells");
+  }
+  if (!problem.base_steps.empty() && problem.base_steps.size() != starts.size()) {
+    throw std::invalid_argument("balance_partition: " + std::to_string(problem.base_steps.size()) + " base steps for " +
+                                std::to_string(starts.size()) + " robots");
+  }
   const auto active =
       static_cast<double>(std::count_if(starts.begin(), starts.end(), [](const auto& s) { return s.has_value(); }));
-  RowPowerDiagram diagram(cells, starts);
+  RowPowerDiagram diagram(cells, starts, banded ? &problem.bands : nullptr,
+                          problem.base_steps.empty() ? nullptr : &problem.base_steps);
   BalancedPartition best;
   best.weight.assign(starts.size(), 0.0);
   diagram.evaluate(best.weight, costs, best.owner, best.finish_steps);

@@ -39,6 +39,23 @@ struct BalancedPartition {
   int iterations = 0;
 };
 
+/// The cells to share, and what each robot brings.
+struct BalanceProblem {
+  /// Centres (m) of the cells to cover, in one frame with the starts.
+  std::vector<Vec2> cells;
+  /// Per cell: the band (sweep lane) it is swept in, one per row of equal y and growing
+  /// with y; or empty. With bands a region is swept band after band from one end, so
+  /// the trip goes to the nearer of its first and last band's cells; without, to its
+  /// nearest cell. (A change of band costs about a step more than the cells' rate, but
+  /// counting it made E1 no faster on the tuning seeds: docs/controllers.md.)
+  std::vector<int> bands;
+  /// One entry per robot; std::nullopt for a robot that takes no part.
+  std::vector<std::optional<Vec2>> starts;
+  /// Per robot: steps of work it holds already, added to its finishing time (a
+  /// neighbour's remaining region when a dead robot's cells are shared); or empty.
+  std::vector<double> base_steps;
+};
+
 /// The cells' estimated finishing time for one robot: the trip from `start` to the
 /// nearest of `cells` at costs.speed, plus their number at costs.cells_per_step
 /// (steps; 0 for no cells).
@@ -54,5 +71,9 @@ double finish_steps(const std::vector<Vec2>& cells, const Vec2& start, const Bal
 /// @throws std::invalid_argument if costs.speed or costs.cells_per_step is not positive
 BalancedPartition balance_partition(const std::vector<Vec2>& cells, const std::vector<std::optional<Vec2>>& starts,
                                     const BalanceCosts& costs);
+/// The same for a problem with bands or base steps.
+/// @throws std::invalid_argument also if the bands are not one per cell, growing with y
+///         one per row, or the base steps not one per robot
+BalancedPartition balance_partition(const BalanceProblem& problem, const BalanceCosts& costs);
 
 }  // namespace swarm

@@ -33,6 +33,9 @@ struct SearchArea {
   const std::vector<std::uint8_t>* blocked = nullptr;
   /// How many of those are not covered.
   int blocked_uncovered = 0;
+  /// Grid rows (inclusive) of the lane to sweep first, or none: while it holds wanted
+  /// cells the robot can reach, the nearest of them is the goal (WorkArea's sweep order).
+  std::optional<std::pair<int, int>> first_rows;
 };
 
 /// Trapping (Algorithm 2): the target this robot is assigned to and the set ring radius.

@@ -143,12 +143,13 @@ Vec2 keep_clearance(Vec2 velocity, const std::vector<ClearancePlane>& planes) {
   return velocity * scale;
 }
 
-std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, const CoverageReplica& coverage,
-                                         const SearchArea& area, const Vec2& from, double tolerance,
-                                         const std::vector<CellIndex>* skip) {
-  // Skips the scan of the whole grid, which a robot that waits (or holds still at the
-  // end) would otherwise repeat every step.
-  if (!any_wanted(grid, coverage, area)) return {};
+namespace {
+
+/// nearest_uncovered's scan, over the rows [rows.first, rows.second] only if given.
+std::vector<CellIndex> nearest_wanted(const Grid& grid, const Lanes& lanes, const CoverageReplica& coverage,
+                                      const SearchArea& area, const Vec2& from, double tolerance,
+                                      const std::vector<CellIndex>* skip,
+                                      const std::optional<std::pair<int, int>>& rows) {
   const int c0 = grid.col_at(from.x());
   const int r0 = grid.row_at(from.y());
   const double l = grid.cell_length();
@@ -157,6 +158,7 @@ std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, c
   std::vector<std::pair<double, CellIndex>> found;
   auto consider = [&](int col, int row) {
     if (!grid.contains(col, row)) return;
+    if (rows && (row < rows->first || row > rows->second)) return;
     const CellIndex cell = grid.index(col, row);
     if (!cell_wanted(cell, coverage, area)) return;
     if (skip && std::binary_search(skip->begin(), skip->end(), cell)) return;
@@ -192,6 +194,55 @@ std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, c
   }
   std::sort(out.begin(), out.end());
   return out;
+}
+
+/// The wanted cells of the rows [rows.first, rows.second] in the leftmost or the rightmost
+/// column that holds one, whichever is nearer `from` (left on a tie); empty if none.
+std::vector<CellIndex> lane_end(const Grid& grid, const Lanes& lanes, const CoverageReplica& coverage,
+                                const SearchArea& area, const Vec2& from, const std::vector<CellIndex>* skip,
+                                const std::pair<int, int>& rows) {
+  int left = grid.cols(), right = -1;
+  for (int row = std::max(rows.first, 0); row <= std::min(rows.second, grid.rows() - 1); ++row) {
+    for (int col = 0; col < grid.cols(); ++col) {
+      const CellIndex cell = grid.index(col, row);
+      if (!cell_wanted(cell, coverage, area)) continue;
+      if (skip && std::binary_search(skip->begin(), skip->end(), cell)) continue;
+      left = std::min(left, col);
+      right = std::max(right, col);
+    }
+  }
+  if (right < 0) return {};
+  std::vector<CellIndex> out[2];
+  double distance[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  for (int side = 0; side < 2; ++side) {
+    const int col = side == 0 ? left : right;
+    for (int row = std::max(rows.first, 0); row <= std::min(rows.second, grid.rows() - 1); ++row) {
+      const CellIndex cell = grid.index(col, row);
+      if (!cell_wanted(cell, coverage, area)) continue;
+      if (skip && std::binary_search(skip->begin(), skip->end(), cell)) continue;
+      const Vec2 offset = lanes.aim(cell) - from;
+      distance[side] = std::min(distance[side], std::hypot(offset.x(), kLaneChangeCost * offset.y()));
+      out[side].push_back(cell);
+    }
+  }
+  return distance[1] < distance[0] ? out[1] : out[0];
+}
+
+}  // namespace
+
+std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, const CoverageReplica& coverage,
+                                         const SearchArea& area, const Vec2& from, double tolerance,
+                                         const std::vector<CellIndex>* skip) {
+  // Skips the scan of the whole grid, which a robot that waits (or holds still at the
+  // end) would otherwise repeat every step.
+  if (!any_wanted(grid, coverage, area)) return {};
+  if (area.first_rows) {
+    // The lane of the sweep order first, entered at the nearer of its two ends so that
+    // it is swept in one pass; all lanes once its cells are out of reach.
+    auto in_lane = lane_end(grid, lanes, coverage, area, from, skip, *area.first_rows);
+    if (!in_lane.empty()) return in_lane;
+  }
+  return nearest_wanted(grid, lanes, coverage, area, from, tolerance, skip, std::nullopt);
 }
 
 Vec2 obstacle_push(const std::vector<Vec2>& hits, const Vec2& position, const FieldSpec& field, double range,

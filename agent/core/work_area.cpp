@@ -12,14 +12,27 @@ namespace swarm {
 WorkArea::WorkArea(const Grid& grid, RobotId self, std::size_t robots)
     : grid_(grid), self_(self), robots_(robots), blocked_(grid.cell_count(), 0) {}
 
+void WorkArea::sweep_by_lanes(const Lanes& lanes) {
+  lane_of_row_.assign(static_cast<std::size_t>(grid_.rows()), 0);
+  lane_rows_.clear();
+  if (!lanes.enabled()) return;
+  for (int lane = 0; lane < lanes.count(); ++lane) {
+    lane_rows_.push_back(lanes.rows(lane));
+    for (int row = lanes.rows(lane).first; row <= lanes.rows(lane).second; ++row) lane_of_row_[row] = lane;
+  }
+}
+
 void WorkArea::partition(const std::vector<Vec2>& sites, const CoverageReplica& coverage, const BalanceCosts* balance) {
   if (balance) {
     // At the start every cell is still to cover: the partition of the whole grid.
-    std::vector<Vec2> centres;
-    centres.reserve(grid_.cell_count());
-    for (CellIndex c = 0; c < static_cast<CellIndex>(grid_.cell_count()); ++c) centres.push_back(grid_.centre(c));
-    const std::vector<std::optional<Vec2>> starts(sites.begin(), sites.end());
-    const BalancedPartition balanced = balance_partition(centres, starts, *balance);
+    BalanceProblem problem;
+    problem.cells.reserve(grid_.cell_count());
+    for (CellIndex c = 0; c < static_cast<CellIndex>(grid_.cell_count()); ++c) {
+      problem.cells.push_back(grid_.centre(c));
+      if (!lane_rows_.empty()) problem.bands.push_back(lane_of_row_[grid_.row_of(c)]);
+    }
+    problem.starts.assign(sites.begin(), sites.end());
+    const BalancedPartition balanced = balance_partition(problem, *balance);
     owner_.assign(balanced.owner.begin(), balanced.owner.end());
   } else {
     owner_ = nearest_site_of_cells(grid_, sites);
@@ -27,6 +40,7 @@ void WorkArea::partition(const std::vector<Vec2>& sites, const CoverageReplica& 
   sites_ = sites;
   own_cell_.assign(owner_.size(), 0);
   for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
+  plan_sweep(sites_[self_]);
   count_work(coverage);
   // No assignment yet: the own cell, whatever the sharing.
   work_in(self_, {}, coverage, false);
@@ -47,6 +61,7 @@ void WorkArea::restore(const std::vector<RobotId>& owner, const std::vector<Vec2
     blocked_[c] = 1;
     if (!coverage.covered(c)) ++blocked_uncovered_;
   }
+  plan_sweep(sites_[self_]);
   count_work(coverage);
 }
 
@@ -56,7 +71,10 @@ void WorkArea::count_newly_covered(CellIndex c) {
     --w.remaining;
     uncovered_sum_[owner_[c]] -= grid_.centre(c);
   }
-  if (!own_cell_.empty() && own_cell_[c]) --own_uncovered_;
+  if (!own_cell_.empty() && own_cell_[c]) {
+    --own_uncovered_;
+    if (!lane_left_.empty()) --lane_left_[lane_of_row_[grid_.row_of(c)]];
+  }
   if (!work_mask_.empty() && work_mask_[c]) --work_uncovered_;
 }
 
@@ -66,7 +84,10 @@ void WorkArea::count_newly_open(CellIndex c) {
     ++w.remaining;
     uncovered_sum_[owner_[c]] += grid_.centre(c);
   }
-  if (!own_cell_.empty() && own_cell_[c]) ++own_uncovered_;
+  if (!own_cell_.empty() && own_cell_[c]) {
+    ++own_uncovered_;
+    if (!lane_left_.empty()) ++lane_left_[lane_of_row_[grid_.row_of(c)]];
+  }
   if (!work_mask_.empty() && work_mask_[c]) ++work_uncovered_;
 }
 
@@ -99,13 +120,54 @@ void WorkArea::set_blocked(const std::vector<CellIndex>& cells, const CoverageRe
   }
 }
 
+void WorkArea::plan_sweep(const Vec2& from) {
+  sweep_order_.clear();
+  if (lane_rows_.empty()) return;
+  // The lanes with own cells, and the squared distance from `from` to the nearest own
+  // cell of the lowest and of the highest.
+  std::vector<std::uint8_t> has(lane_rows_.size(), 0);
+  for (std::size_t c = 0; c < own_cell_.size(); ++c) {
+    if (own_cell_[c]) has[lane_of_row_[grid_.row_of(static_cast<CellIndex>(c))]] = 1;
+  }
+  for (std::size_t lane = 0; lane < has.size(); ++lane) {
+    if (has[lane]) sweep_order_.push_back(static_cast<int>(lane));
+  }
+  if (sweep_order_.empty()) return;
+  const auto nearest_in = [&](int lane) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int row = lane_rows_[lane].first; row <= lane_rows_[lane].second; ++row) {
+      for (int col = 0; col < grid_.cols(); ++col) {
+        const CellIndex c = grid_.index(col, row);
+        if (own_cell_[c]) best = std::min(best, (grid_.centre(c) - from).squaredNorm());
+      }
+    }
+    return best;
+  };
+  // From the nearer end, as balance_partition counts the trip.
+  if (nearest_in(sweep_order_.back()) < nearest_in(sweep_order_.front())) {
+    std::reverse(sweep_order_.begin(), sweep_order_.end());
+  }
+}
+
+int WorkArea::sweep_lane() const {
+  if (!sweeping_own_) return -1;
+  for (int lane : sweep_order_) {
+    if (lane_left_[lane] > 0) return lane;
+  }
+  return -1;
+}
+
 void WorkArea::count_work(const CoverageReplica& coverage) {
   own_uncovered_ = 0;
   cell_work_.assign(robots_, CellWork{});
   uncovered_sum_.assign(cell_work_.size(), Vec2(0.0, 0.0));
+  lane_left_.assign(lane_rows_.size(), 0);
   for (std::size_t c = 0; c < owner_.size(); ++c) {
     if (done(static_cast<CellIndex>(c), coverage)) continue;
-    if (own_cell_[c]) ++own_uncovered_;
+    if (own_cell_[c]) {
+      ++own_uncovered_;
+      if (!lane_left_.empty()) ++lane_left_[lane_of_row_[grid_.row_of(static_cast<CellIndex>(c))]];
+    }
     ++cell_work_[owner_[c]].remaining;
     uncovered_sum_[owner_[c]] += grid_.centre(static_cast<CellIndex>(c));
   }
@@ -117,8 +179,10 @@ void WorkArea::work_in(int owner, const std::vector<std::optional<Vec2>>& positi
   if (owner == self_ && (assignment_.works_in.empty() || !share_work)) {
     work_mask_ = own_cell_;
     work_uncovered_ = own_uncovered_;
+    sweeping_own_ = true;
     return;
   }
+  sweeping_own_ = false;
   work_mask_.assign(owner_.size(), 0);
   work_uncovered_ = 0;
   if (owner != cell_mask_owner_) {
@@ -133,6 +197,7 @@ void WorkArea::work_in(int owner, const std::vector<std::optional<Vec2>>& positi
   for (std::size_t i = 0; i < assignment_.works_in.size(); ++i) {
     if (assignment_.works_in[i] == owner && positions[i]) workers.emplace_back(static_cast<RobotId>(i), *positions[i]);
   }
+  sweeping_own_ = owner == self_ && workers.size() <= 1;
   for (std::size_t c = 0; c < owner_.size(); ++c) {
     if (owner_[c] != owner || done(static_cast<CellIndex>(c), coverage)) continue;
     const Vec2 centre = grid_.centre(static_cast<CellIndex>(c));
@@ -176,6 +241,7 @@ void WorkArea::hand_over(RobotId dead, const std::vector<bool>& retired,
   // new owners.
   if (!hand_over_cells(owner_, grid_, sites_, dead, retired)) return;
   for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
+  plan_sweep(positions[self_] ? *positions[self_] : sites_[self_]);
   count_work(coverage);
   cell_mask_owner_ = -2;  // rebuild the mask of the cell worked in
   work_in(works_in_ == static_cast<int>(dead) ? self_ : works_in_, positions, coverage, share_work);
@@ -201,10 +267,14 @@ void WorkArea::assign_owners(const std::vector<Vec2>& sites, const std::vector<b
 SearchArea WorkArea::search_area(bool share_work, bool roam_when_done) const {
   if (work_uncovered_ == 0 && works_in_ >= 0 && cell_mask_owner_ == works_in_ && cell_work_[works_in_].remaining > 0) {
     // Its share of a split cell is done before the next exchange: help with the rest.
-    return SearchArea{&cell_mask_,       cell_work_[works_in_].remaining, false, roam_when_done, &blocked_,
-                      blocked_uncovered_};
+    return SearchArea{
+        &cell_mask_, cell_work_[works_in_].remaining, false, roam_when_done, &blocked_, blocked_uncovered_,
+        std::nullopt};
   }
-  return SearchArea{&work_mask_, work_uncovered_, !share_work, roam_when_done, &blocked_, blocked_uncovered_};
+  SearchArea area{&work_mask_, work_uncovered_,    !share_work, roam_when_done,
+                  &blocked_,   blocked_uncovered_, std::nullopt};
+  if (const int lane = sweep_lane(); lane >= 0) area.first_rows = lane_rows_[lane];
+  return area;
 }
 
 }  // namespace swarm

@@ -15,6 +15,7 @@
 #include "agent/core/balanced_partition.hpp"
 #include "agent/core/controller.hpp"
 #include "agent/core/coverage_replica.hpp"
+#include "agent/core/lanes.hpp"
 #include "agent/core/work_sharing.hpp"
 #include "common/grid.hpp"
 
@@ -25,6 +26,10 @@ class WorkArea {
   /// `robots` robots, of which this one is `self`; nothing partitioned yet.
   WorkArea(const Grid& grid, RobotId self, std::size_t robots);
 
+  /// Sweeps its own region lane after lane from the end nearer its start (or, after a
+  /// hand-over, its position), and, with a balanced partition, counts the lanes' trips
+  /// and changes in the balance (docs/controllers.md). Call before partition().
+  void sweep_by_lanes(const Lanes& lanes);
   /// The partition of `sites` (m, by robot id): each grid cell goes to the robot whose
   /// site is nearest (ties: the lower id), or with `balance` to its owner in the power
   /// diagram balanced by finishing time (balance_partition); this robot then works its
@@ -97,6 +102,10 @@ class WorkArea {
   void count_newly_open(CellIndex c);
   /// Uncovered cells per Voronoi cell and in the own cell, from the replica.
   void count_work(const CoverageReplica& coverage);
+  /// The order of the own region's lanes, from the end nearer `from` (with sweep_by_lanes).
+  void plan_sweep(const Vec2& from);
+  /// The lane the own region is swept in now, or -1 (none planned, or none left).
+  int sweep_lane() const;
   Grid grid_;
   RobotId self_;
   std::size_t robots_;
@@ -119,6 +128,14 @@ class WorkArea {
   int work_uncovered_ = 0;
   /// The work area was split with other robots at the last rebalance.
   bool shared_last_ = false;
+  /// Per grid row its lane, and per lane its rows (inclusive); empty without sweep_by_lanes.
+  std::vector<int> lane_of_row_;
+  std::vector<std::pair<int, int>> lane_rows_;
+  /// Lanes of the own region in their sweep order, and the own uncovered cells per lane.
+  std::vector<int> sweep_order_;
+  std::vector<int> lane_left_;
+  /// This robot works its own region alone (the sweep order applies).
+  bool sweeping_own_ = false;
   /// Mask of the whole Voronoi cell worked in (owner cell_mask_owner_).
   std::vector<std::uint8_t> cell_mask_;
   int cell_mask_owner_ = -2;

@@ -269,6 +269,41 @@ TEST(WorkArea, TheBalancedPartitionGivesTheRobotInTheCornerItsShare) {
   EXPECT_EQ(balanced.own_uncovered(), balanced.remaining(0));
 }
 
+TEST(WorkArea, TheOwnRegionIsSweptLaneAfterLaneFromTheEndNearerTheStart) {
+  // Cells of sqrt(2) R with R = 0.8 on a 20 x 20 m field, robots at the bottom of the west
+  // and the east half: robot 0 sweeps its lanes from lane 0 upward, one lane at a time.
+  const double range = 0.8;
+  const Grid grid(FieldSpec{20.0, 20.0}, std::sqrt(2.0) * range);
+  const Lanes lanes(grid, true, range);
+  CoverageReplica coverage(2, grid.cell_count());
+  const BalanceCosts costs;
+  WorkArea bottom(grid, 0, 2);
+  bottom.sweep_by_lanes(lanes);
+  bottom.partition({Vec2(5.0, 3.0), Vec2(15.0, 3.0)}, coverage, &costs);
+  ASSERT_TRUE(bottom.search_area(false, false).first_rows);
+  EXPECT_EQ(*bottom.search_area(false, false).first_rows, lanes.rows(0));
+  // Lane 0's own cells covered: lane 1 is next.
+  for (int row = lanes.rows(0).first; row <= lanes.rows(0).second; ++row) {
+    for (int col = 0; col < grid.cols(); ++col) {
+      const CellIndex c = grid.index(col, row);
+      if (!bottom.search_area(false, false).own_cell->at(c)) continue;
+      coverage.add_visit(0, c);
+      bottom.note_covered(c);
+    }
+  }
+  EXPECT_EQ(*bottom.search_area(false, false).first_rows, lanes.rows(1));
+  // Started near the top: from the top lane down.
+  CoverageReplica fresh(2, grid.cell_count());
+  WorkArea top(grid, 0, 2);
+  top.sweep_by_lanes(lanes);
+  top.partition({Vec2(5.0, 18.0), Vec2(15.0, 18.0)}, fresh, &costs);
+  EXPECT_EQ(*top.search_area(false, false).first_rows, lanes.rows(lanes.count() - 1));
+  // Without sweep_by_lanes (the Voronoi partition of the paper) there is no order.
+  WorkArea voronoi(grid, 0, 2);
+  voronoi.partition({Vec2(5.0, 3.0), Vec2(15.0, 3.0)}, fresh);
+  EXPECT_FALSE(voronoi.search_area(false, false).first_rows);
+}
+
 TEST(WorkArea, AHelperTakesTheCellsNearestItOfTheCellItJoins) {
   const Grid grid(FieldSpec{10.0, 4.0}, 1.0);
   CoverageReplica coverage(2, grid.cell_count());

@@ -121,5 +121,33 @@ TEST(BalancedPartition, EveryCellGoesToTheRobotOfLeastPower) {
   }
 }
 
+TEST(BalancedPartition, WithBandsTheTripGoesToTheNearerEndBand) {
+  // 10 x 10 cells of 1 m in bands of two rows. From (5.5, 6.2) the nearest cell is 0.3 m
+  // away, the cells of the top band (y = 8.5) 2.3 m, of the bottom band (y = 1.5) 4.7 m:
+  // a region swept band after band from its nearer end finishes 2.3 + 100 steps on.
+  BalanceProblem problem;
+  problem.cells = grid_centres(10, 10);
+  for (const Vec2& c : problem.cells) problem.bands.push_back(static_cast<int>(c.y()) / 2);
+  problem.starts = {Vec2(5.5, 6.2)};
+  EXPECT_NEAR(balance_partition(problem, {}).finish_steps[0], 102.3, 1e-9);
+  problem.bands.clear();
+  EXPECT_NEAR(balance_partition(problem, {}).finish_steps[0], 100.3, 1e-9);
+  // Work held already adds to the time.
+  problem.base_steps = {40.0};
+  EXPECT_NEAR(balance_partition(problem, {}).finish_steps[0], 140.3, 1e-9);
+  // Bad input is named.
+  problem.base_steps = {1.0, 2.0};
+  EXPECT_THROW(balance_partition(problem, {}), std::invalid_argument);
+  problem.base_steps.clear();
+  problem.bands.assign(problem.cells.size(), 0);
+  problem.bands[0] = 1;  // the first row's bands differ
+  EXPECT_THROW(balance_partition(problem, {}), std::invalid_argument);
+  problem.bands.assign(3, 0);
+  EXPECT_THROW(balance_partition(problem, {}), std::invalid_argument);
+  for (std::size_t c = 0; c < problem.cells.size(); ++c) problem.bands.push_back(9 - static_cast<int>(c / 10));
+  problem.bands.erase(problem.bands.begin(), problem.bands.begin() + 3);  // falling with y
+  EXPECT_THROW(balance_partition(problem, {}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace swarm

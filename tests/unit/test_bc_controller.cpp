@@ -6,7 +6,9 @@
 #include <set>
 
 #include "agent/core/bc_controller.hpp"
+#include "agent/core/controller_kit.hpp"
 #include "agent/core/coverage_replica.hpp"
+#include "agent/core/lanes.hpp"
 #include "common/grid.hpp"
 #include "common/rng.hpp"
 
@@ -40,7 +42,7 @@ TEST(Repulsion, SumOfUnitVectorsAwayFromNeighbours) {
   EXPECT_NEAR(d.x(), -1.0, 1e-12);
   EXPECT_NEAR(d.y(), -1.0, 1e-12);
   EXPECT_NEAR(repulsion({Vec2(1.0, 0.0), Vec2(-3.0, 0.0)}).norm(), 0.0, 1e-12);  // symmetric pair cancels
-  EXPECT_EQ(repulsion({Vec2(0.0, 0.0)}), Vec2(0.0, 0.0));                         // coincident skipped
+  EXPECT_EQ(repulsion({Vec2(0.0, 0.0)}), Vec2(0.0, 0.0));                        // coincident skipped
 }
 
 TEST(KeepClearance, EveryConstraintHoldsInACrowd) {
@@ -165,6 +167,41 @@ TEST(BcController, MovesTowardTheNearestUncoveredCell) {
   EXPECT_EQ(*out.goal, f.grid.index(7, 2));
   EXPECT_NEAR(out.command.velocity.x(), 1.0, 1e-12);  // full speed along +x
   EXPECT_NEAR(out.command.velocity.y(), 0.0, 1e-12);
+}
+
+TEST(NearestUncovered, TheLaneToSweepFirstIsEnteredAtItsNearerEnd) {
+  // A 20 x 10 m field of cells of sqrt(2) R: on lane 2 the nearest uncovered cell lies
+  // beside the robot, but the lane's nearer end is its west end; the lane of the sweep
+  // order is taken before a nearer lane.
+  const double range = 0.8;
+  const Grid grid(FieldSpec{20.0, 10.0}, std::sqrt(2.0) * range);
+  const Lanes lanes(grid, true, range);
+  CoverageReplica coverage(1, grid.cell_count());
+  std::vector<std::uint8_t> own(grid.cell_count(), 1);
+  SearchArea area{&own, static_cast<int>(grid.cell_count()), true, false, nullptr, 0, lanes.rows(2)};
+  const Vec2 from(7.0, lanes.line(2));
+  const auto goals = nearest_uncovered(grid, lanes, coverage, area, from, 1e-9);
+  ASSERT_FALSE(goals.empty());
+  for (CellIndex g : goals) {
+    EXPECT_EQ(grid.col_of(g), 0);
+    EXPECT_EQ(lanes.lane_of(g), 2);
+  }
+  // From near the east end: the east end.
+  const auto east = nearest_uncovered(grid, lanes, coverage, area, Vec2(15.0, lanes.line(1)), 1e-9);
+  ASSERT_FALSE(east.empty());
+  EXPECT_EQ(grid.col_of(east.front()), grid.cols() - 1);
+  EXPECT_EQ(lanes.lane_of(east.front()), 2);
+  // Without a lane to sweep first: the nearest cell, on the robot's own lane.
+  area.first_rows.reset();
+  const auto nearest = nearest_uncovered(grid, lanes, coverage, area, from, 1e-9);
+  ASSERT_EQ(nearest.size(), 1u);  // the robot's own column (on a one-row lane or not)
+  EXPECT_EQ(grid.col_of(nearest.front()), grid.col_at(from.x()));
+  // The lane's cells all covered: every lane again.
+  for (int row = lanes.rows(2).first; row <= lanes.rows(2).second; ++row) {
+    for (int col = 0; col < grid.cols(); ++col) coverage.add_visit(0, grid.index(col, row));
+  }
+  area.first_rows = lanes.rows(2);
+  EXPECT_FALSE(nearest_uncovered(grid, lanes, coverage, area, from, 1e-9).empty());
 }
 
 TEST(BcController, StopsAtTheGoalInsteadOfOvershooting) {
