@@ -25,14 +25,10 @@ void WorkArea::sweep_by_lanes(const Lanes& lanes) {
 void WorkArea::partition(const std::vector<Vec2>& sites, const CoverageReplica& coverage, const BalanceCosts* balance) {
   if (balance) {
     // At the start every cell is still to cover: the partition of the whole grid.
-    BalanceProblem problem;
-    problem.cells.reserve(grid_.cell_count());
-    for (CellIndex c = 0; c < static_cast<CellIndex>(grid_.cell_count()); ++c) {
-      problem.cells.push_back(grid_.centre(c));
-      if (!lane_rows_.empty()) problem.bands.push_back(lane_of_row_[grid_.row_of(c)]);
-    }
-    problem.starts.assign(sites.begin(), sites.end());
-    const BalancedPartition balanced = balance_partition(problem, *balance);
+    balance_ = *balance;
+    std::vector<CellIndex> all(grid_.cell_count());
+    for (CellIndex c = 0; c < static_cast<CellIndex>(all.size()); ++c) all[c] = c;
+    const BalancedPartition balanced = balance_partition(balance_problem(all, {sites.begin(), sites.end()}), *balance);
     owner_.assign(balanced.owner.begin(), balanced.owner.end());
   } else {
     owner_ = nearest_site_of_cells(grid_, sites);
@@ -40,7 +36,7 @@ void WorkArea::partition(const std::vector<Vec2>& sites, const CoverageReplica& 
   sites_ = sites;
   own_cell_.assign(owner_.size(), 0);
   for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
-  plan_sweep(sites_[self_]);
+  plan_sweep(sites_[self_], coverage);
   count_work(coverage);
   // No assignment yet: the own cell, whatever the sharing.
   work_in(self_, {}, coverage, false);
@@ -61,7 +57,7 @@ void WorkArea::restore(const std::vector<RobotId>& owner, const std::vector<Vec2
     blocked_[c] = 1;
     if (!coverage.covered(c)) ++blocked_uncovered_;
   }
-  plan_sweep(sites_[self_]);
+  plan_sweep(sites_[self_], coverage);
   count_work(coverage);
 }
 
@@ -120,14 +116,27 @@ void WorkArea::set_blocked(const std::vector<CellIndex>& cells, const CoverageRe
   }
 }
 
-void WorkArea::plan_sweep(const Vec2& from) {
+BalanceProblem WorkArea::balance_problem(const std::vector<CellIndex>& cells,
+                                         const std::vector<std::optional<Vec2>>& starts) const {
+  BalanceProblem problem;
+  problem.cells.reserve(cells.size());
+  for (CellIndex c : cells) {
+    problem.cells.push_back(grid_.centre(c));
+    if (!lane_rows_.empty()) problem.bands.push_back(lane_of_row_[grid_.row_of(c)]);
+  }
+  problem.starts = starts;
+  return problem;
+}
+
+void WorkArea::plan_sweep(const Vec2& from, const CoverageReplica& coverage) {
   sweep_order_.clear();
   if (lane_rows_.empty()) return;
-  // The lanes with own cells, and the squared distance from `from` to the nearest own
-  // cell of the lowest and of the highest.
+  // The lanes with own cells to cover, and the squared distance from `from` to the
+  // nearest of them in the lowest and in the highest.
+  const auto open = [&](CellIndex c) { return own_cell_[c] && !done(c, coverage); };
   std::vector<std::uint8_t> has(lane_rows_.size(), 0);
   for (std::size_t c = 0; c < own_cell_.size(); ++c) {
-    if (own_cell_[c]) has[lane_of_row_[grid_.row_of(static_cast<CellIndex>(c))]] = 1;
+    if (open(static_cast<CellIndex>(c))) has[lane_of_row_[grid_.row_of(static_cast<CellIndex>(c))]] = 1;
   }
   for (std::size_t lane = 0; lane < has.size(); ++lane) {
     if (has[lane]) sweep_order_.push_back(static_cast<int>(lane));
@@ -138,7 +147,7 @@ void WorkArea::plan_sweep(const Vec2& from) {
     for (int row = lane_rows_[lane].first; row <= lane_rows_[lane].second; ++row) {
       for (int col = 0; col < grid_.cols(); ++col) {
         const CellIndex c = grid_.index(col, row);
-        if (own_cell_[c]) best = std::min(best, (grid_.centre(c) - from).squaredNorm());
+        if (open(c)) best = std::min(best, (grid_.centre(c) - from).squaredNorm());
       }
     }
     return best;
@@ -239,12 +248,38 @@ void WorkArea::hand_over(RobotId dead, const std::vector<bool>& retired,
   if (owner_.empty()) return;
   // Every agent holds the same sites and the same retired robots at this step: the same
   // new owners.
+  std::vector<CellIndex> open;  // the dead robot's cells still to cover
+  for (CellIndex c = 0; c < static_cast<CellIndex>(owner_.size()); ++c) {
+    if (owner_[c] == dead && !done(c, coverage)) open.push_back(c);
+  }
   if (!hand_over_cells(owner_, grid_, sites_, dead, retired)) return;
+  if (balance_ && !open.empty()) balance_hand_over(dead, retired, positions, open);
   for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
-  plan_sweep(positions[self_] ? *positions[self_] : sites_[self_]);
+  plan_sweep(positions[self_] ? *positions[self_] : sites_[self_], coverage);
   count_work(coverage);
   cell_mask_owner_ = -2;  // rebuild the mask of the cell worked in
   work_in(works_in_ == static_cast<int>(dead) ? self_ : works_in_, positions, coverage, share_work);
+}
+
+void WorkArea::balance_hand_over(RobotId dead, const std::vector<bool>& retired,
+                                 const std::vector<std::optional<Vec2>>& positions,
+                                 const std::vector<CellIndex>& open) {
+  std::vector<std::optional<Vec2>> starts(robots_);
+  for (std::size_t i = 0; i < robots_; ++i) {
+    if (i != dead && i < positions.size() && positions[i] && !(i < retired.size() && retired[i])) {
+      starts[i] = positions[i];
+    }
+  }
+  BalanceProblem problem = balance_problem(open, starts);
+  problem.base_steps.assign(robots_, 0.0);
+  for (std::size_t i = 0; i < robots_; ++i) {
+    problem.base_steps[i] = static_cast<double>(cell_work_[i].remaining) / balance_->cells_per_step;
+  }
+  const BalancedPartition balanced = balance_partition(problem, *balance_);
+  for (std::size_t k = 0; k < open.size(); ++k) {
+    // -1: no live robot with a known position; the nearest start's, as handed over.
+    if (balanced.owner[k] >= 0) owner_[open[k]] = static_cast<RobotId>(balanced.owner[k]);
+  }
 }
 
 void WorkArea::assign_owners(const std::vector<Vec2>& sites, const std::vector<bool>& excluded,

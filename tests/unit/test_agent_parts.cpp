@@ -304,6 +304,42 @@ TEST(WorkArea, TheOwnRegionIsSweptLaneAfterLaneFromTheEndNearerTheStart) {
   EXPECT_FALSE(voronoi.search_area(false, false).first_rows);
 }
 
+TEST(WorkArea, ADeadRobotsCellsAreBalancedAmongTheLiveByTheirWorkLeft) {
+  // Three robots along a 30 x 10 field of 1 m cells. Robot 1 (the middle) dies with its
+  // region uncovered; robot 0 has covered most of its own region, robot 2 none of its.
+  // The nearest-start rule would split the middle at its bisectors; the balance gives
+  // robot 0, with less work left, the larger part.
+  const Grid grid(FieldSpec{30.0, 10.0}, 1.0);
+  CoverageReplica coverage(3, grid.cell_count());
+  const std::vector<Vec2> sites{Vec2(5.0, 5.0), Vec2(15.0, 5.0), Vec2(25.0, 5.0)};
+  const BalanceCosts costs;
+  WorkArea area(grid, 0, 3);
+  area.partition(sites, coverage, &costs);
+  ASSERT_NEAR(area.remaining(1), 100, 2);
+  int covered = 0;
+  for (CellIndex c = 0; c < static_cast<CellIndex>(grid.cell_count()); ++c) {
+    if (area.owner()[c] == 0 && grid.col_of(c) < 8) {
+      coverage.add_visit(0, c);
+      area.note_covered(c);
+      ++covered;
+    }
+  }
+  const int left0 = area.remaining(0), left2 = area.remaining(2), middle = area.remaining(1);
+  const std::vector<std::optional<Vec2>> positions{Vec2(8.5, 5.0), std::nullopt, Vec2(25.0, 5.0)};
+  area.hand_over(1, {false, true, false}, positions, coverage, false);
+  EXPECT_EQ(area.remaining(1), 0);
+  EXPECT_EQ(area.remaining(0) + area.remaining(2), left0 + left2 + middle);
+  // At 1 cell per step robot 0 holds 20 steps of work, robot 2 100. Robot 0 taking k
+  // cells of the middle, 2 m away (x = 10.5), ends at 20 + 2 + k; robot 2, 5.5 m away
+  // (x = 19.5), at 100 + 5.5 + (100 - k): even for k = 91.75.
+  EXPECT_EQ(covered, 80);
+  EXPECT_EQ(left0, 20);
+  EXPECT_EQ(left2, 100);
+  const int took0 = area.remaining(0) - left0, took2 = area.remaining(2) - left2;
+  EXPECT_NEAR(took0, 91.75, 3.0) << "robot 2 took " << took2;
+  EXPECT_EQ(area.own_uncovered(), area.remaining(0));
+}
+
 TEST(WorkArea, AHelperTakesTheCellsNearestItOfTheCellItJoins) {
   const Grid grid(FieldSpec{10.0, 4.0}, 1.0);
   CoverageReplica coverage(2, grid.cell_count());
