@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -121,7 +122,8 @@ class RowPowerDiagram {
     hull_.clear();
     for (std::size_t i : by_x_) {
       const Vec2& s = *(*starts_)[i];
-      const Line line{-2.0 * s.x(), s.x() * s.x() + (y - s.y()) * (y - s.y()) - weight[i], i};
+      const double dy = y - s.y();
+      const Line line{-2.0 * s.x(), s.x() * s.x() + dy * dy - weight[i], i};
       if (!hull_.empty() && hull_.back().slope == line.slope) {
         if (line.intercept >= hull_.back().intercept) continue;  // equal: the lower index stays
         hull_.pop_back();
@@ -203,7 +205,53 @@ BalancedPartition balance_partition(const std::vector<Vec2>& cells, const std::v
   return balance_partition(problem, costs);
 }
 
+namespace {
+
+BalancedPartition solve_balance(const BalanceProblem& problem, const BalanceCosts& costs);
+
+bool same(const BalanceCosts& a, const BalanceCosts& b) {
+  return a.speed == b.speed && a.cells_per_step == b.cells_per_step && a.max_iterations == b.max_iterations &&
+         a.tolerance == b.tolerance;
+}
+
+bool same(const BalanceProblem& a, const BalanceProblem& b) {
+  return a.cells == b.cells && a.bands == b.bands && a.starts == b.starts && a.base_steps == b.base_steps;
+}
+
+/// The last problem balanced in this process and its answer: the agents of an
+/// in-process run all balance the same problem at the same step, and the answer is a
+/// function of the problem alone, so the N - 1 others take a copy.
+struct LastBalance {
+  std::mutex mutex;
+  std::optional<BalanceProblem> problem;
+  BalanceCosts costs;
+  BalancedPartition answer;
+};
+
+LastBalance& last_balance() {
+  static LastBalance last;
+  return last;
+}
+
+}  // namespace
+
 BalancedPartition balance_partition(const BalanceProblem& problem, const BalanceCosts& costs) {
+  LastBalance& last = last_balance();
+  {
+    const std::lock_guard<std::mutex> lock(last.mutex);
+    if (last.problem && same(last.costs, costs) && same(*last.problem, problem)) return last.answer;
+  }
+  BalancedPartition answer = solve_balance(problem, costs);
+  const std::lock_guard<std::mutex> lock(last.mutex);
+  last.problem = problem;
+  last.costs = costs;
+  last.answer = answer;
+  return answer;
+}
+
+namespace {
+
+BalancedPartition solve_balance(const BalanceProblem& problem, const BalanceCosts& costs) {
   if (!(costs.speed > 0.0) || !(costs.cells_per_step > 0.0)) {
     throw std::invalid_argument("balance_partition: speed and cells_per_step must be positive");
   }
@@ -279,4 +327,5 @@ BalancedPartition balance_partition(const BalanceProblem& problem, const Balance
   return best;
 }
 
+}  // namespace
 }  // namespace swarm

@@ -228,6 +228,7 @@ void WorkArea::work_in(int owner, const std::vector<std::optional<Vec2>>& positi
 
 void WorkArea::rebalance(const std::vector<std::optional<Vec2>>& positions, const HelpCosts& costs,
                          const std::vector<bool>& busy, const CoverageReplica& coverage, bool share_work) {
+  if (!to_balance_.empty()) balance_handed_over(positions, busy, coverage, share_work);
   for (std::size_t j = 0; j < cell_work_.size(); ++j) {
     CellWork& w = cell_work_[j];
     w.centroid = w.remaining > 0 ? Vec2(uncovered_sum_[j] / static_cast<double>(w.remaining)) : Vec2(0.0, 0.0);
@@ -247,13 +248,14 @@ void WorkArea::hand_over(RobotId dead, const std::vector<bool>& retired,
                          bool share_work) {
   if (owner_.empty()) return;
   // Every agent holds the same sites and the same retired robots at this step: the same
-  // new owners.
-  std::vector<CellIndex> open;  // the dead robot's cells still to cover
-  for (CellIndex c = 0; c < static_cast<CellIndex>(owner_.size()); ++c) {
-    if (owner_[c] == dead && !done(c, coverage)) open.push_back(c);
+  // new owners. The replicas and positions agree only at exchange steps, so a balanced
+  // partition balances the dead robot's cells at the next (rebalance()).
+  if (balance_) {
+    for (CellIndex c = 0; c < static_cast<CellIndex>(owner_.size()); ++c) {
+      if (owner_[c] == dead) to_balance_.push_back(c);
+    }
   }
   if (!hand_over_cells(owner_, grid_, sites_, dead, retired)) return;
-  if (balance_ && !open.empty()) balance_hand_over(dead, retired, positions, open);
   for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
   plan_sweep(positions[self_] ? *positions[self_] : sites_[self_], coverage);
   count_work(coverage);
@@ -261,25 +263,38 @@ void WorkArea::hand_over(RobotId dead, const std::vector<bool>& retired,
   work_in(works_in_ == static_cast<int>(dead) ? self_ : works_in_, positions, coverage, share_work);
 }
 
-void WorkArea::balance_hand_over(RobotId dead, const std::vector<bool>& retired,
-                                 const std::vector<std::optional<Vec2>>& positions,
-                                 const std::vector<CellIndex>& open) {
+void WorkArea::balance_handed_over(const std::vector<std::optional<Vec2>>& positions, const std::vector<bool>& busy,
+                                   const CoverageReplica& coverage, bool share_work) {
+  std::vector<CellIndex> open;  // the cells handed over and still to cover
+  std::sort(to_balance_.begin(), to_balance_.end());
+  to_balance_.erase(std::unique(to_balance_.begin(), to_balance_.end()), to_balance_.end());
+  for (CellIndex c : to_balance_) {
+    if (!done(c, coverage)) open.push_back(c);
+  }
+  to_balance_.clear();
+  if (open.empty()) return;
   std::vector<std::optional<Vec2>> starts(robots_);
   for (std::size_t i = 0; i < robots_; ++i) {
-    if (i != dead && i < positions.size() && positions[i] && !(i < retired.size() && retired[i])) {
-      starts[i] = positions[i];
-    }
+    if (i < positions.size() && positions[i] && !(i < busy.size() && busy[i])) starts[i] = positions[i];
   }
   BalanceProblem problem = balance_problem(open, starts);
   problem.base_steps.assign(robots_, 0.0);
+  std::vector<int> held(robots_, 0);  // each robot's uncovered cells outside `open`
+  for (std::size_t i = 0; i < robots_; ++i) held[i] = cell_work_[i].remaining;
+  for (CellIndex c : open) --held[owner_[c]];
   for (std::size_t i = 0; i < robots_; ++i) {
-    problem.base_steps[i] = static_cast<double>(cell_work_[i].remaining) / balance_->cells_per_step;
+    problem.base_steps[i] = static_cast<double>(held[i]) / balance_->cells_per_step;
   }
   const BalancedPartition balanced = balance_partition(problem, *balance_);
   for (std::size_t k = 0; k < open.size(); ++k) {
-    // -1: no live robot with a known position; the nearest start's, as handed over.
+    // -1: no robot free to take it; the nearest start's, as handed over.
     if (balanced.owner[k] >= 0) owner_[open[k]] = static_cast<RobotId>(balanced.owner[k]);
   }
+  for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
+  plan_sweep(positions[self_] ? *positions[self_] : sites_[self_], coverage);
+  count_work(coverage);
+  cell_mask_owner_ = -2;  // rebuild the mask of the cell worked in, and the share in it
+  work_in(works_in_, positions, coverage, share_work);
 }
 
 void WorkArea::assign_owners(const std::vector<Vec2>& sites, const std::vector<bool>& excluded,

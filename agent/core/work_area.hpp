@@ -52,9 +52,9 @@ class WorkArea {
   /// Hands robot `dead`'s cells to the live robot (not `retired`) with the nearest start,
   /// as every agent does at the same step; this robot goes back to its own cell if it
   /// worked in the dead one. After a balanced partition the dead robot's uncovered cells
-  /// are balanced instead among the live robots from their `positions`, each bringing
-  /// its own remaining cells (balance_partition's base steps), so its neighbours share
-  /// them by the rule of the start. No effect before partition().
+  /// are balanced at the next rebalance() among the robots free to work, from their
+  /// positions, each bringing its own remaining cells (balance_partition's base steps),
+  /// so its neighbours share them by the rule of the start. No effect before partition().
   void hand_over(RobotId dead, const std::vector<bool>& retired, const std::vector<std::optional<Vec2>>& positions,
                  const CoverageReplica& coverage, bool share_work);
   /// The wall-clock rule (docs/coordination.md): every grid cell goes to the nearest
@@ -108,9 +108,10 @@ class WorkArea {
   /// The order of the own region's lanes, from the end of its uncovered cells nearer
   /// `from` (with sweep_by_lanes).
   void plan_sweep(const Vec2& from, const CoverageReplica& coverage);
-  /// The dead robot's `open` cells, handed over by the nearest start, balanced instead.
-  void balance_hand_over(RobotId dead, const std::vector<bool>& retired,
-                         const std::vector<std::optional<Vec2>>& positions, const std::vector<CellIndex>& open);
+  /// The cells handed over since the last exchange, balanced among the robots not
+  /// `busy` from their `positions`, each bringing its other uncovered cells as base steps.
+  void balance_handed_over(const std::vector<std::optional<Vec2>>& positions, const std::vector<bool>& busy,
+                           const CoverageReplica& coverage, bool share_work);
   /// The problem of balancing `cells` among the robots at `starts` (per cell its lane
   /// as band, with sweep_by_lanes).
   BalanceProblem balance_problem(const std::vector<CellIndex>& cells,
@@ -139,8 +140,10 @@ class WorkArea {
   int work_uncovered_ = 0;
   /// The work area was split with other robots at the last rebalance.
   bool shared_last_ = false;
-  /// The costs of the balanced partition, if it is one.
+  /// The costs of the balanced partition, if it is one, and the cells handed over since
+  /// the last exchange, to balance at the next.
   std::optional<BalanceCosts> balance_;
+  std::vector<CellIndex> to_balance_;
   /// Per grid row its lane, and per lane its rows (inclusive); empty without sweep_by_lanes.
   std::vector<int> lane_of_row_;
   std::vector<std::pair<int, int>> lane_rows_;

@@ -307,8 +307,8 @@ TEST(WorkArea, TheOwnRegionIsSweptLaneAfterLaneFromTheEndNearerTheStart) {
 TEST(WorkArea, ADeadRobotsCellsAreBalancedAmongTheLiveByTheirWorkLeft) {
   // Three robots along a 30 x 10 field of 1 m cells. Robot 1 (the middle) dies with its
   // region uncovered; robot 0 has covered most of its own region, robot 2 none of its.
-  // The nearest-start rule would split the middle at its bisectors; the balance gives
-  // robot 0, with less work left, the larger part.
+  // The nearest-start rule splits the middle at its bisectors; the balance gives robot
+  // 0, with less work left, the larger part.
   const Grid grid(FieldSpec{30.0, 10.0}, 1.0);
   CoverageReplica coverage(3, grid.cell_count());
   const std::vector<Vec2> sites{Vec2(5.0, 5.0), Vec2(15.0, 5.0), Vec2(25.0, 5.0)};
@@ -328,6 +328,11 @@ TEST(WorkArea, ADeadRobotsCellsAreBalancedAmongTheLiveByTheirWorkLeft) {
   const std::vector<std::optional<Vec2>> positions{Vec2(8.5, 5.0), std::nullopt, Vec2(25.0, 5.0)};
   area.hand_over(1, {false, true, false}, positions, coverage, false);
   EXPECT_EQ(area.remaining(1), 0);
+  // At once by the nearest start, as every agent does at that step...
+  EXPECT_EQ(area.remaining(0), left0 + 50);
+  EXPECT_EQ(area.remaining(2), left2 + 50);
+  // ... and balanced at the next exchange, when the replicas and positions agree.
+  area.rebalance(positions, HelpCosts{}, {false, true, false}, coverage, false);
   EXPECT_EQ(area.remaining(0) + area.remaining(2), left0 + left2 + middle);
   // At 1 cell per step robot 0 holds 20 steps of work, robot 2 100. Robot 0 taking k
   // cells of the middle, 2 m away (x = 10.5), ends at 20 + 2 + k; robot 2, 5.5 m away
