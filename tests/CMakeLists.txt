@@ -90,7 +90,7 @@ swarm_process_tests(${PROCESS_TEST} 120 NAMES
 # The wall-clock mode (tests/process/wall_tests.py).
 set(WALL_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/wall_tests.py)
 swarm_process_tests(${WALL_TEST} 120 NAMES
-        wall_8_agents_full_coverage wall_10_percent_loss wall_slow_agent_stalls_nobody)
+        wall_8_agents_full_coverage wall_10_percent_loss wall_slow_agent_stalls_nobody wall_balanced_partition)
 # Robot bridges, no world (tests/process/bridge_tests.py).
 set(BRIDGE_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/bridge_tests.py)
 swarm_process_tests(${BRIDGE_TEST} 120 NAMES

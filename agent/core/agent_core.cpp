@@ -189,19 +189,19 @@ void AgentCore::partition(const std::vector<PeerState>& given_states) {
   positions_.assign(n, std::nullopt);
   position_steps_.assign(n, 0);
   for (const auto& st : initial_states) positions_[st.robot] = st.pose.position;
+  const bool balanced = mission_.controller.partition == SearchPartition::kBalanced;
+  BalanceCosts costs;
+  if (balanced) {
+    costs.speed = mission_.max_speed();
+    costs.cells_per_step = sweep_cells_per_step();
+    work_.sweep_by_lanes(lanes_);
+  }
   if (!wall_) {
     cell_polygon_ = bounded_voronoi_cells(sites, mission_.field)[self_];
-    if (mission_.controller.partition == SearchPartition::kBalanced) {
-      BalanceCosts costs;
-      costs.speed = mission_.max_speed();
-      costs.cells_per_step = sweep_cells_per_step();
-      work_.sweep_by_lanes(lanes_);
-      work_.partition(sites, coverage_, &costs);
-    } else {
-      work_.partition(sites, coverage_);
-    }
+    work_.partition(sites, coverage_, balanced ? &costs : nullptr);
     return;
   }
+  if (balanced) work_.balance_by(costs);
   for (std::size_t i = 0; i < n; ++i) {
     if (!seen[i]) continue;
     if (!mission_.field.contains(sites[i])) {

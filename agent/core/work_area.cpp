@@ -297,16 +297,32 @@ void WorkArea::balance_handed_over(const std::vector<std::optional<Vec2>>& posit
   work_in(works_in_, positions, coverage, share_work);
 }
 
+void WorkArea::balance_by(const BalanceCosts& costs) { balance_ = costs; }
+
 void WorkArea::assign_owners(const std::vector<Vec2>& sites, const std::vector<bool>& excluded,
                              const std::vector<std::optional<Vec2>>& positions, const CoverageReplica& coverage,
                              bool share_work) {
   if (owner_.empty()) return;
   if (std::all_of(excluded.begin(), excluded.end(), [](bool e) { return e; })) return;
   sites_ = sites;
-  for (std::size_t c = 0; c < owner_.size(); ++c) {
-    owner_[c] = *nearest_site(sites_, grid_.centre(static_cast<CellIndex>(c)), &excluded);
-    own_cell_[c] = owner_[c] == self_ ? 1 : 0;
+  if (balance_) {
+    // Over every cell, whatever is covered: agents that hold the same starts and the
+    // same excluded robots compute the same owners, whatever their replicas hold.
+    std::vector<std::optional<Vec2>> starts(sites_.size());
+    for (std::size_t i = 0; i < sites_.size(); ++i) {
+      if (!excluded[i]) starts[i] = sites_[i];
+    }
+    std::vector<CellIndex> all(owner_.size());
+    for (CellIndex c = 0; c < static_cast<CellIndex>(all.size()); ++c) all[c] = c;
+    const BalancedPartition balanced = balance_partition(balance_problem(all, starts), *balance_);
+    for (std::size_t c = 0; c < owner_.size(); ++c) owner_[c] = static_cast<RobotId>(balanced.owner[c]);
+  } else {
+    for (std::size_t c = 0; c < owner_.size(); ++c) {
+      owner_[c] = *nearest_site(sites_, grid_.centre(static_cast<CellIndex>(c)), &excluded);
+    }
   }
+  for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
+  plan_sweep(self_ < positions.size() && positions[self_] ? *positions[self_] : sites_[self_], coverage);
   count_work(coverage);
   cell_mask_owner_ = -2;  // rebuild the mask of the cell worked in
   const bool owner_gone = works_in_ < 0 || static_cast<std::size_t>(works_in_) >= excluded.size() ||

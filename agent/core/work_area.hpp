@@ -57,10 +57,14 @@ class WorkArea {
   /// so its neighbours share them by the rule of the start. No effect before partition().
   void hand_over(RobotId dead, const std::vector<bool>& retired, const std::vector<std::optional<Vec2>>& positions,
                  const CoverageReplica& coverage, bool share_work);
+  /// The wall-clock rule from now on balances (balance_partition) instead of taking the
+  /// nearest site. Call before assign_owners().
+  void balance_by(const BalanceCosts& costs);
   /// The wall-clock rule (docs/coordination.md): every grid cell goes to the nearest
-  /// site not `excluded` (robots not heard of, or out of the search), whatever happened
-  /// before, so agents that hold the same sites and the same excluded robots hold the same
-  /// owners. This robot goes back to its own cell if the one it worked in lost its owner.
+  /// site not `excluded` (robots not heard of, or out of the search), or with
+  /// balance_by() to its owner in the balanced partition of those sites, whatever
+  /// happened before, so agents that hold the same sites and the same excluded robots
+  /// hold the same owners. This robot goes back to its own cell if the one it worked in lost its owner.
   /// Changes nothing if every site is excluded. Before partition(): no effect.
   void assign_owners(const std::vector<Vec2>& sites, const std::vector<bool>& excluded,
                      const std::vector<std::optional<Vec2>>& positions, const CoverageReplica& coverage,

@@ -510,10 +510,6 @@ void read_localization_and_modes(const scenario::Scenario& s, const Validator& v
   if (m.localization.relative() && m.clock.wall()) {
     v.fail({{"localization"}, {"mode"}}, "RELATIVE runs in lockstep only for now (the start survey needs every robot)");
   }
-  if (m.controller.partition == SearchPartition::kBalanced && m.clock.wall()) {
-    v.fail({{"controller"}, {"partition"}},
-           "BALANCED runs in lockstep only for now (every agent must hold every start before it partitions)");
-  }
   if (!m.clock.wall()) {
     // Lockstep runs are a pure function of scenario and seed: no simulated radio there,
     // and sensing noise (seeded) only where the agents must live with it.

@@ -90,8 +90,23 @@ def wall_slow_agent_stalls_nobody(r):
           f"on, full coverage in {s['steps_to_full_coverage']} steps, 0 collisions")
 
 
+def wall_balanced_partition(r):
+    """partition: BALANCED on the wall clock (#23): each agent balances the starts it has
+    heard of, again whenever that set changes, and sweeps its region lane after lane; 8
+    agents cover a 40 x 40 field with no collision."""
+    domain = 85
+    shm = shm_files()
+    rc, log, s, _ = wall_run(r, domain, ["--set", "field { width: 40 height: 40 } controller { partition: BALANCED }"])
+    check_covered_without_collisions(rc, log, s)
+    require_in_log(log, "partitioned with the starts of 8 robots")
+    check_clean(domain, shm)
+    print(f"ok: balanced on the wall clock, full coverage in {s['steps_to_full_coverage']} steps "
+          f"({s['wall_s']:.1f} s), re-covered {s['recovered_rate_pct']:.1f} %, 0 collisions")
+
+
 def main():
-    run_named((wall_8_agents_full_coverage, wall_10_percent_loss, wall_slow_agent_stalls_nobody))
+    run_named((wall_8_agents_full_coverage, wall_10_percent_loss, wall_slow_agent_stalls_nobody,
+               wall_balanced_partition))
 
 
 if __name__ == "__main__":

@@ -221,13 +221,9 @@ TEST(InprocPartition, TheBalancedPartitionCoversTheFieldTheSameEveryTime) {
   const RunSummary b = run_inproc(m);
   EXPECT_EQ(b.steps, a.steps);
   EXPECT_EQ(b.covered_cells, a.covered_cells);
-  // The wall-clock mode does not have it yet: refused where it is set.
-  try {
-    default_scenario({"controller { partition: BALANCED } clock { mode: WALL }"});
-    ADD_FAILURE() << "BALANCED with the wall clock was accepted";
-  } catch (const ScenarioError& e) {
-    EXPECT_NE(std::string(e.what()).find("controller.partition"), std::string::npos) << e.what();
-  }
+  // The wall-clock mode has it too (tests/process/wall_tests.py: wall_balanced_partition).
+  EXPECT_EQ(default_scenario({"controller { partition: BALANCED } clock { mode: WALL }"}).controller.partition,
+            SearchPartition::kBalanced);
 }
 
 TEST(InprocTrapping, TheNearestAssignmentIsTheControllersChoice) {
