@@ -5,6 +5,7 @@
 add_executable(swarm_agent_core_tests
   unit/test_agent_parts.cpp
   unit/test_balanced_partition.cpp
+  unit/test_sweep_plan.cpp
   unit/test_baselines.cpp
   unit/test_bc_controller.cpp
   unit/test_coverage.cpp

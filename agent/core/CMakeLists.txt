@@ -21,6 +21,7 @@ add_library(swarm_agent_core STATIC
   membership.cpp
   health_monitor.cpp
   work_area.cpp
+  sweep_plan.cpp
   swarm_frame.cpp
   localization.cpp
 )

@@ -18,6 +18,13 @@
 namespace swarm {
 
 /// The search area an agent works on (Algorithm 1, M_i).
+/// A stretch of one sweep lane: its columns first_col..last_col (agent/core/sweep_plan.hpp).
+struct LaneRun {
+  int lane = 0;
+  int first_col = 0;
+  int last_col = 0;
+};
+
 struct SearchArea {
   /// 1 for the grid cells of this robot's Voronoi cell.
   const std::vector<std::uint8_t>* own_cell = nullptr;
@@ -33,9 +40,9 @@ struct SearchArea {
   const std::vector<std::uint8_t>* blocked = nullptr;
   /// How many of those are not covered.
   int blocked_uncovered = 0;
-  /// Grid rows (inclusive) of the lane to sweep first, or none: while it holds wanted
-  /// cells the robot can reach, the nearest of them is the goal (WorkArea's sweep order).
-  std::optional<std::pair<int, int>> first_rows;
+  /// The lane run to sweep first, or none: while it holds wanted cells the robot can
+  /// reach, the goal is the nearer of its ends (WorkArea's sweep order).
+  std::optional<LaneRun> first_run;
 };
 
 /// Trapping (Algorithm 2): the target this robot is assigned to and the set ring radius.

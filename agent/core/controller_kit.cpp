@@ -145,11 +145,10 @@ Vec2 keep_clearance(Vec2 velocity, const std::vector<ClearancePlane>& planes) {
 
 namespace {
 
-/// nearest_uncovered's scan, over the rows [rows.first, rows.second] only if given.
+/// nearest_uncovered's scan.
 std::vector<CellIndex> nearest_wanted(const Grid& grid, const Lanes& lanes, const CoverageReplica& coverage,
                                       const SearchArea& area, const Vec2& from, double tolerance,
-                                      const std::vector<CellIndex>* skip,
-                                      const std::optional<std::pair<int, int>>& rows) {
+                                      const std::vector<CellIndex>* skip) {
   const int c0 = grid.col_at(from.x());
   const int r0 = grid.row_at(from.y());
   const double l = grid.cell_length();
@@ -158,7 +157,6 @@ std::vector<CellIndex> nearest_wanted(const Grid& grid, const Lanes& lanes, cons
   std::vector<std::pair<double, CellIndex>> found;
   auto consider = [&](int col, int row) {
     if (!grid.contains(col, row)) return;
-    if (rows && (row < rows->first || row > rows->second)) return;
     const CellIndex cell = grid.index(col, row);
     if (!cell_wanted(cell, coverage, area)) return;
     if (skip && std::binary_search(skip->begin(), skip->end(), cell)) return;
@@ -196,14 +194,16 @@ std::vector<CellIndex> nearest_wanted(const Grid& grid, const Lanes& lanes, cons
   return out;
 }
 
-/// The wanted cells of the rows [rows.first, rows.second] in the leftmost or the rightmost
-/// column that holds one, whichever is nearer `from` (left on a tie); empty if none.
+/// The wanted cells of the run in its leftmost or its rightmost column that holds one,
+/// whichever is nearer `from` (left on a tie); empty if none.
 std::vector<CellIndex> lane_end(const Grid& grid, const Lanes& lanes, const CoverageReplica& coverage,
                                 const SearchArea& area, const Vec2& from, const std::vector<CellIndex>* skip,
-                                const std::pair<int, int>& rows) {
+                                const LaneRun& run) {
+  if (run.lane < 0 || run.lane >= lanes.count()) return {};
+  const std::pair<int, int> rows = lanes.rows(run.lane);
   int left = grid.cols(), right = -1;
   for (int row = std::max(rows.first, 0); row <= std::min(rows.second, grid.rows() - 1); ++row) {
-    for (int col = 0; col < grid.cols(); ++col) {
+    for (int col = std::max(run.first_col, 0); col <= std::min(run.last_col, grid.cols() - 1); ++col) {
       const CellIndex cell = grid.index(col, row);
       if (!cell_wanted(cell, coverage, area)) continue;
       if (skip && std::binary_search(skip->begin(), skip->end(), cell)) continue;
@@ -236,13 +236,13 @@ std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, c
   // Skips the scan of the whole grid, which a robot that waits (or holds still at the
   // end) would otherwise repeat every step.
   if (!any_wanted(grid, coverage, area)) return {};
-  if (area.first_rows) {
-    // The lane of the sweep order first, entered at the nearer of its two ends so that
+  if (area.first_run && lanes.enabled()) {
+    // The run of the sweep order first, entered at the nearer of its two ends so that
     // it is swept in one pass; all lanes once its cells are out of reach.
-    auto in_lane = lane_end(grid, lanes, coverage, area, from, skip, *area.first_rows);
-    if (!in_lane.empty()) return in_lane;
+    auto in_run = lane_end(grid, lanes, coverage, area, from, skip, *area.first_run);
+    if (!in_run.empty()) return in_run;
   }
-  return nearest_wanted(grid, lanes, coverage, area, from, tolerance, skip, std::nullopt);
+  return nearest_wanted(grid, lanes, coverage, area, from, tolerance, skip);
 }
 
 Vec2 obstacle_push(const std::vector<Vec2>& hits, const Vec2& position, const FieldSpec& field, double range,

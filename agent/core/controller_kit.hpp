@@ -55,8 +55,8 @@ Vec2 keep_clearance(Vec2 velocity, const std::vector<Vec2>& offsets, double clea
 
 /// Nearest uncovered cells of the search area: every cell whose aim point (Lanes::aim:
 /// the centre, or its column on its lane line) is within `tolerance` (m) of the minimum
-/// distance to `from`; of the area's first_rows only, while they hold one. Empty when the
-/// area has no uncovered cell.
+/// distance to `from`; or, while the area's first_run holds one, the nearer end of that
+/// run. Empty when the area has no uncovered cell.
 /// @param skip cells to leave out (increasing), or none
 std::vector<CellIndex> nearest_uncovered(const Grid& grid, const Lanes& lanes, const CoverageReplica& coverage,
                                          const SearchArea& area, const Vec2& from, double tolerance,

@@ -13,12 +13,12 @@ WorkArea::WorkArea(const Grid& grid, RobotId self, std::size_t robots)
     : grid_(grid), self_(self), robots_(robots), blocked_(grid.cell_count(), 0) {}
 
 void WorkArea::sweep_by_lanes(const Lanes& lanes) {
-  lane_of_row_.assign(static_cast<std::size_t>(grid_.rows()), 0);
-  lane_rows_.clear();
+  layout_ = LaneLayout{};
   if (!lanes.enabled()) return;
+  layout_.lane_of_row.assign(static_cast<std::size_t>(grid_.rows()), 0);
   for (int lane = 0; lane < lanes.count(); ++lane) {
-    lane_rows_.push_back(lanes.rows(lane));
-    for (int row = lanes.rows(lane).first; row <= lanes.rows(lane).second; ++row) lane_of_row_[row] = lane;
+    layout_.rows.push_back(lanes.rows(lane));
+    for (int row = lanes.rows(lane).first; row <= lanes.rows(lane).second; ++row) layout_.lane_of_row[row] = lane;
   }
 }
 
@@ -69,7 +69,7 @@ void WorkArea::count_newly_covered(CellIndex c) {
   }
   if (!own_cell_.empty() && own_cell_[c]) {
     --own_uncovered_;
-    if (!lane_left_.empty()) --lane_left_[lane_of_row_[grid_.row_of(c)]];
+    if (!run_of_cell_.empty() && run_of_cell_[c] >= 0) --run_left_[run_of_cell_[c]];
   }
   if (!work_mask_.empty() && work_mask_[c]) --work_uncovered_;
 }
@@ -82,7 +82,7 @@ void WorkArea::count_newly_open(CellIndex c) {
   }
   if (!own_cell_.empty() && own_cell_[c]) {
     ++own_uncovered_;
-    if (!lane_left_.empty()) ++lane_left_[lane_of_row_[grid_.row_of(c)]];
+    if (!run_of_cell_.empty() && run_of_cell_[c] >= 0) ++run_left_[run_of_cell_[c]];
   }
   if (!work_mask_.empty() && work_mask_[c]) ++work_uncovered_;
 }
@@ -122,60 +122,51 @@ BalanceProblem WorkArea::balance_problem(const std::vector<CellIndex>& cells,
   problem.cells.reserve(cells.size());
   for (CellIndex c : cells) {
     problem.cells.push_back(grid_.centre(c));
-    if (!lane_rows_.empty()) problem.bands.push_back(lane_of_row_[grid_.row_of(c)]);
+    if (!layout_.rows.empty()) problem.bands.push_back(layout_.lane_of_row[grid_.row_of(c)]);
   }
   problem.starts = starts;
   return problem;
 }
 
 void WorkArea::plan_sweep(const Vec2& from, const CoverageReplica& coverage) {
-  sweep_order_.clear();
-  if (lane_rows_.empty()) return;
-  // The lanes with own cells to cover, and the squared distance from `from` to the
-  // nearest of them in the lowest and in the highest.
-  const auto open = [&](CellIndex c) { return own_cell_[c] && !done(c, coverage); };
-  std::vector<std::uint8_t> has(lane_rows_.size(), 0);
+  runs_.clear();
+  run_of_cell_.clear();
+  if (layout_.rows.empty()) return;
+  std::vector<std::uint8_t> open(own_cell_.size(), 0);
   for (std::size_t c = 0; c < own_cell_.size(); ++c) {
-    if (open(static_cast<CellIndex>(c))) has[lane_of_row_[grid_.row_of(static_cast<CellIndex>(c))]] = 1;
+    open[c] = own_cell_[c] && !done(static_cast<CellIndex>(c), coverage) ? 1 : 0;
   }
-  for (std::size_t lane = 0; lane < has.size(); ++lane) {
-    if (has[lane]) sweep_order_.push_back(static_cast<int>(lane));
-  }
-  if (sweep_order_.empty()) return;
-  const auto nearest_in = [&](int lane) {
-    double best = std::numeric_limits<double>::infinity();
-    for (int row = lane_rows_[lane].first; row <= lane_rows_[lane].second; ++row) {
-      for (int col = 0; col < grid_.cols(); ++col) {
+  runs_ = plan_lane_runs(grid_, layout_, open, from);
+  run_of_cell_.assign(own_cell_.size(), -1);
+  for (std::size_t r = 0; r < runs_.size(); ++r) {
+    const LaneRun& run = runs_[r];
+    for (int row = layout_.rows[run.lane].first; row <= layout_.rows[run.lane].second; ++row) {
+      for (int col = run.first_col; col <= run.last_col; ++col) {
         const CellIndex c = grid_.index(col, row);
-        if (open(c)) best = std::min(best, (grid_.centre(c) - from).squaredNorm());
+        if (own_cell_[c]) run_of_cell_[c] = static_cast<int>(r);
       }
     }
-    return best;
-  };
-  // From the nearer end, as balance_partition counts the trip.
-  if (nearest_in(sweep_order_.back()) < nearest_in(sweep_order_.front())) {
-    std::reverse(sweep_order_.begin(), sweep_order_.end());
   }
 }
 
-int WorkArea::sweep_lane() const {
-  if (!sweeping_own_) return -1;
-  for (int lane : sweep_order_) {
-    if (lane_left_[lane] > 0) return lane;
+std::optional<LaneRun> WorkArea::sweep_run() const {
+  if (!sweeping_own_) return std::nullopt;
+  for (std::size_t r = 0; r < runs_.size(); ++r) {
+    if (run_left_[r] > 0) return runs_[r];
   }
-  return -1;
+  return std::nullopt;
 }
 
 void WorkArea::count_work(const CoverageReplica& coverage) {
   own_uncovered_ = 0;
   cell_work_.assign(robots_, CellWork{});
   uncovered_sum_.assign(cell_work_.size(), Vec2(0.0, 0.0));
-  lane_left_.assign(lane_rows_.size(), 0);
+  run_left_.assign(runs_.size(), 0);
   for (std::size_t c = 0; c < owner_.size(); ++c) {
     if (done(static_cast<CellIndex>(c), coverage)) continue;
     if (own_cell_[c]) {
       ++own_uncovered_;
-      if (!lane_left_.empty()) ++lane_left_[lane_of_row_[grid_.row_of(static_cast<CellIndex>(c))]];
+      if (!run_of_cell_.empty() && run_of_cell_[c] >= 0) ++run_left_[run_of_cell_[c]];
     }
     ++cell_work_[owner_[c]].remaining;
     uncovered_sum_[owner_[c]] += grid_.centre(static_cast<CellIndex>(c));
@@ -339,7 +330,7 @@ SearchArea WorkArea::search_area(bool share_work, bool roam_when_done) const {
   }
   SearchArea area{&work_mask_, work_uncovered_,    !share_work, roam_when_done,
                   &blocked_,   blocked_uncovered_, std::nullopt};
-  if (const int lane = sweep_lane(); lane >= 0) area.first_rows = lane_rows_[lane];
+  area.first_run = sweep_run();
   return area;
 }
 

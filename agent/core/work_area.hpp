@@ -16,6 +16,7 @@
 #include "agent/core/controller.hpp"
 #include "agent/core/coverage_replica.hpp"
 #include "agent/core/lanes.hpp"
+#include "agent/core/sweep_plan.hpp"
 #include "agent/core/work_sharing.hpp"
 #include "common/grid.hpp"
 
@@ -120,8 +121,8 @@ class WorkArea {
   /// as band, with sweep_by_lanes).
   BalanceProblem balance_problem(const std::vector<CellIndex>& cells,
                                  const std::vector<std::optional<Vec2>>& starts) const;
-  /// The lane the own region is swept in now, or -1 (none planned, or none left).
-  int sweep_lane() const;
+  /// The lane run of the own region swept now, or none (none planned, or none left).
+  std::optional<LaneRun> sweep_run() const;
   Grid grid_;
   RobotId self_;
   std::size_t robots_;
@@ -148,12 +149,13 @@ class WorkArea {
   /// the last exchange, to balance at the next.
   std::optional<BalanceCosts> balance_;
   std::vector<CellIndex> to_balance_;
-  /// Per grid row its lane, and per lane its rows (inclusive); empty without sweep_by_lanes.
-  std::vector<int> lane_of_row_;
-  std::vector<std::pair<int, int>> lane_rows_;
-  /// Lanes of the own region in their sweep order, and the own uncovered cells per lane.
-  std::vector<int> sweep_order_;
-  std::vector<int> lane_left_;
+  /// The lanes' rows; empty without sweep_by_lanes.
+  LaneLayout layout_;
+  /// The own region's lane runs in their sweep order (plan_lane_runs), per grid cell the
+  /// run it lies in (-1: none), and the uncovered cells per run.
+  std::vector<LaneRun> runs_;
+  std::vector<int> run_of_cell_;
+  std::vector<int> run_left_;
   /// This robot works its own region alone (the sweep order applies).
   bool sweeping_own_ = false;
   /// Mask of the whole Voronoi cell worked in (owner cell_mask_owner_).

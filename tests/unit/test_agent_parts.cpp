@@ -280,8 +280,8 @@ TEST(WorkArea, TheOwnRegionIsSweptLaneAfterLaneFromTheEndNearerTheStart) {
   WorkArea bottom(grid, 0, 2);
   bottom.sweep_by_lanes(lanes);
   bottom.partition({Vec2(5.0, 3.0), Vec2(15.0, 3.0)}, coverage, &costs);
-  ASSERT_TRUE(bottom.search_area(false, false).first_rows);
-  EXPECT_EQ(*bottom.search_area(false, false).first_rows, lanes.rows(0));
+  ASSERT_TRUE(bottom.search_area(false, false).first_run);
+  EXPECT_EQ(bottom.search_area(false, false).first_run->lane, 0);
   // Lane 0's own cells covered: lane 1 is next.
   for (int row = lanes.rows(0).first; row <= lanes.rows(0).second; ++row) {
     for (int col = 0; col < grid.cols(); ++col) {
@@ -291,17 +291,17 @@ TEST(WorkArea, TheOwnRegionIsSweptLaneAfterLaneFromTheEndNearerTheStart) {
       bottom.note_covered(c);
     }
   }
-  EXPECT_EQ(*bottom.search_area(false, false).first_rows, lanes.rows(1));
+  EXPECT_EQ(bottom.search_area(false, false).first_run->lane, 1);
   // Started near the top: from the top lane down.
   CoverageReplica fresh(2, grid.cell_count());
   WorkArea top(grid, 0, 2);
   top.sweep_by_lanes(lanes);
   top.partition({Vec2(5.0, 18.0), Vec2(15.0, 18.0)}, fresh, &costs);
-  EXPECT_EQ(*top.search_area(false, false).first_rows, lanes.rows(lanes.count() - 1));
+  EXPECT_EQ(top.search_area(false, false).first_run->lane, lanes.count() - 1);
   // Without sweep_by_lanes (the Voronoi partition of the paper) there is no order.
   WorkArea voronoi(grid, 0, 2);
   voronoi.partition({Vec2(5.0, 3.0), Vec2(15.0, 3.0)}, fresh);
-  EXPECT_FALSE(voronoi.search_area(false, false).first_rows);
+  EXPECT_FALSE(voronoi.search_area(false, false).first_run);
 }
 
 TEST(WorkArea, ADeadRobotsCellsAreBalancedAmongTheLiveByTheirWorkLeft) {

@@ -178,7 +178,7 @@ TEST(NearestUncovered, TheLaneToSweepFirstIsEnteredAtItsNearerEnd) {
   const Lanes lanes(grid, true, range);
   CoverageReplica coverage(1, grid.cell_count());
   std::vector<std::uint8_t> own(grid.cell_count(), 1);
-  SearchArea area{&own, static_cast<int>(grid.cell_count()), true, false, nullptr, 0, lanes.rows(2)};
+  SearchArea area{&own, static_cast<int>(grid.cell_count()), true, false, nullptr, 0, LaneRun{2, 0, grid.cols() - 1}};
   const Vec2 from(7.0, lanes.line(2));
   const auto goals = nearest_uncovered(grid, lanes, coverage, area, from, 1e-9);
   ASSERT_FALSE(goals.empty());
@@ -192,7 +192,7 @@ TEST(NearestUncovered, TheLaneToSweepFirstIsEnteredAtItsNearerEnd) {
   EXPECT_EQ(grid.col_of(east.front()), grid.cols() - 1);
   EXPECT_EQ(lanes.lane_of(east.front()), 2);
   // Without a lane to sweep first: the nearest cell, on the robot's own lane.
-  area.first_rows.reset();
+  area.first_run.reset();
   const auto nearest = nearest_uncovered(grid, lanes, coverage, area, from, 1e-9);
   ASSERT_EQ(nearest.size(), 1u);  // the robot's own column (on a one-row lane or not)
   EXPECT_EQ(grid.col_of(nearest.front()), grid.col_at(from.x()));
@@ -200,7 +200,7 @@ TEST(NearestUncovered, TheLaneToSweepFirstIsEnteredAtItsNearerEnd) {
   for (int row = lanes.rows(2).first; row <= lanes.rows(2).second; ++row) {
     for (int col = 0; col < grid.cols(); ++col) coverage.add_visit(0, grid.index(col, row));
   }
-  area.first_rows = lanes.rows(2);
+  area.first_run = LaneRun{2, 0, grid.cols() - 1};
   EXPECT_FALSE(nearest_uncovered(grid, lanes, coverage, area, from, 1e-9).empty());
 }
 
