@@ -44,8 +44,7 @@ class RowPowerDiagram {
     for (std::size_t i = 0; i < starts.size(); ++i) {
       if (starts[i]) by_x_.push_back(i);
     }
-    // Slopes -2 s_x from the highest down; equal slopes by index, the lower
-    // kept on ties.
+    // Slopes -2 s_x from the highest down; equal slopes by index, the lower kept on ties.
     std::stable_sort(by_x_.begin(), by_x_.end(),
                      [&](std::size_t a, std::size_t b) { return starts[a]->x() < starts[b]->x(); });
   }
@@ -128,9 +127,8 @@ class RowPowerDiagram {
         if (line.intercept >= hull_.back().intercept) continue;  // equal: the lower index stays
         hull_.pop_back();
       }
-      // The last line is nowhere lowest once the new one meets the one before
-      // it no later than the last does (slopes strictly falling, so the
-      // denominators are positive).
+      // The last line is nowhere lowest once the new one meets the one before it no later
+      // than the last does (slopes strictly falling, so the denominators are positive).
       while (hull_.size() >= 2) {
         const Line& a = hull_[hull_.size() - 2];
         const Line& b = hull_.back();
@@ -148,8 +146,7 @@ class RowPowerDiagram {
   const std::vector<std::optional<Vec2>>* starts_;
   const std::vector<int>* bands_;
   const std::vector<double>* base_steps_;
-  /// Cell indices by (y, x), and where each row of equal y begins in it (plus
-  /// the end).
+  /// Cell indices by (y, x), and where each row of equal y begins in it (plus the end).
   std::vector<std::size_t> order_;
   std::vector<std::size_t> row_begin_;
   /// The robots that take part, by start x.
@@ -158,8 +155,8 @@ class RowPowerDiagram {
   std::vector<Region> regions_;
 };
 
-/// (longest - shortest) / longest finishing time among the robots that take
-/// part: 0 is perfect balance, 1 a robot with nothing to do.
+/// (longest - shortest) / longest finishing time among the robots that take part: 0 is
+/// perfect balance, 1 a robot with nothing to do.
 double spread(const std::vector<double>& finish, const std::vector<std::optional<Vec2>>& starts) {
   double lo = std::numeric_limits<double>::infinity();
   double hi = 0.0;
@@ -171,9 +168,8 @@ double spread(const std::vector<double>& finish, const std::vector<std::optional
   return hi > 0.0 ? (hi - lo) / hi : 0.0;
 }
 
-/// Mean squared relative deviation of the finishing times from their mean:
-/// smooth where spread() is not (it sees the two extremes only), so it judges
-/// the steps.
+/// Mean squared relative deviation of the finishing times from their mean: smooth where
+/// spread() is not (it sees the two extremes only), so it judges the steps.
 double imbalance(const std::vector<double>& finish, const std::vector<std::optional<Vec2>>& starts) {
   double mean = 0.0, n = 0.0;
   for (std::size_t i = 0; i < starts.size(); ++i) {
@@ -274,11 +270,10 @@ BalancedPartition solve_balance(const BalanceProblem& problem, const BalanceCost
   best.weight.assign(starts.size(), 0.0);
   diagram.evaluate(best.weight, costs, best.owner, best.finish_steps);
   if (active < 2.0 || cells.empty()) return best;
-  // The weights' scale: growing w_i by dw moves each bisector of robot i by dw
-  // / (2 d) toward the neighbour d away, so its region gains about 2 dw of area
-  // (m^2) for regions of side d. A step of A / (2 n) times the relative time
-  // gap then aims at the share of the field's area A (the cells' bounding box)
-  // that closes the gap.
+  // The weights' scale: growing w_i by dw moves each bisector of robot i by dw / (2 d)
+  // toward the neighbour d away, so its region gains about 2 dw of area (m^2) for regions
+  // of side d. A step of A / (2 n) times the relative time gap then aims at the share of
+  // the field's area A (the cells' bounding box) that closes the gap.
   Vec2 lo = cells.front(), hi = cells.front();
   for (const Vec2& c : cells) {
     lo = lo.cwiseMin(c);
@@ -317,8 +312,7 @@ BalancedPartition solve_balance(const BalanceProblem& problem, const BalanceCost
         best_spread = spread(finish, starts);
       }
     } else {
-      // Overshot or stalled: back to the last accepted weights, with shorter
-      // steps.
+      // Overshot or stalled: back to the last accepted weights, with shorter steps.
       weight = accepted.weight;
       finish = accepted.finish_steps;
       gain *= 0.5;
