@@ -116,6 +116,13 @@ void WorkArea::set_blocked(const std::vector<CellIndex>& cells, const CoverageRe
   }
 }
 
+void WorkArea::take_owners(const std::vector<std::optional<Vec2>>& positions, const CoverageReplica& coverage) {
+  for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
+  plan_sweep(self_ < positions.size() && positions[self_] ? *positions[self_] : sites_[self_], coverage);
+  count_work(coverage);
+  cell_mask_owner_ = -2;  // rebuild the mask of the cell worked in (work_in, next)
+}
+
 BalanceProblem WorkArea::balance_problem(const std::vector<CellIndex>& cells,
                                          const std::vector<std::optional<Vec2>>& starts) const {
   BalanceProblem problem;
@@ -247,10 +254,7 @@ void WorkArea::hand_over(RobotId dead, const std::vector<bool>& retired,
     }
   }
   if (!hand_over_cells(owner_, grid_, sites_, dead, retired)) return;
-  for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
-  plan_sweep(positions[self_] ? *positions[self_] : sites_[self_], coverage);
-  count_work(coverage);
-  cell_mask_owner_ = -2;  // rebuild the mask of the cell worked in
+  take_owners(positions, coverage);
   work_in(works_in_ == static_cast<int>(dead) ? self_ : works_in_, positions, coverage, share_work);
 }
 
@@ -281,10 +285,7 @@ void WorkArea::balance_handed_over(const std::vector<std::optional<Vec2>>& posit
     // -1: no robot free to take it; the nearest start's, as handed over.
     if (balanced.owner[k] >= 0) owner_[open[k]] = static_cast<RobotId>(balanced.owner[k]);
   }
-  for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
-  plan_sweep(positions[self_] ? *positions[self_] : sites_[self_], coverage);
-  count_work(coverage);
-  cell_mask_owner_ = -2;  // rebuild the mask of the cell worked in, and the share in it
+  take_owners(positions, coverage);
   work_in(works_in_, positions, coverage, share_work);
 }
 
@@ -312,10 +313,7 @@ void WorkArea::assign_owners(const std::vector<Vec2>& sites, const std::vector<b
       owner_[c] = *nearest_site(sites_, grid_.centre(static_cast<CellIndex>(c)), &excluded);
     }
   }
-  for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
-  plan_sweep(self_ < positions.size() && positions[self_] ? *positions[self_] : sites_[self_], coverage);
-  count_work(coverage);
-  cell_mask_owner_ = -2;  // rebuild the mask of the cell worked in
+  take_owners(positions, coverage);
   const bool owner_gone = works_in_ < 0 || static_cast<std::size_t>(works_in_) >= excluded.size() ||
                           excluded[static_cast<std::size_t>(works_in_)];
   work_in(owner_gone ? self_ : works_in_, positions, coverage, share_work);

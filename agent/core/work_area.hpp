@@ -110,6 +110,10 @@ class WorkArea {
   void count_newly_open(CellIndex c);
   /// Uncovered cells per Voronoi cell and in the own cell, from the replica.
   void count_work(const CoverageReplica& coverage);
+  /// After owner_ changed: the own cell, its sweep order from this robot's position (its
+  /// start if unknown), the work counts; the mask of the cell worked in is rebuilt by the
+  /// work_in() that must follow.
+  void take_owners(const std::vector<std::optional<Vec2>>& positions, const CoverageReplica& coverage);
   /// The order of the own region's lanes, from the end of its uncovered cells nearer
   /// `from` (with sweep_by_lanes).
   void plan_sweep(const Vec2& from, const CoverageReplica& coverage);
