@@ -533,6 +533,8 @@ AgentNodeStats AgentNode::run() {
                          {dds::kCoverageTopic, coverage_inbox_.taken()},
                          {dds::kTargetsTopic, targets_inbox_.taken()},
                          {dds::kSnapshotTopic, snapshot_inbox_.taken()}};
+  stats.bytes_taken = {{dds::sensing_topic(static_cast<int>(self_)), sensing_inbox_.bytes_taken()},
+                       {dds::kCoverageTopic, coverage_inbox_.bytes_taken()}};
   return stats;
 }
 

@@ -48,6 +48,8 @@ struct AgentNodeStats {
   bool run_ended = false;
   /// Samples this agent's readers took, per topic.
   dds::TakenByTopic samples_taken;
+  /// Their CDR bytes, for the data topics (sensing, coverage).
+  dds::TakenByTopic bytes_taken;
   /// Wall-clock mode: control periods, those in which the newest sensing was stale (the
   /// agent commanded zero), those that began late (the previous one overran), samples the
   /// simulated link dropped (LinkSpec), and the deltas written.

@@ -19,3 +19,8 @@ target_compile_options(swarm_discovery_probe PRIVATE ${SWARM_WARNINGS})
 add_executable(swarm_controller_cost controller_cost/main.cpp)
 target_link_libraries(swarm_controller_cost PRIVATE swarm_deploy swarm_scenario_io CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(swarm_controller_cost PRIVATE ${SWARM_WARNINGS})
+
+# swarm_dds_floor: the lockstep's DDS traffic without the swarm logic (scripts/bench speed).
+add_executable(swarm_dds_floor dds_floor/main.cpp)
+target_link_libraries(swarm_dds_floor PRIVATE swarm_idl CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
+target_compile_options(swarm_dds_floor PRIVATE ${SWARM_WARNINGS})

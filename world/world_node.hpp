@@ -72,6 +72,8 @@ class WorldNode {
   dds::TakenByTopic samples_taken() const {
     return {{dds::kCommandTopic, commands_inbox_.taken()}, {dds::kRobotStateTopic, liveliness_watch_.taken()}};
   }
+  /// Their CDR bytes, for the command topic.
+  dds::TakenByTopic bytes_taken() const { return {{dds::kCommandTopic, commands_inbox_.bytes_taken()}}; }
 
  private:
   RunSummary run_lockstep();

@@ -501,7 +501,7 @@ fdds::DataReader* Participant::reader(fdds::Topic* topic, const std::string& pro
 }
 
 bool write_process_stats(const std::string& path, const std::string& process, const TakenByTopic& taken,
-                         const std::map<std::string, double>& extra) {
+                         const std::map<std::string, double>& extra, const TakenByTopic& bytes) {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
@@ -512,6 +512,7 @@ bool write_process_stats(const std::string& path, const std::string& process, co
                              {"user_s", seconds(usage.ru_utime)},
                              {"system_s", seconds(usage.ru_stime)},
                              {"max_rss_kb", usage.ru_maxrss}};
+  if (!bytes.empty()) stats["bytes_taken"] = bytes;
   for (const auto& [key, value] : extra) stats[key] = value;
   std::ofstream out(path, std::ios::trunc);
   out << stats.dump() << '\n';

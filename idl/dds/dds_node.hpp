@@ -269,6 +269,7 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
     std::uint64_t got = 0;
+    std::uint64_t bytes = 0;
     const double arrived = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
     while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
@@ -276,8 +277,10 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
       queue_.push_back(Received<T>{sample, info.publication_handle,
                                    1e-9 * static_cast<double>(info.source_timestamp.to_ns()), arrived});
       ++got;
+      bytes += T::getCdrSerializedSize(sample);
     }
     taken_ += got;
+    bytes_taken_ += bytes;
     if (got > 0) waker_.notify(got);
   }
 
@@ -307,6 +310,9 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
   /// Samples with data this reader took so far (valid or not by the node's checks): the
   /// deliveries the benchmarks count.
   std::uint64_t taken() const { return taken_; }
+  /// The CDR size of the samples counted by taken(), summed (bytes; the benchmarks size
+  /// the bare middleware's samples by it, tools/dds_floor).
+  std::uint64_t bytes_taken() const { return bytes_taken_; }
 
   /// Everything received since the last drain, in arrival order.
   std::vector<Received<T>> drain() {
@@ -319,6 +325,7 @@ class Inbox : public eprosima::fastdds::dds::DataReaderListener {
  private:
   Waker& waker_;
   std::atomic<std::uint64_t> taken_{0};
+  std::atomic<std::uint64_t> bytes_taken_{0};
   std::mutex mutex_;
   std::vector<Received<T>> queue_;
   std::vector<eprosima::fastrtps::rtps::InstanceHandle_t> gone_;
@@ -330,10 +337,11 @@ using TakenByTopic = std::map<std::string, std::uint64_t>;
 /// Writes what one process took per topic and what it cost, as JSON, to `path` (for
 /// swarm_launch --process-stats): {"process": ..., "samples_taken": {topic: count},
 /// "voluntary_context_switches", "involuntary_context_switches", "user_s", "system_s",
-/// "max_rss_kb"}, the latter of all the process's threads so far (getrusage).
+/// "max_rss_kb"}, the latter of all the process's threads so far (getrusage), and
+/// "bytes_taken": {topic: CDR bytes of those samples} for the topics in `bytes`.
 /// @returns false (and logs) if the file cannot be written.
 bool write_process_stats(const std::string& path, const std::string& process, const TakenByTopic& taken,
-                         const std::map<std::string, double>& extra = {});
+                         const std::map<std::string, double>& extra = {}, const TakenByTopic& bytes = {});
 
 /// A participant with one publisher and one subscriber; owns every entity it creates
 /// and deletes them in its destructor.
