@@ -550,9 +550,19 @@ AgentNodeStats AgentNode::run_lockstep() {
   } else {
     wait_for_peers_matched();
   }
+  const auto taken_now = [&] {
+    return sensing_inbox_.taken() + state_inbox_.taken() + coverage_inbox_.taken() + targets_inbox_.taken() +
+           snapshot_inbox_.taken();
+  };
+  std::optional<dds::ProcessUsage> usage_at_start;  // at the first frame
+  std::uint64_t taken_at_start = 0;
   while (!stop_requested_) {
     auto sample = wait_sensing(last);
     if (!sample) break;
+    if (!usage_at_start) {
+      usage_at_start = dds::ProcessUsage::now();
+      taken_at_start = taken_now() - 1;  // this frame's
+    }
     auto checked = dds::from_sample(*sample, limits_);
     if (!checked.value || sample->robot_id() != self_) {
       reject("sensing", checked.value ? "it is for robot " + std::to_string(sample->robot_id()) : checked.error);
@@ -574,6 +584,8 @@ AgentNodeStats AgentNode::run_lockstep() {
     if (sample->phase() != static_cast<uint8_t>(dds::Phase::kRunning)) {
       stats_.world_finished = sample->phase() == static_cast<uint8_t>(dds::Phase::kFinished);
       stats_.run_ended = true;
+      stats_.steps_usage = dds::steps_usage(*usage_at_start, dds::ProcessUsage::now());
+      stats_.steps_usage["steps_samples_taken"] = static_cast<double>(taken_now() - taken_at_start);
       drain_peers();
       reject_deferred();
       // Tells the world this agent read the end of the run (a command for the final
@@ -621,6 +633,12 @@ AgentNodeStats AgentNode::run_lockstep() {
         if (auto it = initial_states_.find(p); it != initial_states_.end()) states.push_back(it->second);
       }
       core_.partition(states);
+      // Peers' states matter to a lockstep agent at step 0 only (the world's frames say who
+      // is alive), but every peer's liveliness assertion reaches every matched reader:
+      // N^2 messages twice a second, which at 100 robots cost more than the steps
+      // themselves (docs/results.md "Lockstep speed"). The world's reader keeps the leases.
+      participant_.delete_reader(state_reader_);
+      state_reader_ = nullptr;
     }
 
     if (core_.exchange_due(k)) exchange(k, live);

@@ -50,6 +50,9 @@ struct AgentNodeStats {
   dds::TakenByTopic samples_taken;
   /// Their CDR bytes, for the data topics (sensing, coverage).
   dds::TakenByTopic bytes_taken;
+  /// Lockstep, from step 0 to the end of the run: what the steps cost this process, and
+  /// the samples its readers took meanwhile (dds::steps_usage; "steps_samples_taken").
+  std::map<std::string, double> steps_usage;
   /// Wall-clock mode: control periods, those in which the newest sensing was stale (the
   /// agent commanded zero), those that began late (the previous one overran), samples the
   /// simulated link dropped (LinkSpec), and the deltas written.

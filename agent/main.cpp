@@ -155,8 +155,8 @@ int main(int argc, char** argv) {
     const swarm::AgentNodeStats stats = node.run();
     spdlog::info("agent {}: ended at step {}, {} rejected samples, {} peer wait timeouts", id, stats.last_step,
                  stats.rejected_samples, stats.peer_wait_timeouts);
-    if (!stats_json.empty()) swarm::dds::write_process_stats(stats_json, "agent " + std::to_string(id), stats.samples_taken, {},
-                                                             stats.bytes_taken);
+    if (!stats_json.empty()) swarm::dds::write_process_stats(stats_json, "agent " + std::to_string(id), stats.samples_taken,
+                                                             stats.steps_usage, stats.bytes_taken);
     // Its robot is lost: returning lets the node's destructor delete its entities, so
     // the peers see it leave at once rather than when its lease runs out.
     if (stats.robot_lost) return swarm::kExitRobotLost;

@@ -141,9 +141,11 @@ int main(int argc, char** argv) {
       }
     }
     if (!machine_progress) std::cout << swarm::to_table(summary);
-    if (!stats_json.empty()) swarm::dds::write_process_stats(stats_json, "world", node.samples_taken(),
-                                                             {{"discovery_s", node.discovery_seconds()}},
-                                                             node.bytes_taken());
+    if (!stats_json.empty()) {
+      auto extra = node.steps_usage();
+      extra["discovery_s"] = node.discovery_seconds();
+      swarm::dds::write_process_stats(stats_json, "world", node.samples_taken(), extra, node.bytes_taken());
+    }
     if (announcer && !announcer->refusal().empty()) {
       spdlog::error("the run was stopped: {}", announcer->refusal());
       return swarm::kExitRunFailed;

@@ -415,6 +415,9 @@ RunSummary WorldNode::run_lockstep() {
   }
   wait_for_agents();
   notify_declared_dead(sim_.step());  // a resumed world: notices that fell due before
+  const auto taken_now = [&] { return commands_inbox_.taken() + liveliness_watch_.taken(); };
+  const auto usage_at_start = dds::ProcessUsage::now();
+  const std::uint64_t taken_at_start = taken_now();
   const auto t_start = Clock::now();
   discovery_s_ = std::chrono::duration<double>(t_start - t0).count();
   auto next_step_at = Clock::now();
@@ -447,6 +450,8 @@ RunSummary WorldNode::run_lockstep() {
     }
   }
   const auto t_end = Clock::now();
+  steps_usage_ = dds::steps_usage(usage_at_start, dds::ProcessUsage::now());
+  steps_usage_["steps_samples_taken"] = static_cast<double>(taken_now() - taken_at_start);
   if (journal_) journal_->flush();
   publish_step(stop_requested_ ? dds::Phase::kAborted : dds::Phase::kFinished);
   notify_declared_dead(std::nullopt);

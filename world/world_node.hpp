@@ -68,6 +68,9 @@ class WorldNode {
   bool stopped() const { return stop_requested_; }
   /// Seconds the lockstep run waited for every agent to be matched (0 on the wall clock).
   double discovery_seconds() const { return discovery_s_; }
+  /// What the lockstep steps alone cost this process, and the samples its readers took
+  /// meanwhile (dds::steps_usage; "steps_samples_taken"); empty on the wall clock.
+  std::map<std::string, double> steps_usage() const { return steps_usage_; }
   /// Samples this world's readers took so far, per topic.
   dds::TakenByTopic samples_taken() const {
     return {{dds::kCommandTopic, commands_inbox_.taken()}, {dds::kRobotStateTopic, liveliness_watch_.taken()}};
@@ -167,6 +170,7 @@ class WorldNode {
   eprosima::fastdds::dds::DataReader* state_reader_ = nullptr;
   std::atomic<bool> stop_requested_{false};
   double discovery_s_ = 0.0;
+  std::map<std::string, double> steps_usage_;
   std::int64_t rejected_samples_ = 0;
   /// Robots stopped on schedule and the step at which they go on (SIGCONT) and get told.
   std::vector<std::pair<RobotId, Step>> dead_notices_;

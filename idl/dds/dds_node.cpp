@@ -500,6 +500,23 @@ fdds::DataReader* Participant::reader(fdds::Topic* topic, const std::string& pro
   return r;
 }
 
+void Participant::delete_reader(fdds::DataReader* reader) {
+  if (subscriber_->delete_datareader(reader) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("cannot delete the DDS reader on " + reader->get_topicdescription()->get_name());
+  }
+}
+
+ProcessUsage ProcessUsage::now() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return {seconds(u.ru_utime) + seconds(u.ru_stime), static_cast<double>(u.ru_nvcsw + u.ru_nivcsw)};
+}
+
+std::map<std::string, double> steps_usage(const ProcessUsage& start, const ProcessUsage& end) {
+  return {{"steps_cpu_s", end.cpu_s - start.cpu_s}, {"steps_context_switches", end.context_switches - start.context_switches}};
+}
+
 bool write_process_stats(const std::string& path, const std::string& process, const TakenByTopic& taken,
                          const std::map<std::string, double>& extra, const TakenByTopic& bytes) {
   rusage usage{};

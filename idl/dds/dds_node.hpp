@@ -343,6 +343,18 @@ using TakenByTopic = std::map<std::string, std::uint64_t>;
 bool write_process_stats(const std::string& path, const std::string& process, const TakenByTopic& taken,
                          const std::map<std::string, double>& extra = {}, const TakenByTopic& bytes = {});
 
+/// This process's CPU time (s) and context switches so far, of all its threads (getrusage).
+struct ProcessUsage {
+  double cpu_s = 0.0;
+  double context_switches = 0.0;
+  static ProcessUsage now();
+};
+
+/// What a process spent from `start` to `end`, as write_process_stats' extra entries
+/// "steps_cpu_s" and "steps_context_switches": the steps alone, without start-up and
+/// discovery (scripts/bench speed compares them with the bare DDS floor's).
+std::map<std::string, double> steps_usage(const ProcessUsage& start, const ProcessUsage& end);
+
 /// A participant with one publisher and one subscriber; owns every entity it creates
 /// and deletes them in its destructor.
 /// Payloads that could not be decoded (GuardedPubSubType), in this process.
@@ -427,6 +439,10 @@ class Participant {
   ///         if it is not in the plan with this profile.
   eprosima::fastdds::dds::DataReader* reader(eprosima::fastdds::dds::Topic* topic, const std::string& profile,
                                              eprosima::fastdds::dds::DataReaderListener* listener);
+  /// Deletes `reader` (one of this participant's); its remote writers unmatch it and stop
+  /// sending to it.
+  /// @throws std::runtime_error if Fast DDS refuses.
+  void delete_reader(eprosima::fastdds::dds::DataReader* reader);
 
  private:
   eprosima::fastdds::dds::Topic* make_topic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);

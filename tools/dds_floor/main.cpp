@@ -6,8 +6,8 @@
 /// i = 0..N-1, with the mission's participant names and ids, topics, types, endpoints and
 /// XML profiles (deploy/qos). Per step k, as the world and agent nodes do:
 ///   1. the world writes robot i's sensing on swarm/sensing/<i>;
-///   2. every agent takes it; at step 0 it writes its robot_state and waits for every
-///      peer's; at every exchange step (k a multiple of --exchange-period) it writes a
+///   2. every agent takes it; at step 0 it writes its robot_state, waits for every
+///      peer's and deletes its robot_state reader; at every exchange step (k a multiple of --exchange-period) it writes a
 ///      coverage delta and waits until it has every peer's delta of step k;
 ///   3. every agent writes its command; the world waits for all N commands of step k.
 /// Samples are padded to the mean CDR sizes a mission measured (--sensing-bytes,
@@ -19,8 +19,6 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
-
-#include <sys/resource.h>
 
 #include <atomic>
 #include <map>
@@ -134,25 +132,13 @@ void poll_until(double timeout_s, const std::string& what, Done done) {
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-/// This process's CPU time (s) and context switches so far, of all its threads.
-struct Usage {
-  double cpu_s = 0.0;
-  double context_switches = 0.0;
-  static Usage now() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    const auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
-    return {s(u.ru_utime) + s(u.ru_stime), static_cast<double>(u.ru_nvcsw + u.ru_nivcsw)};
-  }
-};
-
 /// What the steps alone cost (from the first step's sensing to the last command), for
 /// --stats-json: discovery's traffic at the start is not the floor of a step.
-std::map<std::string, double> steps_cost(const Usage& at_start, std::uint64_t taken_at_start, std::uint64_t taken_now) {
-  const Usage end = Usage::now();
-  return {{"steps_cpu_s", end.cpu_s - at_start.cpu_s},
-          {"steps_context_switches", end.context_switches - at_start.context_switches},
-          {"steps_samples_taken", static_cast<double>(taken_now - taken_at_start)}};
+std::map<std::string, double> steps_cost(const swarm::dds::ProcessUsage& at_start, std::uint64_t taken_at_start,
+                                         std::uint64_t taken_now) {
+  auto cost = swarm::dds::steps_usage(at_start, swarm::dds::ProcessUsage::now());
+  cost["steps_samples_taken"] = static_cast<double>(taken_now - taken_at_start);
+  return cost;
 }
 
 /// The world's side: sensing out, commands in.
@@ -204,7 +190,7 @@ int run_world(const FloorOptions& o) {
     }
   };
   const auto world_taken = [&] { return commands.taken() + liveliness.taken(); };
-  const Usage usage_at_start = Usage::now();
+  const dds::ProcessUsage usage_at_start = dds::ProcessUsage::now();
   const std::uint64_t taken_at_start = world_taken();
   const auto start = Clock::now();
   for (step = 0; step < static_cast<std::uint32_t>(o.steps); ++step) {
@@ -293,7 +279,7 @@ int run_agent(const FloorOptions& o) {
   const auto period = std::chrono::duration_cast<std::chrono::milliseconds>(
       std::chrono::duration<double>(swarm::robot_liveliness_for(o.robots).assert_s));
   const auto agent_taken = [&] { return sensing.taken() + states.taken() + deltas.taken() + targets.taken(); };
-  Usage usage_at_start;
+  dds::ProcessUsage usage_at_start;
   std::uint64_t taken_at_start = 0;
   std::map<std::string, double> cost;
   std::uint32_t next = 0;  // the step whose sensing comes next
@@ -336,7 +322,7 @@ int run_agent(const FloorOptions& o) {
       break;
     }
     if (k == 0) {
-      usage_at_start = Usage::now();
+      usage_at_start = dds::ProcessUsage::now();
       taken_at_start = agent_taken() - 1;  // this step's sensing
       liveliness = std::thread([&] {
         while (alive) {
@@ -349,6 +335,7 @@ int run_agent(const FloorOptions& o) {
       write_checked(state_writer, own, "the robot_state sample");
       wait_until(waker, o.sample_timeout_s, "the peers' states", drain,
                  [&] { return static_cast<std::size_t>(o.robots) - states_heard.size(); });
+      participant.delete_reader(state_reader);  // as a lockstep agent does after step 0
     }
     if (k % static_cast<std::uint32_t>(o.exchange_period) == 0) {
       swarm_dds::Coverage delta = floor_delta(o.id, k, o.coverage_bytes);
