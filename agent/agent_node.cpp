@@ -392,7 +392,7 @@ void AgentNode::announce_ready() {
 void AgentNode::exchange(Step k, const std::vector<RobotId>& live) {
   swarm_dds::Coverage delta = dds::to_sample(core_.take_delta(resync_due_));
   resync_due_ = false;
-  coverage_writer_->write(&delta);
+  dds::write_or_throw(coverage_writer_, delta, "the coverage delta of step " + std::to_string(k));
   auto missing = [&](RobotId p) {
     if (p == self_ || dropped_since(k, p)) return false;
     auto it = peer_delta_step_.find(p);
@@ -592,7 +592,7 @@ AgentNodeStats AgentNode::run_lockstep() {
       // step, with no motion), so that the world need not wait for acknowledgements.
       swarm_dds::Command goodbye = dds::to_sample(self_, k, VelocityCommand{});
       goodbye.rejected_samples(rejected_so_far());
-      command_writer_->write(&goodbye);
+      dds::write_or_throw(command_writer_, goodbye, "the last command");
       break;
     }
     const auto& [frame, live] = *checked.value;
@@ -601,7 +601,7 @@ AgentNodeStats AgentNode::run_lockstep() {
     stats_.last_step = k;
     for (const auto& report : core_.take_target_reports()) {
       swarm_dds::TargetReport r = dds::to_sample(report);
-      targets_writer_->write(&r);
+      dds::write_or_throw(targets_writer_, r, "a target report");
       spdlog::info("agent {}: target {} seen at ({:.2f}, {:.2f}) at step {}", self_, report.target, report.position.x(),
                    report.position.y(), k);
     }
@@ -648,7 +648,7 @@ AgentNodeStats AgentNode::run_lockstep() {
     swarm_dds::Command command = dds::to_sample(self_, k, out.command);
     command.rejected_samples(rejected_so_far());
     command.replica_digest(core_.coverage().digest());
-    command_writer_->write(&command);
+    dds::write_or_throw(command_writer_, command, "the command of step " + std::to_string(k));
   }
   return stats_;
 }

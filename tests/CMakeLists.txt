@@ -87,7 +87,8 @@ swarm_process_tests(${PROCESS_TEST} 120 NAMES
         kill_during_trapping obstacles_6_agents kill_during_search hostile_samples_are_rejected stop_during_search
         world_kill_and_resume resume_refuses_bad_checkpoints unscheduled_kill_is_taken_over
         unscheduled_stop_is_declared_lost stopped_until_the_end_is_no_failure agent_restart_rejoins
-        static_discovery_equals_inproc process_stats_of_a_failed_run rejoin_by_hand record_and_render)
+        static_discovery_equals_inproc process_stats_of_a_failed_run rejoin_by_hand record_and_render
+        dds_floor_counts_deliveries)
 # The wall-clock mode (tests/process/wall_tests.py).
 set(WALL_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/wall_tests.py)
 swarm_process_tests(${WALL_TEST} 120 NAMES

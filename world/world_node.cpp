@@ -151,7 +151,7 @@ void WorldNode::notify_declared_dead(std::optional<Step> now) {
     s.robot_id(static_cast<std::uint16_t>(it->first));
     s.step(static_cast<std::uint32_t>(sim_.step()));
     s.phase(static_cast<uint8_t>(dds::Phase::kDeclaredDead));
-    sensing_writers_[it->first]->write(&s);
+    dds::write_or_throw(sensing_writers_[it->first], s, "the death notice of robot " + std::to_string(it->first));
     it = dead_notices_.erase(it);
   }
 }
@@ -166,14 +166,14 @@ void WorldNode::publish_step(dds::Phase phase) {
     swarm_dds::Sensing s = dds::to_sample(frame, live);
     s.phase(static_cast<uint8_t>(phase));
     s.joining(joining);
-    sensing_writers_[i]->write(&s);
+    dds::write_or_throw(sensing_writers_[i], s, "a sensing sample");
   }
   swarm_dds::Tick tick;
   tick.step(sim_.step());
   tick.phase(static_cast<uint8_t>(phase));
   tick.coverage_pct(100.0 * sim_.coverage().covered_cells() / std::max(1, sim_.coverage().free_cells()));
   tick.live_robots(std::vector<uint16_t>(live.begin(), live.end()));
-  tick_writer_->write(&tick);
+  dds::write_or_throw(tick_writer_, tick, "a tick");
 }
 
 std::optional<std::pair<Step, VelocityCommand>> WorldNode::checked_command(const dds::Received<swarm_dds::Command>& received) {
@@ -349,7 +349,7 @@ void WorldNode::admit_returning(Step k, JournalStep& decided) {
     s.robot_id(id);
     s.step(snapshot_step);
     s.phase(static_cast<uint8_t>(dds::Phase::kAdmitted));
-    sensing_writers_[id]->write(&s);
+    dds::write_or_throw(sensing_writers_[id], s, "the admission of robot " + std::to_string(id));
     spdlog::info("world: robot {}, lost since step {}, asked to come back: back from step {}", id, since,
                  snapshot_step + 1);
     it = lost_since_.erase(it);

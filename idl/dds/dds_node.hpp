@@ -477,6 +477,16 @@ class Participant {
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
 };
 
+/// Writes `sample` on `writer`, for lockstep samples the run cannot go on without (a
+/// lost one would stall the step or split the replicas).
+/// @throws std::runtime_error naming `what` and the topic if Fast DDS refuses the write.
+template <class T>
+void write_or_throw(eprosima::fastdds::dds::DataWriter* writer, T& sample, const std::string& what) {
+  if (!writer->write(&sample)) {
+    throw std::runtime_error("cannot write " + what + " on " + writer->get_topic()->get_name());
+  }
+}
+
 /// Matched remote endpoints of a writer / reader.
 int matched_readers(eprosima::fastdds::dds::DataWriter* writer);
 int matched_writers(eprosima::fastdds::dds::DataReader* reader);
@@ -488,6 +498,7 @@ inline constexpr const char* kTickTopic = "swarm/tick";
 inline constexpr const char* kCommandTopic = "swarm/command";
 inline constexpr const char* kRobotStateTopic = "swarm/robot_state";
 inline constexpr const char* kCoverageTopic = "swarm/coverage";
+inline constexpr const char* kCoverageRelayTopic = "swarm/coverage_relay";
 inline constexpr const char* kTargetsTopic = "swarm/targets";
 inline constexpr const char* kEventsTopic = "swarm/events";
 inline constexpr const char* kSnapshotTopic = "swarm/snapshot";

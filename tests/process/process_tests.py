@@ -1040,6 +1040,64 @@ def run_named(tests):
         shutil.rmtree(runner.tmp, ignore_errors=True)
 
 
+def dds_floor_counts_deliveries(r):
+    """swarm_dds_floor (the bare DDS floor of scripts/bench speed) runs the lockstep's
+    pattern and counts what its readers took: with 4 agents, 100 steps and an exchange
+    every 5 steps, the world takes 4 x 100 commands, the 4 last ones, the agents' ready
+    announcements and the 4 states of step 0; each agent
+    its 101 frames (the last one ends the run) and 4 deltas (its own too) at each of the 20
+    exchanges. With --relay each agent takes one bundle per exchange instead, and the world
+    the 4 deltas. The counts are exact: every sample is reliable and none is written
+    before the readers are matched."""
+    domain = 176
+    floor = os.path.join(os.path.dirname(r.launch), "swarm_dds_floor")
+    n, steps, period = 4, 100, 5
+    exchanges = steps // period
+    for relay in (False, True):
+        with tempfile.TemporaryDirectory() as tmp:
+            common = ["--robots", str(n), "--steps", str(steps), "--exchange-period", str(period), "--domain",
+                      str(domain), "--sensing-bytes", "100", "--coverage-bytes", "150", "--sample-timeout", "20",
+                      "--discovery-timeout", "60"] + (["--relay"] if relay else [])
+            agents = [subprocess.Popen([floor, "--role", "agent", "--id", str(i), "--stats-json",
+                                        f"{tmp}/agent_{i}.json"] + common, stdout=subprocess.DEVNULL,
+                                       stderr=subprocess.PIPE, text=True) for i in range(n)]
+            try:
+                world = subprocess.run([floor, "--role", "world", "--stats-json", f"{tmp}/world.json"] + common,
+                                       capture_output=True, text=True, timeout=90)
+                codes = [a.wait(timeout=30) for a in agents]
+            finally:
+                for a in agents:
+                    if a.poll() is None:
+                        a.kill()
+                        a.wait()
+            if world.returncode != 0 or any(codes):
+                fail(f"swarm_dds_floor (relay {relay}): world exit {world.returncode}, agents {codes}\n"
+                     f"{world.stderr[-1500:]}")
+            out = json.loads(world.stdout.strip().splitlines()[-1])
+            if out["steps"] != steps or not out["steps_per_s"] > 0:
+                fail(f"swarm_dds_floor's world said {out}")
+            with open(f"{tmp}/world.json") as f:
+                stats = json.load(f)
+            w = stats["samples_taken"]
+            # The last commands answer the end frame; an agent repeats its ready word until
+            # the first frame comes (every 500 ms), so the world counts how many it took.
+            want = {"swarm/command": n * steps + n + int(stats["ready_announcements"]), "swarm/robot_state": n,
+                    "swarm/coverage": n * exchanges if relay else 0}
+            if not n <= stats["ready_announcements"]:
+                fail(f"relay {relay}: {stats['ready_announcements']} ready announcements, at least {n} expected")
+            if w != want:
+                fail(f"relay {relay}: the world took {w}, {want} expected")
+            for i in range(n):
+                with open(f"{tmp}/agent_{i}.json") as f:
+                    a = json.load(f)["samples_taken"]
+                want = {f"swarm/sensing/{i}": steps + 1, "swarm/robot_state": n, "swarm/targets": 0,
+                        "swarm/coverage": 0 if relay else n * exchanges,
+                        "swarm/coverage_relay": exchanges if relay else 0}
+                if a != want:
+                    fail(f"relay {relay}: agent {i} took {a}, {want} expected")
+    print(f"ok: swarm_dds_floor with {n} agents took the counts of the pattern, directly and through the relay")
+
+
 def main():
     run_named((five_agents_full_coverage, same_seed_same_summary, multiprocess_equals_inproc,
                malformed_scenario, ctrl_c_cleans_up, crashed_agent_fails_the_run,
@@ -1050,7 +1108,7 @@ def main():
                unscheduled_kill_is_taken_over, unscheduled_stop_is_declared_lost,
                stopped_until_the_end_is_no_failure, agent_restart_rejoins, static_discovery_equals_inproc,
                process_stats_of_a_failed_run,
-               partition_heals, rejoin_by_hand, record_and_render, render_video))
+               partition_heals, rejoin_by_hand, record_and_render, render_video, dds_floor_counts_deliveries))
 
 
 if __name__ == "__main__":

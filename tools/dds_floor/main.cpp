@@ -10,6 +10,8 @@
 ///      peer's and deletes its robot_state reader; at every exchange step (k a multiple of --exchange-period) it writes a
 ///      coverage delta and waits until it has every peer's delta of step k;
 ///   3. every agent writes its command; the world waits for all N commands of step k.
+/// With --relay the agents send their deltas to the world alone, which sends each agent
+/// all of step k's in one sample once it has them (a design the missions do not use yet).
 /// Samples are padded to the mean CDR sizes a mission measured (--sensing-bytes,
 /// --coverage-bytes: bytes_taken / samples_taken of its --stats-json). The agents assert
 /// their robot_state liveliness as the agents do. The world prints one JSON line:
@@ -62,6 +64,9 @@ struct FloorOptions {
   double sample_timeout_s = 10.0;
   std::string stats_json;
   std::string qos;
+  /// The coverage deltas go to the world, which sends each agent all of them in one
+  /// sample (swarm/coverage_relay) instead of every agent to every agent.
+  bool relay = false;
 };
 
 /// Robot i's sensing of step k: the live ids as a mission's (all N), and neighbour
@@ -96,12 +101,6 @@ swarm_dds::Coverage floor_delta(int robot, std::uint32_t step, std::size_t bytes
     d.counts().push_back(c);
   }
   return d;
-}
-
-/// @throws std::runtime_error naming `what` if the write failed.
-template <class T>
-void write_checked(fdds::DataWriter* writer, T& sample, const char* what) {
-  if (!writer->write(&sample)) throw std::runtime_error(std::string("cannot write ") + what);
 }
 
 /// Waits on `waker` until `done()` holds, draining through `drain()` first each time.
@@ -159,15 +158,29 @@ int run_world(const FloorOptions& o) {
                                             "agent_reader", &commands);
   participant.reader(participant.topic<swarm_dds::RobotStatePubSubType>(dds::kRobotStateTopic),
                      dds::alive_reader_profile(o.robots), &liveliness);
+  dds::Inbox<swarm_dds::Coverage> deltas(waker);
+  fdds::DataReader* delta_reader = nullptr;
+  fdds::DataWriter* bundle_writer = nullptr;
+  if (o.relay) {
+    delta_reader = participant.reader(participant.topic<swarm_dds::CoveragePubSubType>(dds::kCoverageTopic),
+                                      "agent_reader", &deltas);
+    bundle_writer = participant.writer(
+        participant.topic<swarm_dds::CoverageBundlePubSubType>(dds::kCoverageRelayTopic), "world_writer");
+  }
   participant.enable();
 
   const auto discovery_start = Clock::now();
   std::set<int> ready;
+  std::uint64_t ready_announcements = 0;  // an agent repeats its own until the steps start
   poll_until(o.discovery_timeout_s, "the world lacks agents", [&] {
     for (const auto& c : commands.drain()) {
       if (c.sample.ready() && c.sample.robot_id() < o.robots) ready.insert(c.sample.robot_id());
+      ready_announcements += c.sample.ready() ? 1 : 0;
     }
     if (dds::matched_writers(command_reader) < o.robots || static_cast<int>(ready.size()) < o.robots) return false;
+    if (o.relay && (dds::matched_writers(delta_reader) < o.robots || dds::matched_readers(bundle_writer) < o.robots)) {
+      return false;
+    }
     for (auto* w : sensing) {
       if (dds::matched_readers(w) < 1) return false;
     }
@@ -183,13 +196,21 @@ int run_world(const FloorOptions& o) {
   auto drain = [&] {
     for (const auto& c : commands.drain()) {
       const int r = c.sample.robot_id();
+      ready_announcements += c.sample.ready() ? 1 : 0;
       if (!c.sample.ready() && c.sample.step() == step && r < o.robots && !got[r]) {
         got[r] = true;
         --missing;
       }
     }
   };
-  const auto world_taken = [&] { return commands.taken() + liveliness.taken(); };
+  const auto world_taken = [&] { return commands.taken() + liveliness.taken() + deltas.taken(); };
+  // The relay's deltas of the current exchange step.
+  swarm_dds::CoverageBundle bundle;
+  auto drain_deltas = [&] {
+    for (auto& d : deltas.drain()) {
+      if (d.sample.step() == step) bundle.deltas().push_back(std::move(d.sample));
+    }
+  };
   const dds::ProcessUsage usage_at_start = dds::ProcessUsage::now();
   const std::uint64_t taken_at_start = world_taken();
   const auto start = Clock::now();
@@ -198,28 +219,38 @@ int run_world(const FloorOptions& o) {
     missing = o.robots;
     for (int i = 0; i < o.robots; ++i) {
       swarm_dds::Sensing s = floor_sensing(i, o.robots, step, o.sensing_bytes);
-      write_checked(sensing[i], s, "a sensing sample");
+      dds::write_or_throw(sensing[i], s, "a sensing sample");
+    }
+    if (o.relay && step % static_cast<std::uint32_t>(o.exchange_period) == 0) {
+      bundle.step(step);
+      bundle.deltas().clear();
+      wait_until(waker, o.sample_timeout_s, "the deltas of step " + std::to_string(step), drain_deltas,
+                 [&] { return static_cast<std::size_t>(o.robots) - bundle.deltas().size(); });
+      dds::write_or_throw(bundle_writer, bundle, "a coverage bundle");
     }
     wait_until(waker, o.sample_timeout_s, "the commands of step " + std::to_string(step), drain,
                [&] { return static_cast<std::size_t>(missing); });
   }
   const double wall_s = seconds_since(start);
-  const auto cost = steps_cost(usage_at_start, taken_at_start, world_taken());
+  auto cost = steps_cost(usage_at_start, taken_at_start, world_taken());
   // The end of the run, as a mission's: each agent answers the final frame.
   std::fill(got.begin(), got.end(), false);
   missing = o.robots;
   for (int i = 0; i < o.robots; ++i) {
     swarm_dds::Sensing s = floor_sensing(i, o.robots, step, o.sensing_bytes, dds::Phase::kFinished);
-    write_checked(sensing[i], s, "the final sensing sample");
+    dds::write_or_throw(sensing[i], s, "the final sensing sample");
   }
   wait_until(waker, o.sample_timeout_s, "the agents' last commands", drain, [&] { return static_cast<std::size_t>(missing); });
 
+  cost["ready_announcements"] = static_cast<double>(ready_announcements);
   std::cout << nlohmann::json{{"steps", o.steps}, {"wall_s", wall_s}, {"steps_per_s", o.steps / wall_s},
                               {"discovery_s", discovery_s}}.dump()
             << std::endl;
   if (!o.stats_json.empty()) {
     dds::write_process_stats(o.stats_json, "world",
-                             {{dds::kCommandTopic, commands.taken()}, {dds::kRobotStateTopic, liveliness.taken()}},
+                             {{dds::kCommandTopic, commands.taken()},
+                              {dds::kRobotStateTopic, liveliness.taken()},
+                              {dds::kCoverageTopic, deltas.taken()}},
                              cost);
   }
   dds::exit_without_teardown(swarm::kExitOk);
@@ -241,7 +272,12 @@ int run_agent(const FloorOptions& o) {
   auto* sensing_reader = participant.reader(participant.topic<swarm_dds::SensingPubSubType>(dds::sensing_topic(o.id)),
                                             "world_reader", &sensing);
   auto* state_reader = participant.reader(state_topic, dds::alive_reader_profile(o.robots), &states);
-  auto* coverage_reader = participant.reader(coverage_topic, "agent_reader", &deltas);
+  dds::Inbox<swarm_dds::CoverageBundle> bundles(waker);
+  // With the relay the deltas come from the world, bundled; the agents do not read each other's.
+  auto* coverage_reader =
+      o.relay ? participant.reader(participant.topic<swarm_dds::CoverageBundlePubSubType>(dds::kCoverageRelayTopic),
+                                   "world_reader", &bundles)
+              : participant.reader(coverage_topic, "agent_reader", &deltas);
   auto* targets_reader = participant.reader(targets_topic, "agent_reader", &targets);
   participant.writer(targets_topic, "agent_writer");
   auto* state_writer = participant.writer(state_topic, dds::alive_writer_profile(o.robots));
@@ -252,7 +288,8 @@ int run_agent(const FloorOptions& o) {
 
   poll_until(o.discovery_timeout_s, "agent " + std::to_string(o.id) + " lacks peers", [&] {
     return dds::matched_writers(sensing_reader) >= 1 && dds::matched_readers(command_writer) >= 1 &&
-           dds::matched_writers(state_reader) >= o.robots && dds::matched_writers(coverage_reader) >= o.robots &&
+           dds::matched_writers(state_reader) >= o.robots &&
+           dds::matched_writers(coverage_reader) >= (o.relay ? 1 : o.robots) &&
            dds::matched_writers(targets_reader) >= o.robots;
   });
   swarm_dds::Command ready;
@@ -274,11 +311,21 @@ int run_agent(const FloorOptions& o) {
       delta_step[r] = std::max(delta_step[r], d.sample.step());
       delta_heard[r] = true;
     }
+    for (const auto& b : bundles.drain()) {
+      for (const auto& d : b.sample.deltas()) {
+        const int r = d.robot_id();
+        if (r >= o.robots) continue;
+        delta_step[r] = std::max(delta_step[r], d.step());
+        delta_heard[r] = true;
+      }
+    }
     targets.drain();
   };
   const auto period = std::chrono::duration_cast<std::chrono::milliseconds>(
       std::chrono::duration<double>(swarm::robot_liveliness_for(o.robots).assert_s));
-  const auto agent_taken = [&] { return sensing.taken() + states.taken() + deltas.taken() + targets.taken(); };
+  const auto agent_taken = [&] {
+    return sensing.taken() + states.taken() + deltas.taken() + bundles.taken() + targets.taken();
+  };
   dds::ProcessUsage usage_at_start;
   std::uint64_t taken_at_start = 0;
   std::map<std::string, double> cost;
@@ -299,7 +346,7 @@ int run_agent(const FloorOptions& o) {
       drain();
       if (has_frame()) break;
       if (next == 0 && Clock::now() - last_ready >= dds::kReadyRepeatPeriod) {
-        write_checked(command_writer, ready, "the ready announcement");
+        dds::write_or_throw(command_writer, ready, "the ready announcement");
         last_ready = Clock::now();
       }
       if (!waker.wait_after(seen, deadline) && Clock::now() >= deadline) {
@@ -318,7 +365,7 @@ int run_agent(const FloorOptions& o) {
     command.step(k);
     if (frame.phase() != static_cast<std::uint8_t>(dds::Phase::kRunning)) {
       cost = steps_cost(usage_at_start, taken_at_start, agent_taken());
-      write_checked(command_writer, command, "the last command");
+      dds::write_or_throw(command_writer, command, "the last command");
       break;
     }
     if (k == 0) {
@@ -332,21 +379,21 @@ int run_agent(const FloorOptions& o) {
       });
       swarm_dds::RobotState own;
       own.robot_id(static_cast<std::uint16_t>(o.id));
-      write_checked(state_writer, own, "the robot_state sample");
+      dds::write_or_throw(state_writer, own, "the robot_state sample");
       wait_until(waker, o.sample_timeout_s, "the peers' states", drain,
                  [&] { return static_cast<std::size_t>(o.robots) - states_heard.size(); });
       participant.delete_reader(state_reader);  // as a lockstep agent does after step 0
     }
     if (k % static_cast<std::uint32_t>(o.exchange_period) == 0) {
       swarm_dds::Coverage delta = floor_delta(o.id, k, o.coverage_bytes);
-      write_checked(coverage_writer, delta, "a coverage delta");
+      dds::write_or_throw(coverage_writer, delta, "a coverage delta");
       wait_until(waker, o.sample_timeout_s, "the peers' deltas of step " + std::to_string(k), drain, [&] {
         std::size_t left = 0;
         for (int p = 0; p < o.robots; ++p) left += p != o.id && (!delta_heard[p] || delta_step[p] < k) ? 1 : 0;
-        return left;
+        return o.relay ? std::min<std::size_t>(left, 1) : left;  // a bundle is one sample
       });
     }
-    write_checked(command_writer, command, "a command");
+    dds::write_or_throw(command_writer, command, "a command");
   }
   alive = false;
   if (liveliness.joinable()) liveliness.join();
@@ -355,6 +402,7 @@ int run_agent(const FloorOptions& o) {
                              {{dds::sensing_topic(o.id), sensing.taken()},
                               {dds::kRobotStateTopic, states.taken()},
                               {dds::kCoverageTopic, deltas.taken()},
+                              {dds::kCoverageRelayTopic, bundles.taken()},
                               {dds::kTargetsTopic, targets.taken()}},
                              cost);
   }
@@ -377,6 +425,7 @@ int main(int argc, char** argv) {
   app.add_option("--discovery-timeout", o.discovery_timeout_s, "s to wait for discovery")->check(CLI::PositiveNumber);
   app.add_option("--sample-timeout", o.sample_timeout_s, "s to wait for a step's samples")->check(CLI::PositiveNumber);
   app.add_option("--stats-json", o.stats_json, "write this process's samples taken and getrusage here");
+  app.add_flag("--relay", o.relay, "coverage deltas through the world, bundled (swarm/coverage_relay)");
   app.add_option("--qos", o.qos, "XML profiles (default: $SWARM_QOS_FILE, else deploy/qos)");
   CLI11_PARSE(app, argc, argv);
   if (o.role == "agent" && (o.id < 0 || o.id >= o.robots)) {
