@@ -24,18 +24,20 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
       sensing_inbox_(waker_),
       state_inbox_(waker_),
       coverage_inbox_(waker_),
+      relay_inbox_(waker_),
       targets_inbox_(waker_),
       snapshot_inbox_(waker_),
       peer_watch_(mission.robots.count, &waker_, true),
       estop_inbox_(waker_),
-      endpoint_plan_(dds::endpoint_plan_for(mission.robots.count, mission.clock.wall())),
+      endpoint_plan_(dds::endpoint_plan_for(mission.robots.count, mission.clock.wall(), mission.lockstep.coverage_relay)),
       participant_(mission.lockstep.domain_id, agent_participant_name(id), dds::agent_participant_id(id),
                    mission_participants(mission.robots.count), &roster_,
                    endpoint_plan_.empty() ? nullptr : &endpoint_plan_),
       // On the wall clock the robot's sensing may come from its bridge instead of the world.
       sensing_binding_(mission.clock.wall() ? dds::WriterBinding::Speaker::kWorldOrBridge
                                             : dds::WriterBinding::Speaker::kWorld,
-                       mission.robots.count) {
+                       mission.robots.count),
+      relay_binding_(dds::WriterBinding::Speaker::kWorld, mission.robots.count) {
   using namespace swarm_dds;
   sensing_reader_ = participant_.reader(participant_.topic<SensingPubSubType>(dds::sensing_topic(id)), "world_reader",
                                         &sensing_inbox_);
@@ -45,7 +47,12 @@ AgentNode::AgentNode(const MissionConfig& mission, RobotId id, AgentNodeOptions 
   state_reader_ = participant_.reader(state_topic, dds::alive_reader_profile(mission.robots.count),
                                       mission.clock.wall() ? static_cast<eprosima::fastdds::dds::DataReaderListener*>(&peer_watch_)
                                                            : &state_inbox_);
-  coverage_reader_ = participant_.reader(coverage_topic, "agent_reader", &coverage_inbox_);
+  // With the relay the peers' deltas come from the world, bundled (relay_deltas there).
+  coverage_reader_ =
+      mission.lockstep.coverage_relay
+          ? participant_.reader(participant_.topic<CoverageBundlePubSubType>(dds::kCoverageRelayTopic), "world_reader",
+                                &relay_inbox_)
+          : participant_.reader(coverage_topic, "agent_reader", &coverage_inbox_);
   auto* targets_topic = participant_.topic<TargetReportPubSubType>(dds::kTargetsTopic);
   targets_reader_ = participant_.reader(targets_topic, "agent_reader", &targets_inbox_);
   targets_writer_ = participant_.writer(targets_topic, "agent_writer");
@@ -158,19 +165,26 @@ void AgentNode::reject(const char* topic, const std::string& why) {
   spdlog::warn("agent {}: rejected a {} sample: {}", self_, topic, why);
 }
 
-template <class Sample, class Value, class Handle>
-void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, std::vector<Value>& deferred, dds::WriterBinding& binding,
-                            const char* topic, Handle handle) {
+namespace {
+/// Samples of one topic that may wait for this agent to catch up (drain_valid).
+constexpr std::size_t kMaxDeferred = 4096;
+}  // namespace
+
+Step AgentNode::sample_horizon() const {
   // In lockstep a peer is at most one step ahead of the world's latest frame; a sample
   // more than two exchanges ahead waits until this agent has caught up (it was stopped,
   // and its peers' samples came first), and is rejected if it never does (a forged
   // step): at the end of the run, or when too many wait.
-  constexpr std::size_t kMaxDeferred = 4096;
   Step world_step = stats_.last_step;
   for (const auto& s : pending_sensing_) world_step = std::max<Step>(world_step, s.step());
   // Wall-clock mode: steps are each robot's own count, with no common horizon.
-  const Step horizon = mission_.clock.wall() ? std::numeric_limits<Step>::max()
-                                             : world_step + 2 * static_cast<Step>(mission_.exchange_period()) + 1;
+  return mission_.clock.wall() ? std::numeric_limits<Step>::max()
+                               : world_step + 2 * static_cast<Step>(mission_.exchange_period()) + 1;
+}
+
+template <class Value, class Handle>
+void AgentNode::replay_deferred(std::vector<Value>& deferred, const char* topic, Handle handle) {
+  const Step horizon = sample_horizon();
   std::vector<Value> waiting;
   waiting.swap(deferred);
   for (const Value& value : waiting) {
@@ -188,15 +202,28 @@ void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, std::vector<Value>& defer
                         std::to_string(horizon));
     }
   }
+}
+
+template <class Sample, class Value, class Handle>
+void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, std::vector<Value>& deferred, dds::WriterBinding& binding,
+                            const char* topic, Handle handle) {
+  replay_deferred(deferred, topic, handle);
   for (const auto& writer : inbox.drain_gone()) binding.release(writer);
-  for (const auto& received : inbox.drain()) {
+  take_valid(inbox.drain(), deferred, &binding, topic, handle);
+}
+
+template <class Sample, class Value, class Handle>
+void AgentNode::take_valid(std::vector<dds::Received<Sample>> samples, std::vector<Value>& deferred,
+                           dds::WriterBinding* binding, const char* topic, Handle handle) {
+  const Step horizon = sample_horizon();
+  for (const auto& received : samples) {
     auto checked = dds::from_sample(received.sample, limits_);
     if (!checked.value) {
       reject(topic, checked.error);
       continue;
     }
     const auto [robot, step] = origin(*checked.value);
-    if (const std::string why = binding.claim(received.writer, robot); !why.empty()) {
+    if (const std::string why = binding ? binding->claim(received.writer, robot) : ""; !why.empty()) {
       reject(topic, why);
       continue;
     }
@@ -251,7 +278,7 @@ void AgentNode::drain_peers() {
       spdlog::debug("agent {}: target {} reported by robot {}", self_, report.target, report.reporter);
     }
   });
-  drain_valid(coverage_inbox_, deferred_deltas_, coverage_binding_, "coverage", [&](const CoverageDelta& delta) {
+  auto merge_delta = [&](const CoverageDelta& delta) {
     if (delta.robot == self_) return;  // our own delta, already counted
     if (stale_claim("coverage", delta.robot, delta.step)) return;
     core_.merge(delta);
@@ -262,7 +289,30 @@ void AgentNode::drain_peers() {
     }
     Step& latest = peer_delta_step_[delta.robot];
     latest = std::max(latest, delta.step);
-  });
+  };
+  if (mission_.lockstep.coverage_relay) {
+    replay_deferred(deferred_deltas_, "coverage", merge_delta);
+    take_valid(drain_relay(), deferred_deltas_, nullptr, "coverage", merge_delta);
+  } else {
+    drain_valid(coverage_inbox_, deferred_deltas_, coverage_binding_, "coverage", merge_delta);
+  }
+}
+
+std::vector<dds::Received<swarm_dds::Coverage>> AgentNode::drain_relay() {
+  std::vector<dds::Received<swarm_dds::Coverage>> deltas;
+  for (const auto& writer : relay_inbox_.drain_gone()) relay_binding_.release(writer);  // a restarted world
+  for (auto& bundle : relay_inbox_.drain()) {
+    if (const std::string why = relay_binding_.claim(bundle.writer, self_); !why.empty()) {
+      reject("coverage_relay", "not from the world's writer: " + why);
+      continue;
+    }
+    relay_step_ = std::max<Step>(relay_step_.value_or(0), bundle.sample.step());
+    for (auto& delta : bundle.sample.deltas()) {
+      deltas.push_back(dds::Received<swarm_dds::Coverage>{std::move(delta), bundle.writer, bundle.source_time_s,
+                                                          bundle.arrived_s});
+    }
+  }
+  return deltas;
 }
 
 // Wall-clock mode (run_wall, agent/agent_node_wall.cpp); here beside drain_valid.
@@ -331,18 +381,23 @@ void AgentNode::wait_for_peers_matched() {
   const int n = mission_.robots.count;
   const auto deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
+  // With the relay only the world reads this agent's deltas, and writes all of them.
+  const int coverage_peers = mission_.lockstep.coverage_relay ? 1 : n;
   auto matched = [&] {
     return dds::matched_writers(sensing_reader_) >= 1 && dds::matched_writers(state_reader_) >= n &&
-           dds::matched_writers(coverage_reader_) >= n && dds::matched_readers(state_writer_) >= n &&
-           dds::matched_readers(coverage_writer_) >= n && dds::matched_writers(targets_reader_) >= n &&
+           dds::matched_writers(coverage_reader_) >= coverage_peers && dds::matched_readers(state_writer_) >= n &&
+           dds::matched_readers(coverage_writer_) >= coverage_peers && dds::matched_writers(targets_reader_) >= n &&
            dds::matched_readers(targets_writer_) >= n && dds::matched_readers(command_writer_) >= 1;
   };
   auto report = [&] {
     const auto of_n = [&](int count, const char* what) {
       return std::to_string(count) + "/" + std::to_string(n) + " " + what;
     };
-    return of_n(dds::matched_writers(coverage_reader_), "coverage writers") + " matched; " +
-           of_n(dds::matched_readers(coverage_writer_), "coverage readers") + ", " +
+    const auto of_coverage = [&](int count, const char* what) {
+      return std::to_string(count) + "/" + std::to_string(coverage_peers) + " " + what;
+    };
+    return of_coverage(dds::matched_writers(coverage_reader_), "coverage writers") + " matched; " +
+           of_coverage(dds::matched_readers(coverage_writer_), "coverage readers") + ", " +
            of_n(dds::matched_writers(state_reader_), "robot_state writers") + ", " +
            of_n(dds::matched_readers(state_writer_), "robot_state readers") + ", " +
            of_n(dds::matched_writers(targets_reader_), "targets writers") + ", " +
@@ -402,8 +457,13 @@ void AgentNode::exchange(Step k, const std::vector<RobotId>& live) {
   // for the world, so a slow peer delays the step instead of splitting the replicas.
   const double timeout_s =
       mission_.lockstep.peer_timeout_ms > 0 ? mission_.lockstep.peer_timeout_ms / 1000.0 : options_.world_timeout_s;
+  const auto peers_missing = [&] { return std::count_if(live.begin(), live.end(), missing); };
+  // With the relay one bundle brings every delta the world got in time (one sample to
+  // wait for); the peers missing from it are missed as after a timeout.
   const bool complete =
-      wait_peers([&] { return std::count_if(live.begin(), live.end(), missing); }, timeout_s);
+      mission_.lockstep.coverage_relay
+          ? wait_peers([&] { return relay_step_ && *relay_step_ >= k ? 0 : 1; }, timeout_s) && peers_missing() == 0
+          : wait_peers(peers_missing, timeout_s);
   if (complete || stop_requested_) return;
   ++stats_.peer_wait_timeouts;
   std::string who;
@@ -531,10 +591,12 @@ AgentNodeStats AgentNode::run() {
   stats.samples_taken = {{dds::sensing_topic(static_cast<int>(self_)), sensing_inbox_.taken()},
                          {dds::kRobotStateTopic, mission_.clock.wall() ? peer_watch_.taken() : state_inbox_.taken()},
                          {dds::kCoverageTopic, coverage_inbox_.taken()},
+                         {dds::kCoverageRelayTopic, relay_inbox_.taken()},
                          {dds::kTargetsTopic, targets_inbox_.taken()},
                          {dds::kSnapshotTopic, snapshot_inbox_.taken()}};
   stats.bytes_taken = {{dds::sensing_topic(static_cast<int>(self_)), sensing_inbox_.bytes_taken()},
-                       {dds::kCoverageTopic, coverage_inbox_.bytes_taken()}};
+                       {dds::kCoverageTopic, coverage_inbox_.bytes_taken()},
+                       {dds::kCoverageRelayTopic, relay_inbox_.bytes_taken()}};
   return stats;
 }
 
@@ -551,8 +613,8 @@ AgentNodeStats AgentNode::run_lockstep() {
     wait_for_peers_matched();
   }
   const auto taken_now = [&] {
-    return sensing_inbox_.taken() + state_inbox_.taken() + coverage_inbox_.taken() + targets_inbox_.taken() +
-           snapshot_inbox_.taken();
+    return sensing_inbox_.taken() + state_inbox_.taken() + coverage_inbox_.taken() + relay_inbox_.taken() +
+           targets_inbox_.taken() + snapshot_inbox_.taken();
   };
   std::optional<dds::ProcessUsage> usage_at_start;  // at the first frame
   std::uint64_t taken_at_start = 0;

@@ -98,9 +98,22 @@ class AgentNode {
   /// a robot from a writer not its own (`binding`), or from more than two exchanges in
   /// the future), hands the good ones (as core structs) to `handle`.
   /// Samples more than two exchanges ahead wait in `deferred` until this agent catches up.
+  /// The latest step a peer's sample may be of now; later ones wait (drain_valid).
+  Step sample_horizon() const;
+  /// Hands the `deferred` samples that are no longer beyond sample_horizon() to `handle`.
+  template <class Value, class Handle>
+  void replay_deferred(std::vector<Value>& deferred, const char* topic, Handle handle);
   template <class Sample, class Value, class Handle>
   void drain_valid(dds::Inbox<Sample>& inbox, std::vector<Value>& deferred, dds::WriterBinding& binding,
                    const char* topic, Handle handle);
+  /// drain_valid of samples taken already (`received`); with no `binding` (the relayed
+  /// deltas: the world vouched for their writers) the writer is not checked.
+  template <class Sample, class Value, class Handle>
+  void take_valid(std::vector<dds::Received<Sample>> received, std::vector<Value>& deferred,
+                  dds::WriterBinding* binding, const char* topic, Handle handle);
+  /// Lockstep.coverage_relay: the deltas of the world's bundles (from the world's writer
+  /// only), and the latest bundle's step in relay_step_.
+  std::vector<dds::Received<swarm_dds::Coverage>> drain_relay();
   /// Rejects (and counts) the samples that still wait (at the end of the run).
   void reject_deferred();
   /// Samples rejected so far, the undecodable payloads included.
@@ -169,6 +182,9 @@ class AgentNode {
   dds::Inbox<swarm_dds::Sensing> sensing_inbox_;
   dds::Inbox<swarm_dds::RobotState> state_inbox_;
   dds::Inbox<swarm_dds::Coverage> coverage_inbox_;
+  /// Lockstep.coverage_relay: the world's bundles of every robot's deltas, instead of
+  /// coverage_inbox_.
+  dds::Inbox<swarm_dds::CoverageBundle> relay_inbox_;
   dds::Inbox<swarm_dds::TargetReport> targets_inbox_;
   dds::Inbox<swarm_dds::Snapshot> snapshot_inbox_;
   /// Wall-clock mode: the robot_state listener (starts and leases of the peers), and the
@@ -196,6 +212,9 @@ class AgentNode {
   /// Which writer speaks for which robot, per topic (sensing: the world's, for self).
   dds::WriterBinding sensing_binding_;
   dds::WriterBinding state_binding_, coverage_binding_, targets_binding_, snapshot_binding_;
+  dds::WriterBinding relay_binding_;
+  /// The step of the latest bundle relayed by the world (Lockstep.coverage_relay).
+  std::optional<Step> relay_step_;
   std::vector<swarm_dds::Sensing> pending_sensing_;
   std::map<RobotId, PeerState> initial_states_;
   /// Step of the latest coverage delta merged from each peer.

@@ -287,13 +287,16 @@ struct LockstepSpec {
   /// DDS domain id of the run.
   int domain_id = 0;
   /// Agents exchange coverage deltas every this many steps (1 = every step); 0 = auto:
-  /// max(10, robots), so the exchange costs about N deliveries per step, not N^2 / 10.
+  /// max(10, ceil(robots / 2)) (exchange_period()), so the exchange costs about 2N
+  /// deliveries per step, not N^2 / 10.
   int exchange_period = 10;
   /// The world waits this long (ms) for a robot's command before it holds still.
   int command_timeout_ms = 3000;
   /// An agent waits this long (ms) for a live peer's delta at an exchange before it goes
   /// on without it (scenario.proto Lockstep.peer_timeout_ms); 0: as long as for the world.
   int peer_timeout_ms = 0;
+  /// The deltas go through the world, bundled (scenario.proto Lockstep.coverage_relay).
+  bool coverage_relay = false;
 };
 
 /// How the processes keep time (scenario.proto Clock).

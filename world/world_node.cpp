@@ -29,9 +29,10 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
       sim_(mission),
       limits_(dds::limits_of(mission, static_cast<std::uint32_t>(sim_.grid().cell_count()))),
       commands_inbox_(waker_),
+      deltas_inbox_(waker_),
       estop_inbox_(waker_),
       liveliness_watch_(mission.robots.count, &waker_),
-      endpoint_plan_(dds::endpoint_plan_for(mission.robots.count, mission.clock.wall())),
+      endpoint_plan_(dds::endpoint_plan_for(mission.robots.count, mission.clock.wall(), mission.lockstep.coverage_relay)),
       participant_(mission.lockstep.domain_id, kWorldParticipantName, dds::world_participant_id(),
                    mission_participants(mission.robots.count), &roster_,
                    endpoint_plan_.empty() ? nullptr : &endpoint_plan_),
@@ -52,6 +53,12 @@ WorldNode::WorldNode(const MissionConfig& mission, WorldNodeOptions options)
                                       dds::alive_reader_profile(mission.robots.count), &liveliness_watch_);
   if (mission_.clock.wall()) {
     participant_.reader(participant_.topic<swarm_dds::EStopPubSubType>(dds::kEStopTopic), "estop_reader", &estop_inbox_);
+  }
+  if (mission_.lockstep.coverage_relay) {
+    delta_reader_ = participant_.reader(participant_.topic<swarm_dds::CoveragePubSubType>(dds::kCoverageTopic),
+                                        "agent_reader", &deltas_inbox_);
+    relay_writer_ = participant_.writer(
+        participant_.topic<swarm_dds::CoverageBundlePubSubType>(dds::kCoverageRelayTopic), "world_writer");
   }
   participant_.enable();  // with static discovery: announced once, with all of the above
 }
@@ -111,6 +118,10 @@ bool WorldNode::agents_matched_within_timeout() {
   auto all_matched = [&] {
     if (need_ready) take_ready_announcements();
     if (dds::matched_writers(command_reader_) < n) return false;
+    if (relay_writer_ != nullptr &&
+        (dds::matched_writers(delta_reader_) < n || dds::matched_readers(relay_writer_) < n)) {
+      return false;
+    }
     for (RobotId i : live) {
       if (dds::matched_readers(sensing_writers_[i]) < 1 || (need_ready && !ready_[i])) return false;
     }
@@ -250,10 +261,8 @@ JournalStep WorldNode::collect_commands(Step k, const std::vector<RobotId>& live
   auto waiting_for = [&] {
     gone = liveliness_watch_.lost_now();
     const double now = steady_now_s();
-    return static_cast<std::size_t>(std::count_if(live.begin(), live.end(), [&](RobotId i) {
-      const auto it = gone.find(i);
-      return !commands[i] && !no_show_[i] && (it == gone.end() || now - it->second < kLostGrace);
-    }));
+    return static_cast<std::size_t>(
+        std::count_if(live.begin(), live.end(), [&](RobotId i) { return !commands[i] && still_waited_for(i, gone, now); }));
   };
   const auto deadline = Clock::now() + timeout;
   for (;;) {
@@ -272,6 +281,49 @@ JournalStep WorldNode::collect_commands(Step k, const std::vector<RobotId>& live
   decided.replicas_agree = replicas_agree(k, live, decided.commands);
   digests_.erase(digests_.begin(), digests_.upper_bound(k));
   return decided;
+}
+
+bool WorldNode::still_waited_for(RobotId i, const std::map<int, double>& gone, double now_s) const {
+  const auto it = gone.find(i);
+  return !no_show_[i] && (it == gone.end() || now_s - it->second < kLostGrace);
+}
+
+void WorldNode::relay_deltas(Step k, const std::vector<RobotId>& live) {
+  swarm_dds::CoverageBundle bundle;
+  bundle.step(static_cast<std::uint32_t>(k));
+  std::vector<bool> heard(static_cast<std::size_t>(mission_.robots.count), false);
+  auto waiting_for = [&] {
+    const auto gone = liveliness_watch_.lost_now();
+    const double now = steady_now_s();
+    return static_cast<std::size_t>(
+        std::count_if(live.begin(), live.end(), [&](RobotId i) { return !heard[i] && still_waited_for(i, gone, now); }));
+  };
+  const auto deadline = Clock::now() + std::chrono::milliseconds(mission_.lockstep.command_timeout_ms);
+  for (;;) {
+    const auto seen = waker_.generation();
+    for (const auto& writer : deltas_inbox_.drain_gone()) delta_binding_.release(writer);
+    for (auto& received : deltas_inbox_.drain()) {
+      // The agents check each delta as they check a peer's (dds::from_sample); the world
+      // vouches only for who sent it.
+      const int id = received.sample.robot_id();
+      std::string why = id < mission_.robots.count ? delta_binding_.claim(received.writer, id)
+                                                   : fmt::format("a delta of unknown robot {}", id);
+      if (!why.empty()) {
+        ++rejected_samples_;
+        spdlog::warn("world: rejected a coverage delta: {}", why);
+        continue;
+      }
+      if (received.sample.step() == k) heard[id] = true;
+      bundle.deltas().push_back(std::move(received.sample));
+    }
+    const std::size_t missing = waiting_for();
+    if (missing == 0 || stop_requested_) break;
+    if (!waker_.wait_after(seen, deadline, missing) && Clock::now() >= deadline) {
+      spdlog::warn("world: step {}: relayed the deltas without those of {} robots", k, missing);
+      break;
+    }
+  }
+  dds::write_or_throw(relay_writer_, bundle, fmt::format("the coverage bundle of step {}", k));
 }
 
 std::optional<bool> WorldNode::replicas_agree(Step k, const std::vector<RobotId>& live, const StepCommands& commands) {
@@ -415,7 +467,7 @@ RunSummary WorldNode::run_lockstep() {
   }
   wait_for_agents();
   notify_declared_dead(sim_.step());  // a resumed world: notices that fell due before
-  const auto taken_now = [&] { return commands_inbox_.taken() + liveliness_watch_.taken(); };
+  const auto taken_now = [&] { return commands_inbox_.taken() + liveliness_watch_.taken() + deltas_inbox_.taken(); };
   const auto usage_at_start = dds::ProcessUsage::now();
   const std::uint64_t taken_at_start = taken_now();
   const auto t_start = Clock::now();
@@ -429,6 +481,7 @@ RunSummary WorldNode::run_lockstep() {
     }
     publish_step(dds::Phase::kRunning);
     const auto live = sim_.live_robots();
+    if (relay_writer_ != nullptr && k % static_cast<Step>(mission_.exchange_period()) == 0) relay_deltas(k, live);
     auto decided = collect_commands(k, live, std::chrono::milliseconds(mission_.lockstep.command_timeout_ms));
     for (RobotId i : live) {
       if (decided.commands[i]) continue;

@@ -73,7 +73,9 @@ class WorldNode {
   std::map<std::string, double> steps_usage() const { return steps_usage_; }
   /// Samples this world's readers took so far, per topic.
   dds::TakenByTopic samples_taken() const {
-    return {{dds::kCommandTopic, commands_inbox_.taken()}, {dds::kRobotStateTopic, liveliness_watch_.taken()}};
+    return {{dds::kCommandTopic, commands_inbox_.taken()},
+            {dds::kRobotStateTopic, liveliness_watch_.taken()},
+            {dds::kCoverageTopic, deltas_inbox_.taken()}};
   }
   /// Their CDR bytes, for the command topic.
   dds::TakenByTopic bytes_taken() const { return {{dds::kCommandTopic, commands_inbox_.bytes_taken()}}; }
@@ -124,6 +126,16 @@ class WorldNode {
   /// most `timeout`; a robot that sent none in time has no value. A robot whose lease
   /// expired is not waited for: without a command it is lost.
   JournalStep collect_commands(Step k, const std::vector<RobotId>& live, std::chrono::steady_clock::duration timeout);
+  /// Whether a robot not yet heard from at this step is still waited for: not if its
+  /// agent never showed up, nor once its lease (in `gone`: since when) has been expired
+  /// for kLostGrace (a lease that comes back within it was a late assertion).
+  bool still_waited_for(RobotId i, const std::map<int, double>& gone, double now_s) const;
+  /// Lockstep.coverage_relay, at exchange step `k`: waits (at most command_timeout_ms)
+  /// for the delta of step `k` of every robot of `live` still waited for, then writes
+  /// every delta that came, of any step, to all agents in one bundle. A delta from a
+  /// writer that does not speak for its robot is counted and logged as rejected.
+  /// @throws std::runtime_error if the bundle cannot be written.
+  void relay_deltas(Step k, const std::vector<RobotId>& live);
   /// The step and command of a received sample if it is valid and from the writer that
   /// speaks for its robot; counts and logs a rejection otherwise.
   std::optional<std::pair<Step, VelocityCommand>> checked_command(const dds::Received<swarm_dds::Command>& received);
@@ -153,6 +165,7 @@ class WorldNode {
   // The listener outlives the participant (see AgentNode).
   dds::Waker waker_;
   dds::Inbox<swarm_dds::Command> commands_inbox_;
+  dds::Inbox<swarm_dds::Coverage> deltas_inbox_;
   /// Wall-clock mode: the swarm's e-stop (every robot holds still while it is on).
   dds::Inbox<swarm_dds::EStop> estop_inbox_;
   bool estop_ = false;
@@ -168,6 +181,10 @@ class WorldNode {
   eprosima::fastdds::dds::DataWriter* tick_writer_ = nullptr;
   eprosima::fastdds::dds::DataReader* command_reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* state_reader_ = nullptr;
+  /// Lockstep.coverage_relay: the agents' deltas in (deltas_inbox_), the bundles out.
+  dds::WriterBinding delta_binding_;
+  eprosima::fastdds::dds::DataReader* delta_reader_ = nullptr;
+  eprosima::fastdds::dds::DataWriter* relay_writer_ = nullptr;
   std::atomic<bool> stop_requested_{false};
   double discovery_s_ = 0.0;
   std::map<std::string, double> steps_usage_;

@@ -165,6 +165,10 @@ swarm::MissionSecurityRequest security_request(const std::string& choice, const 
                                                const std::optional<swarm::HostPlan>& host_plan, bool bridges,
                                                bool await_agents) {
   if (inproc) throw std::invalid_argument("--security: an --inproc run has no DDS to secure");
+  if (mission.lockstep.coverage_relay) {
+    throw std::invalid_argument("--security with lockstep { coverage_relay: true }: the keystore's permissions grant "
+                                "no world the relay topic yet (swarm/coverage_relay)");
+  }
   swarm::dds::check_security_fits(static_endpoints,
                                   host_plan ? host_plan->discovery() : swarm::DiscoveryProfile::kLoopback);
   swarm::MissionSecurityRequest request;

@@ -150,7 +150,7 @@ std::string EndpointPlan::static_edp_xml(const std::string& local) const {
   return out.str();
 }
 
-EndpointPlan lockstep_endpoint_plan(int robots) {
+EndpointPlan lockstep_endpoint_plan(int robots, bool coverage_relay) {
   if (robots < 1 || robots > kMaxStaticDiscoveryRobots) {
     throw std::invalid_argument("static discovery covers 1.." + std::to_string(kMaxStaticDiscoveryRobots) +
                                 " robots, not " + std::to_string(robots));
@@ -161,6 +161,10 @@ EndpointPlan lockstep_endpoint_plan(int robots) {
   plan.add(endpoint<TickPubSubType>(world, kTickTopic, true, "world_writer", 1));
   plan.add(endpoint<CommandPubSubType>(world, kCommandTopic, false, "agent_reader", 2));
   plan.add(endpoint<RobotStatePubSubType>(world, kRobotStateTopic, false, alive_reader_profile(robots), 3));
+  if (coverage_relay) {
+    plan.add(endpoint<CoveragePubSubType>(world, kCoverageTopic, false, "agent_reader", 4));
+    plan.add(endpoint<CoverageBundlePubSubType>(world, kCoverageRelayTopic, true, "world_writer", 5));
+  }
   for (int i = 0; i < robots; ++i) {
     const int base = kUserIdsPerRobot * (i + 1);
     const std::string agent = agent_participant_name(i);
@@ -168,7 +172,11 @@ EndpointPlan lockstep_endpoint_plan(int robots) {
     plan.add(endpoint<SensingPubSubType>(agent, sensing_topic(i), false, "world_reader", base + 1));
     plan.add(endpoint<RobotStatePubSubType>(agent, kRobotStateTopic, false, alive_reader_profile(robots), base + 2));
     plan.add(endpoint<RobotStatePubSubType>(agent, kRobotStateTopic, true, alive_writer_profile(robots), base + 3));
-    plan.add(endpoint<CoveragePubSubType>(agent, kCoverageTopic, false, "agent_reader", base + 4));
+    if (coverage_relay) {
+      plan.add(endpoint<CoverageBundlePubSubType>(agent, kCoverageRelayTopic, false, "world_reader", base + 4));
+    } else {
+      plan.add(endpoint<CoveragePubSubType>(agent, kCoverageTopic, false, "agent_reader", base + 4));
+    }
     plan.add(endpoint<CoveragePubSubType>(agent, kCoverageTopic, true, "agent_writer", base + 5));
     plan.add(endpoint<TargetReportPubSubType>(agent, kTargetsTopic, false, "agent_reader", base + 6));
     plan.add(endpoint<TargetReportPubSubType>(agent, kTargetsTopic, true, "agent_writer", base + 7));
@@ -179,13 +187,13 @@ EndpointPlan lockstep_endpoint_plan(int robots) {
   return plan;
 }
 
-EndpointPlan endpoint_plan_for(int robots, bool wall_clock) {
+EndpointPlan endpoint_plan_for(int robots, bool wall_clock, bool coverage_relay) {
   if (!network().static_endpoints) return {};
   if (wall_clock) {
     throw std::invalid_argument("--static-discovery is for lockstep missions: on the wall clock the bridges, the "
                                 "observer and the e-stop join, which the plan does not hold");
   }
-  return lockstep_endpoint_plan(robots);
+  return lockstep_endpoint_plan(robots, coverage_relay);
 }
 
 }  // namespace swarm::dds

@@ -68,13 +68,15 @@ inline constexpr int kMaxStaticDiscoveryRobots = 2046;
 ///   readers;
 /// - agent i: its sensing reader, robot_state, coverage and targets readers and writers,
 ///   the command writer, and the snapshot writer and reader it makes when needed.
+/// With `coverage_relay` (Lockstep.coverage_relay) the world also reads the coverage
+/// deltas and writes the bundles, and each agent reads the bundles instead of the deltas.
 /// @throws std::invalid_argument if `robots` is not 1..kMaxStaticDiscoveryRobots.
-EndpointPlan lockstep_endpoint_plan(int robots);
+EndpointPlan lockstep_endpoint_plan(int robots, bool coverage_relay = false);
 
-/// The plan of this process's world or agent: lockstep_endpoint_plan(robots) when the
+/// The plan of this process's world or agent: lockstep_endpoint_plan(robots, coverage_relay) when the
 /// network options ask for static discovery (--static-discovery), else an empty plan.
 /// @throws std::invalid_argument with static discovery on the wall clock (bridges,
 ///         observers and the e-stop are not planned), or past kMaxStaticDiscoveryRobots.
-EndpointPlan endpoint_plan_for(int robots, bool wall_clock);
+EndpointPlan endpoint_plan_for(int robots, bool wall_clock, bool coverage_relay = false);
 
 }  // namespace swarm::dds

@@ -59,6 +59,8 @@ class Runner:
         self.scenarios = scenarios
         self.tmp = tempfile.mkdtemp(prefix="swarm_test_")
         self.json_out = None
+        # Options every launch of the runner gets (run_with_options).
+        self.extra = []
 
     def scenario(self, name):
         return os.path.join(self.scenarios, name)
@@ -74,7 +76,7 @@ class Runner:
         summary_path = os.path.join(self.tmp, f"summary_{stamp}.json")
         self.processes_path = os.path.join(self.tmp, f"processes_{stamp}.json")
         cmd = list(prefix) + [self.launch, "-q", "--summary-json", summary_path, "--processes-json",
-                              self.processes_path, "--timeout", str(timeout)] + args
+                              self.processes_path, "--timeout", str(timeout)] + args + self.extra
         # The logs go to files, not pipes: a pipe that nobody reads while the run goes on
         # would block the launcher (and through it every process) once 64 KiB were logged.
         log_path = os.path.join(self.tmp, f"launch_{stamp}.log")
@@ -1028,12 +1030,16 @@ def run_named(tests):
     ap.add_argument("--bin-dir", required=True)
     ap.add_argument("--scenarios", required=True)
     ap.add_argument("--json", help="write the test's numbers here (partition_heals)")
+    ap.add_argument("--launch-set", action="append", default=[],
+                    help="a --set every swarm_launch of the test gets (the relayed variants in tests/CMakeLists.txt)")
     a = ap.parse_args()
     by_name = {f.__name__: f for f in tests}
     if a.test not in by_name:
         fail(f"unknown test {a.test}; known: {', '.join(by_name)}")
     runner = Runner(a.bin_dir, a.scenarios)
     runner.json_out = a.json
+    for value in a.launch_set:
+        runner.extra += ["--set", value]
     try:
         by_name[a.test](runner)
     finally:

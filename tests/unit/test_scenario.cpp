@@ -318,6 +318,15 @@ TEST(Scenario, WallClockModeAndItsRadioAreCheckedWhereTheyAreSet) {
   EXPECT_NE(stop.find("SIGSTOP"), std::string::npos) << stop;
 }
 
+TEST(Scenario, CoverageRelayIsALockstepOption) {
+  EXPECT_FALSE(default_scenario().lockstep.coverage_relay);
+  EXPECT_TRUE(parse_scenario("lockstep { coverage_relay: true }", "x").lockstep.coverage_relay);
+  // On the wall clock there is no world to relay the deltas.
+  const auto wall = error_of("clock { mode: WALL }\nlockstep { coverage_relay: true }");
+  EXPECT_NE(wall.find("lockstep.coverage_relay"), std::string::npos) << wall;
+  EXPECT_NE(wall.find("wall clock"), std::string::npos) << wall;
+}
+
 TEST(Scenario, ClockOptionsOverrideTheScenarioAndNameThemselves) {
   MissionOptions options;
   options.clock = "wall";

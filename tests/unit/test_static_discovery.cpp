@@ -55,6 +55,23 @@ TEST(StaticDiscovery, PlanHoldsEveryEndpointOnceWithUniqueIds) {
   EXPECT_FALSE(plan.has_participant("swarm_agent_3"));
 }
 
+TEST(StaticDiscovery, RelayPlanHasTheWorldReadDeltasAndTheAgentsReadBundles) {
+  const dds::EndpointPlan plan = dds::lockstep_endpoint_plan(3, true);
+  // Two more of the world's (the delta reader, the bundle writer); each agent's coverage
+  // reader becomes a bundle reader.
+  EXPECT_EQ(plan.endpoints().size(), 3u + 2u + 3u + 3u * 10u);
+  std::set<int> ids;
+  for (const auto& e : plan.endpoints()) EXPECT_TRUE(ids.insert(e.user_id).second) << e.user_id;
+  EXPECT_NE(plan.find("swarm_world", dds::kCoverageTopic, false), nullptr);
+  const dds::PlannedEndpoint* bundles = plan.find("swarm_world", dds::kCoverageRelayTopic, true);
+  ASSERT_NE(bundles, nullptr);
+  EXPECT_FALSE(bundles->keyed);
+  EXPECT_EQ(bundles->type, swarm_dds::CoverageBundlePubSubType().getName());
+  EXPECT_NE(plan.find("swarm_agent_1", dds::kCoverageRelayTopic, false), nullptr);
+  EXPECT_EQ(plan.find("swarm_agent_1", dds::kCoverageTopic, false), nullptr);
+  EXPECT_NE(plan.find("swarm_agent_1", dds::kCoverageTopic, true), nullptr);
+}
+
 TEST(StaticDiscovery, PlanRefusesWhatFastDdsCannotTell) {
   EXPECT_THROW(dds::lockstep_endpoint_plan(0), std::invalid_argument);
   EXPECT_THROW(dds::lockstep_endpoint_plan(dds::kMaxStaticDiscoveryRobots + 1), std::invalid_argument);

@@ -11,7 +11,8 @@
 ///      coverage delta and waits until it has every peer's delta of step k;
 ///   3. every agent writes its command; the world waits for all N commands of step k.
 /// With --relay the agents send their deltas to the world alone, which sends each agent
-/// all of step k's in one sample once it has them (a design the missions do not use yet).
+/// all of step k's in one sample once it has them, as a mission with lockstep {
+/// coverage_relay: true } does.
 /// Samples are padded to the mean CDR sizes a mission measured (--sensing-bytes,
 /// --coverage-bytes: bytes_taken / samples_taken of its --stats-json). The agents assert
 /// their robot_state liveliness as the agents do. The world prints one JSON line:
