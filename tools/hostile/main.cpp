@@ -7,6 +7,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -130,8 +131,8 @@ int main(int argc, char** argv) {
   long long after_step = 0;
   app.add_option("--wait", wait_s, "seconds to wait for the mission's readers")->check(CLI::PositiveNumber);
   app.add_option("--after-step", after_step,
-                 "send once the world's tick reports this step (default 0: at once; a robot's samples are "
-                 "trusted only from its own agent's participant, even before its first one)")
+                 "send once the world's tick reports this step (at least 1; a robot's samples are trusted "
+                 "only from its own agent's participant, even before its first one)")
       ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
   spdlog::set_default_logger(spdlog::stderr_color_mt("hostile"));
@@ -153,16 +154,19 @@ int main(int argc, char** argv) {
     auto* commands = participant.writer(participant.topic<CommandPubSubType>(swarm::dds::kCommandTopic), "agent_writer");
     participant.reader(participant.topic<TickPubSubType>(swarm::dds::kTickTopic), "world_reader", &ticks);
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
+    // robot_state: the world's reader; lockstep agents read it at step 0 only (they delete
+    // their reader then, docs/deployment.md "The lockstep exchange").
     while (swarm::dds::matched_readers(coverage) < robots || swarm::dds::matched_readers(targets) < robots ||
-           swarm::dds::matched_readers(states) < robots + 1 || swarm::dds::matched_readers(commands) < 1) {
+           swarm::dds::matched_readers(states) < 1 || swarm::dds::matched_readers(commands) < 1) {
       if (Clock::now() > deadline) {
         spdlog::error("the mission's readers did not all match within {} s", wait_s);
         return 1;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-    // Wait for the world's tick of that step.
-    for (long long step = -1; step < after_step;) {
+    // Wait for the world's tick of that step, and at least of step 1: by then every agent
+    // has its peers' initial states and no robot_state reader left to count forged ones.
+    for (long long step = -1; step < std::max(after_step, 1LL);) {
       for (const auto& t : ticks.drain()) step = std::max(step, static_cast<long long>(t.sample.step()));
       if (Clock::now() > deadline) {
         spdlog::error("the world's tick did not reach step {} within {} s", after_step, wait_s);
@@ -178,7 +182,9 @@ int main(int argc, char** argv) {
     send_all(targets, t);
     send_all(states, s);
     send_all(commands, k);
-    const std::size_t expected = (c.size() + t.size() + s.size()) * static_cast<std::size_t>(robots) + k.size();
+    // The forged robot_state samples come after step 0: only the world's liveliness watch
+    // gets them, which keeps a robot's first writer and drops the rest uncounted.
+    const std::size_t expected = (c.size() + t.size()) * static_cast<std::size_t>(robots) + k.size();
     std::cout << "{\"sent\": {\"coverage\": " << c.size() << ", \"targets\": " << t.size() << ", \"robot_state\": "
               << s.size() << ", \"command\": " << k.size() << "}, \"expected_rejections\": " << expected << "}"
               << std::endl;
