@@ -32,6 +32,32 @@ using Clock = std::chrono::steady_clock;
 constexpr auto kRestartAfterKill = std::chrono::milliseconds(3500);
 constexpr Step kRestartLeadSteps = 100;
 
+/// The steps the launcher acts at (its schedule): the world or observer prints a progress
+/// line at each (--progress-at), and between them only every 0.1 s.
+std::vector<Step> schedule_steps(const LocalLaunchPlan& plan) {
+  std::vector<Step> steps;
+  for (const auto& f : plan.kills) {
+    if (!f.declares_dead()) continue;
+    steps.push_back(static_cast<Step>(f.step));
+    if (f.kind == FailureSpec::Kind::kStop) steps.push_back(static_cast<Step>(f.step + f.stop_steps));
+  }
+  for (const auto& [robot, step] : plan.bridge_kills) steps.push_back(step);
+  for (const auto& [index, step] : plan.discovery_server_kills) steps.push_back(step);
+  for (const auto& r : plan.restarts) {
+    const auto back = static_cast<Step>(r.step);
+    steps.push_back(back > kRestartLeadSteps + 1 ? back - kRestartLeadSteps - 1 : 0);
+  }
+  if (plan.kill_world_at) steps.push_back(*plan.kill_world_at);
+  return steps;
+}
+
+/// `steps` as one comma-separated argument ("" when there are none).
+std::string comma_list(const std::vector<Step>& steps) {
+  std::string text;
+  for (Step k : steps) text += (text.empty() ? "" : ",") + std::to_string(k);
+  return text;
+}
+
 /// The robots `summary` lists as dead (killed, stopped or lost) and not back.
 std::set<int> robots_declared_dead(const std::optional<std::string>& summary_json) {
   std::set<int> dead;
@@ -125,6 +151,7 @@ void MissionRun::start_world(bool resume) {
   auto args = command(role, plan_.bridges ? "swarm_observe" : "swarm_world");
   args.insert(args.end(), plan_.world_args.begin(), plan_.world_args.end());
   args.push_back("--progress-lines");
+  if (const std::string at = comma_list(schedule_steps(plan_)); !at.empty()) args.insert(args.end(), {"--progress-at", at});
   if (plan_.kill_world_at && !resume) args.insert(args.end(), {"--checkpoint", checkpoint_path_});
   if (resume) args.insert(args.end(), {"--resume", checkpoint_path_});
   if (!plan_.stats_dir.empty()) args.insert(args.end(), {"--stats-json", stats_file("world")});

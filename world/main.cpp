@@ -14,6 +14,7 @@
 #include <thread>
 #include <iostream>
 
+#include "common/progress_ticker.hpp"
 #include "common/stop_on_signal.hpp"
 #include "idl/proto/mission_options.hpp"
 #include "deploy/view/view_server.hpp"
@@ -30,7 +31,6 @@ int main(int argc, char** argv) {
   mission_options.add_to(app);
   swarm::dds::DdsSetup dds_setup;
   std::string summary_json;
-  bool machine_progress = false;
   double discovery_timeout_s = 60.0;
   int step_period_ms = 0;
   std::string log_level = "warn";
@@ -45,7 +45,8 @@ int main(int argc, char** argv) {
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
   std::string stats_json;
   app.add_option("--stats-json", stats_json, "at the end, write the samples this process took per topic here (JSON)");
-  app.add_flag("--progress-lines", machine_progress, "print 'progress STEP PCT LIVE' lines on stdout (for the launcher)");
+  swarm::ProgressLineOptions progress;
+  progress.add_to(app);
   app.add_option("--discovery-timeout", discovery_timeout_s, "seconds to wait for all agents")->check(CLI::PositiveNumber);
   app.add_option("--step-period-ms", step_period_ms,
                  "start a step at most every this many ms (wall-clock pacing, to watch or to test a run in real "
@@ -112,8 +113,10 @@ int main(int argc, char** argv) {
       std::cerr << "live view: " << view->url() << std::endl;
     }
     options.mission_args = mission_options.args_text();
-    if (machine_progress) {
-      options.progress = [](swarm::Step k, double pct, int live) {
+    if (progress.lines) {
+      options.progress = [gate = progress.gate()](
+                             swarm::Step k, double pct, int live) mutable {
+        if (!gate.due(k)) return;
         std::printf("progress %u %.4f %d\n", k, pct, live);
         std::fflush(stdout);
       };
@@ -130,7 +133,7 @@ int main(int argc, char** argv) {
     swarm::RunSummary summary = node.run();
     summary.discovery = swarm::dds::describe(swarm::dds::network());
     // The launcher reads the summary here, wherever this process runs.
-    if (machine_progress) std::printf("%s%s\n", swarm::kSummaryLinePrefix, swarm::to_json(summary, -1).c_str());
+    if (progress.lines) std::printf("%s%s\n", swarm::kSummaryLinePrefix, swarm::to_json(summary, -1).c_str());
     std::fflush(stdout);
     if (!summary_json.empty()) {
       std::ofstream out(summary_json);
@@ -140,7 +143,7 @@ int main(int argc, char** argv) {
         return swarm::kExitError;
       }
     }
-    if (!machine_progress) std::cout << swarm::to_table(summary);
+    if (!progress.lines) std::cout << swarm::to_table(summary);
     if (!stats_json.empty()) {
       auto extra = node.steps_usage();
       extra["discovery_s"] = node.discovery_seconds();

@@ -17,6 +17,7 @@
 #include "common/clock_seconds.hpp"
 #include "common/discovery_timing.hpp"
 #include "common/exit_codes.hpp"
+#include "common/progress_ticker.hpp"
 #include "common/stop_on_signal.hpp"
 #include "common/summary.hpp"
 #include "idl/dds/dds_node.hpp"
@@ -95,11 +96,11 @@ int main(int argc, char** argv) {
   mission_options.add_to(app);
   swarm::dds::DdsSetup dds_setup;
   std::string summary_json, log_level = "warn";
-  bool progress_lines = false;
   double discovery_timeout_s = 60.0;
   dds_setup.add_to(app);
   app.add_option("--summary-json", summary_json, "write the run summary as JSON to this file");
-  app.add_flag("--progress-lines", progress_lines, "print 'progress STEP PCT LIVE' lines on stdout (for the launcher)");
+  swarm::ProgressLineOptions progress;
+  progress.add_to(app);
   app.add_option("--discovery-timeout", discovery_timeout_s,
                  "seconds to wait for every robot's first pose and every agent's start")
       ->check(CLI::PositiveNumber);
@@ -205,6 +206,7 @@ int main(int argc, char** argv) {
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(mission.clock.period_s()));
     const auto t_start = Clock::now();
     swarm::Step k = 0;
+    swarm::ProgressLineGate progress_gate = progress.gate();
     auto next = t_start;
     while (!loop.requested && !referee.done()) {
       std::this_thread::sleep_until(next);
@@ -221,7 +223,7 @@ int main(int argc, char** argv) {
       }
       for (auto& r : reported) r.clear();
       publish(k, swarm::dds::Phase::kRunning);
-      if (progress_lines) {
+      if (progress.lines && progress_gate.due(k)) {
         std::cout << "progress " << k << ' '
                   << 100.0 * referee.coverage().covered_cells() / std::max(1, referee.coverage().free_cells()) << ' '
                   << n << '\n'
@@ -255,7 +257,7 @@ int main(int argc, char** argv) {
     s.rejected_samples = rejected + static_cast<std::int64_t>(swarm::dds::undecodable_payloads().load());
     s.wall_s = std::chrono::duration<double>(t_end - t_start).count();
     s.steps_per_s = s.wall_s > 0.0 ? static_cast<double>(s.steps) / s.wall_s : 0.0;
-    if (progress_lines) std::cout << swarm::kSummaryLinePrefix << swarm::to_json(s, -1) << '\n' << std::flush;
+    if (progress.lines) std::cout << swarm::kSummaryLinePrefix << swarm::to_json(s, -1) << '\n' << std::flush;
     if (!summary_json.empty()) {
       std::ofstream out(summary_json);
       out << swarm::to_json(s) << '\n';
@@ -263,7 +265,7 @@ int main(int argc, char** argv) {
         spdlog::error("observe: cannot write the summary to {}", summary_json);
         return swarm::kExitError;
       }
-    } else if (!progress_lines) {
+    } else if (!progress.lines) {
       std::cout << swarm::to_table(s) << std::flush;
     }
     if (loop.requested) return swarm::kExitInterrupted;

@@ -222,6 +222,21 @@ TEST(ProgressTicker, IsDueOncePerPeriodAfterTheStart) {
   EXPECT_DOUBLE_EQ(ticker.elapsed_s(t0 + seconds(121)), 121.0);
 }
 
+TEST(ProgressLineGate, ALineAtTheFirstStepAndAtEachScheduledStepElseOncePerPeriod) {
+  using std::chrono::milliseconds;
+  const auto t0 = ProgressLineGate::Clock::time_point{} + milliseconds(5000);
+  ProgressLineGate gate({40, 10, 11}, milliseconds(100));
+  EXPECT_TRUE(gate.due(0, t0));  // the first step
+  EXPECT_FALSE(gate.due(1, t0 + milliseconds(1)));
+  EXPECT_TRUE(gate.due(10, t0 + milliseconds(2)));  // scheduled, in any order
+  EXPECT_TRUE(gate.due(11, t0 + milliseconds(3)));
+  EXPECT_FALSE(gate.due(12, t0 + milliseconds(50)));
+  EXPECT_TRUE(gate.due(13, t0 + milliseconds(103)));  // 0.1 s since the last line
+  EXPECT_FALSE(gate.due(14, t0 + milliseconds(104)));
+  EXPECT_TRUE(gate.due(45, t0 + milliseconds(105)));  // 40 was passed over (a resumed world)
+  EXPECT_FALSE(gate.due(46, t0 + milliseconds(106)));
+}
+
 TEST(DiscoveryTiming, LeaseGrowsWithTheMissionPast40Participants) {
   EXPECT_EQ(mission_participants(30), 31);
   EXPECT_EQ(mission_participants(30, true), 61);
