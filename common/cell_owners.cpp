@@ -1,5 +1,7 @@
 #include "common/cell_owners.hpp"
 
+#include <algorithm>
+#include <numeric>
 #include <stdexcept>
 
 namespace swarm {
@@ -20,8 +22,43 @@ std::optional<RobotId> nearest_site(const std::vector<Vec2>& sites, const Vec2& 
 
 std::vector<RobotId> nearest_site_of_cells(const Grid& grid, const std::vector<Vec2>& sites) {
   if (sites.empty()) throw std::invalid_argument("voronoi: no sites");
+  // The sites in x order: a cell's nearest site lies within |dx| <= the best distance found
+  // so far, so the search walks out from the cell's x both ways and stops once dx^2 alone
+  // exceeds the best squared distance. As fl(dx^2 + dy^2) >= fl(dx^2), it finds what
+  // nearest_site's scan over all sites finds, ties to the lowest index included, in
+  // O(sites) instead of O(sites) per cell: 100 robots' starts over 70 000 cells took each
+  // agent tens of ms at step 0.
+  std::vector<std::size_t> by_x(sites.size());
+  std::iota(by_x.begin(), by_x.end(), std::size_t{0});
+  std::stable_sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) { return sites[a].x() < sites[b].x(); });
+  std::vector<double> xs(by_x.size());
+  for (std::size_t k = 0; k < by_x.size(); ++k) xs[k] = sites[by_x[k]].x();
   std::vector<RobotId> owner(static_cast<std::size_t>(grid.cell_count()));
-  for (CellIndex c = 0; c < static_cast<CellIndex>(grid.cell_count()); ++c) owner[c] = *nearest_site(sites, grid.centre(c));
+  for (int row = 0; row < grid.rows(); ++row) {
+    std::size_t start = 0;  // the first site at or right of the cell's x; grows along the row
+    for (int col = 0; col < grid.cols(); ++col) {
+      const Vec2 p = grid.centre(col, row);
+      while (start < xs.size() && xs[start] < p.x()) ++start;
+      std::size_t best = sites.size();
+      double best_d2 = 0.0;
+      auto nearer = [&](std::size_t k) {
+        const std::size_t i = by_x[k];
+        const double dx = sites[i].x() - p.x();
+        if (best < sites.size() && dx * dx > best_d2) return false;  // and so is every site past it
+        const double d2 = (sites[i] - p).squaredNorm();
+        if (best == sites.size() || d2 < best_d2 || (d2 == best_d2 && i < best)) {
+          best = i;
+          best_d2 = d2;
+        }
+        return true;
+      };
+      for (std::size_t k = start; k < xs.size() && nearer(k); ++k) {
+      }
+      for (std::size_t k = start; k > 0 && nearer(k - 1); --k) {
+      }
+      owner[grid.index(col, row)] = static_cast<RobotId>(best);
+    }
+  }
   return owner;
 }
 

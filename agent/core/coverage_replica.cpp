@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -15,10 +16,13 @@ CoverageReplica::CoverageReplica(int robots, int cells)
   if (robots <= 0 || cells <= 0) throw std::invalid_argument("coverage replica: robots and cells must be positive");
 }
 
-std::vector<std::uint16_t>& CoverageReplica::counters(RobotId robot) {
+std::uint16_t* CoverageReplica::counters(RobotId robot) {
   auto& c = per_robot_.at(robot);
-  if (c.empty()) c.assign(static_cast<std::size_t>(cells_), 0);
-  return c;
+  if (!c) {
+    c.reset(static_cast<std::uint16_t*>(std::calloc(static_cast<std::size_t>(cells_), sizeof(std::uint16_t))));
+    if (!c) throw std::bad_alloc();
+  }
+  return c.get();
 }
 
 namespace {
@@ -31,7 +35,7 @@ std::uint64_t digest_term(RobotId robot, CellIndex cell, std::uint16_t count) {
 }  // namespace
 
 void CoverageReplica::raise(RobotId robot, CellIndex cell, std::uint16_t count) {
-  auto& c = counters(robot);
+  std::uint16_t* c = counters(robot);
   const std::uint16_t old = c[cell];
   if (count <= old) return;
   if (old != 0) digest_ ^= digest_term(robot, cell, old);
@@ -43,7 +47,7 @@ void CoverageReplica::raise(RobotId robot, CellIndex cell, std::uint16_t count) 
 
 void CoverageReplica::add_visit(RobotId robot, CellIndex cell) {
   if (cell >= static_cast<CellIndex>(cells_)) throw std::out_of_range("coverage replica: cell out of range");
-  auto& c = counters(robot);
+  std::uint16_t* c = counters(robot);
   if (c[cell] == std::numeric_limits<std::uint16_t>::max()) return;  // saturated
   dirty_[robot].push_back(cell);
   raise(robot, cell, static_cast<std::uint16_t>(c[cell] + 1));
@@ -68,7 +72,7 @@ CoverageDelta CoverageReplica::take_delta(RobotId robot, Step step) {
   auto& dirty = dirty_.at(robot);
   std::sort(dirty.begin(), dirty.end());
   dirty.erase(std::unique(dirty.begin(), dirty.end()), dirty.end());
-  const auto& c = counters(robot);
+  const std::uint16_t* c = counters(robot);
   d.counts.reserve(dirty.size());
   for (CellIndex cell : dirty) d.counts.emplace_back(cell, c[cell]);
   dirty.clear();
@@ -78,7 +82,7 @@ CoverageDelta CoverageReplica::take_delta(RobotId robot, Step step) {
 CoverageDelta CoverageReplica::snapshot(RobotId robot, Step step) const {
   CoverageDelta d{robot, step, Vec2(0.0, 0.0), {}, {}, {}};
   const auto& c = per_robot_.at(robot);
-  for (std::size_t cell = 0; cell < c.size(); ++cell) {
+  for (std::size_t cell = 0; c && cell < static_cast<std::size_t>(cells_); ++cell) {
     if (c[cell] > 0) d.counts.emplace_back(static_cast<CellIndex>(cell), c[cell]);
   }
   return d;

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <memory>
 #include <vector>
 
 #include "common/messages.hpp"
@@ -48,11 +50,21 @@ class CoverageReplica {
   std::uint64_t digest() const { return digest_; }
 
  private:
+  /// One robot's counters, a count per cell, from calloc: the pages of cells it never
+  /// visited are never touched, where zeroing them would cost each agent of a 100-robot
+  /// mission 14 MB of page faults and memset at its first exchange.
+  struct FreeCounts {
+    void operator()(std::uint16_t* p) const { std::free(p); }
+  };
+  using Counts = std::unique_ptr<std::uint16_t[], FreeCounts>;
+
   void raise(RobotId robot, CellIndex cell, std::uint16_t count);
-  std::vector<std::uint16_t>& counters(RobotId robot);
+  /// `robot`'s counters, allocated (zeroed) on first use.
+  /// @throws std::bad_alloc when they cannot be allocated
+  std::uint16_t* counters(RobotId robot);
 
   int cells_;
-  std::vector<std::vector<std::uint16_t>> per_robot_;  ///< allocated on first use
+  std::vector<Counts> per_robot_;  ///< null until first used
   std::vector<std::uint32_t> total_;
   std::vector<std::vector<CellIndex>> dirty_;
   int covered_cells_ = 0;

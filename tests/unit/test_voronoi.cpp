@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <random>
 
 #include "agent/core/voronoi.hpp"
@@ -86,6 +85,30 @@ TEST(Voronoi, GridCellsGoToTheNearestSiteWithLowestIdOnTies) {
   const auto tie = nearest_site_of_cells(grid, {Vec2(2.5, 2.0), Vec2(2.5, 2.0)});
   for (RobotId o : tie) {
     EXPECT_EQ(o, 0);
+  }
+}
+
+TEST(Voronoi, GridCellsGetWhatTheScanOverAllSitesGives) {
+  // The search from the cells' x must agree with nearest_site's scan on every cell:
+  // random sites, sites on cell centres and on cell edges (ties), duplicates.
+  const Grid grid(FieldSpec{37.0, 23.0}, 0.5);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> x(0.0, 37.0), y(0.0, 23.0);
+  std::uniform_int_distribution<int> col(0, grid.cols() - 1), row(0, grid.rows() - 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<Vec2> sites;
+    for (int i = 0; i < 1 + trial * 5; ++i) {
+      switch (i % 4) {
+        case 0: sites.emplace_back(x(rng), y(rng)); break;
+        case 1: sites.push_back(grid.centre(col(rng), row(rng))); break;
+        case 2: sites.emplace_back(0.5 * col(rng), 0.5 * row(rng)); break;
+        default: sites.push_back(sites[static_cast<std::size_t>(i / 2)]); break;
+      }
+    }
+    const auto owner = nearest_site_of_cells(grid, sites);
+    for (CellIndex c = 0; c < static_cast<CellIndex>(grid.cell_count()); ++c) {
+      ASSERT_EQ(owner[c], *nearest_site(sites, grid.centre(c))) << "trial " << trial << ", cell " << c;
+    }
   }
 }
 
