@@ -34,19 +34,21 @@ std::vector<RobotId> nearest_site_of_cells(const Grid& grid, const std::vector<V
   std::vector<double> xs(by_x.size());
   for (std::size_t k = 0; k < by_x.size(); ++k) xs[k] = sites[by_x[k]].x();
   std::vector<RobotId> owner(static_cast<std::size_t>(grid.cell_count()));
+  std::size_t previous = 0;  // the owner of the cell before: most often this one's too
   for (int row = 0; row < grid.rows(); ++row) {
     std::size_t start = 0;  // the first site at or right of the cell's x; grows along the row
     for (int col = 0; col < grid.cols(); ++col) {
       const Vec2 p = grid.centre(col, row);
       while (start < xs.size() && xs[start] < p.x()) ++start;
-      std::size_t best = sites.size();
-      double best_d2 = 0.0;
+      // The previous owner's distance bounds the search from the start.
+      std::size_t best = previous;
+      double best_d2 = (sites[previous] - p).squaredNorm();
       auto nearer = [&](std::size_t k) {
         const std::size_t i = by_x[k];
         const double dx = sites[i].x() - p.x();
-        if (best < sites.size() && dx * dx > best_d2) return false;  // and so is every site past it
+        if (dx * dx > best_d2) return false;  // and so is every site past it
         const double d2 = (sites[i] - p).squaredNorm();
-        if (best == sites.size() || d2 < best_d2 || (d2 == best_d2 && i < best)) {
+        if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
           best = i;
           best_d2 = d2;
         }
@@ -57,6 +59,7 @@ std::vector<RobotId> nearest_site_of_cells(const Grid& grid, const std::vector<V
       for (std::size_t k = start; k > 0 && nearer(k - 1); --k) {
       }
       owner[grid.index(col, row)] = static_cast<RobotId>(best);
+      previous = best;
     }
   }
   return owner;

@@ -77,8 +77,11 @@ class WorldNode {
             {dds::kRobotStateTopic, liveliness_watch_.taken()},
             {dds::kCoverageTopic, deltas_inbox_.taken()}};
   }
-  /// Their CDR bytes, for the command topic.
-  dds::TakenByTopic bytes_taken() const { return {{dds::kCommandTopic, commands_inbox_.bytes_taken()}}; }
+  /// Their CDR bytes, for the command topic and the relayed deltas (whose mean size
+  /// scripts/bench speed pads the relayed floor's deltas to).
+  dds::TakenByTopic bytes_taken() const {
+    return {{dds::kCommandTopic, commands_inbox_.bytes_taken()}, {dds::kCoverageTopic, deltas_inbox_.bytes_taken()}};
+  }
 
  private:
   RunSummary run_lockstep();

@@ -56,9 +56,10 @@ void CoverageReplica::add_visit(RobotId robot, CellIndex cell) {
 int CoverageReplica::merge(const CoverageDelta& delta, std::vector<CellIndex>* newly_covered) {
   if (delta.robot >= per_robot_.size()) throw std::out_of_range("coverage replica: robot id out of range");
   int raised = 0;
+  const std::uint16_t* own = delta.counts.empty() ? nullptr : counters(delta.robot);
   for (const auto& [cell, count] : delta.counts) {
     if (cell >= static_cast<CellIndex>(cells_)) throw std::out_of_range("coverage replica: cell out of range");
-    if (count > counters(delta.robot)[cell]) {
+    if (count > own[cell]) {
       if (newly_covered && total_[cell] == 0) newly_covered->push_back(cell);
       raise(delta.robot, cell, count);
       ++raised;
