@@ -179,9 +179,14 @@ Checked<std::pair<SensingFrame, std::vector<RobotId>>> from_sample(const swarm_d
     out.error = "live_robots lists " + std::to_string(s.live_robots().size()) + " ids";
     return out;
   }
+  // Every frame lists every live robot: checked without building a string per id.
   std::vector<RobotId> live;
+  live.reserve(s.live_robots().size());
   for (auto id : s.live_robots()) {
-    if (out.error = robot_id_error(id, limits); !out.error.empty()) return out;
+    if (id >= limits.robot_count) {
+      out.error = robot_id_error(id, limits);
+      return out;
+    }
     live.push_back(id);
   }
   if (s.joining().size() > static_cast<std::size_t>(limits.robot_count)) {
@@ -189,7 +194,10 @@ Checked<std::pair<SensingFrame, std::vector<RobotId>>> from_sample(const swarm_d
     return out;
   }
   for (auto id : s.joining()) {
-    if (out.error = robot_id_error(id, limits); !out.error.empty()) return out;
+    if (id >= limits.robot_count) {
+      out.error = robot_id_error(id, limits);
+      return out;
+    }
   }
   out.value.emplace(std::move(frame), std::move(live));
   return out;

@@ -102,7 +102,14 @@ TEST(Samples, RejectsOversizedOrBadSensing) {
   EXPECT_FALSE(dds::from_sample(dds::to_sample(f, {0, 1}), kLimits).value);
   f.neighbours.assign(2, RangeBearing{0, 1.0, 0.0});
   EXPECT_TRUE(dds::from_sample(dds::to_sample(f, {0, 1}), kLimits).value);
-  EXPECT_FALSE(dds::from_sample(dds::to_sample(f, {0, 9}), kLimits).value);  // live id out of range
+  const auto unknown_live = dds::from_sample(dds::to_sample(f, {0, 9}), kLimits);
+  EXPECT_FALSE(unknown_live.value);
+  EXPECT_NE(unknown_live.error.find("robot_id 9 out of range"), std::string::npos) << unknown_live.error;
+  auto joining = dds::to_sample(f, {0, 1});
+  joining.joining({1, 5});
+  const auto unknown_joining = dds::from_sample(joining, kLimits);
+  EXPECT_FALSE(unknown_joining.value);
+  EXPECT_NE(unknown_joining.error.find("robot_id 5 out of range"), std::string::npos) << unknown_joining.error;
   f.neighbours[0].range = -1.0;
   EXPECT_FALSE(dds::from_sample(dds::to_sample(f, {0, 1}), kLimits).value);
 }
