@@ -583,7 +583,10 @@ def robot_2_lost_by_hand(r, domain, act, steps, live_at_end=4):
     if len(f) != 1 or f[0]["robot"] != 2 or f[0]["kind"] != "lost":
         fail(f"robot 2 was not recorded as lost: {f}")
     if s["coverage_pct"] != 100.0 or s["live_robots"] != live_at_end:
-        fail(f"coverage {s['coverage_pct']} %, live robots {s['live_robots']} ({live_at_end} expected)")
+        robot_2 = "\n".join(line for line in log.splitlines() if "robot 2" in line or "agent 2" in line or
+                            "swarm_agent 2" in line)
+        fail(f"coverage {s['coverage_pct']} %, live robots {s['live_robots']} ({live_at_end} expected); what the "
+             f"log says of robot 2:\n{robot_2[-4000:]}")
     return log, s
 
 
