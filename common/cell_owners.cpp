@@ -25,9 +25,9 @@ std::vector<RobotId> nearest_site_of_cells(const Grid& grid, const std::vector<V
   // The sites in x order: a cell's nearest site lies within |dx| <= the best distance found
   // so far, so the search walks out from the cell's x both ways and stops once dx^2 alone
   // exceeds the best squared distance. As fl(dx^2 + dy^2) >= fl(dx^2), it finds what
-  // nearest_site's scan over all sites finds, ties to the lowest index included, in
-  // O(sites) instead of O(sites) per cell: 100 robots' starts over 70 000 cells took each
-  // agent tens of ms at step 0.
+  // nearest_site's scan over all sites finds, ties to the lowest index included, while it
+  // looks at the few sites in that band of x instead of every site: the scan of 100
+  // robots' starts over 70 000 cells took each agent tens of ms at step 0.
   std::vector<std::size_t> by_x(sites.size());
   std::iota(by_x.begin(), by_x.end(), std::size_t{0});
   std::stable_sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) { return sites[a].x() < sites[b].x(); });

@@ -83,7 +83,8 @@ CoverageDelta CoverageReplica::take_delta(RobotId robot, Step step) {
 CoverageDelta CoverageReplica::snapshot(RobotId robot, Step step) const {
   CoverageDelta d{robot, step, Vec2(0.0, 0.0), {}, {}, {}};
   const auto& c = per_robot_.at(robot);
-  for (std::size_t cell = 0; c && cell < static_cast<std::size_t>(cells_); ++cell) {
+  if (!c) return d;  // never counted a visit
+  for (std::size_t cell = 0; cell < static_cast<std::size_t>(cells_); ++cell) {
     if (c[cell] > 0) d.counts.emplace_back(static_cast<CellIndex>(cell), c[cell]);
   }
   return d;
