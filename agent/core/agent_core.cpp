@@ -194,6 +194,7 @@ void AgentCore::partition(const std::vector<PeerState>& given_states) {
   if (balanced) {
     costs.speed = mission_.max_speed();
     costs.cells_per_step = sweep_cells_per_step();
+    if (lanes_.enabled()) costs.sweep_time = SweepTime::kLanes;
     work_.sweep_by_lanes(lanes_);
   }
   if (!wall_) {

@@ -74,16 +74,20 @@ class RowPowerDiagram {
         }
         const std::size_t i = hull_[at].robot;
         owner[c] = static_cast<int>(i);
-        regions_[i].add(band, (cells[c] - *starts[i]).squaredNorm());
+        regions_[i].add(band, cells[c], (cells[c] - *starts[i]).squaredNorm());
       }
     }
     finish.assign(starts.size(), 0.0);
     for (std::size_t i = 0; i < starts.size(); ++i) {
-      const Region& g = regions_[i];
+      Region& g = regions_[i];
       if (!starts[i] || g.cells == 0) continue;
+      g.close_band();
       // Without bands first and last are the one band 0: the trip to the nearest cell.
       const double trip = std::sqrt(std::min(g.nearest_first, g.nearest_last)) / costs.speed;
-      finish[i] = trip + static_cast<double>(g.cells) / costs.cells_per_step;
+      const double sweep = costs.sweep_time == SweepTime::kLanes
+                               ? (g.extents + g.changes) / costs.speed + costs.steps_per_band * g.bands
+                               : static_cast<double>(g.cells) / costs.cells_per_step;
+      finish[i] = trip + sweep;
       if (base_steps_) finish[i] += (*base_steps_)[i];
     }
   }
@@ -99,14 +103,45 @@ class RowPowerDiagram {
     /// the last band.
     double nearest_first = std::numeric_limits<double>::infinity();
     double nearest_last = std::numeric_limits<double>::infinity();
-    void add(int band, double d2) {
+    /// The lanes' geometry (SweepTime::kLanes): the band being gathered, its cells' x
+    /// extent (m) and the sum of their y (m); the bands closed, their extents summed
+    /// (m), the paths between the ends of neighbouring ones summed (m), and the last
+    /// one's extent and mean y.
+    int band_cells = 0;
+    double x_min = 0.0, x_max = 0.0, y_sum = 0.0;
+    int bands = 0;
+    double extents = 0.0, changes = 0.0;
+    double closed_x_min = 0.0, closed_x_max = 0.0, closed_y = 0.0;
+    /// Cell `c` (its centre, m) of `band`, d2 (m^2) from the start.
+    void add(int band, const Vec2& c, double d2) {
       if (cells++ == 0) first = last = band;
       if (band == first) nearest_first = std::min(nearest_first, d2);
       if (band != last) {
+        close_band();
         last = band;
         nearest_last = std::numeric_limits<double>::infinity();
       }
       nearest_last = std::min(nearest_last, d2);
+      if (band_cells++ == 0) x_min = x_max = c.x();
+      x_min = std::min(x_min, c.x());
+      x_max = std::max(x_max, c.x());
+      y_sum += c.y();
+    }
+    /// Adds the band being gathered to the closed ones (called at a change of band, and
+    /// once after the last cell).
+    void close_band() {
+      if (band_cells == 0) return;
+      const double y = y_sum / band_cells;
+      if (bands++ > 0) {
+        const double dy = y - closed_y;
+        changes += 0.5 * (std::hypot(x_min - closed_x_min, dy) + std::hypot(x_max - closed_x_max, dy));
+      }
+      extents += x_max - x_min;
+      closed_x_min = x_min;
+      closed_x_max = x_max;
+      closed_y = y;
+      band_cells = 0;
+      y_sum = 0.0;
     }
   };
   struct Line {
@@ -168,22 +203,6 @@ double spread(const std::vector<double>& finish, const std::vector<std::optional
   return hi > 0.0 ? (hi - lo) / hi : 0.0;
 }
 
-/// Mean squared relative deviation of the finishing times from their mean: smooth where
-/// spread() is not (it sees the two extremes only), so it judges the steps.
-double imbalance(const std::vector<double>& finish, const std::vector<std::optional<Vec2>>& starts) {
-  double mean = 0.0, n = 0.0;
-  for (std::size_t i = 0; i < starts.size(); ++i) {
-    if (starts[i]) mean += finish[i], n += 1.0;
-  }
-  if (n == 0.0 || mean == 0.0) return 0.0;
-  mean /= n;
-  double sum = 0.0;
-  for (std::size_t i = 0; i < starts.size(); ++i) {
-    if (starts[i]) sum += (finish[i] - mean) * (finish[i] - mean);
-  }
-  return sum / n / (mean * mean);
-}
-
 }  // namespace
 
 double finish_steps(const std::vector<Vec2>& cells, const Vec2& start, const BalanceCosts& costs) {
@@ -206,8 +225,8 @@ namespace {
 BalancedPartition solve_balance(const BalanceProblem& problem, const BalanceCosts& costs);
 
 bool same(const BalanceCosts& a, const BalanceCosts& b) {
-  return a.speed == b.speed && a.cells_per_step == b.cells_per_step && a.max_iterations == b.max_iterations &&
-         a.tolerance == b.tolerance;
+  return a.speed == b.speed && a.cells_per_step == b.cells_per_step && a.sweep_time == b.sweep_time &&
+         a.steps_per_band == b.steps_per_band && a.max_iterations == b.max_iterations && a.tolerance == b.tolerance;
 }
 
 bool same(const BalanceProblem& a, const BalanceProblem& b) {
@@ -254,6 +273,9 @@ BalancedPartition solve_balance(const BalanceProblem& problem, const BalanceCost
   const std::vector<Vec2>& cells = problem.cells;
   const std::vector<std::optional<Vec2>>& starts = problem.starts;
   const bool banded = !problem.bands.empty();
+  if (costs.sweep_time == SweepTime::kLanes && !banded && !cells.empty()) {
+    throw std::invalid_argument("balance_partition: timing the sweep by lanes needs the cells' bands");
+  }
   if (banded && problem.bands.size() != cells.size()) {
     throw std::invalid_argument("balance_partition: " + std::to_string(problem.bands.size()) + " bands for " +
                                 std::to_string(cells.size()) + " cells");
@@ -281,12 +303,14 @@ BalancedPartition solve_balance(const BalanceProblem& problem, const BalanceCost
   }
   const Vec2 extent = hi - lo;
   const double area = std::max(extent.x(), 1e-9) * std::max(extent.y(), 1e-9);
-  double gain = area / (2.0 * active);
+  const double gain = area / (2.0 * active);
+  // Each robot's own step: one for all stalls where a boundary's cells change hands in
+  // lumps (rows of cells, whole bands), the lumps of one robot holding back the rest.
+  std::vector<double> step(starts.size(), gain);
+  std::vector<double> last_gap(starts.size(), 0.0);
   std::vector<double> weight = best.weight;
   std::vector<double> finish = best.finish_steps;
   double best_spread = spread(finish, starts);
-  BalancedPartition accepted = best;
-  double accepted_imbalance = imbalance(finish, starts);
   std::vector<int> owner;
   for (int it = 1; it <= costs.max_iterations && best_spread > costs.tolerance; ++it) {
     double mean = 0.0;
@@ -294,28 +318,16 @@ BalancedPartition solve_balance(const BalanceProblem& problem, const BalanceCost
       if (starts[i]) mean += finish[i] / active;
     }
     for (std::size_t i = 0; i < starts.size(); ++i) {
-      if (starts[i]) weight[i] += gain * (mean - finish[i]) / mean;
+      if (!starts[i]) continue;
+      const double gap = (mean - finish[i]) / mean;
+      step[i] *= gap * last_gap[i] < 0.0 ? 0.5 : 1.1;  // crossed the mean: overshot
+      last_gap[i] = gap;
+      weight[i] += step[i] * gap;
     }
     diagram.evaluate(weight, costs, owner, finish);
-    if (owner == accepted.owner) {
-      finish = accepted.finish_steps;
-      gain *= 1.5;  // no cell changed hands: a step too short to matter
-      continue;
-    }
-    const double now = imbalance(finish, starts);
-    if (now < accepted_imbalance) {
-      accepted = BalancedPartition{owner, weight, finish, it};
-      accepted_imbalance = now;
-      gain *= 1.2;  // closer: a little longer steps
-      if (spread(finish, starts) < best_spread) {
-        best = accepted;
-        best_spread = spread(finish, starts);
-      }
-    } else {
-      // Overshot or stalled: back to the last accepted weights, with shorter steps.
-      weight = accepted.weight;
-      finish = accepted.finish_steps;
-      gain *= 0.5;
+    if (const double now = spread(finish, starts); now < best_spread) {
+      best = BalancedPartition{owner, weight, finish, it};
+      best_spread = now;
     }
   }
   return best;

@@ -15,15 +15,31 @@
 
 namespace swarm {
 
+/// How the sweep of a region, once the robot is there, is timed.
+enum class SweepTime {
+  /// Its cells at BalanceCosts::cells_per_step.
+  kCells,
+  /// Lane after lane (needs bands): each band's x extent at BalanceCosts::speed plus
+  /// BalanceCosts::steps_per_band, and between neighbouring bands the path from the ends
+  /// of one to those of the next (the mean of the two sides) at that speed. It counts
+  /// what kCells misses: the changes of lane, the ends of a slanted boundary's lanes that
+  /// hold one row of two, and the steps along a boundary that shifts from lane to lane.
+  kLanes,
+};
+
 /// How the finishing time of a region is estimated, and how far the balance is pushed.
 struct BalanceCosts {
-  /// Distance (m) a robot moves per step on its way to its region.
+  /// Distance (m) a robot moves per step on its way to its region, and along its lanes.
   double speed = 1.0;
-  /// Cells one robot covers per step while it sweeps its region (4/3 on lanes).
+  /// Cells one robot covers per step while it sweeps its region (kCells; 4/3 on lanes).
   double cells_per_step = 1.0;
+  SweepTime sweep_time = SweepTime::kCells;
+  /// Steps per band on top of its extent (kLanes): its last column and the partial steps
+  /// at the ends of its lane. 1.3 fits E1's tuning seeds 1-30 (docs/controllers.md).
+  double steps_per_band = 1.3;
   /// Iterations of the weights at most.
   int max_iterations = 400;
-  /// Done once the longest finishing time is within this fraction of the shortest.
+  /// Done once the shortest finishing time is within this fraction of the longest.
   double tolerance = 0.01;
 };
 
@@ -46,8 +62,7 @@ struct BalanceProblem {
   /// Per cell: the band (sweep lane) it is swept in, one per row of equal y and growing
   /// with y; or empty. With bands a region is swept band after band from one end, so
   /// the trip goes to the nearer of its first and last band's cells; without, to its
-  /// nearest cell. (A change of band costs about a step more than the cells' rate, but
-  /// counting it made E1 no faster on the tuning seeds: docs/controllers.md.)
+  /// nearest cell; and SweepTime::kLanes times the sweep band by band.
   std::vector<int> bands;
   /// One entry per robot; std::nullopt for a robot that takes no part.
   std::vector<std::optional<Vec2>> starts;
@@ -62,18 +77,21 @@ struct BalanceProblem {
 double finish_steps(const std::vector<Vec2>& cells, const Vec2& start, const BalanceCosts& costs);
 
 /// Balances the cells (their centres, m, in one frame with the starts) among the robots.
-/// The weights move each robot's finishing time toward the mean, a step that halves
-/// when the spread stops shrinking; the result is the best partition seen. Cells
-/// equidistant from two starts change hands together: starts in line with the grid's
-/// diagonals balance only to a row of cells.
+/// Each robot's weight moves its finishing time toward the mean by a step of its own,
+/// which grows while the robot stays on one side of the mean and halves when it crosses
+/// (as in Rprop); the result is the partition of least spread seen. Cells equidistant
+/// from two starts change hands together: starts in line with the grid's diagonals
+/// balance only to a row of cells.
 /// @param cells centres of the cells to cover (covered and blocked ones left out)
 /// @param starts one entry per robot; std::nullopt for a robot that takes no part
-/// @throws std::invalid_argument if costs.speed or costs.cells_per_step is not positive
+/// @throws std::invalid_argument if costs.speed or costs.cells_per_step is not positive,
+///         or costs.sweep_time is kLanes (it needs bands)
 BalancedPartition balance_partition(const std::vector<Vec2>& cells, const std::vector<std::optional<Vec2>>& starts,
                                     const BalanceCosts& costs);
 /// The same for a problem with bands or base steps.
 /// @throws std::invalid_argument also if the bands are not one per cell, growing with y
-///         one per row, or the base steps not one per robot
+///         one per row, or the base steps not one per robot, or costs.sweep_time is kLanes
+///         without bands
 BalancedPartition balance_partition(const BalanceProblem& problem, const BalanceCosts& costs);
 
 }  // namespace swarm

@@ -68,11 +68,10 @@ TEST(BalancedPartition, RandomStartsFinishTogetherWhereVoronoiCellsDoNot) {
   };
   const BalancedPartition plain = balance_partition(cells, starts, voronoi);
   const BalancedPartition balanced = balance_partition(cells, starts, costs);
-  // From 42 to 240 steps with the Voronoi cells to 120-124 (measured: 2.7 %
-  // apart; the weights' steps stall a few cells short of 2 %); #23 asks the
-  // steps to be within 5 %.
+  // From 42 to 240 steps with the Voronoi cells to within the tolerance (0.94 % apart
+  // after 41 iterations; one step for all robots stalled 2.7 % apart).
   EXPECT_GT(spread(plain), 0.3);
-  EXPECT_LE(spread(balanced), 0.05) << "after " << balanced.iterations << " iterations";
+  EXPECT_LE(spread(balanced), costs.tolerance) << "after " << balanced.iterations << " iterations";
   // The same inputs give the same partition (every agent computes it alike).
   EXPECT_EQ(balance_partition(cells, starts, costs).owner, balanced.owner);
   int total = 0;
@@ -147,6 +146,56 @@ TEST(BalancedPartition, WithBandsTheTripGoesToTheNearerEndBand) {
   for (std::size_t c = 0; c < problem.cells.size(); ++c) problem.bands.push_back(9 - static_cast<int>(c / 10));
   problem.bands.erase(problem.bands.begin(), problem.bands.begin() + 3);  // falling with y
   EXPECT_THROW(balance_partition(problem, {}), std::invalid_argument);
+}
+
+TEST(BalancedPartition, ByLanesTheSweepIsTimedBandAfterBand) {
+  // Three one-row bands of 1 m cells, from x = 0.5 to 3.5, 5.5 and 7.5: extents of 3,
+  // 5 and 7 m. The left ends line up, the right ones step 2 m out a band, so each change
+  // of band goes 1 m on the left and sqrt(5) m on the right, sqrt(5) / 2 + 1 / 2 on
+  // average. From (0.5, 0.5), on the first band, at 1 m a step and 1.3 steps a band:
+  // 15 + 2 (1 + sqrt(5)) / 2 + 3 x 1.3 steps. By cells: 18 cells at 1 a step.
+  BalanceProblem problem;
+  for (int row = 0; row < 3; ++row) {
+    for (int col = 0; col <= 3 + 2 * row; ++col) {
+      problem.cells.emplace_back(col + 0.5, row + 0.5);
+      problem.bands.push_back(row);
+    }
+  }
+  problem.starts = {Vec2(0.5, 0.5)};
+  BalanceCosts costs;
+  EXPECT_NEAR(balance_partition(problem, costs).finish_steps[0], 18.0, 1e-9);
+  costs.sweep_time = SweepTime::kLanes;
+  costs.steps_per_band = 1.3;
+  EXPECT_NEAR(balance_partition(problem, costs).finish_steps[0], 15.0 + 1.0 + std::sqrt(5.0) + 3.9, 1e-9);
+  // Two rows in one band are one lane: the extent of both, the mean of their y.
+  BalanceProblem two = problem;
+  two.bands = std::vector<int>(problem.cells.size(), 0);
+  for (std::size_t c = 0; c < two.cells.size(); ++c) two.bands[c] = two.cells[c].y() < 1.0 ? 0 : 1;
+  // Band 0: 3 m; band 1 (rows 1 and 2, y = 1.5 and 2.5, mean 29 / 14 over 14 cells): 7 m.
+  const double dy = (6 * 1.5 + 8 * 2.5) / 14.0 - 0.5;
+  EXPECT_NEAR(balance_partition(two, costs).finish_steps[0],
+              10.0 + 0.5 * (dy + std::hypot(4.0, dy)) + 2.6, 1e-9);
+  // Lanes need bands.
+  problem.bands.clear();
+  EXPECT_THROW(balance_partition(problem, costs), std::invalid_argument);
+}
+
+TEST(BalancedPartition, ByLanesRandomStartsFinishTogether) {
+  // 80 x 80 cells of 1 m in bands of 1, 2, 1 rows (the lanes' pattern), 16 starts at
+  // random: each robot's step of its own brings the estimates within the tolerance (one
+  // step for all robots left E1's 30 robots of seed 3 8 % apart by lanes).
+  BalanceProblem problem;
+  problem.cells = grid_centres(80, 80);
+  for (const Vec2& c : problem.cells) problem.bands.push_back(static_cast<int>(std::floor(c.y() * 0.75)));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> at(0.0, 80.0);
+  for (int i = 0; i < 16; ++i) problem.starts.emplace_back(Vec2(at(rng), at(rng)));
+  BalanceCosts costs;
+  costs.sweep_time = SweepTime::kLanes;
+  const BalancedPartition p = balance_partition(problem, costs);
+  const auto [lo, hi] = std::minmax_element(p.finish_steps.begin(), p.finish_steps.end());
+  EXPECT_LE((*hi - *lo) / *hi, costs.tolerance) << "after " << p.iterations << " iterations";
+  EXPECT_GT(*lo, 0.0);
 }
 
 }  // namespace
