@@ -228,7 +228,8 @@ void MissionRun::start() {
   for (int i = 0; plan_.bridges && i < plan_.robots; ++i) {
     const Role role = Role::bridge(i);
     auto args = command(role, "swarm_bridge_sim");
-    args.insert(args.end(), {"--id", std::to_string(i)});
+    // The observer and every bridge read its true pose, and so does its own participant.
+    args.insert(args.end(), {"--id", std::to_string(i), "--await-truth-readers", std::to_string(plan_.robots + 1)});
     result_.bridge_pids.push_back(supervisor_.start(role, host_for(role), args, false).pid());
   }
 }

@@ -154,6 +154,8 @@ const std::map<RobotId, RobotBridge::PeerTruth>& RobotBridge::peer_truths() {
   return peers_;
 }
 
+int RobotBridge::truth_readers() const { return dds::matched_readers(truth_writer_); }
+
 dds::Phase RobotBridge::run_phase() {
   drain();
   return phase_;

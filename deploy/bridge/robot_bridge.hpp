@@ -67,6 +67,9 @@ class RobotBridge {
     Clock::time_point came;
   };
   const std::map<RobotId, PeerTruth>& peer_truths();
+  /// Readers matched with this robot's truth writer: the observer's, the other bridges'
+  /// and this bridge's own (a participant's reader matches its own writers).
+  int truth_readers() const;
   /// The phase of the observer's latest tick (running if none came yet).
   dds::Phase run_phase();
   const BridgeStats& stats() const { return stats_; }

@@ -36,6 +36,9 @@ constexpr int kEndPeriods = 20;
 /// A peer whose true pose is older than this (s) is no longer listed as live; it is still
 /// seen where it stopped (a dead robot stands on the field, and range sensing sees it).
 constexpr double kPeerFreshS = 1.0;
+/// With --await-truth-readers: seconds the bridge waits for them at most (the observer's
+/// own discovery timeout), then it goes on anyway, with a warning.
+constexpr double kAwaitTruthReadersS = 60.0;
 
 }  // namespace
 
@@ -46,7 +49,13 @@ int main(int argc, char** argv) {
   int id = -1;
   swarm::dds::DdsSetup dds_setup;
   std::string log_level = "warn";
+  int await_truth_readers = 0;
   app.add_option("--id", id, "this robot's id, 0 .. robots-1")->required()->check(CLI::Range(0, 999));
+  app.add_option("--await-truth-readers", await_truth_readers,
+                 "publish no sensing (so its agent neither starts nor moves the robot) until this many readers of "
+                 "the robot's true pose are matched, its own included: swarm_launch --bridges gives robots + 1 (the "
+                 "observer and every bridge), so that the observer's ground truth holds the robot's whole path")
+      ->check(CLI::NonNegativeNumber);
   dds_setup.add_to(app);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
@@ -87,6 +96,26 @@ int main(int argc, char** argv) {
     swarm::Step step = 0;
     int end_periods = 0;
     auto next = Clock::now();
+    // The truth writer is volatile: poses written before the observer matched never reach
+    // it, and a robot that moved meanwhile leaves cells that its agent (and, by the
+    // replicas, every agent) counts covered and the observer never sees: nobody goes back
+    // to them (CI: a 2 x 3 block at robot 3's start stayed open until the timeout). So
+    // its agent gets no sensing, and the robot stands, until its truth readers are there;
+    // the others meanwhile see it standing (truth of step 0, before its first period).
+    const auto await_deadline =
+        next + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kAwaitTruthReadersS));
+    while (!loop.requested && await_truth_readers > 0 && bridge.truth_readers() < await_truth_readers &&
+           bridge.run_phase() == swarm::dds::Phase::kRunning) {
+      if (Clock::now() > await_deadline) {
+        spdlog::warn("bridge {}: {} of {} readers of its true pose matched after {:.0f} s: it goes on", id,
+                     bridge.truth_readers(), await_truth_readers, kAwaitTruthReadersS);
+        break;
+      }
+      bridge.publish_truth(0, truth, period_s);
+      next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s));
+      std::this_thread::sleep_until(next);
+    }
+    next = Clock::now();
     while (!loop.requested) {
       std::this_thread::sleep_until(next);
       next = std::max(next + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(period_s)),
