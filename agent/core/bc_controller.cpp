@@ -49,11 +49,13 @@ Vec2 BcController::aim_for(CellIndex goal, const Vec2& p, const ControllerInput&
     return false;
   };
   auto edge = [&](int side) {  // where the sweep of the goal column ends on that side
-    // At the field's edge: the edge itself. Inside: short of the column's edge by
-    // Lanes::end_inset, so the disk there stays off the next column's centre while the
-    // strip sensed still meets that of a sweep from the other side.
+    // At the field's edge: short of it by Lanes::edge_inset, the strip still reaching it.
+    // Inside: short of the column's edge by Lanes::end_inset, so the disk there stays off
+    // the next column's centre while the strip sensed still meets that of a sweep from
+    // the other side.
     if (!grid_->contains(col + side, grid_->row_of(goal))) {
-      return Vec2(side > 0 ? grid_->field().width : 0.0, aim.y());
+      const double inset = lanes_.edge_inset(lanes_.lane_of(goal));
+      return Vec2(side > 0 ? grid_->field().width - inset : inset, aim.y());
     }
     return Vec2(aim.x() + side * (0.5 * l - lanes_.end_inset()), aim.y());
   };

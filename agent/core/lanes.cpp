@@ -67,6 +67,14 @@ Lanes::Lanes(const Grid& grid, bool enabled, double range) : grid_(&grid) {
   }
   tolerance_ = std::max(0.0, range - 0.5 * height_);
   end_inset_ = 0.5 * ((range - 0.5 * l) + std::sqrt(range * range - 0.25 * height_ * height_));
+  const double top = grid.field().height;
+  edge_inset_.assign(spans_.size(), 0.0);
+  for (std::size_t k = 0; k < spans_.size(); ++k) {
+    const double below = k == 0 ? spans_[k].line : 0.5 * (spans_[k].line - spans_[k - 1].line);
+    const double above = k + 1 == spans_.size() ? top - spans_[k].line : 0.5 * (spans_[k + 1].line - spans_[k].line);
+    const double reach = std::max(below, above);
+    edge_inset_[k] = reach < range ? std::min(end_inset_, std::sqrt(range * range - reach * reach)) : 0.0;
+  }
 }
 
 int Lanes::lane_of(CellIndex cell) const { return enabled() ? lane_of_row_[grid_->row_of(cell)] : 0; }

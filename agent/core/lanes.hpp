@@ -62,6 +62,13 @@ class Lanes {
   /// sqrt(R^2 - h^2/4) - s >= 0 past the edge, so it meets the strip of a sweep that
   /// ends there from the other side without a cell visited twice.
   double end_inset() const { return end_inset_; }
+  /// How far (m) short of the field's left or right edge a sweep along `lane` ends: as
+  /// far as end_inset, and the strip still reaches the edge, from the middle between the
+  /// lane's line and the line below (or the bottom edge) to that above (or the top edge):
+  /// less than end_inset for a lane with more than h / 2 of field on one side (a top
+  /// lane raised to H - R). Stopping there rather than at the edge saves a quarter metre
+  /// at each end of a lane on the field's edge.
+  double edge_inset(int lane) const { return edge_inset_[lane]; }
   /// Rows (inclusive) whose centres lie in a lane's band; empty range if first > last.
   std::pair<int, int> rows(int lane) const { return {spans_[lane].first_row, spans_[lane].last_row}; }
 
@@ -81,6 +88,7 @@ class Lanes {
   /// Off-line distance (m) that still counts as on the lane: the strips' overlap.
   double tolerance_ = 0.0;
   double end_inset_ = 0.0;
+  std::vector<double> edge_inset_;
 };
 
 /// Like DiskSweep (common/disk_sweep.hpp), but a cell counts only while the robot is on

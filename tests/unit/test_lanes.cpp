@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -71,6 +72,27 @@ TEST(Lanes, SweepEndsShortOfTheNextColumnButItsStripMeetsTheNextSweep) {
   // At s from the edge the disk still covers the band's height, h / 2 from the line, at
   // the edge itself: sweeps ending there from both sides leave no gap.
   EXPECT_GE(std::sqrt(kR * kR - s * s), 0.5 * lanes.height());
+}
+
+TEST(Lanes, SweepEndsShortOfTheFieldsEdgeAndItsStripsStillReachIt) {
+  for (double height : {17.0, 20.0, 300.0, 10.3 * kL, 10.6 * kL, 11.1 * kL, 11.45 * kL, 12.2 * kL, 13.49 * kL}) {
+    const Grid grid(FieldSpec{10.0, height}, kL);
+    const Lanes lanes(grid, true, kR);
+    for (int lane = 0; lane < lanes.count(); ++lane) {
+      EXPECT_GE(lanes.edge_inset(lane), 0.0);
+      EXPECT_LE(lanes.edge_inset(lane), lanes.end_inset());
+    }
+    // Every point of the field's side edges lies in the disk of some lane's last stop.
+    for (double y = 0.0; y <= height; y += 0.01) {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (int lane = 0; lane < lanes.count(); ++lane) {
+        nearest = std::min(nearest, std::hypot(lanes.edge_inset(lane), y - lanes.line(lane)));
+      }
+      EXPECT_LE(nearest, kR + 1e-12) << "H " << height << " y " << y;
+    }
+    // Lanes with a neighbour h away on both sides stop end_inset short, as inside.
+    EXPECT_DOUBLE_EQ(lanes.edge_inset(lanes.count() / 2), lanes.end_inset()) << "H " << height;
+  }
 }
 
 TEST(LaneSweep, DrivingALaneVisitsItsRowsAndNoOthers) {
