@@ -82,8 +82,11 @@ class RowPowerDiagram {
       Region& g = regions_[i];
       if (!starts[i] || g.cells == 0) continue;
       g.close_band();
-      // Without bands first and last are the one band 0: the trip to the nearest cell.
-      const double trip = std::sqrt(std::min(g.nearest_first, g.nearest_last)) / costs.speed;
+      // With bands: to the nearer end of the first or the last band, where its sweep
+      // begins. Without, first and last are the one band 0: to the nearest cell.
+      const double trip =
+          (bands_ ? g.trip_to_end_bands(*starts[i]) : std::sqrt(std::min(g.nearest_first, g.nearest_last))) /
+          costs.speed;
       const double sweep = costs.sweep_time == SweepTime::kLanes
                                ? (g.extents + g.changes) / costs.speed + costs.steps_per_band * g.bands
                                : static_cast<double>(g.cells) / costs.cells_per_step;
@@ -103,15 +106,29 @@ class RowPowerDiagram {
     /// the last band.
     double nearest_first = std::numeric_limits<double>::infinity();
     double nearest_last = std::numeric_limits<double>::infinity();
-    /// The lanes' geometry (SweepTime::kLanes): the band being gathered, its cells' x
+    /// The lanes' geometry (with bands): the band being gathered, its cells' x and y
     /// extent (m) and the sum of their y (m); the bands closed, their extents summed
-    /// (m), the paths between the ends of neighbouring ones summed (m), and the last
-    /// one's extent and mean y.
+    /// (m) and the paths between the ends of neighbouring ones summed (m).
     int band_cells = 0;
-    double x_min = 0.0, x_max = 0.0, y_sum = 0.0;
+    double x_min = 0.0, x_max = 0.0, y_sum = 0.0, y_min = 0.0, y_max = 0.0;
     int bands = 0;
     double extents = 0.0, changes = 0.0;
-    double closed_x_min = 0.0, closed_x_max = 0.0, closed_y = 0.0;
+    /// The last band closed's mean y (m).
+    double closed_y = 0.0;
+    /// The first and the last band closed: x extent and y extent (m).
+    struct Ends {
+      double x_min = 0.0, x_max = 0.0, y_min = 0.0, y_max = 0.0;
+      /// From p (m) to the nearer of the band's ends, the rows' span counted from p.
+      double distance(const Vec2& p) const {
+        const double dy = std::max({0.0, y_min - p.y(), p.y() - y_max});
+        return std::min(std::hypot(x_min - p.x(), dy), std::hypot(x_max - p.x(), dy));
+      }
+    };
+    Ends first_band, last_band;
+    /// From the start (m) to the nearer end of the first or the last band (after close_band()).
+    double trip_to_end_bands(const Vec2& start) const {
+      return std::min(first_band.distance(start), last_band.distance(start));
+    }
     /// Cell `c` (its centre, m) of `band`, d2 (m^2) from the start.
     void add(int band, const Vec2& c, double d2) {
       if (cells++ == 0) first = last = band;
@@ -122,9 +139,11 @@ class RowPowerDiagram {
         nearest_last = std::numeric_limits<double>::infinity();
       }
       nearest_last = std::min(nearest_last, d2);
-      if (band_cells++ == 0) x_min = x_max = c.x();
+      if (band_cells++ == 0) x_min = x_max = c.x(), y_min = y_max = c.y();
       x_min = std::min(x_min, c.x());
       x_max = std::max(x_max, c.x());
+      y_min = std::min(y_min, c.y());
+      y_max = std::max(y_max, c.y());
       y_sum += c.y();
     }
     /// Adds the band being gathered to the closed ones (called at a change of band, and
@@ -134,11 +153,11 @@ class RowPowerDiagram {
       const double y = y_sum / band_cells;
       if (bands++ > 0) {
         const double dy = y - closed_y;
-        changes += 0.5 * (std::hypot(x_min - closed_x_min, dy) + std::hypot(x_max - closed_x_max, dy));
+        changes += 0.5 * (std::hypot(x_min - last_band.x_min, dy) + std::hypot(x_max - last_band.x_max, dy));
       }
       extents += x_max - x_min;
-      closed_x_min = x_min;
-      closed_x_max = x_max;
+      last_band = Ends{x_min, x_max, y_min, y_max};
+      if (bands == 1) first_band = last_band;
       closed_y = y;
       band_cells = 0;
       y_sum = 0.0;

@@ -61,8 +61,9 @@ struct BalanceProblem {
   std::vector<Vec2> cells;
   /// Per cell: the band (sweep lane) it is swept in, one per row of equal y and growing
   /// with y; or empty. With bands a region is swept band after band from one end, so
-  /// the trip goes to the nearer of its first and last band's cells; without, to its
-  /// nearest cell; and SweepTime::kLanes times the sweep band by band.
+  /// the trip goes to the nearest of the ends of its first and last band, where that
+  /// band's sweep begins (a cell of least or greatest x, the rows' span counted from the
+  /// start); without, to its nearest cell. SweepTime::kLanes times the sweep band by band.
   std::vector<int> bands;
   /// One entry per robot; std::nullopt for a robot that takes no part.
   std::vector<std::optional<Vec2>> starts;

@@ -71,14 +71,15 @@ std::vector<LaneRun> plan_lane_runs(const Grid& grid, const LaneLayout& layout, 
     }
     pieces[piece_of_root[root]].push_back(runs[r]);  // by lane, then column
   }
-  // From p to the nearest cell centre of a run's columns and rows (as balance_partition
-  // counts the trip).
+  // From p to the nearer end of a run, where its sweep begins, the rows' span counted
+  // from p (as balance_partition counts the trip).
   const auto distance = [&](const LaneRun& run, const Vec2& p) {
     const double x0 = grid.centre(grid.index(run.first_col, 0)).x();
     const double x1 = grid.centre(grid.index(run.last_col, 0)).x();
     const double y0 = grid.centre(grid.index(0, layout.rows[run.lane].first)).y();
     const double y1 = grid.centre(grid.index(0, layout.rows[run.lane].second)).y();
-    return std::hypot(std::max({0.0, x0 - p.x(), p.x() - x1}), std::max({0.0, y0 - p.y(), p.y() - y1}));
+    const double dy = std::max({0.0, y0 - p.y(), p.y() - y1});
+    return std::min(std::hypot(x0 - p.x(), dy), std::hypot(x1 - p.x(), dy));
   };
   std::vector<LaneRun> order;
   std::vector<bool> used(pieces.size(), false);

@@ -3,9 +3,10 @@
 /// docs/controllers.md): lane runs, piece after piece. A lane run is a stretch of one
 /// lane, its columns first_col..last_col, holding cells to cover with no gap of two
 /// columns or more. Runs of neighbouring lanes whose columns touch form a piece. A piece
-/// is swept run after run from its end lane nearer the robot, so that every lane is
-/// swept in one pass and the robot never crosses swept ground back to a lane it skipped;
-/// then the next piece, the nearest to where the last ended. A convex region is one
+/// is swept run after run from the end lane with the end nearest the robot (where that
+/// lane's sweep begins), so that every lane is swept in one pass and the robot never
+/// crosses swept ground back to a lane it skipped; then the next piece, the nearest to
+/// where the last ended. A convex region is one
 /// piece of one run per lane; a region that grew by a dead robot's cells across swept
 /// ground is two. A pure function, in the manner of assign_help.
 #include <cstdint>

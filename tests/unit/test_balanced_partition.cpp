@@ -122,13 +122,15 @@ TEST(BalancedPartition, EveryCellGoesToTheRobotOfLeastPower) {
 
 TEST(BalancedPartition, WithBandsTheTripGoesToTheNearerEndBand) {
   // 10 x 10 cells of 1 m in bands of two rows. From (5.5, 6.2) the nearest cell is 0.3 m
-  // away, the cells of the top band (y = 8.5) 2.3 m, of the bottom band (y = 1.5) 4.7 m:
-  // a region swept band after band from its nearer end finishes 2.3 + 100 steps on.
+  // away; the sweep of a band begins at one of its ends, x = 0.5 or 9.5: those of the top
+  // band (y = 8.5 and 9.5) are hypot(4, 2.3) m away at the nearest, of the bottom band
+  // (y = 0.5 and 1.5) hypot(4, 4.7). A region swept band after band from its nearer end
+  // finishes hypot(4, 2.3) + 100 steps on.
   BalanceProblem problem;
   problem.cells = grid_centres(10, 10);
   for (const Vec2& c : problem.cells) problem.bands.push_back(static_cast<int>(c.y()) / 2);
   problem.starts = {Vec2(5.5, 6.2)};
-  EXPECT_NEAR(balance_partition(problem, {}).finish_steps[0], 102.3, 1e-9);
+  EXPECT_NEAR(balance_partition(problem, {}).finish_steps[0], std::hypot(4.0, 2.3) + 100.0, 1e-9);
   problem.bands.clear();
   EXPECT_NEAR(balance_partition(problem, {}).finish_steps[0], 100.3, 1e-9);
   // Work held already adds to the time.

@@ -1,6 +1,7 @@
 // The sweep order of a region (agent/core/sweep_plan.hpp) against layouts worked by hand.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "agent/core/sweep_plan.hpp"
@@ -38,6 +39,21 @@ TEST(SweepPlan, AConvexRegionIsOneRunPerLaneFromTheNearerEnd) {
   const auto down = plan_lane_runs(grid, two_row_lanes(12), open, Vec2(5.0, 10.0));
   EXPECT_EQ(down.front().lane, 5);
   EXPECT_EQ(down.back().lane, 0);
+}
+
+TEST(SweepPlan, TheSweepBeginsAtTheEndLaneWhoseEndIsNearer) {
+  // A region narrowing upward: lane k holds columns 2k .. 19 - 2k, lane 5 columns 9-10.
+  // From (10, 4.5) the bottom lane's cells are 3 m away, its ends hypot(9.5, 3) = 9.96 m;
+  // the top lane's cells 6 m, its ends hypot(0.5, 6) = 6.02 m: the sweep begins on top.
+  const Grid grid(FieldSpec{20.0, 12.0}, 1.0);
+  std::vector<std::uint8_t> open;
+  for (int lane = 0; lane < 6; ++lane) {
+    open = fill(grid, std::min(2 * lane, 9), std::max(19 - 2 * lane, 10), 2 * lane, 2 * lane + 1, open);
+  }
+  const auto order = plan_lane_runs(grid, two_row_lanes(12), open, Vec2(10.0, 4.5));
+  ASSERT_EQ(order.size(), 6u);
+  EXPECT_EQ(order.front().lane, 5);
+  EXPECT_EQ(order.back().lane, 0);
 }
 
 TEST(SweepPlan, TwoPiecesAreSweptOneAfterTheOther) {
