@@ -110,12 +110,41 @@ void AgentNode::drain_sensing(std::vector<double>* arrived_s) {
 bool AgentNode::dropped_since(Step k, RobotId peer) const {
   // The world went on without this agent's command for step k (it timed out) and
   // declared `peer` gone: its frame of a later step no longer lists it.
+  if (declared_dead_after(k)) return true;
   for (const auto& s : pending_sensing_) {
     if (s.step() <= k || s.phase() != static_cast<uint8_t>(dds::Phase::kRunning)) continue;
     const auto& live = s.live_robots();
     if (std::find(live.begin(), live.end(), peer) == live.end()) return true;
   }
   return false;
+}
+
+bool AgentNode::declared_dead_after(Step k) const {
+  // Stopped at step k and declared dead meanwhile: the world's notice is queued, and
+  // this incarnation waits for no peer any more. Its peers' samples of step k may never
+  // come (they left their KEEP_LAST history while it was stopped, or Fast DDS dropped
+  // them with the peers' participants on resume, when their leases had run out): it
+  // would wait world_timeout_s (120 s) in exchange(k) before it read the notice, ended
+  // and let a new process rejoin.
+  return std::any_of(pending_sensing_.begin(), pending_sensing_.end(), [&](const swarm_dds::Sensing& s) {
+    return s.step() > k && s.phase() == static_cast<uint8_t>(dds::Phase::kDeclaredDead);
+  });
+}
+
+bool AgentNode::left_behind() {
+  // In lockstep a peer is at most one step ahead of the world's latest frame: peers'
+  // samples more than two exchanges beyond it (deferred) mean that the world went on
+  // without this robot, which it does only once it declared the robot dead (here: while
+  // its process was stopped). The world's notice usually follows, but when the world had
+  // dropped this participant by lease before it wrote the notice, it may never reach
+  // this old reader (seen: 20 s without it in wait_sensing, peers' deltas 15 000 steps
+  // ahead, robot never taken back). Then this incarnation ends as if it had read it.
+  if (mission_.clock.wall() || (deferred_deltas_.empty() && deferred_targets_.empty())) {
+    behind_since_.reset();
+    return false;
+  }
+  if (!behind_since_) behind_since_ = Clock::now();
+  return Clock::now() - *behind_since_ >= kLeftBehindFor;
 }
 
 std::optional<swarm_dds::Sensing> AgentNode::wait_sensing(std::optional<Step> after) {
@@ -133,11 +162,20 @@ std::optional<swarm_dds::Sensing> AgentNode::wait_sensing(std::optional<Step> af
     }
     if (best != pending_sensing_.end()) {
       ready_announced_at_.reset();  // the world started: it had this agent's word
+      behind_since_.reset();
       swarm_dds::Sensing out = *best;
       pending_sensing_.erase(std::remove_if(pending_sensing_.begin(), pending_sensing_.end(),
                                             [&](const swarm_dds::Sensing& s) { return s.step() <= out.step(); }),
                              pending_sensing_.end());
       return out;
+    }
+    if (left_behind()) {
+      spdlog::info("agent {}: the world went on without robot {} (peers' samples beyond step {}, no frame after step "
+                   "{}): declared dead; this process ends for a new one to rejoin",
+                   self_, self_, sample_horizon(), stats_.last_step);
+      stats_.declared_dead = true;
+      stats_.run_ended = true;
+      return std::nullopt;
     }
     if (ready_announced_at_ && Clock::now() - *ready_announced_at_ >= dds::kReadyRepeatPeriod) announce_ready();
     if (!waker_.wait_after(seen, deadline) && Clock::now() >= deadline) {
@@ -363,7 +401,8 @@ bool AgentNode::wait_peers(Missing missing, double timeout_s) {
     drain_sensing();
     drain_peers();
     const std::size_t still_missing = missing();
-    if (still_missing == 0) return true;
+    // Left behind: wait_sensing ends this incarnation next.
+    if (still_missing == 0 || left_behind()) return true;
     // Each missing peer sends at least one sample: sleep until that many came.
     if (!waker_.wait_after(seen, deadline, still_missing) && Clock::now() >= deadline) {
       drain_peers();
@@ -462,7 +501,8 @@ void AgentNode::exchange(Step k, const std::vector<RobotId>& live) {
   // wait for); the peers missing from it are missed as after a timeout.
   const bool complete =
       mission_.lockstep.coverage_relay
-          ? wait_peers([&] { return relay_step_ && *relay_step_ >= k ? 0 : 1; }, timeout_s) && peers_missing() == 0
+          ? wait_peers([&] { return (relay_step_ && *relay_step_ >= k) || declared_dead_after(k) ? 0 : 1; }, timeout_s) &&
+                peers_missing() == 0
           : wait_peers(peers_missing, timeout_s);
   if (complete || stop_requested_) return;
   ++stats_.peer_wait_timeouts;

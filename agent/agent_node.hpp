@@ -90,6 +90,14 @@ class AgentNode {
   /// True if a queued frame after step `k` no longer lists `peer` as live: the world
   /// declared it gone meanwhile, and this agent must not wait for it at step `k`.
   bool dropped_since(Step k, RobotId peer) const;
+  /// True if a queued frame after step `k` is the world's notice that this robot was
+  /// declared dead (it was stopped meanwhile): it must not wait for any peer at step `k`.
+  bool declared_dead_after(Step k) const;
+  /// True once peers' samples have waited beyond sample_horizon() for kLeftBehindFor with
+  /// no newer frame: the world went on without this robot (it was declared dead while
+  /// stopped, and the notice did not come).
+  bool left_behind();
+  static constexpr std::chrono::seconds kLeftBehindFor{3};
   void drain_peers();
   /// Rejects (and counts) a claim of `robot` for `step` made after the world declared it
   /// dead: it comes from an old incarnation. @returns true if rejected.
@@ -231,6 +239,8 @@ class AgentNode {
   /// When the ready announcement was last written, until the first sensing came
   /// (dds::kReadyRepeatPeriod).
   std::optional<Clock::time_point> ready_announced_at_;
+  /// Since when peers' samples wait beyond the horizon with no newer frame (left_behind).
+  std::optional<Clock::time_point> behind_since_;
   std::optional<swarm_dds::Sensing> newest_sensing_;
   /// Frames that came before the newest since the last period (observed before it).
   std::vector<swarm_dds::Sensing> passed_sensing_;
