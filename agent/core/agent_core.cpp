@@ -25,6 +25,11 @@ constexpr double kTargetSmoothingAlpha = 0.5;
 constexpr double kTargetSmoothingBeta = 0.2;
 /// Wall clock: commands counted on their way at most (the latency of a few periods).
 constexpr std::size_t kMaxInFlight = 8;
+/// Balanced partition on lanes: the weight of the squared y distance in the power of a
+/// cell (BalanceCosts::y_distance_weight), below 1 for regions a little taller than
+/// wide. 0.8 re-covered 0.1 % of the field less than 1 at 20 and 30 robots on E1's
+/// tuning seeds 1-30, with as many steps within noise (0.6: fewer still, more steps).
+constexpr double kBalancedYDistanceWeight = 0.8;
 
 }  // namespace
 
@@ -194,7 +199,10 @@ void AgentCore::partition(const std::vector<PeerState>& given_states) {
   if (balanced) {
     costs.speed = mission_.max_speed();
     costs.cells_per_step = sweep_cells_per_step();
-    if (lanes_.enabled()) costs.sweep_time = SweepTime::kLanes;
+    if (lanes_.enabled()) {
+      costs.sweep_time = SweepTime::kLanes;
+      costs.y_distance_weight = kBalancedYDistanceWeight;
+    }
     work_.sweep_by_lanes(lanes_);
   }
   if (!wall_) {

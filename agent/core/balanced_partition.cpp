@@ -11,8 +11,9 @@ namespace swarm {
 namespace {
 
 /// The power diagram of the cells, evaluated row by row. Along a row of equal y
-/// the power of robot i, |c - s_i|^2 - w_i, is x^2 plus the line -2 s_ix x +
-/// (s_ix^2 + (y - s_iy)^2 - w_i), so the owners along the row follow the lower
+/// the power of robot i, (x - s_ix)^2 + k (y - s_iy)^2 - w_i (k: BalanceCosts::
+/// y_distance_weight), is x^2 plus the line -2 s_ix x + (s_ix^2 + k (y - s_iy)^2 - w_i),
+/// so the owners along the row follow the lower
 /// envelope of one line per robot: O(robots) per row and O(1) per cell instead
 /// of O(robots) per cell. The finishing times come out of the same pass.
 class RowPowerDiagram {
@@ -59,7 +60,7 @@ class RowPowerDiagram {
     for (std::size_t r = 0; r + 1 < row_begin_.size(); ++r) {
       const double y = cells[order_[row_begin_[r]]].y();
       const int band = bands_ ? (*bands_)[order_[row_begin_[r]]] : 0;
-      build_envelope(y, weight);
+      build_envelope(y, weight, costs.y_distance_weight);
       std::size_t at = 0;
       for (std::size_t k = row_begin_[r]; k < row_begin_[r + 1]; ++k) {
         const std::size_t c = order_[k];
@@ -170,13 +171,14 @@ class RowPowerDiagram {
     double value(double x) const { return slope * x + intercept; }
   };
 
-  /// The lower envelope of the robots' lines on row y, left to right.
-  void build_envelope(double y, const std::vector<double>& weight) {
+  /// The lower envelope of the robots' lines on row y, left to right (k: the weight of
+  /// the squared y distance).
+  void build_envelope(double y, const std::vector<double>& weight, double k) {
     hull_.clear();
     for (std::size_t i : by_x_) {
       const Vec2& s = *(*starts_)[i];
       const double dy = y - s.y();
-      const Line line{-2.0 * s.x(), s.x() * s.x() + dy * dy - weight[i], i};
+      const Line line{-2.0 * s.x(), s.x() * s.x() + k * dy * dy - weight[i], i};
       if (!hull_.empty() && hull_.back().slope == line.slope) {
         if (line.intercept >= hull_.back().intercept) continue;  // equal: the lower index stays
         hull_.pop_back();
@@ -245,7 +247,8 @@ BalancedPartition solve_balance(const BalanceProblem& problem, const BalanceCost
 
 bool same(const BalanceCosts& a, const BalanceCosts& b) {
   return a.speed == b.speed && a.cells_per_step == b.cells_per_step && a.sweep_time == b.sweep_time &&
-         a.steps_per_band == b.steps_per_band && a.max_iterations == b.max_iterations && a.tolerance == b.tolerance;
+         a.steps_per_band == b.steps_per_band && a.y_distance_weight == b.y_distance_weight &&
+         a.max_iterations == b.max_iterations && a.tolerance == b.tolerance;
 }
 
 bool same(const BalanceProblem& a, const BalanceProblem& b) {
@@ -286,8 +289,8 @@ BalancedPartition balance_partition(const BalanceProblem& problem, const Balance
 namespace {
 
 BalancedPartition solve_balance(const BalanceProblem& problem, const BalanceCosts& costs) {
-  if (!(costs.speed > 0.0) || !(costs.cells_per_step > 0.0)) {
-    throw std::invalid_argument("balance_partition: speed and cells_per_step must be positive");
+  if (!(costs.speed > 0.0) || !(costs.cells_per_step > 0.0) || !(costs.y_distance_weight > 0.0)) {
+    throw std::invalid_argument("balance_partition: speed, cells_per_step and y_distance_weight must be positive");
   }
   const std::vector<Vec2>& cells = problem.cells;
   const std::vector<std::optional<Vec2>>& starts = problem.starts;

@@ -1,8 +1,9 @@
 #pragma once
 /// A partition of the cells to cover among the robots, balanced by the time each needs
 /// to finish (issue #23; docs/controllers.md). It is a power diagram of the robots'
-/// starts: cell c goes to the robot i with the least |c - s_i|^2 - w_i, so every region
-/// is the grid's share of a convex polygon. The weights w_i (m^2) are found by
+/// starts: cell c goes to the robot i with the least (c_x - s_ix)^2 + k (c_y - s_iy)^2 -
+/// w_i (k: BalanceCosts::y_distance_weight), so every region is the grid's share of a
+/// convex polygon (of the plain diagram with y scaled by sqrt(k)). The weights w_i (m^2) are found by
 /// iteration so that the estimated finishing times, the trip from the start to the
 /// region plus the region's cells at the sweep's rate, come out equal. Every agent
 /// computes the same answer from the same inputs (the starts and the field are known to
@@ -37,6 +38,11 @@ struct BalanceCosts {
   /// Steps per band on top of its extent (kLanes): its last column and the partial steps
   /// at the ends of its lane. 1.3 fits E1's tuning seeds 1-30 (docs/controllers.md).
   double steps_per_band = 1.3;
+  /// k in the power |x - s_x|^2 + k |y - s_y|^2 - w of a cell for a robot started at s
+  /// (1: the plain power diagram). Below 1 the regions grow taller than wide, and fewer
+  /// of their boundaries run nearly along the lanes, where each change of lane steps
+  /// sideways along the boundary and re-covers (docs/controllers.md).
+  double y_distance_weight = 1.0;
   /// Iterations of the weights at most.
   int max_iterations = 400;
   /// Done once the shortest finishing time is within this fraction of the longest.
@@ -85,8 +91,9 @@ double finish_steps(const std::vector<Vec2>& cells, const Vec2& start, const Bal
 /// balance only to a row of cells.
 /// @param cells centres of the cells to cover (covered and blocked ones left out)
 /// @param starts one entry per robot; std::nullopt for a robot that takes no part
-/// @throws std::invalid_argument if costs.speed or costs.cells_per_step is not positive,
-///         or costs.sweep_time is kLanes (it needs bands)
+/// @throws std::invalid_argument if costs.speed, costs.cells_per_step or
+///         costs.y_distance_weight is not positive, or costs.sweep_time is kLanes (it
+///         needs bands)
 BalancedPartition balance_partition(const std::vector<Vec2>& cells, const std::vector<std::optional<Vec2>>& starts,
                                     const BalanceCosts& costs);
 /// The same for a problem with bands or base steps.

@@ -106,18 +106,30 @@ TEST(BalancedPartition, EveryCellGoesToTheRobotOfLeastPower) {
   for (int i = 0; i < 14; ++i) starts.emplace_back(Vec2(at(rng) * 60.0 / 45.0, at(rng)));
   starts.emplace_back(Vec2(starts[3]->x(), 40.0));  // the same slope as robot 3 on every row
   starts[5].reset();
-  const BalancedPartition p = balance_partition(cells, starts, {});
-  ASSERT_GT(p.iterations, 0);
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    double least = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < starts.size(); ++i) {
-      if (starts[i]) least = std::min(least, (cells[c] - *starts[i]).squaredNorm() - p.weight[i]);
+  // Also with the squared y distance weighed 0.8.
+  for (const double k : {1.0, 0.8}) {
+    BalanceCosts costs;
+    costs.y_distance_weight = k;
+    const BalancedPartition p = balance_partition(cells, starts, costs);
+    ASSERT_GT(p.iterations, 0);
+    const auto power = [&](std::size_t c, std::size_t i) {
+      const Vec2 d = cells[c] - *starts[i];
+      return d.x() * d.x() + k * d.y() * d.y() - p.weight[i];
+    };
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      double least = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < starts.size(); ++i) {
+        if (starts[i]) least = std::min(least, power(c, i));
+      }
+      ASSERT_GE(p.owner[c], 0);
+      ASSERT_NE(p.owner[c], 5);
+      EXPECT_LE(power(c, static_cast<std::size_t>(p.owner[c])), least + 1e-9 * (1.0 + std::abs(least)))
+          << "k " << k << " cell " << c;
     }
-    ASSERT_GE(p.owner[c], 0);
-    ASSERT_NE(p.owner[c], 5);
-    const double mine = (cells[c] - *starts[p.owner[c]]).squaredNorm() - p.weight[p.owner[c]];
-    EXPECT_LE(mine, least + 1e-9 * (1.0 + std::abs(least))) << "cell " << c;
   }
+  BalanceCosts bad;
+  bad.y_distance_weight = 0.0;
+  EXPECT_THROW(balance_partition(cells, starts, bad), std::invalid_argument);
 }
 
 TEST(BalancedPartition, WithBandsTheTripGoesToTheNearerEndBand) {
