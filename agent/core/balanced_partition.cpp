@@ -6,6 +6,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace swarm {
 namespace {
@@ -211,6 +212,20 @@ class RowPowerDiagram {
   std::vector<Region> regions_;
 };
 
+/// Robots that take part.
+double participants(const std::vector<std::optional<Vec2>>& starts) {
+  return static_cast<double>(std::count_if(starts.begin(), starts.end(), [](const auto& s) { return s.has_value(); }));
+}
+
+/// Mean finishing time of the robots that take part.
+double mean_of(const std::vector<double>& finish, const std::vector<std::optional<Vec2>>& starts) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    if (starts[i]) sum += finish[i];
+  }
+  return sum / participants(starts);
+}
+
 /// (longest - shortest) / longest finishing time among the robots that take part: 0 is
 /// perfect balance, 1 a robot with nothing to do.
 double spread(const std::vector<double>& finish, const std::vector<std::optional<Vec2>>& starts) {
@@ -222,6 +237,18 @@ double spread(const std::vector<double>& finish, const std::vector<std::optional
     hi = std::max(hi, finish[i]);
   }
   return hi > 0.0 ? (hi - lo) / hi : 0.0;
+}
+
+/// Mean squared relative deviation of the finishing times from their mean: smooth where
+/// spread() is not (it sees the two extremes only), so it judges the common step.
+double imbalance(const std::vector<double>& finish, const std::vector<std::optional<Vec2>>& starts) {
+  const double mean = mean_of(finish, starts);
+  if (mean == 0.0) return 0.0;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    if (starts[i]) sum += (finish[i] - mean) * (finish[i] - mean);
+  }
+  return sum / participants(starts) / (mean * mean);
 }
 
 }  // namespace
@@ -244,6 +271,12 @@ BalancedPartition balance_partition(const std::vector<Vec2>& cells, const std::v
 namespace {
 
 BalancedPartition solve_balance(const BalanceProblem& problem, const BalanceCosts& costs);
+/// The weights' iteration from `best` (weights 0) without base steps: each robot's own step.
+BalancedPartition iterate_by_own_steps(RowPowerDiagram& diagram, const std::vector<std::optional<Vec2>>& starts,
+                                       const BalanceCosts& costs, double gain, BalancedPartition best);
+/// The same with base steps: one step for all robots.
+BalancedPartition iterate_by_common_step(RowPowerDiagram& diagram, const std::vector<std::optional<Vec2>>& starts,
+                                         const BalanceCosts& costs, double gain, BalancedPartition best);
 
 bool same(const BalanceCosts& a, const BalanceCosts& b) {
   return a.speed == b.speed && a.cells_per_step == b.cells_per_step && a.sweep_time == b.sweep_time &&
@@ -306,8 +339,7 @@ BalancedPartition solve_balance(const BalanceProblem& problem, const BalanceCost
     throw std::invalid_argument("balance_partition: " + std::to_string(problem.base_steps.size()) + " base steps for " +
                                 std::to_string(starts.size()) + " robots");
   }
-  const auto active =
-      static_cast<double>(std::count_if(starts.begin(), starts.end(), [](const auto& s) { return s.has_value(); }));
+  const double active = participants(starts);
   RowPowerDiagram diagram(cells, starts, banded ? &problem.bands : nullptr,
                           problem.base_steps.empty() ? nullptr : &problem.base_steps);
   BalancedPartition best;
@@ -326,6 +358,12 @@ BalancedPartition solve_balance(const BalanceProblem& problem, const BalanceCost
   const Vec2 extent = hi - lo;
   const double area = std::max(extent.x(), 1e-9) * std::max(extent.y(), 1e-9);
   const double gain = area / (2.0 * active);
+  return problem.base_steps.empty() ? iterate_by_own_steps(diagram, starts, costs, gain, std::move(best))
+                                    : iterate_by_common_step(diagram, starts, costs, gain, std::move(best));
+}
+
+BalancedPartition iterate_by_own_steps(RowPowerDiagram& diagram, const std::vector<std::optional<Vec2>>& starts,
+                                       const BalanceCosts& costs, double gain, BalancedPartition best) {
   // Each robot's own step: one for all stalls where a boundary's cells change hands in
   // lumps (rows of cells, whole bands), the lumps of one robot holding back the rest.
   std::vector<double> step(starts.size(), gain);
@@ -335,10 +373,7 @@ BalancedPartition solve_balance(const BalanceProblem& problem, const BalanceCost
   double best_spread = spread(finish, starts);
   std::vector<int> owner;
   for (int it = 1; it <= costs.max_iterations && best_spread > costs.tolerance; ++it) {
-    double mean = 0.0;
-    for (std::size_t i = 0; i < starts.size(); ++i) {
-      if (starts[i]) mean += finish[i] / active;
-    }
+    const double mean = mean_of(finish, starts);
     for (std::size_t i = 0; i < starts.size(); ++i) {
       if (!starts[i]) continue;
       const double gap = (mean - finish[i]) / mean;
@@ -350,6 +385,49 @@ BalancedPartition solve_balance(const BalanceProblem& problem, const BalanceCost
     if (const double now = spread(finish, starts); now < best_spread) {
       best = BalancedPartition{owner, weight, finish, it};
       best_spread = now;
+    }
+  }
+  return best;
+}
+
+BalancedPartition iterate_by_common_step(RowPowerDiagram& diagram, const std::vector<std::optional<Vec2>>& starts,
+                                         const BalanceCosts& costs, double gain, BalancedPartition best) {
+  // A step accepted only when the finishing times come closer on the whole (imbalance),
+  // halved when they do not: with base steps the times cannot all meet, and each robot's
+  // own step (iterate_by_own_steps) grew without bound for the robots nearly done, far
+  // away, which then took the cells (E6, 6 robots killed at random: 3620 steps against
+  // 3336 this way, tuning seeds 1-12).
+  std::vector<double> weight = best.weight;
+  std::vector<double> finish = best.finish_steps;
+  double best_spread = spread(finish, starts);
+  BalancedPartition accepted = best;
+  double accepted_imbalance = imbalance(finish, starts);
+  std::vector<int> owner;
+  for (int it = 1; it <= costs.max_iterations && best_spread > costs.tolerance; ++it) {
+    const double mean = mean_of(finish, starts);
+    for (std::size_t i = 0; i < starts.size(); ++i) {
+      if (starts[i]) weight[i] += gain * (mean - finish[i]) / mean;
+    }
+    diagram.evaluate(weight, costs, owner, finish);
+    if (owner == accepted.owner) {
+      finish = accepted.finish_steps;
+      gain *= 1.5;  // no cell changed hands: a step too short to matter
+      continue;
+    }
+    const double now = imbalance(finish, starts);
+    if (now < accepted_imbalance) {
+      accepted = BalancedPartition{owner, weight, finish, it};
+      accepted_imbalance = now;
+      gain *= 1.2;  // closer: a little longer steps
+      if (spread(finish, starts) < best_spread) {
+        best = accepted;
+        best_spread = spread(finish, starts);
+      }
+    } else {
+      // Overshot or stalled: back to the last accepted weights, with shorter steps.
+      weight = accepted.weight;
+      finish = accepted.finish_steps;
+      gain *= 0.5;
     }
   }
   return best;

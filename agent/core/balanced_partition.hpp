@@ -86,7 +86,9 @@ double finish_steps(const std::vector<Vec2>& cells, const Vec2& start, const Bal
 /// Balances the cells (their centres, m, in one frame with the starts) among the robots.
 /// Each robot's weight moves its finishing time toward the mean by a step of its own,
 /// which grows while the robot stays on one side of the mean and halves when it crosses
-/// (as in Rprop); the result is the partition of least spread seen. Cells equidistant
+/// (as in Rprop); with base steps, where the times cannot all meet, by one step for all,
+/// taken when the times come closer on the whole and halved when not. The result is the
+/// partition of least spread seen. Cells equidistant
 /// from two starts change hands together: starts in line with the grid's diagonals
 /// balance only to a row of cells.
 /// @param cells centres of the cells to cover (covered and blocked ones left out)
