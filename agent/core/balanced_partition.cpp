@@ -108,25 +108,33 @@ class RowPowerDiagram {
     /// the last band.
     double nearest_first = std::numeric_limits<double>::infinity();
     double nearest_last = std::numeric_limits<double>::infinity();
-    /// The lanes' geometry (with bands): the band being gathered, its cells' x and y
-    /// extent (m) and the sum of their y (m); the bands closed, their extents summed
-    /// (m) and the paths between the ends of neighbouring ones summed (m).
-    int band_cells = 0;
-    double x_min = 0.0, x_max = 0.0, y_sum = 0.0, y_min = 0.0, y_max = 0.0;
-    int bands = 0;
-    double extents = 0.0, changes = 0.0;
-    /// The last band closed's mean y (m).
-    double closed_y = 0.0;
-    /// The first and the last band closed: x extent and y extent (m).
-    struct Ends {
-      double x_min = 0.0, x_max = 0.0, y_min = 0.0, y_max = 0.0;
+    /// A band's cells in the region: their x and y extent (m), the sum of their y (m)
+    /// and their number.
+    struct Band {
+      double x_min = 0.0, x_max = 0.0, y_min = 0.0, y_max = 0.0, y_sum = 0.0;
+      int cells = 0;
+      void add(const Vec2& c) {
+        if (cells++ == 0) x_min = x_max = c.x(), y_min = y_max = c.y();
+        x_min = std::min(x_min, c.x());
+        x_max = std::max(x_max, c.x());
+        y_min = std::min(y_min, c.y());
+        y_max = std::max(y_max, c.y());
+        y_sum += c.y();
+      }
+      double mean_y() const { return y_sum / cells; }
       /// From p (m) to the nearer of the band's ends, the rows' span counted from p.
       double distance(const Vec2& p) const {
         const double dy = std::max({0.0, y_min - p.y(), p.y() - y_max});
         return std::min(std::hypot(x_min - p.x(), dy), std::hypot(x_max - p.x(), dy));
       }
     };
-    Ends first_band, last_band;
+    /// The lanes' geometry (with bands): the band being gathered; the bands closed,
+    /// their number, their extents summed (m), the paths between the ends of
+    /// neighbouring ones summed (m), and the first and the last of them.
+    Band open;
+    int bands = 0;
+    double extents = 0.0, changes = 0.0;
+    Band first_band, last_band;
     /// From the start (m) to the nearer end of the first or the last band (after close_band()).
     double trip_to_end_bands(const Vec2& start) const {
       return std::min(first_band.distance(start), last_band.distance(start));
@@ -141,28 +149,20 @@ class RowPowerDiagram {
         nearest_last = std::numeric_limits<double>::infinity();
       }
       nearest_last = std::min(nearest_last, d2);
-      if (band_cells++ == 0) x_min = x_max = c.x(), y_min = y_max = c.y();
-      x_min = std::min(x_min, c.x());
-      x_max = std::max(x_max, c.x());
-      y_min = std::min(y_min, c.y());
-      y_max = std::max(y_max, c.y());
-      y_sum += c.y();
+      open.add(c);
     }
     /// Adds the band being gathered to the closed ones (called at a change of band, and
     /// once after the last cell).
     void close_band() {
-      if (band_cells == 0) return;
-      const double y = y_sum / band_cells;
+      if (open.cells == 0) return;
       if (bands++ > 0) {
-        const double dy = y - closed_y;
-        changes += 0.5 * (std::hypot(x_min - last_band.x_min, dy) + std::hypot(x_max - last_band.x_max, dy));
+        const double dy = open.mean_y() - last_band.mean_y();
+        changes += 0.5 * (std::hypot(open.x_min - last_band.x_min, dy) + std::hypot(open.x_max - last_band.x_max, dy));
       }
-      extents += x_max - x_min;
-      last_band = Ends{x_min, x_max, y_min, y_max};
-      if (bands == 1) first_band = last_band;
-      closed_y = y;
-      band_cells = 0;
-      y_sum = 0.0;
+      extents += open.x_max - open.x_min;
+      last_band = open;
+      if (bands == 1) first_band = open;
+      open = Band{};
     }
   };
   struct Line {
