@@ -296,6 +296,8 @@ struct LockstepSpec {
   /// on without it (scenario.proto Lockstep.peer_timeout_ms); 0: as long as for the world.
   int peer_timeout_ms = 0;
   /// The deltas go through the world, bundled (scenario.proto Lockstep.coverage_relay).
+  /// The scenario loader sets it in lockstep unless the scenario says false, and clears it
+  /// on the wall clock.
   bool coverage_relay = false;
 };
 

@@ -126,7 +126,9 @@ MissionKeystore::MissionKeystore(const MissionSecurityRequest& request) {
   }
   const std::time_t now = std::time(nullptr);
   for (const auto& name : request.participants) {
-    dds::check_enclave(dds::find_enclave(dir_, name), request.domain, now);
+    const auto publishes = request.must_publish.find(name);
+    dds::check_enclave(dds::find_enclave(dir_, name), request.domain, now,
+                       publishes == request.must_publish.end() ? std::vector<std::string>{} : publishes->second);
   }
 }
 

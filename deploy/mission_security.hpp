@@ -2,6 +2,7 @@
 /// swarm_launch --security: the keystore a mission runs with (docs/security.md), made
 /// fresh (auto) or given, and checked for every participant the launcher starts before
 /// any of them does.
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -20,6 +21,9 @@ struct MissionSecurityRequest {
   /// The participants the launcher starts here, by enclave name (idl/dds/security.hpp):
   /// each must have a valid enclave.
   std::vector<std::string> participants;
+  /// Topics some of them must be allowed to publish beyond what every keystore grants
+  /// them, by enclave name (the world's swarm/coverage_relay when it relays the deltas).
+  std::map<std::string, std::vector<std::string>> must_publish;
   /// scripts/keystore (auto only).
   std::string keystore_tool;
 };

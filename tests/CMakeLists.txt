@@ -89,15 +89,16 @@ swarm_process_tests(${PROCESS_TEST} 120 NAMES
         unscheduled_stop_is_declared_lost stopped_until_the_end_is_no_failure agent_restart_rejoins
         static_discovery_equals_inproc process_stats_of_a_failed_run rejoin_by_hand record_and_render
         dds_floor_counts_deliveries)
-# The same lockstep tests with the agents' deltas relayed by the world (Lockstep.coverage_relay):
-# the same summaries, the same failure behaviour.
+# The same lockstep tests with every agent's delta sent to every agent instead of relayed by
+# the world (Lockstep.coverage_relay false; relayed is the default): the same summaries, the
+# same failure behaviour.
 foreach(name multiprocess_equals_inproc kill_during_search stop_during_search unscheduled_kill_is_taken_over
              unscheduled_stop_is_declared_lost agent_restart_rejoins world_kill_and_resume trapping_8_agents
-             obstacles_6_agents rejoin_by_hand)
-  add_test(NAME process.relay.${name}
+             obstacles_6_agents rejoin_by_hand hostile_samples_are_rejected)
+  add_test(NAME process.direct.${name}
            COMMAND ${Python3_EXECUTABLE} ${PROCESS_TEST} ${name} --bin-dir $<TARGET_FILE_DIR:swarm_launch>
-                   --scenarios ${PROJECT_SOURCE_DIR}/scenarios --launch-set "lockstep { coverage_relay: true }")
-  set_tests_properties(process.relay.${name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
+                   --scenarios ${PROJECT_SOURCE_DIR}/scenarios --launch-set "lockstep { coverage_relay: false }")
+  set_tests_properties(process.direct.${name} PROPERTIES TIMEOUT 120 RUN_SERIAL TRUE)
 endforeach()
 # The wall-clock mode (tests/process/wall_tests.py).
 set(WALL_TEST ${CMAKE_CURRENT_SOURCE_DIR}/process/wall_tests.py)

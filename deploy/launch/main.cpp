@@ -20,6 +20,7 @@
 #include "agent/core/swarm_frame.hpp"
 #include "common/exit_codes.hpp"
 #include "common/participant_ids.hpp"
+#include "common/topic_names.hpp"
 #include "deploy/host_plan.hpp"
 #include "deploy/inproc_driver.hpp"
 #include "deploy/local_launcher.hpp"
@@ -165,10 +166,6 @@ swarm::MissionSecurityRequest security_request(const std::string& choice, const 
                                                const std::optional<swarm::HostPlan>& host_plan, bool bridges,
                                                bool await_agents) {
   if (inproc) throw std::invalid_argument("--security: an --inproc run has no DDS to secure");
-  if (mission.lockstep.coverage_relay) {
-    throw std::invalid_argument("--security with lockstep { coverage_relay: true }: the keystore's permissions grant "
-                                "no world the relay topic yet (swarm/coverage_relay)");
-  }
   swarm::dds::check_security_fits(static_endpoints,
                                   host_plan ? host_plan->discovery() : swarm::DiscoveryProfile::kLoopback);
   swarm::MissionSecurityRequest request;
@@ -176,6 +173,11 @@ swarm::MissionSecurityRequest security_request(const std::string& choice, const 
   request.robots = mission.robots.count;
   request.domain = mission.lockstep.domain_id;
   request.participants = swarm::launched_enclaves(mission.robots.count, bridges, !await_agents);
+  // The world vouches for the deltas it relays: it is the lockstep's simulator, which
+  // already decides what every robot senses (docs/security.md, "The relayed deltas").
+  if (mission.lockstep.coverage_relay && !bridges) {
+    request.must_publish[swarm::kWorldParticipantName] = {swarm::dds::kCoverageRelayTopic};
+  }
   request.keystore_tool = keystore_tool();
   return request;
 }

@@ -477,7 +477,10 @@ fdds::DataWriter* Participant::writer(fdds::Topic* topic, const std::string& pro
   qos.endpoint().user_defined_id = planned_user_id(topic->get_name(), true, profile);
   fdds::DataWriter* w = publisher_->create_datawriter(topic, qos);
   if (w == nullptr) {
-    throw std::runtime_error("cannot create a DDS writer on " + topic->get_name() + " with profile '" + profile + "'");
+    throw std::runtime_error("cannot create a DDS writer on " + topic->get_name() + " with profile '" + profile + "'" +
+                             (security_enabled() ? std::string(" (under --security: does this participant's grant in "
+                                                               "permissions.p7s let it publish this topic?)")
+                                                 : std::string()));
   }
   return w;
 }

@@ -19,6 +19,7 @@
 
 #include "common/discovery_timing.hpp"
 #include "common/participant_ids.hpp"
+#include "common/topic_names.hpp"
 #include "idl/dds/discovery_repair.hpp"
 #include "idl/dds/writer_binding.hpp"
 
@@ -492,20 +493,7 @@ int matched_readers(eprosima::fastdds::dds::DataWriter* writer);
 int matched_writers(eprosima::fastdds::dds::DataReader* reader);
 
 
-/// Topic names.
-inline std::string sensing_topic(int robot_id) { return "swarm/sensing/" + std::to_string(robot_id); }
-inline constexpr const char* kTickTopic = "swarm/tick";
-inline constexpr const char* kCommandTopic = "swarm/command";
-inline constexpr const char* kRobotStateTopic = "swarm/robot_state";
-inline constexpr const char* kCoverageTopic = "swarm/coverage";
-inline constexpr const char* kCoverageRelayTopic = "swarm/coverage_relay";
-inline constexpr const char* kTargetsTopic = "swarm/targets";
-inline constexpr const char* kEventsTopic = "swarm/events";
-inline constexpr const char* kSnapshotTopic = "swarm/snapshot";
-inline constexpr const char* kTruthTopic = "swarm/truth";
-inline constexpr const char* kEStopTopic = "swarm/estop";
-inline constexpr const char* kMissionTopic = "swarm/mission";
-inline constexpr const char* kMissionAnswerTopic = "swarm/mission_answer";
+// Topic names: common/topic_names.hpp.
 
 /// The XML profiles of the robot_state writer (an agent's) and readers, whose liveliness
 /// lease is robot_liveliness_for(robots).lease_s (common/discovery_timing.hpp).

@@ -7,8 +7,10 @@
 #include <openssl/pkcs7.h>
 #include <openssl/x509.h>
 #include <openssl/x509_vfy.h>
+#include <fnmatch.h>
 #include <tinyxml2.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -222,7 +224,37 @@ void check_governance(const Enclave& e, int domain_id, std::time_t now) {
                            "); make the keystore with --domains that include it");
 }
 
-void check_permissions(const Enclave& e, int domain_id, std::time_t now) {
+/// The topic expressions `rule` lets its participant publish (its <publish><topics>).
+std::vector<std::string> published_topics(const tinyxml2::XMLElement* rule) {
+  std::vector<std::string> topics;
+  for (auto* publish = child(rule, "publish"); publish != nullptr; publish = publish->NextSiblingElement("publish")) {
+    for (auto* topic = child(child(publish, "topics"), "topic"); topic != nullptr;
+         topic = topic->NextSiblingElement("topic")) {
+      topics.push_back(text_of(topic));
+    }
+  }
+  return topics;
+}
+
+/// Why `rule` does not let its participant publish every topic of `must_publish`, or
+/// empty. Topic expressions are fnmatch patterns, as Fast DDS reads them.
+std::string missing_publications(const tinyxml2::XMLElement* rule, const std::vector<std::string>& must_publish) {
+  const std::vector<std::string> granted = published_topics(rule);
+  std::string missing;
+  for (const auto& topic : must_publish) {
+    const bool allowed = std::any_of(granted.begin(), granted.end(), [&](const std::string& expression) {
+      return fnmatch(expression.c_str(), topic.c_str(), 0) == 0;
+    });
+    if (!allowed) missing += (missing.empty() ? "'" : ", '") + topic + "'";
+  }
+  if (missing.empty()) return {};
+  std::string listed;
+  for (const auto& t : granted) listed += (listed.empty() ? "'" : ", '") + t + "'";
+  return "does not let it publish " + missing + " (it grants " + (listed.empty() ? std::string("nothing") : listed) +
+         ")";
+}
+
+void check_permissions(const Enclave& e, int domain_id, std::time_t now, const std::vector<std::string>& must_publish) {
   const std::string subject = subject_rfc2253(read_certificate(e.certificate).get());
   tinyxml2::XMLDocument doc;
   parse_xml(doc, e.permissions, signed_content(e.permissions, e.permissions_ca, now));
@@ -250,7 +282,13 @@ void check_permissions(const Enclave& e, int domain_id, std::time_t now) {
     }
     std::string listed;
     for (auto* rule = child(grant, "allow_rule"); rule != nullptr; rule = rule->NextSiblingElement("allow_rule")) {
-      if (domains_hold(child(rule, "domains"), domain_id, listed)) return;
+      if (!domains_hold(child(rule, "domains"), domain_id, listed)) continue;
+      if (const std::string why = missing_publications(rule, must_publish); !why.empty()) {
+        throw std::runtime_error(e.permissions + ": the grant for '" + subject + "' " + why +
+                                 "; a keystore made before this mission's topics: make it again with "
+                                 "scripts/keystore create");
+      }
+      return;
     }
     throw std::runtime_error(e.permissions + ": the grant for '" + subject +
                              "' allows nothing on the mission's domain " + std::to_string(domain_id) +
@@ -313,10 +351,10 @@ Enclave find_enclave(const std::string& keystore, const std::string& enclave_nam
   return e;
 }
 
-void check_enclave(const Enclave& enclave, int domain_id, std::time_t now) {
+void check_enclave(const Enclave& enclave, int domain_id, std::time_t now, const std::vector<std::string>& must_publish) {
   check_certificate(enclave, now);
   check_governance(enclave, domain_id, now);
-  check_permissions(enclave, domain_id, now);
+  check_permissions(enclave, domain_id, now, must_publish);
 }
 
 std::vector<std::pair<std::string, std::string>> security_properties(const Enclave& e) {

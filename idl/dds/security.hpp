@@ -43,9 +43,11 @@ Enclave find_enclave(const std::string& keystore, const std::string& enclave_nam
 ///   signed by the identity CA and belongs to the private key;
 /// - governance and permissions are signed by the permissions CA;
 /// - the permissions have a grant for the certificate's subject, valid now, and for
-///   `domain_id`; the governance has a rule for `domain_id`.
+///   `domain_id`, and that rule lets it publish every topic of `must_publish`; the
+///   governance has a rule for `domain_id`.
 /// @throws std::runtime_error naming the file and what is wrong with it.
-void check_enclave(const Enclave& enclave, int domain_id, std::time_t now);
+void check_enclave(const Enclave& enclave, int domain_id, std::time_t now,
+                   const std::vector<std::string>& must_publish = {});
 
 /// The participant properties that turn on authentication (PKI-DH), access control
 /// (Access-Permissions) and cryptography (AES-GCM-GMAC) with `enclave`'s files.

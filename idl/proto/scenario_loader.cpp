@@ -452,7 +452,8 @@ void read_trapping_termination_lockstep(const scenario::Scenario& s, const Valid
   v.range({{"lockstep"}, {"command_timeout_ms"}}, ls.command_timeout_ms(), 10, 600000);
   m.lockstep.peer_timeout_ms = ls.peer_timeout_ms();
   v.range({{"lockstep"}, {"peer_timeout_ms"}}, ls.peer_timeout_ms(), 0, 600000);
-  m.lockstep.coverage_relay = ls.coverage_relay();
+  // Unset, the world relays in lockstep; read_localization_and_modes clears it on the wall clock.
+  m.lockstep.coverage_relay = ls.has_coverage_relay() ? ls.coverage_relay() : true;
 }
 
 /// clock { }, noise { } and link { }.
@@ -519,9 +520,10 @@ void read_localization_and_modes(const scenario::Scenario& s, const Validator& v
     }
     if (s.has_link()) v.fail({{"link"}}, "applies to clock { mode: WALL } only");
   } else {
-    if (m.lockstep.coverage_relay) {
+    if (s.lockstep().has_coverage_relay() && s.lockstep().coverage_relay()) {
       v.fail({{"lockstep"}, {"coverage_relay"}}, "is for lockstep runs: on the wall clock no world relays the deltas");
     }
+    m.lockstep.coverage_relay = false;
     // In wall-clock mode a robot is taken over when its lease expires and rejoins when
     // it comes back, with no world to declare it dead or to admit it.
     for (int i = 0; i < s.failure_size(); ++i) {

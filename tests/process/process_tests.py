@@ -471,7 +471,7 @@ def hostile_samples_are_rejected(r):
             "--step-period-ms", "1"]  # at least 20 s on any machine: longer than swarm_hostile
     worker, result = run_in_background(r, args, domain, processes=6)
     hostile = subprocess.run([os.path.join(os.path.dirname(r.launch), "swarm_hostile"), "--scenario",
-                              r.scenario("small_5.pbtxt"), "--domain", str(domain), "--wait", "20"],
+                              r.scenario("small_5.pbtxt"), "--domain", str(domain), "--wait", "20"] + r.extra,
                              capture_output=True, text=True, timeout=60)
     # The tool must be gone before the mission ends: the launcher's clean-up then removes
     # the shared-memory files it left.
@@ -929,7 +929,8 @@ def partition_heals(r):
     """6 agents, 3 in namespace A and 3 in B, the world in W routing between them. The
     A-B link is cut for 10 s, restored, then cut for 60 s and restored. Each side keeps
     working (lockstep peer_timeout_ms 1500: an agent goes on without the deltas it does
-    not get); the world compares the agents' replica digests at every exchange. They must
+    not get; the deltas go agent to agent, coverage_relay false, since the world's relay
+    reaches both sides and would keep them in step); the world compares the agents' replica digests at every exchange. They must
     differ during each cut and agree again after each heal (lost deltas come from the
     writers' history, and every agent that missed a peer sends its full counters); the
     time from heal to agreement is printed. The world paces the run at 50 steps/s, so the
@@ -959,7 +960,7 @@ def partition_heals(r):
     mission = ["--scenario", r.scenario("small_5.pbtxt"), "--robots", "6", "--domain", str(domain), "--qos", qos,
                "--log-level", "info", "--set", "field { width: 200 height: 200 }",
                "--set", "termination { stop_on_full_coverage: false require_full_coverage: false max_steps: 10000000 }",
-               "--set", "lockstep { peer_timeout_ms: 1500 }"]
+               "--set", "lockstep { peer_timeout_ms: 1500 coverage_relay: false }"]
     summary_path = os.path.join(r.tmp, "partition_summary.json")
     logs = {name: open(os.path.join(r.tmp, f"{name}.log"), "w+") for name in ["world"] + [f"agent{i}" for i in range(6)]}
     procs = []
@@ -1034,7 +1035,8 @@ def run_named(tests):
     ap.add_argument("--scenarios", required=True)
     ap.add_argument("--json", help="write the test's numbers here (partition_heals)")
     ap.add_argument("--launch-set", action="append", default=[],
-                    help="a --set every swarm_launch of the test gets (the relayed variants in tests/CMakeLists.txt)")
+                    help="a --set every swarm_launch of the test gets, and swarm_hostile (the process.direct.* "
+                         "variants in tests/CMakeLists.txt)")
     a = ap.parse_args()
     by_name = {f.__name__: f for f in tests}
     if a.test not in by_name:

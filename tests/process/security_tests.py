@@ -71,14 +71,21 @@ def auto_keystore_is_made_and_removed(r):
 
 
 def bad_keystores_are_refused_before_the_start(r):
-    """An expired certificate, a keystore of another domain, a missing enclave, and
-    --security with static endpoints or the discovery server: the launcher says what is
+    """An expired certificate, a keystore of another domain, a missing enclave, a world
+    whose grant lacks the relay topic, and --security with static endpoints or the discovery server: the launcher says what is
     wrong (naming the file) with exit code 2, and starts no process."""
     domain = 114
     keystore = make_keystore(r, "keystore", 3, domain)
     other_domain = make_keystore(r, "other_domain", 3, domain + 1)
     expired = make_keystore(r, "expired", 3, domain)
     p = subprocess.run([KEYSTORE, "enclave", expired, "swarm_agent_1", "--valid-from", "2020-01-01", "--days", "30"],
+                       capture_output=True, text=True, timeout=60)
+    if p.returncode != 0:
+        fail(f"scripts/keystore enclave failed: {p.stderr}")
+    # A world whose grant does not name the relay topic (an observer's: swarm/tick alone),
+    # as in a keystore made before the world relayed the deltas.
+    no_relay = make_keystore(r, "no_relay", 3, domain)
+    p = subprocess.run([KEYSTORE, "enclave", no_relay, "swarm_world", "--permissions-of", "swarm_observe"],
                        capture_output=True, text=True, timeout=60)
     if p.returncode != 0:
         fail(f"scripts/keystore enclave failed: {p.stderr}")
@@ -89,6 +96,8 @@ def bad_keystores_are_refused_before_the_start(r):
         (three + ["--security", other_domain], f"{other_domain}/enclaves/swarm_world/governance.p7s: no domain rule covers "
                                        f"the mission's domain {domain}"),
         (["--robots", "4", "--security", keystore], "no enclave for participant 'swarm_agent_3'"),
+        (three + ["--security", no_relay], f"{no_relay}/enclaves/swarm_world/permissions.p7s: the grant for "
+                                           "'CN=swarm_world,O=swarm-bc' does not let it publish 'swarm/coverage_relay'"),
         (three + ["--security", keystore, "--static-discovery", "on"], "--security needs endpoint discovery"),
         (three + ["--security", keystore, "--discovery", "discovery-server"], "no secure discovery server"),
     ]

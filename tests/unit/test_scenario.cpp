@@ -318,9 +318,13 @@ TEST(Scenario, WallClockModeAndItsRadioAreCheckedWhereTheyAreSet) {
   EXPECT_NE(stop.find("SIGSTOP"), std::string::npos) << stop;
 }
 
-TEST(Scenario, CoverageRelayIsALockstepOption) {
-  EXPECT_FALSE(default_scenario().lockstep.coverage_relay);
+TEST(Scenario, CoverageRelayIsTheLockstepDefault) {
+  // Unset: the world relays in lockstep, and nobody on the wall clock.
+  EXPECT_TRUE(default_scenario().lockstep.coverage_relay);
+  EXPECT_FALSE(parse_scenario("clock { mode: WALL }", "x").lockstep.coverage_relay);
   EXPECT_TRUE(parse_scenario("lockstep { coverage_relay: true }", "x").lockstep.coverage_relay);
+  EXPECT_FALSE(parse_scenario("lockstep { coverage_relay: false }", "x").lockstep.coverage_relay);
+  EXPECT_FALSE(parse_scenario("clock { mode: WALL }\nlockstep { coverage_relay: false }", "x").lockstep.coverage_relay);
   // On the wall clock there is no world to relay the deltas.
   const auto wall = error_of("clock { mode: WALL }\nlockstep { coverage_relay: true }");
   EXPECT_NE(wall.find("lockstep.coverage_relay"), std::string::npos) << wall;

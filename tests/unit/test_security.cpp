@@ -206,6 +206,27 @@ TEST_F(KeystoreTest, ASubjectTheGrantsDoNotNameIsNamed) {
   EXPECT_HAS(error, "'CN=misnamed,O=swarm-bc'");
 }
 
+TEST_F(KeystoreTest, ATopicTheGrantDoesNotAllowIsNamed) {
+  const Enclave world = find_enclave(mission(), kWorldParticipantName);
+  const auto error_with = [](const Enclave& e, const std::vector<std::string>& topics) {
+    try {
+      check_enclave(e, kDomain, std::time(nullptr), topics);
+    } catch (const std::exception& ex) {
+      return std::string(ex.what());
+    }
+    return std::string();
+  };
+  // The world's grant: the relay topic, and every sensing topic by its pattern.
+  EXPECT_EQ(error_with(world, {kCoverageRelayTopic, sensing_topic(7), kTickTopic}), "");
+  // An agent's grant has neither.
+  const Enclave agent = find_enclave(mission(), agent_participant_name(0));
+  const std::string error = error_with(agent, {kCommandTopic, kCoverageRelayTopic, sensing_topic(0)});
+  EXPECT_HAS(error, agent.permissions);
+  EXPECT_HAS(error, "does not let it publish 'swarm/coverage_relay', 'swarm/sensing/0'");
+  EXPECT_HAS(error, "'swarm/command'");  // what it grants
+  EXPECT_HAS(error, "scripts/keystore create");
+}
+
 TEST_F(KeystoreTest, AGovernanceWithoutTheMissionsDomainIsNamed) {
   const Enclave e = find_enclave(mission(), "swarm_world");
   const std::string error = error_of(e, 7);

@@ -25,7 +25,8 @@ using Clock = std::chrono::steady_clock;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// Broken or forged coverage deltas: each reaches every agent.
+/// Broken or forged coverage deltas: each reaches every agent, or the world alone when it
+/// relays the deltas.
 std::vector<swarm_dds::Coverage> coverage_samples(int robots, std::uint32_t cells) {
   auto delta = [](int robot, std::uint32_t step) {
     swarm_dds::Coverage c;
@@ -154,9 +155,12 @@ int main(int argc, char** argv) {
     auto* commands = participant.writer(participant.topic<CommandPubSubType>(swarm::dds::kCommandTopic), "agent_writer");
     participant.reader(participant.topic<TickPubSubType>(swarm::dds::kTickTopic), "world_reader", &ticks);
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
+    // swarm/coverage: the world alone reads it when it relays the deltas (the lockstep
+    // default), and checks who sent each; else every agent does.
+    const int coverage_readers = mission.lockstep.coverage_relay ? 1 : robots;
     // robot_state: the world's reader; lockstep agents read it at step 0 only (they delete
     // their reader then, docs/deployment.md "The lockstep exchange").
-    while (swarm::dds::matched_readers(coverage) < robots || swarm::dds::matched_readers(targets) < robots ||
+    while (swarm::dds::matched_readers(coverage) < coverage_readers || swarm::dds::matched_readers(targets) < robots ||
            swarm::dds::matched_readers(states) < 1 || swarm::dds::matched_readers(commands) < 1) {
       if (Clock::now() > deadline) {
         spdlog::error("the mission's readers did not all match within {} s", wait_s);
@@ -184,7 +188,8 @@ int main(int argc, char** argv) {
     send_all(commands, k);
     // The forged robot_state samples come after step 0: only the world's liveliness watch
     // gets them, which keeps a robot's first writer and drops the rest uncounted.
-    const std::size_t expected = (c.size() + t.size()) * static_cast<std::size_t>(robots) + k.size();
+    const std::size_t expected = c.size() * static_cast<std::size_t>(coverage_readers) +
+                                 t.size() * static_cast<std::size_t>(robots) + k.size();
     std::cout << "{\"sent\": {\"coverage\": " << c.size() << ", \"targets\": " << t.size() << ", \"robot_state\": "
               << s.size() << ", \"command\": " << k.size() << "}, \"expected_rejections\": " << expected << "}"
               << std::endl;
