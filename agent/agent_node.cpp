@@ -203,11 +203,6 @@ void AgentNode::reject(const char* topic, const std::string& why) {
   spdlog::warn("agent {}: rejected a {} sample: {}", self_, topic, why);
 }
 
-namespace {
-/// Samples of one topic that may wait for this agent to catch up (drain_valid).
-constexpr std::size_t kMaxDeferred = 4096;
-}  // namespace
-
 Step AgentNode::sample_horizon() const {
   // In lockstep a peer is at most one step ahead of the world's latest frame; a sample
   // more than two exchanges ahead waits until this agent has caught up (it was stopped,
@@ -221,29 +216,21 @@ Step AgentNode::sample_horizon() const {
 }
 
 template <class Value, class Handle>
-void AgentNode::replay_deferred(std::vector<Value>& deferred, const char* topic, Handle handle) {
-  const Step horizon = sample_horizon();
-  std::vector<Value> waiting;
-  waiting.swap(deferred);
-  for (const Value& value : waiting) {
-    const auto [robot, step] = origin(value);
-    if (step <= horizon) {
-      if constexpr (std::is_invocable_v<Handle, const Value&, double>) {
-        handle(value, steady_now_s());
-      } else {
-        handle(value);
-      }
-    } else if (deferred.size() < kMaxDeferred) {
-      deferred.push_back(value);
-    } else {
-      reject(topic, "step " + std::to_string(step) + " of robot " + std::to_string(robot) + " lies beyond step " +
-                        std::to_string(horizon));
-    }
-  }
+void AgentNode::replay_deferred(DeferredSamples<Value>& deferred, const char* topic, Handle handle) {
+  deferred.release_up_to(
+      sample_horizon(),
+      [&](const Value& value) {
+        if constexpr (std::is_invocable_v<Handle, const Value&, double>) {
+          handle(value, steady_now_s());
+        } else {
+          handle(value);
+        }
+      },
+      [&](const std::string& why) { reject(topic, why); });
 }
 
 template <class Sample, class Value, class Handle>
-void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, std::vector<Value>& deferred, dds::WriterBinding& binding,
+void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, DeferredSamples<Value>& deferred, dds::WriterBinding& binding,
                             const char* topic, Handle handle) {
   replay_deferred(deferred, topic, handle);
   for (const auto& writer : inbox.drain_gone()) binding.release(writer);
@@ -251,7 +238,7 @@ void AgentNode::drain_valid(dds::Inbox<Sample>& inbox, std::vector<Value>& defer
 }
 
 template <class Sample, class Value, class Handle>
-void AgentNode::take_valid(std::vector<dds::Received<Sample>> samples, std::vector<Value>& deferred,
+void AgentNode::take_valid(std::vector<dds::Received<Sample>> samples, DeferredSamples<Value>& deferred,
                            dds::WriterBinding* binding, const char* topic, Handle handle) {
   const Step horizon = sample_horizon();
   for (const auto& received : samples) {
@@ -266,12 +253,7 @@ void AgentNode::take_valid(std::vector<dds::Received<Sample>> samples, std::vect
       continue;
     }
     if (step > horizon) {
-      if (deferred.size() < kMaxDeferred) {
-        deferred.push_back(*checked.value);
-      } else {
-        reject(topic, "step " + std::to_string(step) + " of robot " + std::to_string(robot) + " lies beyond step " +
-                          std::to_string(horizon));
-      }
+      if (const std::string why = deferred.hold(*checked.value, robot, step, horizon); !why.empty()) reject(topic, why);
       continue;
     }
     if constexpr (std::is_invocable_v<Handle, const Value&, double>) {
@@ -283,19 +265,9 @@ void AgentNode::take_valid(std::vector<dds::Received<Sample>> samples, std::vect
 }
 
 void AgentNode::reject_deferred() {
-  auto reject_all = [&](const auto& values, const char* topic) {
-    for (const auto& value : values) {
-      const auto [robot, step] = origin(value);
-      reject(topic, "step " + std::to_string(step) + " of robot " + std::to_string(robot) +
-                        " still lies beyond the run's last step " + std::to_string(stats_.last_step));
-    }
-  };
-  reject_all(deferred_states_, "robot_state");
-  reject_all(deferred_targets_, "targets");
-  reject_all(deferred_deltas_, "coverage");
-  deferred_states_.clear();
-  deferred_targets_.clear();
-  deferred_deltas_.clear();
+  deferred_states_.refuse_all(stats_.last_step, [&](const std::string& why) { reject("robot_state", why); });
+  deferred_targets_.refuse_all(stats_.last_step, [&](const std::string& why) { reject("targets", why); });
+  deferred_deltas_.refuse_all(stats_.last_step, [&](const std::string& why) { reject("coverage", why); });
 }
 
 bool AgentNode::stale_claim(const char* topic, RobotId robot, Step step) {
@@ -513,117 +485,6 @@ void AgentNode::exchange(Step k, const std::vector<RobotId>& live) {
     who += " " + std::to_string(p);
   }
   spdlog::warn("agent {}: step {}: went on without the coverage deltas of robots{}", self_, k, who);
-}
-
-void AgentNode::hand_over_snapshots(Step k, const std::vector<RobotId>& live, const std::vector<RobotId>& joining) {
-  if (live.empty() || *std::min_element(live.begin(), live.end()) != self_) return;
-  for (RobotId joiner : joining) {  // ids checked by from_sample
-    if (std::find(live.begin(), live.end(), joiner) != live.end()) continue;
-    if (snapshot_writer_ == nullptr) {
-      snapshot_writer_ = participant_.writer(participant_.topic<swarm_dds::SnapshotPubSubType>(dds::kSnapshotTopic),
-                                             "agent_writer");
-    }
-    const std::vector<std::uint8_t> bytes = encode_snapshot(core_.snapshot(joiner));
-    swarm_dds::Snapshot sample;
-    sample.joiner(joiner);
-    sample.sender(self_);
-    sample.step(k);
-    sample.replica(bytes);
-    if (!snapshot_writer_->write(&sample)) spdlog::error("agent {}: snapshot write failed", self_);
-    spdlog::info("agent {}: wrote robot {} its snapshot of step {} ({} bytes)", self_, joiner, k, bytes.size());
-  }
-}
-
-bool AgentNode::restore_from_inbox(Step after) {
-  for (const auto& writer : snapshot_inbox_.drain_gone()) snapshot_binding_.release(writer);
-  for (const auto& received : snapshot_inbox_.drain()) {
-    const swarm_dds::Snapshot& sample = received.sample;
-    if (sample.joiner() != self_ || sample.step() < after) continue;  // another robot's, or of an earlier restart
-    if (const std::string why = snapshot_binding_.claim(received.writer, sample.sender()); !why.empty()) {
-      reject("snapshot", why);
-      continue;
-    }
-    const DecodedSnapshot decoded = decode_snapshot(sample.replica(), mission_.robots.count);
-    if (!decoded.value) {
-      reject("snapshot", decoded.error);
-      continue;
-    }
-    const ReplicaSnapshot& snapshot = *decoded.value;
-    if (snapshot.step != after || sample.step() != after || snapshot.sender != sample.sender()) {
-      reject("snapshot", "robot " + std::to_string(sample.sender()) + " sent one of step " + std::to_string(snapshot.step) +
-                             " (sample: step " + std::to_string(sample.step()) + ", sender " +
-                             std::to_string(snapshot.sender) + "), robot " + std::to_string(self_) +
-                             " needs step " + std::to_string(after));
-      continue;
-    }
-    try {
-      core_.restore(snapshot);
-    } catch (const std::invalid_argument& e) {
-      reject("snapshot", e.what());
-      continue;
-    }
-    spdlog::info("agent {}: restored the replica of robot {} after step {} ({} bytes, coverage digest {:016x})", self_,
-                 snapshot.sender, after, sample.replica().size(), core_.coverage().digest());
-    return true;
-  }
-  return false;
-}
-
-std::optional<Step> AgentNode::ask_to_return() {
-  // The robot's own topic keeps the world's last frames: a new process finds the notice
-  // of its death there.
-  std::optional<Step> declared_at;
-  const auto deadline =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
-  auto last_ask = Clock::now() - std::chrono::seconds(10);
-  while (!stop_requested_ && Clock::now() < deadline) {
-    const auto seen = waker_.generation();
-    drain_sensing();
-    for (const auto& s : pending_sensing_) {
-      if (s.phase() == static_cast<uint8_t>(dds::Phase::kDeclaredDead)) declared_at = std::max(declared_at.value_or(0), s.step());
-      if (s.phase() == static_cast<uint8_t>(dds::Phase::kAdmitted) && declared_at && s.step() > *declared_at) {
-        pending_sensing_.clear();
-        return s.step() + 1;
-      }
-    }
-    // Asked again every second: the world may not take this writer's samples yet (a
-    // restarted process's, while the old one's are still matched).
-    if (declared_at && Clock::now() - last_ask > std::chrono::seconds(1)) {
-      swarm_dds::RobotState ask = dds::to_sample(PeerState{self_, *declared_at, Pose2{}, AgentMode::kFailed});
-      if (!state_writer_->write(&ask)) spdlog::error("agent {}: robot_state write failed", self_);
-      last_ask = Clock::now();
-    }
-    waker_.wait_after(seen, std::min(deadline, Clock::now() + std::chrono::seconds(1)));
-  }
-  return std::nullopt;
-}
-
-Step AgentNode::rejoin(Step back) {
-  const Step after = back - 1;
-  if (snapshot_reader_ == nullptr) {
-    snapshot_reader_ = participant_.reader(participant_.topic<swarm_dds::SnapshotPubSubType>(dds::kSnapshotTopic),
-                                           "agent_reader", &snapshot_inbox_);
-  }
-  const auto deadline =
-      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options_.world_timeout_s));
-  while (!stop_requested_) {
-    const auto seen = waker_.generation();
-    if (restore_from_inbox(after)) break;
-    if (!waker_.wait_after(seen, deadline) && Clock::now() >= deadline) {
-      throw std::runtime_error("no snapshot of step " + std::to_string(after) + " for robot " + std::to_string(self_) +
-                               " came from a peer in " + std::to_string(options_.world_timeout_s) + " s");
-    }
-  }
-  while (!stop_requested_ && dds::matched_writers(sensing_reader_) < 1) {
-    if (Clock::now() > deadline) throw std::runtime_error("the world's sensing writer did not match");
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  stats_.last_step = after;
-  // The world waits for this before it takes the robot back at step `back`.
-  swarm_dds::RobotState ready = dds::to_sample(PeerState{self_, back, Pose2{}, AgentMode::kSearching});
-  if (!state_writer_->write(&ready)) spdlog::error("agent {}: robot_state write failed", self_);
-  spdlog::info("agent {}: ready to be back at step {}", self_, back);
-  return after;
 }
 
 AgentNodeStats AgentNode::run() {

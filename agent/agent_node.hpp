@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "agent/core/agent_core.hpp"
+#include "agent/deferred_samples.hpp"
 #include "agent/replica_trace.hpp"
 #include "common/link_model.hpp"
 #include "common/mission.hpp"
@@ -110,14 +111,14 @@ class AgentNode {
   Step sample_horizon() const;
   /// Hands the `deferred` samples that are no longer beyond sample_horizon() to `handle`.
   template <class Value, class Handle>
-  void replay_deferred(std::vector<Value>& deferred, const char* topic, Handle handle);
+  void replay_deferred(DeferredSamples<Value>& deferred, const char* topic, Handle handle);
   template <class Sample, class Value, class Handle>
-  void drain_valid(dds::Inbox<Sample>& inbox, std::vector<Value>& deferred, dds::WriterBinding& binding,
+  void drain_valid(dds::Inbox<Sample>& inbox, DeferredSamples<Value>& deferred, dds::WriterBinding& binding,
                    const char* topic, Handle handle);
   /// drain_valid of samples taken already (`received`); with no `binding` (the relayed
   /// deltas: the world vouched for their writers) the writer is not checked.
   template <class Sample, class Value, class Handle>
-  void take_valid(std::vector<dds::Received<Sample>> received, std::vector<Value>& deferred,
+  void take_valid(std::vector<dds::Received<Sample>> received, DeferredSamples<Value>& deferred,
                   dds::WriterBinding* binding, const char* topic, Handle handle);
   /// Lockstep.coverage_relay: the deltas of the world's bundles (from the world's writer
   /// only), and the latest bundle's step in relay_step_.
@@ -230,9 +231,10 @@ class AgentNode {
   /// Peers this agent went on without at an exchange (peer_timeout_ms); once one of them
   /// is heard from again, this agent sends its full counters at the next exchange.
   std::set<RobotId> missed_peers_;
-  std::vector<PeerState> deferred_states_;
-  std::vector<TargetReport> deferred_targets_;
-  std::vector<CoverageDelta> deferred_deltas_;
+  /// Peers' samples beyond sample_horizon(), per topic, until this agent catches up.
+  DeferredSamples<PeerState> deferred_states_;
+  DeferredSamples<TargetReport> deferred_targets_;
+  DeferredSamples<CoverageDelta> deferred_deltas_;
   bool resync_due_ = false;
   /// Wall-clock mode: the newest sensing frame and when it came (steady clock); the
   /// simulated link of sensing and of the peers' deltas; the robots live last period.

@@ -36,6 +36,7 @@ add_executable(swarm_unit_tests
   unit/test_samples.cpp
   unit/test_inproc.cpp
   unit/test_waker.cpp
+  unit/test_deferred_samples.cpp
   unit/test_checkpoint.cpp
   unit/test_rejoin.cpp
   unit/test_recording.cpp

@@ -637,7 +637,7 @@ def rejoin_by_hand(r):
         os.kill(pid, signal.SIGKILL)
         time.sleep(4.0)
         agent = os.path.join(os.path.dirname(r.launch), "swarm_agent")
-        started["proc"] = subprocess.Popen([agent] + mission + ["--id", "2", "--rejoin", "--log-level", "info"],
+        started["proc"] = subprocess.Popen([agent] + mission + r.extra + ["--id", "2", "--rejoin", "--log-level", "info"],
                                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     log, s = robot_2_lost_by_hand(r, 72, kill_and_start_again, steps, live_at_end=5)
     proc = started["proc"]
