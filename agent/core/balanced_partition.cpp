@@ -8,6 +8,8 @@
 #include <string>
 #include <utility>
 
+#include "agent/core/lanes.hpp"
+
 namespace swarm {
 namespace {
 
@@ -123,10 +125,7 @@ class RowPowerDiagram {
       }
       double mean_y() const { return y_sum / cells; }
       /// From p (m) to the nearer of the band's ends, the rows' span counted from p.
-      double distance(const Vec2& p) const {
-        const double dy = std::max({0.0, y_min - p.y(), p.y() - y_max});
-        return std::min(std::hypot(x_min - p.x(), dy), std::hypot(x_max - p.x(), dy));
-      }
+      double distance(const Vec2& p) const { return distance_to_nearer_end(x_min, x_max, y_min, y_max, p); }
     };
     /// The lanes' geometry (with bands): the band being gathered; the bands closed,
     /// their number, their extents summed (m), the paths between the ends of

@@ -24,12 +24,24 @@
 /// does not count it (LaneSweep): the lane is still swept there later. The world's
 /// ground truth still counts every centre (docs/spec.md), and area_sensed_pct shows whether the
 /// area was really sensed.
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "common/grid.hpp"
 #include "common/types.hpp"
 
 namespace swarm {
+
+/// From `p` (m) to the nearer of the two ends of a lane's stretch whose cells' centres
+/// span x_min..x_max and y_min..y_max (m): where a sweep of it begins. The rows' span
+/// counts from p, so a point level with the stretch is as far as its x is from the end.
+/// The sweep plan orders the pieces of a region by it, and the balance counts the trip
+/// to a region's first or last band by it, so both agree on where a sweep begins.
+inline double distance_to_nearer_end(double x_min, double x_max, double y_min, double y_max, const Vec2& p) {
+  const double dy = std::max({0.0, y_min - p.y(), p.y() - y_max});
+  return std::min(std::hypot(x_min - p.x(), dy), std::hypot(x_max - p.x(), dy));
+}
 
 class Lanes {
  public:

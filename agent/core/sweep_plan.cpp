@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "agent/core/lanes.hpp"
+
 namespace swarm {
 namespace {
 
@@ -74,12 +76,10 @@ std::vector<LaneRun> plan_lane_runs(const Grid& grid, const LaneLayout& layout, 
   // From p to the nearer end of a run, where its sweep begins, the rows' span counted
   // from p (as balance_partition counts the trip).
   const auto distance = [&](const LaneRun& run, const Vec2& p) {
-    const double x0 = grid.centre(grid.index(run.first_col, 0)).x();
-    const double x1 = grid.centre(grid.index(run.last_col, 0)).x();
-    const double y0 = grid.centre(grid.index(0, layout.rows[run.lane].first)).y();
-    const double y1 = grid.centre(grid.index(0, layout.rows[run.lane].second)).y();
-    const double dy = std::max({0.0, y0 - p.y(), p.y() - y1});
-    return std::min(std::hypot(x0 - p.x(), dy), std::hypot(x1 - p.x(), dy));
+    return distance_to_nearer_end(grid.centre(grid.index(run.first_col, 0)).x(),
+                                  grid.centre(grid.index(run.last_col, 0)).x(),
+                                  grid.centre(grid.index(0, layout.rows[run.lane].first)).y(),
+                                  grid.centre(grid.index(0, layout.rows[run.lane].second)).y(), p);
   };
   std::vector<LaneRun> order;
   std::vector<bool> used(pieces.size(), false);
