@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "agent/core/lanes.hpp"
 #include "agent/core/sweep_plan.hpp"
 
 namespace swarm {
@@ -24,6 +25,17 @@ std::vector<std::uint8_t> fill(const Grid& grid, int col0, int col1, int row0, i
     for (int col = col0; col <= col1; ++col) open[grid.index(col, row)] = 1;
   }
   return open;
+}
+
+TEST(SweepPlan, TheWayToAStretchsNearerEndCountsTheRowsSpanFromThePoint) {
+  // A stretch from x = 2 to 10, its rows' centres from y = 4 to 5.
+  // Level with it: only x counts, to the nearer end.
+  EXPECT_DOUBLE_EQ(distance_to_nearer_end(2.0, 10.0, 4.0, 5.0, Vec2(3.0, 4.5)), 1.0);
+  EXPECT_DOUBLE_EQ(distance_to_nearer_end(2.0, 10.0, 4.0, 5.0, Vec2(12.0, 5.0)), 2.0);
+  // Below: a 3-4-5 triangle to the left end (x 2, y 4) from (5, 0); the right end is farther.
+  EXPECT_DOUBLE_EQ(distance_to_nearer_end(2.0, 10.0, 4.0, 5.0, Vec2(5.0, 0.0)), 5.0);
+  // Above: to the row span's top (y 5), then to the right end.
+  EXPECT_DOUBLE_EQ(distance_to_nearer_end(2.0, 10.0, 4.0, 5.0, Vec2(10.0, 9.0)), 4.0);
 }
 
 TEST(SweepPlan, AConvexRegionIsOneRunPerLaneFromTheNearerEnd) {
