@@ -175,7 +175,7 @@ swarm::MissionSecurityRequest security_request(const std::string& choice, const 
   request.participants = swarm::launched_enclaves(mission.robots.count, bridges, !await_agents);
   // The world vouches for the deltas it relays: it is the lockstep's simulator, which
   // already decides what every robot senses (docs/security.md, "The relayed deltas").
-  if (mission.lockstep.coverage_relay && !bridges) {
+  if (mission.lockstep.coverage_relay) {
     request.must_publish[swarm::kWorldParticipantName] = {swarm::dds::kCoverageRelayTopic};
   }
   request.keystore_tool = keystore_tool();

@@ -452,8 +452,6 @@ void read_trapping_termination_lockstep(const scenario::Scenario& s, const Valid
   v.range({{"lockstep"}, {"command_timeout_ms"}}, ls.command_timeout_ms(), 10, 600000);
   m.lockstep.peer_timeout_ms = ls.peer_timeout_ms();
   v.range({{"lockstep"}, {"peer_timeout_ms"}}, ls.peer_timeout_ms(), 0, 600000);
-  // Unset, the world relays in lockstep; read_localization_and_modes clears it on the wall clock.
-  m.lockstep.coverage_relay = ls.has_coverage_relay() ? ls.coverage_relay() : true;
 }
 
 /// clock { }, noise { } and link { }.
@@ -512,6 +510,8 @@ void read_localization_and_modes(const scenario::Scenario& s, const Validator& v
   if (m.localization.relative() && m.clock.wall()) {
     v.fail({{"localization"}, {"mode"}}, "RELATIVE runs in lockstep only for now (the start survey needs every robot)");
   }
+  // Unset, the world relays the deltas in lockstep; on the wall clock there is no world.
+  m.lockstep.coverage_relay = !m.clock.wall() && s.lockstep().coverage_relay();
   if (!m.clock.wall()) {
     // Lockstep runs are a pure function of scenario and seed: no simulated radio there,
     // and sensing noise (seeded) only where the agents must live with it.
@@ -523,7 +523,6 @@ void read_localization_and_modes(const scenario::Scenario& s, const Validator& v
     if (s.lockstep().has_coverage_relay() && s.lockstep().coverage_relay()) {
       v.fail({{"lockstep"}, {"coverage_relay"}}, "is for lockstep runs: on the wall clock no world relays the deltas");
     }
-    m.lockstep.coverage_relay = false;
     // In wall-clock mode a robot is taken over when its lease expires and rejoins when
     // it comes back, with no world to declare it dead or to admit it.
     for (int i = 0; i < s.failure_size(); ++i) {
