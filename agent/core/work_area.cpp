@@ -47,6 +47,7 @@ void WorkArea::restore(const std::vector<RobotId>& owner, const std::vector<Vec2
                        const CoverageReplica& coverage) {
   sites_ = sites;
   owner_ = owner;
+  cell_mask_owner_ = -2;  // rebuilt by the next work_in()
   own_cell_.assign(owner_.size(), 0);
   for (std::size_t c = 0; c < owner_.size(); ++c) own_cell_[c] = owner_[c] == self_ ? 1 : 0;
   assignment_.works_in = works_in;
@@ -185,17 +186,30 @@ void WorkArea::work_in(int owner, const std::vector<std::optional<Vec2>>& positi
   works_in_ = owner;
   if (owner == self_ && (assignment_.works_in.empty() || !share_work)) {
     work_mask_ = own_cell_;
+    work_cells_.reset();
     work_uncovered_ = own_uncovered_;
     sweeping_own_ = true;
     return;
   }
   sweeping_own_ = false;
-  work_mask_.assign(owner_.size(), 0);
+  // Cleared cell by cell where the last share's cells are known: a helper re-splits its
+  // cell at every exchange, and a pass over the whole grid then cost more than its step.
+  if (work_cells_ && work_mask_.size() == owner_.size()) {
+    for (CellIndex c : *work_cells_) work_mask_[c] = 0;
+  } else {
+    work_mask_.assign(owner_.size(), 0);
+  }
+  work_cells_.emplace();
   work_uncovered_ = 0;
   if (owner != cell_mask_owner_) {
     cell_mask_owner_ = owner;
     cell_mask_.assign(owner_.size(), 0);
-    for (std::size_t c = 0; c < owner_.size(); ++c) cell_mask_[c] = owner_[c] == owner ? 1 : 0;
+    cells_of_mask_owner_.clear();
+    for (std::size_t c = 0; c < owner_.size(); ++c) {
+      if (static_cast<int>(owner_[c]) != owner) continue;
+      cell_mask_[c] = 1;
+      cells_of_mask_owner_.push_back(static_cast<CellIndex>(c));
+    }
   }
   if (owner < 0) return;
   // The robots working this Voronoi cell split its uncovered grid cells by nearness, so
@@ -205,9 +219,9 @@ void WorkArea::work_in(int owner, const std::vector<std::optional<Vec2>>& positi
     if (assignment_.works_in[i] == owner && positions[i]) workers.emplace_back(static_cast<RobotId>(i), *positions[i]);
   }
   sweeping_own_ = owner == self_ && workers.size() <= 1;
-  for (std::size_t c = 0; c < owner_.size(); ++c) {
-    if (owner_[c] != owner || done(static_cast<CellIndex>(c), coverage)) continue;
-    const Vec2 centre = grid_.centre(static_cast<CellIndex>(c));
+  for (CellIndex c : cells_of_mask_owner_) {
+    if (done(c, coverage)) continue;
+    const Vec2 centre = grid_.centre(c);
     RobotId nearest = self_;
     double best = std::numeric_limits<double>::infinity();
     for (const auto& [id, p] : workers) {
@@ -219,6 +233,7 @@ void WorkArea::work_in(int owner, const std::vector<std::optional<Vec2>>& positi
     }
     if (nearest == self_) {
       work_mask_[c] = 1;
+      work_cells_->push_back(c);
       ++work_uncovered_;
     }
   }

@@ -146,6 +146,9 @@ class WorkArea {
   /// robot's share of it.
   int works_in_ = -1;
   std::vector<std::uint8_t> work_mask_;
+  /// The cells work_mask_ holds when it is a share of a cell; none when it is the own
+  /// region's mask (a copy of own_cell_).
+  std::optional<std::vector<CellIndex>> work_cells_;
   int work_uncovered_ = 0;
   /// The work area was split with other robots at the last rebalance.
   bool shared_last_ = false;
@@ -165,6 +168,8 @@ class WorkArea {
   /// Mask of the whole Voronoi cell worked in (owner cell_mask_owner_).
   std::vector<std::uint8_t> cell_mask_;
   int cell_mask_owner_ = -2;
+  /// The cells of cell_mask_owner_, in increasing order.
+  std::vector<CellIndex> cells_of_mask_owner_;
 };
 
 }  // namespace swarm
