@@ -1,7 +1,7 @@
 #include "common/cell_owners.hpp"
 
 #include <algorithm>
-#include <numeric>
+#include <limits>
 #include <stdexcept>
 
 namespace swarm {
@@ -22,44 +22,56 @@ std::optional<RobotId> nearest_site(const std::vector<Vec2>& sites, const Vec2& 
 
 std::vector<RobotId> nearest_site_of_cells(const Grid& grid, const std::vector<Vec2>& sites) {
   if (sites.empty()) throw std::invalid_argument("voronoi: no sites");
-  // The sites in x order: a cell's nearest site lies within |dx| <= the best distance found
-  // so far, so the search walks out from the cell's x both ways and stops once dx^2 alone
-  // exceeds the best squared distance. As fl(dx^2 + dy^2) >= fl(dx^2), it finds what
-  // nearest_site's scan over all sites finds, ties to the lowest index included, while it
-  // looks at the few sites in that band of x instead of every site: the scan of 100
-  // robots' starts over 70 000 cells took each agent tens of ms at step 0.
-  std::vector<std::size_t> by_x(sites.size());
-  std::iota(by_x.begin(), by_x.end(), std::size_t{0});
-  std::stable_sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) { return sites[a].x() < sites[b].x(); });
-  std::vector<double> xs(by_x.size());
-  for (std::size_t k = 0; k < by_x.size(); ++k) xs[k] = sites[by_x[k]].x();
+  // Block by block of kBlock x kBlock cells: a site whose nearest point of the block's
+  // cell centres lies farther than another site's farthest one is nobody's nearest
+  // there, so each cell scans only the few sites left, in index order as nearest_site
+  // does (strictly nearer wins: ties go to the lowest index). The margin keeps a site
+  // whose distance only rounding could tie; what is dropped is strictly farther after
+  // rounding too, so the answer is nearest_site's on every cell. Every agent and the
+  // world compute it at step 0: for 60 random starts on E1's 70 225 cells it takes 0.28
+  // ms, against 1.7 ms for a search out from each cell's x among the starts sorted by
+  // x, and 0.34 / 1.1 ms with blocks of 24 / 4 (a program timing 20 calls).
+  constexpr int kBlock = 16;
+  constexpr double kMargin = 1e-9;
   std::vector<RobotId> owner(static_cast<std::size_t>(grid.cell_count()));
-  std::size_t previous = 0;  // the owner of the cell before: most often this one's too
-  for (int row = 0; row < grid.rows(); ++row) {
-    std::size_t start = 0;  // the first site at or right of the cell's x; grows along the row
-    for (int col = 0; col < grid.cols(); ++col) {
-      const Vec2 p = grid.centre(col, row);
-      while (start < xs.size() && xs[start] < p.x()) ++start;
-      // The previous owner's distance bounds the search from the start.
-      std::size_t best = previous;
-      double best_d2 = (sites[previous] - p).squaredNorm();
-      auto nearer = [&](std::size_t k) {
-        const std::size_t i = by_x[k];
-        const double dx = sites[i].x() - p.x();
-        if (dx * dx > best_d2) return false;  // and so is every site past it
-        const double d2 = (sites[i] - p).squaredNorm();
-        if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
-          best = i;
-          best_d2 = d2;
+  std::vector<std::size_t> candidates;
+  candidates.reserve(sites.size());
+  std::vector<double> near_d2(sites.size());
+  for (int row0 = 0; row0 < grid.rows(); row0 += kBlock) {
+    const int row1 = std::min(grid.rows(), row0 + kBlock) - 1;
+    for (int col0 = 0; col0 < grid.cols(); col0 += kBlock) {
+      const int col1 = std::min(grid.cols(), col0 + kBlock) - 1;
+      const Vec2 lo = grid.centre(col0, row0), hi = grid.centre(col1, row1);
+      double bound = std::numeric_limits<double>::infinity();  // least farthest-corner distance^2
+      for (std::size_t i = 0; i < sites.size(); ++i) {
+        const Vec2& s = sites[i];
+        const double nx = std::max({0.0, lo.x() - s.x(), s.x() - hi.x()});
+        const double ny = std::max({0.0, lo.y() - s.y(), s.y() - hi.y()});
+        near_d2[i] = nx * nx + ny * ny;
+        const double fx = std::max(s.x() - lo.x(), hi.x() - s.x());
+        const double fy = std::max(s.y() - lo.y(), hi.y() - s.y());
+        bound = std::min(bound, fx * fx + fy * fy);
+      }
+      candidates.clear();
+      const double keep = bound * (1.0 + kMargin) + kMargin;
+      for (std::size_t i = 0; i < sites.size(); ++i) {
+        if (near_d2[i] <= keep) candidates.push_back(i);
+      }
+      for (int row = row0; row <= row1; ++row) {
+        for (int col = col0; col <= col1; ++col) {
+          const Vec2 p = grid.centre(col, row);
+          std::size_t best = candidates.front();
+          double best_d2 = (sites[best] - p).squaredNorm();
+          for (std::size_t k = 1; k < candidates.size(); ++k) {
+            const double d2 = (sites[candidates[k]] - p).squaredNorm();
+            if (d2 < best_d2) {
+              best = candidates[k];
+              best_d2 = d2;
+            }
+          }
+          owner[grid.index(col, row)] = static_cast<RobotId>(best);
         }
-        return true;
-      };
-      for (std::size_t k = start; k < xs.size() && nearer(k); ++k) {
       }
-      for (std::size_t k = start; k > 0 && nearer(k - 1); --k) {
-      }
-      owner[grid.index(col, row)] = static_cast<RobotId>(best);
-      previous = best;
     }
   }
   return owner;

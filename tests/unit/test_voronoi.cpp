@@ -112,6 +112,22 @@ TEST(Voronoi, GridCellsGetWhatTheScanOverAllSitesGives) {
   }
 }
 
+TEST(Voronoi, GridCellsFarFromClusteredSitesGetWhatTheScanGives) {
+  // Every site in one corner: far cells see many sites nearly as near as each other, so
+  // the blocks' pruning keeps most of them, and rounding decides between some.
+  const Grid grid(FieldSpec{60.0, 45.0}, 1.131);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> corner(0.0, 2.0);
+  std::vector<Vec2> sites;
+  for (int i = 0; i < 40; ++i) sites.emplace_back(corner(rng), corner(rng));
+  sites.push_back(sites[3]);                // a duplicate: the lower index keeps its cells
+  sites.emplace_back(59.0, 44.0);           // and one far away
+  const auto owner = nearest_site_of_cells(grid, sites);
+  for (CellIndex c = 0; c < static_cast<CellIndex>(grid.cell_count()); ++c) {
+    ASSERT_EQ(owner[c], *nearest_site(sites, grid.centre(c))) << "cell " << c;
+  }
+}
+
 TEST(Voronoi, RejectsSitesOutsideTheField) {
   EXPECT_THROW(bounded_voronoi_cells({Vec2(-1.0, 1.0)}, FieldSpec{5.0, 5.0}), std::invalid_argument);
   EXPECT_THROW(bounded_voronoi_cells({Vec2(std::nan(""), 1.0)}, FieldSpec{5.0, 5.0}), std::invalid_argument);
